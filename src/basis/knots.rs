@@ -1,0 +1,326 @@
+//! Validated knot vectors and span lookup.
+//!
+//! A knot vector `u_0 <= … <= u_m` for degree `p` and `n = m - p` control points has the
+//! parametric domain `[u_p, u_n]` (The NURBS Book §2.2). Clamped (end multiplicity `p + 1`) and
+//! unclamped vectors are both accepted.
+//!
+//! **Span convention.** For `t` in `[u_p, u_n)` the span is the largest `i` in `p..n` with
+//! `u_i <= t`, i.e. the *right-hand* span: at an interior knot (of any multiplicity up to `p`)
+//! evaluation uses the piece to the right, so a derivative that is discontinuous there is
+//! returned as its right-hand limit. At `t = u_n` (the domain end) the span is the last
+//! non-empty one, giving the left-hand limit.
+
+use crate::error::{Error, InputKind, Result};
+use crate::limits::MAX_DEGREE;
+
+/// A validated, non-decreasing knot vector together with its degree.
+///
+/// Invariants (checked by [`KnotVector::try_new`]): `1 <= degree <= MAX_DEGREE`, at least
+/// `2 (degree + 1)` knots, all finite, non-decreasing, each interior value of multiplicity at most
+/// `degree`, the first and last values of multiplicity at most `degree + 1`, and a non-empty
+/// domain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KnotVector {
+    knots: Vec<f64>,
+    degree: usize,
+    /// Span lookup accelerator: `bucket_span[k]` is the span of the start of bucket `k`.
+    bucket_span: Vec<u32>,
+    bucket_scale: f64,
+    last_span: usize,
+}
+
+impl KnotVector {
+    /// Validates `knots` for `degree`. Never sorts or otherwise repairs the input.
+    pub fn try_new(degree: usize, knots: Vec<f64>) -> Result<Self> {
+        if degree == 0 || degree > MAX_DEGREE {
+            return Err(Error::InvalidDegree { degree });
+        }
+        let min_len = 2 * (degree + 1);
+        if knots.len() < min_len {
+            return Err(Error::TooFewControlPoints {
+                needed: degree + 1,
+                found: knots.len().saturating_sub(degree + 1),
+            });
+        }
+        if let Some((index, &value)) = knots.iter().enumerate().find(|(_, k)| !k.is_finite()) {
+            return Err(Error::NonFinite {
+                kind: InputKind::Knot,
+                index,
+                value,
+            });
+        }
+        if let Some(index) = (1..knots.len()).find(|&i| knots[i] < knots[i - 1]) {
+            return Err(Error::KnotsDecreasing {
+                index,
+                previous: knots[index - 1],
+                value: knots[index],
+            });
+        }
+        let first = knots[0];
+        let last = knots[knots.len() - 1];
+        let mut i = 0;
+        while i < knots.len() {
+            let value = knots[i];
+            let mut j = i + 1;
+            while j < knots.len() && knots[j] == value {
+                j += 1;
+            }
+            let multiplicity = j - i;
+            let max = if value == first || value == last {
+                degree + 1
+            } else {
+                degree
+            };
+            if multiplicity > max {
+                return Err(Error::KnotMultiplicity {
+                    index: i,
+                    value,
+                    multiplicity,
+                    max,
+                });
+            }
+            i = j;
+        }
+        let n = knots.len() - degree - 1;
+        let (start, end) = (knots[degree], knots[n]);
+        if end <= start {
+            return Err(Error::EmptyDomain { start, end });
+        }
+        if n > u32::MAX as usize {
+            return Err(Error::SizeOverflow {
+                what: "knot vector",
+            });
+        }
+        let mut kv = KnotVector {
+            knots,
+            degree,
+            bucket_span: Vec::new(),
+            bucket_scale: 0.0,
+            last_span: 0,
+        };
+        kv.build_accelerator();
+        Ok(kv)
+    }
+
+    /// Bucket table for O(1) span lookup in any query order. Buckets are uniform in the
+    /// parameter; each stores the exact span of its left end, and the lookup walks the (few)
+    /// knots inside the bucket, so correctness never depends on the bucket arithmetic.
+    fn build_accelerator(&mut self) {
+        let (p, n) = (self.degree, self.control_point_count());
+        self.last_span = (p..n)
+            .rev()
+            .find(|&i| self.knots[i] < self.knots[i + 1])
+            .expect("non-empty domain has a non-empty span");
+        let (a, b) = self.domain();
+        let buckets = (2 * (n - p)).clamp(1, 1 << 20);
+        self.bucket_scale = buckets as f64 / (b - a);
+        self.bucket_span = (0..buckets)
+            .map(|k| {
+                let t = a + (b - a) * (k as f64 / buckets as f64);
+                self.span_by_search(t.min(b)) as u32
+            })
+            .collect();
+    }
+
+    /// Right-hand span by binary search (reference implementation; The NURBS Book A2.1 with the
+    /// right-hand convention at repeated knots).
+    fn span_by_search(&self, t: f64) -> usize {
+        let (p, n) = (self.degree, self.control_point_count());
+        if t >= self.knots[n] {
+            return self.last_span;
+        }
+        // Largest i with u_i <= t, restricted to p..n.
+        let upper = self.knots[..n].partition_point(|&k| k <= t);
+        upper.saturating_sub(1).clamp(p, n - 1)
+    }
+
+    /// The degree the vector was validated for.
+    #[inline]
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// The knots.
+    #[inline]
+    pub fn as_slice(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// Number of knots.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.knots.len()
+    }
+
+    /// Always false: a validated vector has at least `2 (degree + 1)` knots.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.knots.is_empty()
+    }
+
+    /// Number of control points this vector supports: `len - degree - 1`.
+    #[inline]
+    pub fn control_point_count(&self) -> usize {
+        self.knots.len() - self.degree - 1
+    }
+
+    /// The parametric domain `[u_p, u_n]`.
+    #[inline]
+    pub fn domain(&self) -> (f64, f64) {
+        (
+            self.knots[self.degree],
+            self.knots[self.control_point_count()],
+        )
+    }
+
+    /// Whether `t` lies in the (closed) domain; NaN is never in it.
+    #[inline]
+    pub fn contains(&self, t: f64) -> bool {
+        let (a, b) = self.domain();
+        t >= a && t <= b
+    }
+
+    /// Checks that `t` is a valid evaluation parameter. Parameters are never clamped.
+    #[inline]
+    pub fn check_parameter(&self, t: f64) -> Result<()> {
+        if self.contains(t) {
+            Ok(())
+        } else {
+            let (start, end) = self.domain();
+            Err(Error::ParameterOutOfDomain { t, start, end })
+        }
+    }
+
+    /// The span index `i` (`p <= i < n`) with `u_i <= t < u_{i+1}` (right-hand convention), or
+    /// the last non-empty span at the domain end. `t` must lie in the domain.
+    #[inline]
+    pub fn find_span(&self, t: f64) -> usize {
+        debug_assert!(self.contains(t));
+        let n = self.control_point_count();
+        let knots = &self.knots;
+        if t >= knots[n] {
+            return self.last_span;
+        }
+        let (a, _) = self.domain();
+        let k = ((t - a) * self.bucket_scale) as usize;
+        let mut i = self.bucket_span[k.min(self.bucket_span.len() - 1)] as usize;
+        while i + 1 < n && knots[i + 1] <= t {
+            i += 1;
+        }
+        while i > self.degree && knots[i] > t {
+            i -= 1;
+        }
+        i
+    }
+
+    /// Multiplicity of the value `t` in the vector (0 if it is not a knot).
+    pub fn multiplicity(&self, t: f64) -> usize {
+        self.knots.iter().filter(|&&k| k == t).count()
+    }
+
+    /// Whether the vector is clamped at both ends (`p + 1` equal knots at each end).
+    pub fn is_clamped(&self) -> bool {
+        let p = self.degree;
+        let k = &self.knots;
+        let m = k.len() - 1;
+        k[..=p].iter().all(|&x| x == k[0]) && k[m - p..].iter().all(|&x| x == k[m])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kv(p: usize, k: &[f64]) -> Result<KnotVector> {
+        KnotVector::try_new(p, k.to_vec())
+    }
+
+    #[test]
+    fn rejects_each_invalid_form() {
+        assert!(matches!(
+            kv(0, &[0., 1.]),
+            Err(Error::InvalidDegree { degree: 0 })
+        ));
+        assert!(matches!(
+            kv(26, &[0.; 60]),
+            Err(Error::InvalidDegree { degree: 26 })
+        ));
+        assert!(matches!(
+            kv(2, &[0., 0., 1., 1.]),
+            Err(Error::TooFewControlPoints { .. })
+        ));
+        assert!(matches!(
+            kv(1, &[0., f64::NAN, 1., 2.]),
+            Err(Error::NonFinite { index: 1, .. })
+        ));
+        assert!(matches!(
+            kv(1, &[0., 1., 0.5, 2.]),
+            Err(Error::KnotsDecreasing { index: 2, .. })
+        ));
+        assert!(matches!(
+            kv(2, &[0., 0., 0., 0.5, 0.5, 0.5, 1., 1., 1.]),
+            Err(Error::KnotMultiplicity {
+                index: 3,
+                multiplicity: 3,
+                max: 2,
+                ..
+            })
+        ));
+        assert!(matches!(
+            kv(1, &[0., 0., 0., 1., 1.]),
+            Err(Error::KnotMultiplicity {
+                index: 0,
+                multiplicity: 3,
+                max: 2,
+                ..
+            })
+        ));
+        assert!(matches!(
+            kv(1, &[0., 1., 1., 2.]),
+            Err(Error::KnotMultiplicity { .. }) | Err(Error::EmptyDomain { .. })
+        ));
+        assert!(matches!(
+            kv(2, &[0., 1., 2., 2., 3., 4.]),
+            Err(Error::EmptyDomain { .. })
+        ));
+    }
+
+    /// The accelerated lookup agrees with binary search everywhere, including at every knot
+    /// (right-hand), just either side of every knot, and at the domain end (left-hand).
+    #[test]
+    fn span_lookup_matches_search_at_knots() {
+        let k = [0., 0., 0., 0.1, 0.1, 0.25, 0.7, 0.7, 0.9, 1., 1., 1.];
+        let v = kv(2, &k).unwrap();
+        let (a, b) = v.domain();
+        let mut ts: Vec<f64> = (0..=1000)
+            .map(|i| a + (b - a) * i as f64 / 1000.0)
+            .collect();
+        for &x in &k {
+            ts.extend([x, x.next_down(), x.next_up()]);
+        }
+        for t in ts.into_iter().filter(|&t| v.contains(t)) {
+            let s = v.find_span(t);
+            assert_eq!(s, v.span_by_search(t), "t = {t}");
+            assert!(v.as_slice()[s] <= t);
+            if t < b {
+                assert!(t < v.as_slice()[s + 1]);
+            } else {
+                assert!(v.as_slice()[s] < v.as_slice()[s + 1]);
+            }
+        }
+        assert_eq!(v.find_span(0.1), 4);
+        assert_eq!(v.find_span(0.7), 7);
+        assert_eq!(v.find_span(1.0), 8);
+    }
+
+    #[test]
+    fn span_lookup_unclamped_with_repeated_domain_end() {
+        // n = 5, domain [u2, u5] = [2, 4]; u4 = u5 = 4 so the last non-empty span is 3.
+        let v = kv(2, &[0., 1., 2., 3., 4., 4., 5., 6.]).unwrap();
+        assert_eq!(v.domain(), (2.0, 4.0));
+        assert_eq!(v.find_span(4.0), 3);
+        assert_eq!(v.find_span(2.0), 2);
+        assert_eq!(v.find_span(3.0), 3);
+        assert!(!v.is_clamped());
+    }
+}

@@ -1,0 +1,6 @@
+//! Basis functions and the knot vectors they live on.
+
+pub mod bspline;
+pub mod knots;
+
+pub use knots::KnotVector;

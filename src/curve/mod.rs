@@ -1,0 +1,5 @@
+//! Curves. For now: B-spline and NURBS curves ([`NurbsCurve`]).
+
+pub mod nurbs;
+
+pub use nurbs::NurbsCurve;

@@ -1,0 +1,546 @@
+//! B-spline and NURBS curves of degree `1..=25` in dimensions `1..=4`.
+//!
+//! Rational curves are stored homogeneously: control point `P_i` with weight `w_i` is kept as
+//! `(w_i P_i, w_i)`, so evaluation is one de Boor / basis-function sum in `dim + 1` coordinates
+//! followed by one division (The NURBS Book §4.2). A polynomial B-spline is the same object with
+//! all weights 1 and no weights reported.
+//!
+//! **Derivative convention.** At an interior knot where a derivative is discontinuous the
+//! right-hand derivative is returned; at the domain end the left-hand one (see
+//! [`KnotVector::find_span`]). Parameters outside the domain, and NaN, are errors, never clamped.
+
+use crate::basis::bspline::{basis_funs, ders_basis_funs, ORDER_MAX};
+use crate::basis::KnotVector;
+use crate::error::{Error, InputKind, Result};
+use crate::limits::{checked_len, MAX_CONTROL_POINTS, MAX_DERIVATIVE_ORDER, MAX_DIMENSION};
+
+/// Number of parameters above which [`NurbsCurve::evaluate_many_into`] splits the work across
+/// threads (below it the scheduling overhead outweighs the gain).
+pub const PARALLEL_THRESHOLD: usize = 16 * 1024;
+
+/// A B-spline or NURBS curve. Immutable once built, so it can be shared between threads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NurbsCurve {
+    dim: usize,
+    knots: KnotVector,
+    /// Homogeneous control points, stride `dim + 1`: `(w x_1, …, w x_dim, w)`.
+    hpoints: Vec<f64>,
+    rational: bool,
+}
+
+impl NurbsCurve {
+    /// Builds a curve from `dimension`, `degree`, `knots` (`n + degree + 1` values), `points`
+    /// (`n * dimension` Euclidean coordinates, point-major) and optional `weights` (`n` values,
+    /// all `> 0`).
+    ///
+    /// Validation order (the first failing rule is reported): dimension, degree, number of
+    /// control points, knot count, knot values (finite, non-decreasing, multiplicities,
+    /// non-empty domain), point coordinates finite, weights finite and positive.
+    pub fn try_new(
+        dimension: usize,
+        degree: usize,
+        knots: Vec<f64>,
+        points: &[f64],
+        weights: Option<&[f64]>,
+    ) -> Result<Self> {
+        if dimension == 0 || dimension > MAX_DIMENSION {
+            return Err(Error::InvalidDimension { dimension });
+        }
+        if degree == 0 || degree > crate::limits::MAX_DEGREE {
+            return Err(Error::InvalidDegree { degree });
+        }
+        if points.len() % dimension != 0 {
+            return Err(Error::CountMismatch {
+                what: "point coordinates",
+                expected: points.len().next_multiple_of(dimension),
+                found: points.len(),
+            });
+        }
+        let n = points.len() / dimension;
+        if n > MAX_CONTROL_POINTS {
+            return Err(Error::SizeOverflow {
+                what: "control points",
+            });
+        }
+        if n < degree + 1 {
+            return Err(Error::TooFewControlPoints {
+                needed: degree + 1,
+                found: n,
+            });
+        }
+        if let Some(w) = weights {
+            if w.len() != n {
+                return Err(Error::CountMismatch {
+                    what: "weights",
+                    expected: n,
+                    found: w.len(),
+                });
+            }
+        }
+        if knots.len() != n + degree + 1 {
+            return Err(Error::KnotCountMismatch {
+                expected: n + degree + 1,
+                found: knots.len(),
+            });
+        }
+        let knots = KnotVector::try_new(degree, knots)?;
+        if let Some((index, &value)) = points.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(Error::NonFinite {
+                kind: InputKind::Point,
+                index,
+                value,
+            });
+        }
+        if let Some(w) = weights {
+            if let Some((index, &value)) = w.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(Error::NonFinite {
+                    kind: InputKind::Weight,
+                    index,
+                    value,
+                });
+            }
+            if let Some((index, &value)) = w.iter().enumerate().find(|(_, &x)| x <= 0.0) {
+                return Err(Error::InvalidWeight { index, value });
+            }
+        }
+        let stride = dimension + 1;
+        let mut hpoints = crate::limits::try_zeroed(checked_len(n, stride, "control points")?)?;
+        for i in 0..n {
+            let w = weights.map_or(1.0, |w| w[i]);
+            let src = &points[i * dimension..(i + 1) * dimension];
+            let dst = &mut hpoints[i * stride..(i + 1) * stride];
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d = s * w;
+            }
+            dst[dimension] = w;
+        }
+        // A homogeneous coordinate can overflow even when the inputs are finite.
+        if let Some(index) = hpoints.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NonFinite {
+                kind: InputKind::Point,
+                index: (index / stride) * dimension + (index % stride).min(dimension - 1),
+                value: hpoints[index],
+            });
+        }
+        Ok(NurbsCurve {
+            dim: dimension,
+            knots,
+            hpoints,
+            rational: weights.is_some(),
+        })
+    }
+
+    /// A polynomial B-spline curve (all weights 1).
+    pub fn try_bspline(
+        dimension: usize,
+        degree: usize,
+        knots: Vec<f64>,
+        points: &[f64],
+    ) -> Result<Self> {
+        Self::try_new(dimension, degree, knots, points, None)
+    }
+
+    /// Euclidean dimension of the control points.
+    #[inline]
+    pub fn dimension(&self) -> usize {
+        self.dim
+    }
+
+    /// Polynomial degree.
+    #[inline]
+    pub fn degree(&self) -> usize {
+        self.knots.degree()
+    }
+
+    /// The knot vector.
+    #[inline]
+    pub fn knots(&self) -> &KnotVector {
+        &self.knots
+    }
+
+    /// Number of control points.
+    #[inline]
+    pub fn control_point_count(&self) -> usize {
+        self.knots.control_point_count()
+    }
+
+    /// Whether weights were given (a NURBS rather than a polynomial B-spline).
+    #[inline]
+    pub fn is_rational(&self) -> bool {
+        self.rational
+    }
+
+    /// The parametric domain `[u_p, u_n]`.
+    #[inline]
+    pub fn domain(&self) -> (f64, f64) {
+        self.knots.domain()
+    }
+
+    /// Homogeneous control points, stride `dimension + 1`.
+    #[inline]
+    pub fn homogeneous_points(&self) -> &[f64] {
+        &self.hpoints
+    }
+
+    /// Euclidean control points, `n * dimension` values.
+    pub fn control_points(&self) -> Vec<f64> {
+        let s = self.dim + 1;
+        self.hpoints
+            .chunks_exact(s)
+            .flat_map(|h| h[..self.dim].iter().map(move |x| x / h[self.dim]))
+            .collect()
+    }
+
+    /// The weights if the curve is rational.
+    pub fn weights(&self) -> Option<Vec<f64>> {
+        self.rational.then(|| {
+            self.hpoints
+                .chunks_exact(self.dim + 1)
+                .map(|h| h[self.dim])
+                .collect()
+        })
+    }
+
+    /// The point at `t` into `out[..dimension]`.
+    pub fn evaluate_into(&self, t: f64, out: &mut [f64]) -> Result<()> {
+        self.knots.check_parameter(t)?;
+        if out.len() < self.dim {
+            return Err(Error::BufferTooSmall {
+                needed: self.dim,
+                provided: out.len(),
+            });
+        }
+        self.eval_unchecked(t, out);
+        Ok(())
+    }
+
+    /// The point at `t`.
+    pub fn evaluate(&self, t: f64) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.dim];
+        self.evaluate_into(t, &mut out)?;
+        Ok(out)
+    }
+
+    /// Points at every parameter of `ts` into `out` (point-major, `ts.len() * dimension`
+    /// values). All parameters are checked before anything is written, so on error `out` is
+    /// untouched. Runs in parallel above [`PARALLEL_THRESHOLD`] parameters with the `parallel`
+    /// feature.
+    pub fn evaluate_many_into(&self, ts: &[f64], out: &mut [f64]) -> Result<()> {
+        let needed = checked_len(ts.len(), self.dim, "evaluation output")?;
+        if out.len() < needed {
+            return Err(Error::BufferTooSmall {
+                needed,
+                provided: out.len(),
+            });
+        }
+        if let Some(&t) = ts.iter().find(|&&t| !self.knots.contains(t)) {
+            self.knots.check_parameter(t)?;
+        }
+        let out = &mut out[..needed];
+        #[cfg(feature = "parallel")]
+        if ts.len() >= PARALLEL_THRESHOLD {
+            use rayon::prelude::*;
+            const CHUNK: usize = 4096;
+            ts.par_chunks(CHUNK)
+                .zip(out.par_chunks_mut(CHUNK * self.dim))
+                .for_each(|(tc, oc)| self.eval_batch(tc, oc));
+            return Ok(());
+        }
+        self.eval_batch(ts, out);
+        Ok(())
+    }
+
+    fn eval_batch(&self, ts: &[f64], out: &mut [f64]) {
+        match self.dim {
+            1 => self.eval_batch_s::<2>(ts, out),
+            2 => self.eval_batch_s::<3>(ts, out),
+            3 => self.eval_batch_s::<4>(ts, out),
+            _ => self.eval_batch_s::<5>(ts, out),
+        }
+    }
+
+    fn eval_batch_s<const S: usize>(&self, ts: &[f64], out: &mut [f64]) {
+        for (t, o) in ts.iter().zip(out.chunks_exact_mut(S - 1)) {
+            self.eval_s::<S>(*t, o);
+        }
+    }
+
+    /// Evaluation for a parameter already known to be in the domain.
+    #[inline]
+    fn eval_unchecked(&self, t: f64, out: &mut [f64]) {
+        match self.dim {
+            1 => self.eval_s::<2>(t, out),
+            2 => self.eval_s::<3>(t, out),
+            3 => self.eval_s::<4>(t, out),
+            _ => self.eval_s::<5>(t, out),
+        }
+    }
+
+    /// `C(t) = Σ N_{i,p}(t) (w_i P_i) / Σ N_{i,p}(t) w_i` over the `p + 1` non-zero basis
+    /// functions of the span (The NURBS Book A4.1), with the stride `S = dim + 1` known at
+    /// compile time so the coordinate loop unrolls.
+    #[inline(always)]
+    fn eval_s<const S: usize>(&self, t: f64, out: &mut [f64]) {
+        let p = self.knots.degree();
+        let knots = self.knots.as_slice();
+        let span = self.knots.find_span(t);
+        let mut n = [0.0f64; ORDER_MAX];
+        basis_funs(knots, span, t, p, &mut n);
+        let mut acc = [0.0f64; S];
+        let base = (span - p) * S;
+        let pts = &self.hpoints[base..base + (p + 1) * S];
+        for (nj, h) in n[..=p].iter().zip(pts.chunks_exact(S)) {
+            for c in 0..S {
+                acc[c] += nj * h[c];
+            }
+        }
+        let inv = 1.0 / acc[S - 1];
+        for c in 0..S - 1 {
+            out[c] = if self.rational { acc[c] * inv } else { acc[c] };
+        }
+    }
+
+    /// Derivatives `C, C', …, C^(order)` at `t` into `out` (`(order + 1) * dimension` values,
+    /// derivative-major). Rational curves use the quotient rule on the homogeneous derivatives,
+    /// `C^(k) = (A^(k) - Σ_{i=1..k} binom(k, i) w^(i) C^(k-i)) / w` (The NURBS Book A4.2).
+    pub fn derivatives_into(&self, t: f64, order: usize, out: &mut [f64]) -> Result<()> {
+        if order > MAX_DERIVATIVE_ORDER {
+            return Err(Error::InvalidArgument(format!(
+                "derivative order {order} above the supported maximum {MAX_DERIVATIVE_ORDER}"
+            )));
+        }
+        self.knots.check_parameter(t)?;
+        let needed = (order + 1) * self.dim;
+        if out.len() < needed {
+            return Err(Error::BufferTooSmall {
+                needed,
+                provided: out.len(),
+            });
+        }
+        let p = self.degree();
+        let s = self.dim + 1;
+        let knots = self.knots.as_slice();
+        let span = self.knots.find_span(t);
+        let kb = order.min(p);
+        let mut nders = vec![0.0; (kb + 1) * (p + 1)];
+        ders_basis_funs(knots, span, t, p, kb, &mut nders);
+        // Homogeneous derivatives A^(k) (with w^(k) last); zero above the degree.
+        let mut hd = vec![0.0; (order + 1) * s];
+        for k in 0..=kb {
+            let row = &mut hd[k * s..(k + 1) * s];
+            for j in 0..=p {
+                let nk = nders[k * (p + 1) + j];
+                let h = &self.hpoints[(span - p + j) * s..(span - p + j + 1) * s];
+                for c in 0..s {
+                    row[c] += nk * h[c];
+                }
+            }
+        }
+        let out = &mut out[..needed];
+        let d = self.dim;
+        if !self.rational {
+            for k in 0..=order {
+                out[k * d..(k + 1) * d].copy_from_slice(&hd[k * s..k * s + d]);
+            }
+            return Ok(());
+        }
+        let w0 = hd[d];
+        let mut binom = vec![0.0f64; order + 1];
+        for k in 0..=order {
+            // binom holds row k of Pascal's triangle.
+            binom[k] = 1.0;
+            for i in (1..k).rev() {
+                binom[i] += binom[i - 1];
+            }
+            for c in 0..d {
+                let mut v = hd[k * s + c];
+                for i in 1..=k {
+                    v -= binom[i] * hd[i * s + d] * out[(k - i) * d + c];
+                }
+                out[k * d + c] = v / w0;
+            }
+        }
+        Ok(())
+    }
+
+    /// Derivatives `C, C', …, C^(order)` at `t`, derivative-major.
+    pub fn derivatives(&self, t: f64, order: usize) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; (order.min(MAX_DERIVATIVE_ORDER) + 1) * self.dim];
+        self.derivatives_into(t, order, &mut out)?;
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_abs_diff_eq;
+
+    /// Unit circle as 9-point rational quadratic (The NURBS Book Ex. 7.1).
+    fn circle() -> NurbsCurve {
+        let r = std::f64::consts::FRAC_1_SQRT_2;
+        let pts = [
+            1., 0., 1., 1., 0., 1., -1., 1., -1., 0., -1., -1., 0., -1., 1., -1., 1., 0.,
+        ];
+        let w = [1., r, 1., r, 1., r, 1., r, 1.];
+        let k = vec![0., 0., 0., 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1., 1., 1.];
+        NurbsCurve::try_new(2, 2, k, &pts, Some(&w)).unwrap()
+    }
+
+    #[test]
+    fn circle_is_exact() {
+        let c = circle();
+        for i in 0..=1000 {
+            let t = i as f64 / 1000.0;
+            let p = c.evaluate(t).unwrap();
+            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            assert!((r - 1.0).abs() <= 1e-15 * 4.0, "t={t} r={r}");
+        }
+    }
+
+    /// Rational derivatives against central differences on the circle; the tangent is
+    /// perpendicular to the radius.
+    #[test]
+    fn rational_derivatives_match_differences() {
+        let c = circle();
+        let h = 1e-5;
+        for &t in &[0.1, 0.3, 0.6, 0.9] {
+            let d = c.derivatives(t, 3).unwrap();
+            let dp = c.derivatives(t + h, 2).unwrap();
+            let dm = c.derivatives(t - h, 2).unwrap();
+            for k in 0..2 {
+                for x in 0..2 {
+                    let fd = (dp[k * 2 + x] - dm[k * 2 + x]) / (2.0 * h);
+                    let scale = 1.0 + d[(k + 1) * 2 + x].abs();
+                    assert!(
+                        (fd - d[(k + 1) * 2 + x]).abs() < 1e-5 * scale,
+                        "t={t} k={k} fd={fd} d={}",
+                        d[(k + 1) * 2 + x]
+                    );
+                }
+            }
+            let dot = d[0] * d[2] + d[1] * d[3];
+            assert_abs_diff_eq!(dot, 0.0, epsilon = 1e-12);
+        }
+    }
+
+    /// A clamped cubic Bezier (one span) reproduces the polynomial given by its Bernstein form.
+    #[test]
+    fn polynomial_reproduction_and_derivative_orders() {
+        let pts = [0., 1., 3., -2.];
+        let c = NurbsCurve::try_bspline(1, 3, vec![0., 0., 0., 0., 1., 1., 1., 1.], &pts).unwrap();
+        for i in 0..=20 {
+            let t = i as f64 / 20.0;
+            let s = 1.0 - t;
+            let b = s * s * s * pts[0]
+                + 3.0 * s * s * t * pts[1]
+                + 3.0 * s * t * t * pts[2]
+                + t * t * t * pts[3];
+            let d = c.derivatives(t, 5).unwrap();
+            assert_abs_diff_eq!(d[0], b, epsilon = 1e-14);
+            // Third derivative of a cubic Bezier: 6 (P3 - 3 P2 + 3 P1 - P0); above it, zero.
+            assert_abs_diff_eq!(
+                d[3],
+                6.0 * (pts[3] - 3.0 * pts[2] + 3.0 * pts[1] - pts[0]),
+                epsilon = 1e-12
+            );
+            assert_eq!(d[4], 0.0);
+            assert_eq!(d[5], 0.0);
+        }
+    }
+
+    /// At a double knot of a quadratic, the first derivative jumps; the right-hand one is
+    /// returned inside, the left-hand one at the domain end.
+    #[test]
+    fn one_sided_derivatives_at_knots() {
+        // Quadratic with knot 1 of multiplicity 2: C0 at t = 1, control point P2 interpolated.
+        let k = vec![0., 0., 0., 1., 1., 2., 2., 2.];
+        let pts = [0., 0., 1., 0., 1., 1., 3., 1., 3., 3.];
+        let c = NurbsCurve::try_bspline(2, 2, k, &pts).unwrap();
+        let d = c.derivatives(1.0, 1).unwrap();
+        assert_eq!(&d[..2], &[1.0, 1.0]);
+        // Right-hand tangent 2 (P3 - P2) / (u5 - u3) ... = 2 * (2, 0) / 1.
+        assert_abs_diff_eq!(d[2], 4.0, epsilon = 1e-14);
+        assert_abs_diff_eq!(d[3], 0.0, epsilon = 1e-14);
+        let e = c.derivatives(2.0, 1).unwrap();
+        // Left-hand tangent at the end: 2 (P4 - P3).
+        assert_abs_diff_eq!(e[2], 0.0, epsilon = 1e-14);
+        assert_abs_diff_eq!(e[3], 4.0, epsilon = 1e-14);
+    }
+
+    #[test]
+    fn rejects_out_of_domain_and_small_buffers() {
+        let c = circle();
+        assert!(matches!(
+            c.evaluate(1.5),
+            Err(Error::ParameterOutOfDomain { .. })
+        ));
+        assert!(matches!(
+            c.evaluate(f64::NAN),
+            Err(Error::ParameterOutOfDomain { .. })
+        ));
+        let mut out = [7.0; 3];
+        assert!(matches!(
+            c.evaluate_many_into(&[0.1, 0.2], &mut out),
+            Err(Error::BufferTooSmall { needed: 4, .. })
+        ));
+        assert!(matches!(
+            c.evaluate_many_into(&[0.0, 2.0], &mut [0.0; 4]),
+            Err(Error::ParameterOutOfDomain { .. })
+        ));
+        assert_eq!(out, [7.0; 3]);
+    }
+
+    #[test]
+    fn rejects_bad_curves() {
+        let k4 = vec![0., 0., 1., 1.];
+        assert!(matches!(
+            NurbsCurve::try_bspline(5, 1, k4.clone(), &[0.; 10]),
+            Err(Error::InvalidDimension { dimension: 5 })
+        ));
+        assert!(matches!(
+            NurbsCurve::try_bspline(1, 1, vec![0., 0., 1.], &[0., 1.]),
+            Err(Error::KnotCountMismatch {
+                expected: 4,
+                found: 3
+            })
+        ));
+        assert!(matches!(
+            NurbsCurve::try_bspline(1, 2, k4.clone(), &[0., 1.]),
+            Err(Error::TooFewControlPoints { .. })
+        ));
+        assert!(matches!(
+            NurbsCurve::try_new(1, 1, k4.clone(), &[0., 1.], Some(&[1.0, 0.0])),
+            Err(Error::InvalidWeight { index: 1, .. })
+        ));
+        assert!(matches!(
+            NurbsCurve::try_new(1, 1, k4.clone(), &[0., f64::INFINITY], None),
+            Err(Error::NonFinite {
+                kind: InputKind::Point,
+                index: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            NurbsCurve::try_new(1, 1, k4, &[0., 1.], Some(&[1.0, f64::NAN])),
+            Err(Error::NonFinite {
+                kind: InputKind::Weight,
+                ..
+            })
+        ));
+    }
+
+    /// The bucketed batch path and the single-point path agree bit for bit in any order.
+    #[test]
+    fn batch_matches_single() {
+        let c = circle();
+        let ts: Vec<f64> = (0..PARALLEL_THRESHOLD + 77)
+            .map(|i| ((i * 7919) % 10007) as f64 / 10006.0)
+            .collect();
+        let mut out = vec![0.0; ts.len() * 2];
+        c.evaluate_many_into(&ts, &mut out).unwrap();
+        for (i, &t) in ts.iter().enumerate().step_by(97) {
+            assert_eq!(&out[2 * i..2 * i + 2], &c.evaluate(t).unwrap()[..]);
+        }
+    }
+}

@@ -1,0 +1,223 @@
+//! One error enum for the whole core. Every variant maps 1:1 to a C status code
+//! (`src/ffi/status.rs`), so a message produced here reaches C callers unchanged through
+//! `kw_last_error_message`.
+
+use std::fmt;
+
+/// What kind of numeric input held a non-finite value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputKind {
+    /// The knot vector.
+    Knot,
+    /// Control point coordinates (index is the flat coordinate index).
+    Point,
+    /// Rational weights.
+    Weight,
+    /// An evaluation parameter.
+    Parameter,
+}
+
+impl fmt::Display for InputKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            InputKind::Knot => "knot",
+            InputKind::Point => "control point coordinate",
+            InputKind::Weight => "weight",
+            InputKind::Parameter => "parameter",
+        })
+    }
+}
+
+/// Errors reported by knotwork. Constructors validate and never silently repair input.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    /// A required pointer was NULL (only raised by the C ABI layer).
+    NullPointer {
+        /// Name of the argument.
+        argument: &'static str,
+    },
+    /// A caller-provided buffer holds fewer elements than the result needs.
+    BufferTooSmall {
+        /// Elements required.
+        needed: usize,
+        /// Elements provided.
+        provided: usize,
+    },
+    /// A count whose byte size (or element count) overflows `usize` or the resource limits.
+    SizeOverflow {
+        /// What was being sized.
+        what: &'static str,
+    },
+    /// Memory for a result could not be reserved.
+    AllocationFailed {
+        /// Bytes requested.
+        bytes: usize,
+    },
+    /// An argument is invalid in a way not covered by a more specific variant.
+    InvalidArgument(String),
+    /// Two counts that must agree do not (e.g. weights vs control points).
+    CountMismatch {
+        /// What was counted.
+        what: &'static str,
+        /// The count required.
+        expected: usize,
+        /// The count given.
+        found: usize,
+    },
+    /// NaN or infinity in numeric input.
+    NonFinite {
+        /// Which input.
+        kind: InputKind,
+        /// Index of the offending value.
+        index: usize,
+        /// The value itself.
+        value: f64,
+    },
+    /// Dimension outside `1..=MAX_DIMENSION`.
+    InvalidDimension {
+        /// The dimension given.
+        dimension: usize,
+    },
+    /// Degree outside `1..=MAX_DEGREE`.
+    InvalidDegree {
+        /// The degree given.
+        degree: usize,
+    },
+    /// Knot count differs from control points + degree + 1.
+    KnotCountMismatch {
+        /// Knots required (control points + degree + 1).
+        expected: usize,
+        /// Knots given.
+        found: usize,
+    },
+    /// Fewer than degree + 1 control points.
+    TooFewControlPoints {
+        /// Minimum number (degree + 1).
+        needed: usize,
+        /// Number given.
+        found: usize,
+    },
+    /// `knots[index] < knots[index - 1]`.
+    KnotsDecreasing {
+        /// First index at which the sequence decreases.
+        index: usize,
+        /// `knots[index - 1]`.
+        previous: f64,
+        /// `knots[index]`.
+        value: f64,
+    },
+    /// A knot value repeats more often than allowed (degree inside, degree + 1 at the ends).
+    KnotMultiplicity {
+        /// Index of the first occurrence of the value.
+        index: usize,
+        /// The knot value.
+        value: f64,
+        /// Its multiplicity.
+        multiplicity: usize,
+        /// The largest multiplicity allowed at that position.
+        max: usize,
+    },
+    /// A rational weight is zero or negative.
+    InvalidWeight {
+        /// Index of the weight.
+        index: usize,
+        /// The weight.
+        value: f64,
+    },
+    /// The parametric domain `[knots[p], knots[n]]` has zero length.
+    EmptyDomain {
+        /// Domain start.
+        start: f64,
+        /// Domain end.
+        end: f64,
+    },
+    /// An evaluation parameter lies outside the domain or is NaN. Parameters are never clamped.
+    ParameterOutOfDomain {
+        /// The parameter.
+        t: f64,
+        /// Domain start.
+        start: f64,
+        /// Domain end.
+        end: f64,
+    },
+}
+
+/// Result alias used throughout the core.
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::NullPointer { argument } => write!(f, "argument `{argument}` is NULL"),
+            Error::BufferTooSmall { needed, provided } => write!(
+                f,
+                "output buffer too small: {needed} elements needed, {provided} provided"
+            ),
+            Error::SizeOverflow { what } => {
+                write!(f, "size of {what} overflows the addressable or allowed size")
+            }
+            Error::AllocationFailed { bytes } => {
+                write!(f, "could not allocate {bytes} bytes")
+            }
+            Error::InvalidArgument(msg) => write!(f, "invalid argument: {msg}"),
+            Error::CountMismatch {
+                what,
+                expected,
+                found,
+            } => write!(f, "{found} {what} given, {expected} required"),
+            Error::NonFinite { kind, index, value } => {
+                write!(f, "{kind} at index {index} is not finite ({value})")
+            }
+            Error::InvalidDimension { dimension } => write!(
+                f,
+                "dimension {dimension} outside the supported range 1..={}",
+                crate::limits::MAX_DIMENSION
+            ),
+            Error::InvalidDegree { degree } => write!(
+                f,
+                "degree {degree} outside the supported range 1..={}",
+                crate::limits::MAX_DEGREE
+            ),
+            Error::KnotCountMismatch { expected, found } => write!(
+                f,
+                "knot count {found} differs from control points + degree + 1 = {expected}"
+            ),
+            Error::TooFewControlPoints { needed, found } => write!(
+                f,
+                "{found} control points given, at least degree + 1 = {needed} needed"
+            ),
+            Error::KnotsDecreasing {
+                index,
+                previous,
+                value,
+            } => write!(
+                f,
+                "knot vector not non-decreasing at index {index} ({value} < {previous})"
+            ),
+            Error::KnotMultiplicity {
+                index,
+                value,
+                multiplicity,
+                max,
+            } => write!(
+                f,
+                "knot {value} starting at index {index} has multiplicity {multiplicity}, at most {max} allowed there"
+            ),
+            Error::InvalidWeight { index, value } => {
+                write!(f, "weight at index {index} is {value}, weights must be > 0")
+            }
+            Error::EmptyDomain { start, end } => {
+                write!(f, "parametric domain [{start}, {end}] is empty")
+            }
+            Error::ParameterOutOfDomain { t, start, end } => {
+                if t.is_nan() {
+                    write!(f, "parameter is NaN (domain [{start}, {end}])")
+                } else {
+                    write!(f, "parameter {t} outside the domain [{start}, {end}]")
+                }
+            }
+        }
+    }
+}
+
+impl std::error::Error for Error {}

@@ -1,0 +1,16 @@
+//! The C ABI. The only module with `extern "C"` functions, raw pointers and `unsafe`.
+//!
+//! Rules (ARCHITECTURE.md §3): every fallible function returns [`kw_status`]; outputs are
+//! out-parameters, written only on success; every pointer is NULL-checked; every body runs
+//! inside a panic boundary; sizes are checked before anything is allocated or read. This layer
+//! holds no geometry: it checks arguments, converts, calls the core and maps the error.
+#![allow(non_camel_case_types)]
+
+pub mod curve;
+pub mod status;
+mod util;
+pub mod version;
+
+pub use curve::*;
+pub use status::*;
+pub use version::*;
