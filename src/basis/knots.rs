@@ -103,8 +103,10 @@ impl KnotVector {
     }
 
     /// Bucket table for O(1) span lookup in any query order. Buckets are uniform in the
-    /// parameter; each stores the exact span of its left end, and the lookup walks the (few)
-    /// knots inside the bucket, so correctness never depends on the bucket arithmetic.
+    /// parameter. Bucket `k` stores the smallest non-empty span `j` with
+    /// `bucket(u_{j+1}) >= k`: since `bucket` is monotone, every `t` with `bucket(t) = k` lies
+    /// in span `j` or later, so the lookup only walks forward, and correctness never depends on
+    /// how the bucket arithmetic rounds (the same function is used to build and to look up).
     fn build_accelerator(&mut self) {
         let (p, n) = (self.degree, self.control_point_count());
         self.last_span = (p..n)
@@ -112,18 +114,37 @@ impl KnotVector {
             .find(|&i| self.knots[i] < self.knots[i + 1])
             .expect("non-empty domain has a non-empty span");
         let (a, b) = self.domain();
-        let buckets = (2 * (n - p)).clamp(1, 1 << 20);
+        let buckets = (4 * (n - p)).clamp(1, 1 << 22);
         self.bucket_scale = buckets as f64 / (b - a);
-        self.bucket_span = (0..buckets)
-            .map(|k| {
-                let t = a + (b - a) * (k as f64 / buckets as f64);
-                self.span_by_search(t.min(b)) as u32
-            })
-            .collect();
+        // Sized first: `bucket` clamps to the table length.
+        self.bucket_span = vec![0u32; buckets];
+        let mut table = vec![0u32; buckets];
+        let mut next = 0usize;
+        for j in (p..n).filter(|&j| self.knots[j] < self.knots[j + 1]) {
+            let reach = if j == self.last_span {
+                buckets - 1
+            } else {
+                self.bucket(self.knots[j + 1])
+            };
+            while next <= reach {
+                table[next] = j as u32;
+                next += 1;
+            }
+        }
+        self.bucket_span = table;
+    }
+
+    /// The bucket of `t`, clamped to the table. Float-to-int conversion through `i64` is a
+    /// single instruction on x86-64, unlike the saturating conversion to `usize`.
+    #[inline(always)]
+    fn bucket(&self, t: f64) -> usize {
+        let k = ((t - self.knots[self.degree]) * self.bucket_scale) as i64;
+        k.clamp(0, self.bucket_span.len() as i64 - 1) as usize
     }
 
     /// Right-hand span by binary search (reference implementation; The NURBS Book A2.1 with the
     /// right-hand convention at repeated knots).
+    #[cfg(test)]
     fn span_by_search(&self, t: f64) -> usize {
         let (p, n) = (self.degree, self.control_point_count());
         if t >= self.knots[n] {
@@ -193,7 +214,7 @@ impl KnotVector {
 
     /// The span index `i` (`p <= i < n`) with `u_i <= t < u_{i+1}` (right-hand convention), or
     /// the last non-empty span at the domain end. `t` must lie in the domain.
-    #[inline]
+    #[inline(always)]
     pub fn find_span(&self, t: f64) -> usize {
         debug_assert!(self.contains(t));
         let n = self.control_point_count();
@@ -201,15 +222,13 @@ impl KnotVector {
         if t >= knots[n] {
             return self.last_span;
         }
-        let (a, _) = self.domain();
-        let k = ((t - a) * self.bucket_scale) as usize;
-        let mut i = self.bucket_span[k.min(self.bucket_span.len() - 1)] as usize;
-        while i + 1 < n && knots[i + 1] <= t {
+        let mut i = self.bucket_span[self.bucket(t)] as usize;
+        // About four buckets per span, so this rarely steps; it stops by `i = n - 1` because
+        // `u_n > t`.
+        while knots[i + 1] <= t {
             i += 1;
         }
-        while i > self.degree && knots[i] > t {
-            i -= 1;
-        }
+        debug_assert!(knots[i] <= t && t < knots[i + 1]);
         i
     }
 
@@ -311,6 +330,23 @@ mod tests {
         assert_eq!(v.find_span(0.1), 4);
         assert_eq!(v.find_span(0.7), 7);
         assert_eq!(v.find_span(1.0), 8);
+    }
+
+    /// Knots a few ulps apart and a long gap stress the bucket rounding.
+    #[test]
+    fn span_lookup_with_clustered_knots() {
+        let c = 0.3f64;
+        let mut k = vec![0., 0., 0., 0.];
+        k.extend([c, c.next_up(), c.next_up().next_up(), 0.30000001, 0.9]);
+        k.extend([1., 1., 1., 1.]);
+        let v = kv(3, &k).unwrap();
+        let mut ts: Vec<f64> = (0..=10000).map(|i| i as f64 / 10000.0).collect();
+        for &x in &k {
+            ts.extend([x, x.next_down(), x.next_up()]);
+        }
+        for t in ts.into_iter().filter(|&t| v.contains(t)) {
+            assert_eq!(v.find_span(t), v.span_by_search(t), "t = {t:e}");
+        }
     }
 
     #[test]

@@ -5,11 +5,18 @@
 //! followed by one division (The NURBS Book §4.2). A polynomial B-spline is the same object with
 //! all weights 1 and no weights reported.
 //!
+//! **Evaluation.** Points come from de Boor's algorithm: for degrees up to 5 each span's Bezier
+//! form is computed once from the de Boor blossom ([`super::segments`]) and evaluated with
+//! the Bernstein triangle, above that the de Boor triangle runs per point ([`super::blossom`]).
+//! Derivatives use the basis-function derivatives (The NURBS Book A2.3, A3.2, A4.2).
+//!
 //! **Derivative convention.** At an interior knot where a derivative is discontinuous the
 //! right-hand derivative is returned; at the domain end the left-hand one (see
 //! [`KnotVector::find_span`]). Parameters outside the domain, and NaN, are errors, never clamped.
 
-use crate::basis::bspline::{basis_funs, ders_basis_funs, ORDER_MAX};
+use super::blossom::de_boor;
+use super::segments::{BezierSegments, SEGMENT_MAX_DEGREE};
+use crate::basis::bspline::ders_basis_funs;
 use crate::basis::KnotVector;
 use crate::error::{Error, InputKind, Result};
 use crate::limits::{checked_len, MAX_CONTROL_POINTS, MAX_DERIVATIVE_ORDER, MAX_DIMENSION};
@@ -26,6 +33,8 @@ pub struct NurbsCurve {
     /// Homogeneous control points, stride `dim + 1`: `(w x_1, …, w x_dim, w)`.
     hpoints: Vec<f64>,
     rational: bool,
+    /// Cached Bezier form of every span for degrees up to [`SEGMENT_MAX_DEGREE`].
+    segments: Option<BezierSegments>,
 }
 
 impl NurbsCurve {
@@ -122,11 +131,17 @@ impl NurbsCurve {
                 value: hpoints[index],
             });
         }
+        let segments = if degree <= SEGMENT_MAX_DEGREE {
+            Some(BezierSegments::build(&knots, &hpoints, stride)?)
+        } else {
+            None
+        };
         Ok(NurbsCurve {
             dim: dimension,
             knots,
             hpoints,
             rational: weights.is_some(),
+            segments,
         })
     }
 
@@ -259,44 +274,62 @@ impl NurbsCurve {
         }
     }
 
+    /// Chooses the kernel once per batch: the stride `S = dim + 1` and, for the Bezier-table
+    /// path, the degree (as `P1 = p + 1`) become compile-time constants so every loop unrolls.
     fn eval_batch_s<const S: usize>(&self, ts: &[f64], out: &mut [f64]) {
-        for (t, o) in ts.iter().zip(out.chunks_exact_mut(S - 1)) {
-            self.eval_s::<S>(*t, o);
+        let Some(seg) = &self.segments else {
+            for (t, o) in ts.iter().zip(out.chunks_exact_mut(S - 1)) {
+                let span = self.knots.find_span(*t);
+                let mut h = [0.0; S];
+                de_boor(
+                    self.knots.as_slice(),
+                    &self.hpoints,
+                    S,
+                    span,
+                    self.degree(),
+                    *t,
+                    &mut h,
+                );
+                self.project(&h, o);
+            }
+            return;
+        };
+        macro_rules! run {
+            ($p1:literal) => {
+                for (t, o) in ts.iter().zip(out.chunks_exact_mut(S - 1)) {
+                    let span = self.knots.find_span(*t);
+                    self.project(&seg.eval::<S, $p1>($p1 - 1, span, *t), o);
+                }
+            };
+        }
+        match self.degree() {
+            1 => run!(2),
+            2 => run!(3),
+            3 => run!(4),
+            4 => run!(5),
+            _ => run!(6),
         }
     }
 
-    /// Evaluation for a parameter already known to be in the domain.
+    /// Evaluation for a parameter already known to be in the domain (same kernel as batches,
+    /// so single and batch results agree bit for bit).
     #[inline]
     fn eval_unchecked(&self, t: f64, out: &mut [f64]) {
-        match self.dim {
-            1 => self.eval_s::<2>(t, out),
-            2 => self.eval_s::<3>(t, out),
-            3 => self.eval_s::<4>(t, out),
-            _ => self.eval_s::<5>(t, out),
-        }
+        self.eval_batch(std::slice::from_ref(&t), out);
     }
 
-    /// `C(t) = Σ N_{i,p}(t) (w_i P_i) / Σ N_{i,p}(t) w_i` over the `p + 1` non-zero basis
-    /// functions of the span (The NURBS Book A4.1), with the stride `S = dim + 1` known at
-    /// compile time so the coordinate loop unrolls.
+    /// Homogeneous to Euclidean: divide by the weight (skipped for polynomial curves, whose
+    /// weight sum is exactly 1 only up to rounding).
     #[inline(always)]
-    fn eval_s<const S: usize>(&self, t: f64, out: &mut [f64]) {
-        let p = self.knots.degree();
-        let knots = self.knots.as_slice();
-        let span = self.knots.find_span(t);
-        let mut n = [0.0f64; ORDER_MAX];
-        basis_funs(knots, span, t, p, &mut n);
-        let mut acc = [0.0f64; S];
-        let base = (span - p) * S;
-        let pts = &self.hpoints[base..base + (p + 1) * S];
-        for (nj, h) in n[..=p].iter().zip(pts.chunks_exact(S)) {
-            for c in 0..S {
-                acc[c] += nj * h[c];
+    fn project<const S: usize>(&self, h: &[f64; S], out: &mut [f64]) {
+        let out = &mut out[..S - 1];
+        if self.rational {
+            let inv = 1.0 / h[S - 1];
+            for c in 0..S - 1 {
+                out[c] = h[c] * inv;
             }
-        }
-        let inv = 1.0 / acc[S - 1];
-        for c in 0..S - 1 {
-            out[c] = if self.rational { acc[c] * inv } else { acc[c] };
+        } else {
+            out.copy_from_slice(&h[..S - 1]);
         }
     }
 

@@ -1,0 +1,60 @@
+//! De Boor's algorithm in its polar (blossom) form.
+//!
+//! For a span `i` (`u_i < u_{i+1}`) the blossom `b(t_1, …, t_p)` of the curve piece is the
+//! generalized de Boor triangle: start from `d_j = P_j`, `j = i-p..=i`, and at level `r`
+//! replace `d_j` by `(1 - α) d_{j-1} + α d_j` with
+//! `α = (t_r - u_j) / (u_{j+p-r+1} - u_j)` (Ramshaw, "Blossoms are polar forms", 1989;
+//! The NURBS Book §3.4 for the case `t_1 = … = t_p = t`, which is ordinary de Boor
+//! evaluation). All denominators contain `[u_i, u_{i+1}]` and are positive; with arguments in
+//! the span every step is a convex combination, so the scheme is numerically stable.
+
+use crate::limits::MAX_DEGREE;
+
+/// Largest homogeneous stride (dimension 4 + weight).
+pub const MAX_STRIDE: usize = 5;
+
+/// Blossom of the piece on `span` at `args` (`p` values) for homogeneous points of stride
+/// `stride` (`points[j * stride..]` is `P_j`), written to `out[..stride]`.
+pub fn blossom(
+    knots: &[f64],
+    points: &[f64],
+    stride: usize,
+    span: usize,
+    args: &[f64],
+    out: &mut [f64],
+) {
+    let p = args.len();
+    debug_assert!(p <= MAX_DEGREE && stride <= MAX_STRIDE && span >= p);
+    let mut d = [[0.0f64; MAX_STRIDE]; MAX_DEGREE + 1];
+    for (q, dq) in d.iter_mut().enumerate().take(p + 1) {
+        let j = span - p + q;
+        dq[..stride].copy_from_slice(&points[j * stride..(j + 1) * stride]);
+    }
+    for (r, &tr) in args.iter().enumerate() {
+        let r = r + 1;
+        for q in (r..=p).rev() {
+            let j = span - p + q;
+            let a = (tr - knots[j]) / (knots[j + p - r + 1] - knots[j]);
+            let (lo, hi) = d.split_at_mut(q);
+            let prev = &lo[q - 1];
+            for c in 0..stride {
+                hi[0][c] = (1.0 - a) * prev[c] + a * hi[0][c];
+            }
+        }
+    }
+    out[..stride].copy_from_slice(&d[p][..stride]);
+}
+
+/// De Boor evaluation: the blossom with every argument equal to `t`.
+pub fn de_boor(
+    knots: &[f64],
+    points: &[f64],
+    stride: usize,
+    span: usize,
+    p: usize,
+    t: f64,
+    out: &mut [f64],
+) {
+    let args = [t; MAX_DEGREE];
+    blossom(knots, points, stride, span, &args[..p], out);
+}

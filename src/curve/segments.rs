@@ -1,0 +1,92 @@
+//! Per-span Bezier form of a B-spline, used as a cached evaluator.
+//!
+//! Each non-empty span `[u_i, u_{i+1}]` is converted once to its `p + 1` Bezier control points
+//! `b_k = blossom(u_i^{p-k}, u_{i+1}^k)` (homogeneous coordinates), after which a point costs
+//! a span lookup, one local parameter, the Bernstein triangle and `(p + 1)(dim + 1)`
+//! multiply-adds — no divisions but the final projection. This plays the role of Open
+//! CASCADE's `BSplCLib_Cache`, but for every span at once, so the cost does not depend on the
+//! order of the queries. Built for degrees up to [`SEGMENT_MAX_DEGREE`] (memory is `p + 1`
+//! times the control points); higher degrees evaluate with de Boor directly.
+
+use super::blossom::blossom;
+use crate::basis::KnotVector;
+use crate::error::Result;
+use crate::limits::{checked_len, try_zeroed};
+
+/// Highest degree for which the Bezier table is built.
+pub const SEGMENT_MAX_DEGREE: usize = 5;
+
+/// Bezier control points of every non-empty span.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BezierSegments {
+    /// Segment index of span `i` at `i - p` (`u32::MAX` for empty spans).
+    span_to_segment: Vec<u32>,
+    /// Per segment: `[u_i, 1 / (u_{i+1} - u_i), b_0 … b_p]`, each `b_k` of `stride` values.
+    blocks: Vec<f64>,
+    block: usize,
+}
+
+impl BezierSegments {
+    /// Converts every non-empty span of a curve with homogeneous `points` (stride `stride`).
+    pub fn build(knots: &KnotVector, points: &[f64], stride: usize) -> Result<Self> {
+        let p = knots.degree();
+        let u = knots.as_slice();
+        let n = knots.control_point_count();
+        let block = 2 + (p + 1) * stride;
+        let segments = (p..n).filter(|&i| u[i] < u[i + 1]).count();
+        let mut blocks = try_zeroed(checked_len(segments, block, "Bezier segments")?)?;
+        let mut span_to_segment = vec![u32::MAX; n - p];
+        let mut args = [0.0; SEGMENT_MAX_DEGREE];
+        for (seg, i) in (p..n).filter(|&i| u[i] < u[i + 1]).enumerate() {
+            span_to_segment[i - p] = seg as u32;
+            let b = &mut blocks[seg * block..(seg + 1) * block];
+            b[0] = u[i];
+            b[1] = 1.0 / (u[i + 1] - u[i]);
+            for k in 0..=p {
+                for (m, a) in args[..p].iter_mut().enumerate() {
+                    *a = if m < p - k { u[i] } else { u[i + 1] };
+                }
+                let dst = &mut b[2 + k * stride..2 + (k + 1) * stride];
+                blossom(u, points, stride, i, &args[..p], dst);
+            }
+        }
+        Ok(BezierSegments {
+            span_to_segment,
+            blocks,
+            block,
+        })
+    }
+
+    /// The homogeneous point at `t` on `span` (`P1 = p + 1`, `S` = stride), by the Bernstein
+    /// triangle `B_k^j = (1 - s) B_k^{j-1} + s B_{k-1}^{j-1}` at `s = (t - u_i) / (u_{i+1} - u_i)`.
+    #[inline(always)]
+    pub fn eval<const S: usize, const P1: usize>(
+        &self,
+        degree: usize,
+        span: usize,
+        t: f64,
+    ) -> [f64; S] {
+        let seg = self.span_to_segment[span - degree] as usize;
+        let b = &self.blocks[seg * self.block..seg * self.block + 2 + P1 * S];
+        let s = (t - b[0]) * b[1];
+        let s1 = 1.0 - s;
+        let mut bern = [0.0f64; P1];
+        bern[0] = 1.0;
+        for j in 1..P1 {
+            let mut saved = 0.0;
+            for bk in bern[..j].iter_mut() {
+                let tmp = *bk;
+                *bk = saved + s1 * tmp;
+                saved = s * tmp;
+            }
+            bern[j] = saved;
+        }
+        let mut acc = [0.0f64; S];
+        for (bk, h) in bern.iter().zip(b[2..].chunks_exact(S)) {
+            for c in 0..S {
+                acc[c] += bk * h[c];
+            }
+        }
+        acc
+    }
+}
