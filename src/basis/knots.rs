@@ -10,6 +10,7 @@
 //! returned as its right-hand limit. At `t = u_n` (the domain end) the span is the last
 //! non-empty one, giving the left-hand limit.
 
+use super::intervals::IntervalIndex;
 use crate::error::{Error, InputKind, Result};
 use crate::limits::MAX_DEGREE;
 
@@ -23,10 +24,10 @@ use crate::limits::MAX_DEGREE;
 pub struct KnotVector {
     knots: Vec<f64>,
     degree: usize,
-    /// Span lookup accelerator: `bucket_span[k]` is the span of the start of bucket `k`.
-    bucket_span: Vec<u32>,
-    bucket_scale: f64,
-    last_span: usize,
+    /// The distinct knot values of the domain `[u_p, u_n]`, indexed for O(1) lookup.
+    intervals: IntervalIndex,
+    /// Span (knot index) of each interval: the largest `i < n` with `u_i` = the interval start.
+    interval_span: Vec<u32>,
 }
 
 impl KnotVector {
@@ -91,55 +92,21 @@ impl KnotVector {
                 what: "knot vector",
             });
         }
-        let mut kv = KnotVector {
-            knots,
-            degree,
-            bucket_span: Vec::new(),
-            bucket_scale: 0.0,
-            last_span: 0,
-        };
-        kv.build_accelerator();
-        Ok(kv)
-    }
-
-    /// Bucket table for O(1) span lookup in any query order. Buckets are uniform in the
-    /// parameter. Bucket `k` stores the smallest non-empty span `j` with
-    /// `bucket(u_{j+1}) >= k`: since `bucket` is monotone, every `t` with `bucket(t) = k` lies
-    /// in span `j` or later, so the lookup only walks forward, and correctness never depends on
-    /// how the bucket arithmetic rounds (the same function is used to build and to look up).
-    fn build_accelerator(&mut self) {
-        let (p, n) = (self.degree, self.control_point_count());
-        self.last_span = (p..n)
-            .rev()
-            .find(|&i| self.knots[i] < self.knots[i + 1])
-            .expect("non-empty domain has a non-empty span");
-        let (a, b) = self.domain();
-        let buckets = (4 * (n - p)).clamp(1, 1 << 22);
-        self.bucket_scale = buckets as f64 / (b - a);
-        // Sized first: `bucket` clamps to the table length.
-        self.bucket_span = vec![0u32; buckets];
-        let mut table = vec![0u32; buckets];
-        let mut next = 0usize;
-        for j in (p..n).filter(|&j| self.knots[j] < self.knots[j + 1]) {
-            let reach = if j == self.last_span {
-                buckets - 1
-            } else {
-                self.bucket(self.knots[j + 1])
-            };
-            while next <= reach {
-                table[next] = j as u32;
-                next += 1;
+        let mut breaks = Vec::new();
+        let mut interval_span = Vec::new();
+        for i in degree..n {
+            if knots[i] < knots[i + 1] {
+                breaks.push(knots[i]);
+                interval_span.push(i as u32);
             }
         }
-        self.bucket_span = table;
-    }
-
-    /// The bucket of `t`, clamped to the table. Float-to-int conversion through `i64` is a
-    /// single instruction on x86-64, unlike the saturating conversion to `usize`.
-    #[inline(always)]
-    fn bucket(&self, t: f64) -> usize {
-        let k = ((t - self.knots[self.degree]) * self.bucket_scale) as i64;
-        k.clamp(0, self.bucket_span.len() as i64 - 1) as usize
+        breaks.push(end);
+        Ok(KnotVector {
+            knots,
+            degree,
+            intervals: IntervalIndex::new(breaks),
+            interval_span,
+        })
     }
 
     /// Right-hand span by binary search (reference implementation; The NURBS Book A2.1 with the
@@ -148,7 +115,7 @@ impl KnotVector {
     fn span_by_search(&self, t: f64) -> usize {
         let (p, n) = (self.degree, self.control_point_count());
         if t >= self.knots[n] {
-            return self.last_span;
+            return *self.interval_span.last().unwrap() as usize;
         }
         // Largest i with u_i <= t, restricted to p..n.
         let upper = self.knots[..n].partition_point(|&k| k <= t);
@@ -217,19 +184,27 @@ impl KnotVector {
     #[inline(always)]
     pub fn find_span(&self, t: f64) -> usize {
         debug_assert!(self.contains(t));
-        let n = self.control_point_count();
-        let knots = &self.knots;
-        if t >= knots[n] {
-            return self.last_span;
-        }
-        let mut i = self.bucket_span[self.bucket(t)] as usize;
-        // About four buckets per span, so this rarely steps; it stops by `i = n - 1` because
-        // `u_n > t`.
-        while knots[i + 1] <= t {
-            i += 1;
-        }
-        debug_assert!(knots[i] <= t && t < knots[i + 1]);
-        i
+        self.interval_span[self.intervals.locate(t)] as usize
+    }
+
+    /// The index of the non-empty span containing `t` among the domain's intervals
+    /// (same convention as [`KnotVector::find_span`]). `t` must lie in the domain.
+    #[inline(always)]
+    pub fn find_interval(&self, t: f64) -> usize {
+        debug_assert!(self.contains(t));
+        self.intervals.locate(t)
+    }
+
+    /// The distinct knot values in the domain, `u_p = b_0 < … < b_m = u_n`.
+    #[inline]
+    pub fn breakpoints(&self) -> &[f64] {
+        self.intervals.breaks()
+    }
+
+    /// The span (knot index) of interval `j`.
+    #[inline]
+    pub fn interval_span(&self, j: usize) -> usize {
+        self.interval_span[j] as usize
     }
 
     /// Multiplicity of the value `t` in the vector (0 if it is not a knot).

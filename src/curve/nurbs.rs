@@ -297,8 +297,8 @@ impl NurbsCurve {
         macro_rules! run {
             ($p1:literal) => {
                 for (t, o) in ts.iter().zip(out.chunks_exact_mut(S - 1)) {
-                    let span = self.knots.find_span(*t);
-                    self.project(&seg.eval::<S, $p1>($p1 - 1, span, *t), o);
+                    let j = self.knots.find_interval(*t);
+                    self.project(&seg.eval::<S, $p1>(j, *t), o);
                 }
             };
         }

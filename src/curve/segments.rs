@@ -19,9 +19,7 @@ pub const SEGMENT_MAX_DEGREE: usize = 5;
 /// Bezier control points of every non-empty span.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BezierSegments {
-    /// Segment index of span `i` at `i - p` (`u32::MAX` for empty spans).
-    span_to_segment: Vec<u32>,
-    /// Per segment: `[u_i, 1 / (u_{i+1} - u_i), b_0 … b_p]`, each `b_k` of `stride` values.
+    /// Per segment (one per interval of [`KnotVector::breakpoints`]): `[u_i, 1 / (u_{i+1} - u_i), b_0 … b_p]`, each `b_k` of `stride` values.
     blocks: Vec<f64>,
     block: usize,
 }
@@ -31,14 +29,12 @@ impl BezierSegments {
     pub fn build(knots: &KnotVector, points: &[f64], stride: usize) -> Result<Self> {
         let p = knots.degree();
         let u = knots.as_slice();
-        let n = knots.control_point_count();
         let block = 2 + (p + 1) * stride;
-        let segments = (p..n).filter(|&i| u[i] < u[i + 1]).count();
+        let segments = knots.breakpoints().len() - 1;
         let mut blocks = try_zeroed(checked_len(segments, block, "Bezier segments")?)?;
-        let mut span_to_segment = vec![u32::MAX; n - p];
         let mut args = [0.0; SEGMENT_MAX_DEGREE];
-        for (seg, i) in (p..n).filter(|&i| u[i] < u[i + 1]).enumerate() {
-            span_to_segment[i - p] = seg as u32;
+        for seg in 0..segments {
+            let i = knots.interval_span(seg);
             let b = &mut blocks[seg * block..(seg + 1) * block];
             b[0] = u[i];
             b[1] = 1.0 / (u[i + 1] - u[i]);
@@ -50,23 +46,13 @@ impl BezierSegments {
                 blossom(u, points, stride, i, &args[..p], dst);
             }
         }
-        Ok(BezierSegments {
-            span_to_segment,
-            blocks,
-            block,
-        })
+        Ok(BezierSegments { blocks, block })
     }
 
-    /// The homogeneous point at `t` on `span` (`P1 = p + 1`, `S` = stride), by the Bernstein
+    /// The homogeneous point at `t` in interval `seg` (`P1 = p + 1`, `S` = stride), by the Bernstein
     /// triangle `B_k^j = (1 - s) B_k^{j-1} + s B_{k-1}^{j-1}` at `s = (t - u_i) / (u_{i+1} - u_i)`.
     #[inline(always)]
-    pub fn eval<const S: usize, const P1: usize>(
-        &self,
-        degree: usize,
-        span: usize,
-        t: f64,
-    ) -> [f64; S] {
-        let seg = self.span_to_segment[span - degree] as usize;
+    pub fn eval<const S: usize, const P1: usize>(&self, seg: usize, t: f64) -> [f64; S] {
         let b = &self.blocks[seg * self.block..seg * self.block + 2 + P1 * S];
         let s = (t - b[0]) * b[1];
         let s1 = 1.0 - s;
