@@ -1,0 +1,133 @@
+"""knotwork: B-spline and NURBS curves from the knotwork geometric-modeling kernel.
+
+A thin ctypes binding of the knotwork C ABI (``knotwork.h``; no compile step), with numpy
+arrays in and out::
+
+    import numpy as np, knotwork
+    s = np.sqrt(0.5)
+    circle = knotwork.NurbsCurve(
+        2,
+        [0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1],
+        [[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1], [1, 0]],
+        weights=[1, s, 1, s, 1, s, 1, s, 1],
+    )
+    circle.evaluate(0.125)                    # array([0.7071..., 0.7071...])
+    circle.evaluate(np.linspace(0, 1, 5))     # shape (5, 2)
+    circle.derivatives(0.1, 2)                # shape (3, 2): point, C', C''
+
+Errors raise :class:`KnotworkError` subclasses, one per C status (e.g.
+:class:`KnotsDecreasingError`, :class:`ParameterOutOfDomainError`), whose ``str()`` is the C
+library's message and whose ``status`` / ``status_name`` give the code.
+
+Finding the shared library
+--------------------------
+The package loads ``libknotwork`` at import time from the first of these places that has it:
+
+1. ``$KNOTWORK_LIBRARY``: the path of the shared library. When set (non-empty), it is the
+   only candidate: if it does not exist or fails to load, the import fails with
+   :class:`LibraryLoadError` (no fallback).
+2. A ``libknotwork.so*`` bundled in the package directory (copy one in before
+   ``pip install`` and the wheel ships it).
+3. The library path recorded when the package was installed from the repository with
+   ``pip install bindings/python`` while a built library was present (``_libpath.py``).
+4. The repository's own build output, relative to this package
+   (``bindings/python/knotwork/../../../``): ``$CARGO_TARGET_DIR/release`` and ``/debug`` if
+   ``CARGO_TARGET_DIR`` is set, then ``target/release``, then ``target/debug``.
+5. The system loader: ``ctypes.util.find_library("knotwork")``, then ``libknotwork.so.0``
+   (``LD_LIBRARY_PATH``, the ldconfig cache; e.g. after ``scripts/install.sh /usr/local``).
+
+The first candidate that exists is the library: if it cannot be loaded, or its
+``kw_abi_version()`` differs from the ABI revision this package was written for
+(:data:`ABI_VERSION`), the import fails with :class:`LibraryLoadError` /
+:class:`AbiMismatchError` (both :class:`ImportError`) rather than trying the next one.
+:func:`library_path` tells which file was loaded.
+"""
+
+from __future__ import annotations
+
+from ._errors import (
+    AbiMismatchError,
+    AllocationFailedError,
+    BufferTooSmallError,
+    CountMismatchError,
+    EmptyDomainError,
+    InvalidArgumentError,
+    InvalidDegreeError,
+    InvalidDimensionError,
+    InvalidWeightError,
+    KnotCountMismatchError,
+    KnotMultiplicityError,
+    KnotsDecreasingError,
+    KnotworkError,
+    LibraryLoadError,
+    LibraryNotFoundError,
+    NonFiniteError,
+    NullPointerError,
+    PanicError,
+    ParameterOutOfDomainError,
+    SizeOverflowError,
+    Status,
+    TooFewControlPointsError,
+    error_class_for,
+)
+from . import _ffi
+from ._ffi import ABI_VERSION
+from ._curve import NurbsCurve
+
+
+def version() -> str:
+    """The version of the loaded C library (``kw_version_string``), ``"MAJOR.MINOR.PATCH"``."""
+    return (_ffi.lib.kw_version_string() or b"").decode("ascii")
+
+
+def abi_version() -> int:
+    """The ABI revision of the loaded library (``kw_abi_version``); equals :data:`ABI_VERSION`."""
+    return int(_ffi.lib.kw_abi_version())
+
+
+def library_path() -> str:
+    """The absolute path of the loaded shared library (for the system loader, the file it
+    mapped, where that can be determined)."""
+    return _ffi.LIBRARY_PATH
+
+
+def library_origin() -> str:
+    """Which discovery step found the library: ``"env"``, ``"bundled"``, ``"recorded"``,
+    ``"cargo-target-dir"``, ``"repository"`` or ``"system"``."""
+    return _ffi.LIBRARY_ORIGIN
+
+
+#: The version of the loaded C library.
+__version__ = version()
+
+__all__ = [
+    "ABI_VERSION",
+    "NurbsCurve",
+    "version",
+    "abi_version",
+    "library_path",
+    "library_origin",
+    "Status",
+    "KnotworkError",
+    "NullPointerError",
+    "BufferTooSmallError",
+    "SizeOverflowError",
+    "AllocationFailedError",
+    "InvalidArgumentError",
+    "CountMismatchError",
+    "NonFiniteError",
+    "ParameterOutOfDomainError",
+    "InvalidDimensionError",
+    "InvalidDegreeError",
+    "KnotCountMismatchError",
+    "TooFewControlPointsError",
+    "KnotsDecreasingError",
+    "KnotMultiplicityError",
+    "InvalidWeightError",
+    "EmptyDomainError",
+    "PanicError",
+    "LibraryLoadError",
+    "LibraryNotFoundError",
+    "AbiMismatchError",
+    "error_class_for",
+]

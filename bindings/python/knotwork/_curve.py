@@ -1,0 +1,273 @@
+"""``NurbsCurve``: B-spline and NURBS curves over ``kw_nurbs_curve``."""
+
+from __future__ import annotations
+
+import ctypes
+import operator
+import weakref
+from ctypes import byref, c_bool, c_double, c_size_t
+
+import numpy as np
+
+from . import _ffi
+from ._ffi import as_double_ptr, check, lib
+
+__all__ = ["NurbsCurve"]
+
+
+def _float_array(value, what: str) -> np.ndarray:
+    """``value`` as a C-contiguous float64 array (non-finite values pass through unchanged:
+    the C layer reports them)."""
+    if np.iscomplexobj(value):
+        raise TypeError(f"{what} must be real, got a complex array")
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise type(e)(f"{what} must be convertible to a float64 array: {e}") from e
+    # np.ascontiguousarray would turn a 0-d array into a 1-d one; keep the rank for the checks.
+    return a if a.ndim == 0 else np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _count(value, what: str) -> int:
+    """A non-negative integer that fits a ``size_t`` (the C ABI cannot see a negative one)."""
+    try:
+        n = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{what} must be an integer, got {type(value).__name__}") from None
+    if n < 0:
+        raise ValueError(f"{what} must be non-negative, got {n}")
+    if n >= 1 << (8 * ctypes.sizeof(c_size_t)):
+        raise OverflowError(f"{what} {n} does not fit in size_t")
+    return n
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+class NurbsCurve:
+    """An immutable B-spline or NURBS curve (``kw_nurbs_curve``).
+
+    ``NurbsCurve(degree, knots, points, weights=None)``:
+
+    * ``degree``: 1..=25.
+    * ``knots``: 1-D array-like of ``n + degree + 1`` non-decreasing values (clamped or not);
+      the domain is ``[knots[degree], knots[n]]``.
+    * ``points``: array-like of shape ``(n, dim)``, ``dim`` in 1..=4; a 1-D array is ``n``
+      points of dimension 1.
+    * ``weights``: ``None`` for a polynomial B-spline, or ``n`` positive weights (a NURBS).
+
+    Inputs are converted with ``np.ascontiguousarray(dtype=float64)`` and validated by the C
+    library, never repaired (no sorting, no clamping); an invalid curve raises the matching
+    :class:`~knotwork.KnotworkError` subclass with the library's message. Shapes the C ABI
+    cannot see (e.g. a 3-D ``points`` array) raise :class:`ValueError` here.
+
+    The curve is immutable and may be evaluated from many threads at once (the C calls run
+    without the GIL). ``knots``, ``points`` and ``weights`` return read-only arrays.
+    """
+
+    __slots__ = ("_handle", "_finalizer", "_dim", "_degree", "_count", "_cache", "__weakref__")
+
+    def __init__(self, degree, knots, points, weights=None):
+        degree = _count(degree, "degree")
+        k = _float_array(knots, "knots")
+        if k.ndim != 1:
+            raise ValueError(f"knots must be a 1-D array, got shape {k.shape}")
+        p = _float_array(points, "points")
+        if p.ndim == 1:
+            p = p.reshape(-1, 1)
+        elif p.ndim != 2:
+            raise ValueError(f"points must have shape (n, dim) (or (n,) for dim 1), got shape {p.shape}")
+        n, dim = p.shape
+        if weights is None:
+            w, w_ptr, w_len = None, None, 0
+        else:
+            w = _float_array(weights, "weights")
+            if w.ndim != 1:
+                raise ValueError(f"weights must be a 1-D array, got shape {w.shape}")
+            w_ptr, w_len = as_double_ptr(w), w.shape[0]
+        out = _ffi.CurvePtr()
+        check(
+            lib.kw_nurbs_curve_new(
+                dim, degree, as_double_ptr(k), k.shape[0], as_double_ptr(p), n, w_ptr, w_len, byref(out)
+            )
+        )
+        self._adopt(out)
+
+    # --- handle ownership ----------------------------------------------------------------
+
+    def _adopt(self, handle) -> None:
+        """Takes ownership of a new, non-NULL handle: it is freed exactly once, when this
+        object is collected or at interpreter exit, whichever comes first."""
+        if not handle:
+            raise RuntimeError("knotwork returned a NULL curve handle with status OK (a knotwork bug)")
+        self._handle = handle
+        self._finalizer = weakref.finalize(self, lib.kw_nurbs_curve_free, handle)
+        self._cache = {}
+        size = c_size_t()
+        check(lib.kw_nurbs_curve_dimension(handle, byref(size)))
+        self._dim = size.value
+        check(lib.kw_nurbs_curve_degree(handle, byref(size)))
+        self._degree = size.value
+        check(lib.kw_nurbs_curve_control_point_count(handle, byref(size)))
+        self._count = size.value
+
+    @classmethod
+    def _from_handle(cls, handle) -> "NurbsCurve":
+        self = cls.__new__(cls)
+        try:
+            self._adopt(handle)
+        except BaseException:
+            if not hasattr(self, "_finalizer"):
+                lib.kw_nurbs_curve_free(handle)
+            raise
+        return self
+
+    def copy(self) -> "NurbsCurve":
+        """A new handle to the same immutable curve (``kw_nurbs_curve_clone``); each is
+        freed on its own, so the copy outlives the original."""
+        out = _ffi.CurvePtr()
+        check(lib.kw_nurbs_curve_clone(self._handle, byref(out)))
+        return type(self)._from_handle(out)
+
+    __copy__ = copy
+
+    def __deepcopy__(self, memo) -> "NurbsCurve":
+        return self.copy()
+
+    def __reduce__(self):
+        return (type(self), (self._degree, self.knots, self.points, self.weights))
+
+    # --- read-only properties ------------------------------------------------------------
+
+    @property
+    def degree(self) -> int:
+        """The polynomial degree."""
+        return self._degree
+
+    @property
+    def dimension(self) -> int:
+        """The dimension of the control points (1..=4)."""
+        return self._dim
+
+    @property
+    def control_point_count(self) -> int:
+        """The number of control points."""
+        return self._count
+
+    @property
+    def is_rational(self) -> bool:
+        """Whether the curve was created with weights (a NURBS)."""
+        flag = c_bool()
+        check(lib.kw_nurbs_curve_is_rational(self._handle, byref(flag)))
+        return bool(flag.value)
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        """The parametric domain ``(start, end)``."""
+        a, b = c_double(), c_double()
+        check(lib.kw_nurbs_curve_domain(self._handle, byref(a), byref(b)))
+        return (a.value, b.value)
+
+    def _two_call(self, fn) -> np.ndarray:
+        needed = c_size_t(0)
+        status = fn(self._handle, None, 0, byref(needed))
+        if status not in (0, 101):  # 101: KW_STATUS_BUFFER_TOO_SMALL, the size answer
+            check(status)
+        buf = np.empty(needed.value, dtype=np.float64)
+        check(fn(self._handle, as_double_ptr(buf), buf.shape[0], byref(needed)))
+        return buf
+
+    def _cached(self, key, make):
+        value = self._cache.get(key)
+        if value is None:
+            value = self._cache[key] = _read_only(make())
+        return value
+
+    @property
+    def knots(self) -> np.ndarray:
+        """The knot vector (read-only 1-D array)."""
+        return self._cached("knots", lambda: self._two_call(lib.kw_nurbs_curve_knots))
+
+    @property
+    def points(self) -> np.ndarray:
+        """The Euclidean control points (read-only array of shape ``(n, dim)``)."""
+        return self._cached(
+            "points", lambda: self._two_call(lib.kw_nurbs_curve_control_points).reshape(self._count, self._dim)
+        )
+
+    @property
+    def weights(self) -> np.ndarray | None:
+        """The weights (read-only 1-D array), or ``None`` for a polynomial curve."""
+        if not self.is_rational:
+            return None
+        return self._cached("weights", lambda: self._two_call(lib.kw_nurbs_curve_weights))
+
+    # --- evaluation ----------------------------------------------------------------------
+
+    def evaluate(self, t) -> np.ndarray:
+        """The point(s) at ``t``.
+
+        A scalar ``t`` (Python or numpy number, or a 0-d array) gives a 1-D array of length
+        ``dimension`` (``kw_nurbs_curve_evaluate``); an array of parameters gives an array of
+        shape ``t.shape + (dimension,)`` -- ``(n, dimension)`` for ``n`` parameters
+        (``kw_nurbs_curve_evaluate_many``, multi-threaded for large batches).
+
+        Parameters must lie in :attr:`domain`; one outside it, or NaN, raises
+        :class:`~knotwork.ParameterOutOfDomainError` (nothing is clamped).
+        """
+        if np.ndim(t) == 0:
+            if np.iscomplexobj(t):
+                raise TypeError("the parameter must be real")
+            out = np.empty(self._dim, dtype=np.float64)
+            check(lib.kw_nurbs_curve_evaluate(self._handle, float(t), as_double_ptr(out), out.shape[0]))
+            return out
+        ts = _float_array(t, "parameters")
+        flat = ts.reshape(-1)
+        out = np.empty((flat.shape[0], self._dim), dtype=np.float64)
+        check(
+            lib.kw_nurbs_curve_evaluate_many(
+                self._handle, as_double_ptr(flat), flat.shape[0], as_double_ptr(out), out.size
+            )
+        )
+        return out.reshape(ts.shape + (self._dim,))
+
+    __call__ = evaluate
+
+    def derivatives(self, t, order) -> np.ndarray:
+        """The point and its derivatives up to ``order`` at ``t``: an array of shape
+        ``(order + 1, dimension)`` whose row ``k`` is the ``k``-th derivative (row 0 the point).
+
+        At an interior knot the right-hand derivative is returned, at the domain end the
+        left-hand one. ``order`` is at most 64 (:class:`~knotwork.InvalidArgumentError`
+        above). An array ``t`` gives shape ``t.shape + (order + 1, dimension)``.
+        """
+        order = _count(order, "order")
+        rows = order + 1
+        if np.ndim(t) == 0:
+            if np.iscomplexobj(t):
+                raise TypeError("the parameter must be real")
+            out = np.empty((rows, self._dim), dtype=np.float64)
+            check(lib.kw_nurbs_curve_derivatives(self._handle, float(t), order, as_double_ptr(out), out.size))
+            return out
+        ts = _float_array(t, "parameters")
+        flat = ts.reshape(-1)
+        out = np.empty((flat.shape[0], rows, self._dim), dtype=np.float64)
+        for i, ti in enumerate(flat):
+            row = out[i]
+            check(lib.kw_nurbs_curve_derivatives(self._handle, float(ti), order, as_double_ptr(row), row.size))
+        return out.reshape(ts.shape + (rows, self._dim))
+
+    # --- misc ----------------------------------------------------------------------------
+
+    def __repr__(self) -> str:
+        try:
+            a, b = self.domain
+            kind = "NURBS" if self.is_rational else "B-spline"
+        except Exception:  # pragma: no cover - only for a half-built object
+            return f"<{type(self).__name__} (uninitialized)>"
+        return (
+            f"{type(self).__name__}(degree={self._degree}, dimension={self._dim}, "
+            f"control_points={self._count}, {kind}, domain=({a!r}, {b!r}))"
+        )

@@ -1,0 +1,260 @@
+"""Exceptions of the knotwork Python package.
+
+Every failing C call raises a :class:`KnotworkError` subclass chosen by its ``kw_status`` code
+(one class per status of ``include/knotwork.h``). The exception's ``str()`` is the C message
+from ``kw_last_error_message`` exactly as the library wrote it; ``status`` holds the code (a
+:class:`Status` member) and ``status_name`` its C name from ``kw_status_str``.
+
+Errors that the C ABI cannot see (an array of the wrong rank, a negative count that ``size_t``
+cannot hold) are raised in Python as plain :class:`ValueError` / :class:`TypeError`. Problems
+finding or loading the shared library raise :class:`LibraryLoadError`, an :class:`ImportError`.
+
+This module does not touch the shared library, so it imports even when the library is missing.
+"""
+
+from __future__ import annotations
+
+import enum
+
+__all__ = [
+    "Status",
+    "KnotworkError",
+    "NullPointerError",
+    "BufferTooSmallError",
+    "SizeOverflowError",
+    "AllocationFailedError",
+    "InvalidArgumentError",
+    "CountMismatchError",
+    "NonFiniteError",
+    "ParameterOutOfDomainError",
+    "InvalidDimensionError",
+    "InvalidDegreeError",
+    "KnotCountMismatchError",
+    "TooFewControlPointsError",
+    "KnotsDecreasingError",
+    "KnotMultiplicityError",
+    "InvalidWeightError",
+    "EmptyDomainError",
+    "PanicError",
+    "LibraryLoadError",
+    "LibraryNotFoundError",
+    "AbiMismatchError",
+    "error_class_for",
+]
+
+
+class Status(enum.IntEnum):
+    """Mirror of the C ``kw_status`` enum (``KW_STATUS_<NAME>`` is ``Status.<NAME>``).
+
+    Codes are numbered in blocks and never reused: 0 success; 1xx arguments, buffers and
+    sizes; 2xx curve definitions; 9xx internal errors.
+    """
+
+    OK = 0
+    NULL_POINTER = 100
+    BUFFER_TOO_SMALL = 101
+    SIZE_OVERFLOW = 102
+    ALLOCATION_FAILED = 103
+    INVALID_ARGUMENT = 104
+    COUNT_MISMATCH = 105
+    NON_FINITE = 106
+    PARAMETER_OUT_OF_DOMAIN = 107
+    INVALID_DIMENSION = 200
+    INVALID_DEGREE = 201
+    KNOT_COUNT_MISMATCH = 202
+    TOO_FEW_CONTROL_POINTS = 203
+    KNOTS_DECREASING = 204
+    KNOT_MULTIPLICITY = 205
+    INVALID_WEIGHT = 206
+    EMPTY_DOMAIN = 207
+    PANIC = 900
+
+    @property
+    def c_name(self) -> str:
+        """The C enumerator name, e.g. ``"KW_STATUS_NULL_POINTER"``."""
+        return "KW_STATUS_" + self.name
+
+
+class KnotworkError(Exception):
+    """A knotwork C call failed.
+
+    Attributes:
+        status: the ``kw_status`` code (a :class:`Status` member, or a plain ``int`` for a
+            code this package does not know).
+        status_name: the C name of the code, e.g. ``"KW_STATUS_KNOTS_DECREASING"``.
+        message: the C message (also ``str(error)``).
+    """
+
+    #: The status this class stands for (``None`` for the base class).
+    status_code: Status | None = None
+
+    def __init__(self, message: str, status: int | None = None, status_name: str | None = None):
+        super().__init__(message)
+        if status is None:
+            status = self.status_code if self.status_code is not None else -1
+        try:
+            status = Status(status)
+        except ValueError:
+            pass
+        self.status = status
+        if status_name is None:
+            status_name = status.c_name if isinstance(status, Status) else "KW_STATUS_UNKNOWN"
+        self.status_name = status_name
+        self.message = message
+
+    def __str__(self) -> str:
+        return self.message
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.message!r}, status={int(self.status)}, status_name={self.status_name!r})"
+
+    def __reduce__(self):
+        return (type(self), (self.message, int(self.status), self.status_name))
+
+
+class NullPointerError(KnotworkError):
+    """``KW_STATUS_NULL_POINTER``: a required pointer argument was NULL (only reachable through
+    the low-level ``knotwork._ffi.lib``)."""
+
+    status_code = Status.NULL_POINTER
+
+
+class BufferTooSmallError(KnotworkError):
+    """``KW_STATUS_BUFFER_TOO_SMALL``: an output buffer was too small."""
+
+    status_code = Status.BUFFER_TOO_SMALL
+
+
+class SizeOverflowError(KnotworkError, ValueError):
+    """``KW_STATUS_SIZE_OVERFLOW``: a count overflows the addressable size or a resource limit."""
+
+    status_code = Status.SIZE_OVERFLOW
+
+
+class AllocationFailedError(KnotworkError, MemoryError):
+    """``KW_STATUS_ALLOCATION_FAILED``: memory could not be allocated."""
+
+    status_code = Status.ALLOCATION_FAILED
+
+
+class InvalidArgumentError(KnotworkError, ValueError):
+    """``KW_STATUS_INVALID_ARGUMENT``: an argument is invalid (e.g. derivative order above 64)."""
+
+    status_code = Status.INVALID_ARGUMENT
+
+
+class CountMismatchError(KnotworkError, ValueError):
+    """``KW_STATUS_COUNT_MISMATCH``: two counts that must agree do not (e.g. weights vs points)."""
+
+    status_code = Status.COUNT_MISMATCH
+
+
+class NonFiniteError(KnotworkError, ValueError):
+    """``KW_STATUS_NON_FINITE``: NaN or infinity in knots, points or weights."""
+
+    status_code = Status.NON_FINITE
+
+
+class ParameterOutOfDomainError(KnotworkError, ValueError):
+    """``KW_STATUS_PARAMETER_OUT_OF_DOMAIN``: an evaluation parameter outside the domain, or NaN.
+    Parameters are never clamped."""
+
+    status_code = Status.PARAMETER_OUT_OF_DOMAIN
+
+
+class InvalidDimensionError(KnotworkError, ValueError):
+    """``KW_STATUS_INVALID_DIMENSION``: control-point dimension outside 1..=4."""
+
+    status_code = Status.INVALID_DIMENSION
+
+
+class InvalidDegreeError(KnotworkError, ValueError):
+    """``KW_STATUS_INVALID_DEGREE``: degree 0 or above 25."""
+
+    status_code = Status.INVALID_DEGREE
+
+
+class KnotCountMismatchError(KnotworkError, ValueError):
+    """``KW_STATUS_KNOT_COUNT_MISMATCH``: knot count differs from control points + degree + 1."""
+
+    status_code = Status.KNOT_COUNT_MISMATCH
+
+
+class TooFewControlPointsError(KnotworkError, ValueError):
+    """``KW_STATUS_TOO_FEW_CONTROL_POINTS``: fewer control points than degree + 1."""
+
+    status_code = Status.TOO_FEW_CONTROL_POINTS
+
+
+class KnotsDecreasingError(KnotworkError, ValueError):
+    """``KW_STATUS_KNOTS_DECREASING``: knots not non-decreasing (the message names the index)."""
+
+    status_code = Status.KNOTS_DECREASING
+
+
+class KnotMultiplicityError(KnotworkError, ValueError):
+    """``KW_STATUS_KNOT_MULTIPLICITY``: interior knot multiplicity above the degree, or end
+    multiplicity above degree + 1."""
+
+    status_code = Status.KNOT_MULTIPLICITY
+
+
+class InvalidWeightError(KnotworkError, ValueError):
+    """``KW_STATUS_INVALID_WEIGHT``: a weight is zero or negative."""
+
+    status_code = Status.INVALID_WEIGHT
+
+
+class EmptyDomainError(KnotworkError, ValueError):
+    """``KW_STATUS_EMPTY_DOMAIN``: the parametric domain has zero length."""
+
+    status_code = Status.EMPTY_DOMAIN
+
+
+class PanicError(KnotworkError, RuntimeError):
+    """``KW_STATUS_PANIC``: a panic was caught at the C boundary. Always a knotwork bug."""
+
+    status_code = Status.PANIC
+
+
+_BY_STATUS: dict[int, type[KnotworkError]] = {
+    cls.status_code: cls
+    for cls in (
+        NullPointerError,
+        BufferTooSmallError,
+        SizeOverflowError,
+        AllocationFailedError,
+        InvalidArgumentError,
+        CountMismatchError,
+        NonFiniteError,
+        ParameterOutOfDomainError,
+        InvalidDimensionError,
+        InvalidDegreeError,
+        KnotCountMismatchError,
+        TooFewControlPointsError,
+        KnotsDecreasingError,
+        KnotMultiplicityError,
+        InvalidWeightError,
+        EmptyDomainError,
+        PanicError,
+    )
+}
+
+
+def error_class_for(status: int) -> type[KnotworkError]:
+    """The exception class raised for a ``kw_status`` code (:class:`KnotworkError` itself for
+    a code this package does not know)."""
+    return _BY_STATUS.get(int(status), KnotworkError)
+
+
+class LibraryLoadError(ImportError):
+    """The knotwork shared library could not be found or loaded, or is not usable."""
+
+
+class LibraryNotFoundError(LibraryLoadError):
+    """No knotwork shared library was found in any of the searched places."""
+
+
+class AbiMismatchError(LibraryLoadError):
+    """The loaded library reports an ABI revision other than the one this package was written
+    for."""

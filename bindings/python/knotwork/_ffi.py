@@ -1,0 +1,310 @@
+"""Low-level ctypes binding of the knotwork C ABI (``include/knotwork.h``).
+
+``lib`` is the loaded :class:`ctypes.CDLL` with ``argtypes``/``restype`` declared for every
+function of the header; :func:`check` turns a ``kw_status`` into the matching exception. The
+public API (:mod:`knotwork`) is built on these; use them directly only for what the public API
+does not expose.
+
+Library discovery (the first candidate that exists is used; see :func:`candidates`):
+
+1. ``KNOTWORK_LIBRARY`` -- a path to the shared library (relative paths are taken from the
+   current directory). If set and non-empty, it is the only candidate: a failure to load it
+   is an error, never a fallback.
+2. A ``libknotwork.so*`` bundled inside the package directory.
+3. The path recorded at install time (``_libpath.py``, written by ``setup.py`` when the package
+   was built from the repository with a built library in place).
+4. The repository's own build output, relative to the package
+   (``bindings/python/knotwork/../../../``): ``$CARGO_TARGET_DIR/{release,debug}`` if that
+   variable is set, then ``target/release``, then ``target/debug``.
+5. The system loader: ``ctypes.util.find_library("knotwork")``, then ``libknotwork.so.0``
+   (the SONAME; honours ``LD_LIBRARY_PATH`` and the ldconfig cache).
+
+Once loaded, ``kw_abi_version()`` must equal :data:`ABI_VERSION`, else
+:class:`~knotwork.AbiMismatchError` is raised.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import glob
+import os
+import re
+import sys
+from ctypes import POINTER, c_bool, c_char, c_char_p, c_double, c_int, c_int32, c_size_t, c_uint32
+
+from ._errors import AbiMismatchError, LibraryLoadError, LibraryNotFoundError, error_class_for
+
+#: ABI revision this package was written for (``KW_ABI_VERSION`` in ``knotwork.h``).
+ABI_VERSION = 1
+#: Major version of the library this package binds (``KW_VERSION_MAJOR``; the SONAME suffix).
+VERSION_MAJOR = 0
+
+ENV_LIBRARY = "KNOTWORK_LIBRARY"
+
+_PKG_DIR = os.path.dirname(os.path.abspath(__file__))
+
+if sys.platform == "darwin":
+    _LIB_FILE = "libknotwork.dylib"
+    _BUNDLED_GLOBS = ("libknotwork.dylib", "libknotwork.*.dylib")
+elif sys.platform == "win32":
+    _LIB_FILE = "knotwork.dll"
+    _BUNDLED_GLOBS = ("knotwork.dll",)
+else:
+    _LIB_FILE = "libknotwork.so"
+    _BUNDLED_GLOBS = ("libknotwork.so", "libknotwork.so.*")
+_SONAME = f"libknotwork.so.{VERSION_MAJOR}"
+
+
+# --- opaque handle types --------------------------------------------------------------------
+
+
+class kw_nurbs_curve(ctypes.Structure):
+    """Opaque ``struct kw_nurbs_curve``; only pointers to it are used."""
+
+    _fields_: list = []
+
+
+CurvePtr = POINTER(kw_nurbs_curve)
+DoublePtr = POINTER(c_double)
+SizePtr = POINTER(c_size_t)
+kw_status = c_int  # a C enum is int-sized
+
+#: Every function of knotwork.h: name -> (restype, argtypes). Kept in header order; the tests
+#: compare this table with the header.
+SIGNATURES: dict[str, tuple[object, list]] = {
+    "kw_nurbs_curve_new": (
+        kw_status,
+        [c_size_t, c_size_t, DoublePtr, c_size_t, DoublePtr, c_size_t, DoublePtr, c_size_t, POINTER(CurvePtr)],
+    ),
+    "kw_nurbs_curve_free": (None, [CurvePtr]),
+    "kw_nurbs_curve_clone": (kw_status, [CurvePtr, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_evaluate": (kw_status, [CurvePtr, c_double, DoublePtr, c_size_t]),
+    "kw_nurbs_curve_evaluate_many": (kw_status, [CurvePtr, DoublePtr, c_size_t, DoublePtr, c_size_t]),
+    "kw_nurbs_curve_derivatives": (kw_status, [CurvePtr, c_double, c_size_t, DoublePtr, c_size_t]),
+    "kw_nurbs_curve_degree": (kw_status, [CurvePtr, SizePtr]),
+    "kw_nurbs_curve_dimension": (kw_status, [CurvePtr, SizePtr]),
+    "kw_nurbs_curve_control_point_count": (kw_status, [CurvePtr, SizePtr]),
+    "kw_nurbs_curve_is_rational": (kw_status, [CurvePtr, POINTER(c_bool)]),
+    "kw_nurbs_curve_domain": (kw_status, [CurvePtr, DoublePtr, DoublePtr]),
+    "kw_nurbs_curve_knots": (kw_status, [CurvePtr, DoublePtr, c_size_t, SizePtr]),
+    "kw_nurbs_curve_control_points": (kw_status, [CurvePtr, DoublePtr, c_size_t, SizePtr]),
+    "kw_nurbs_curve_weights": (kw_status, [CurvePtr, DoublePtr, c_size_t, SizePtr]),
+    "kw_status_str": (c_char_p, [c_int32]),
+    "kw_last_error_message": (kw_status, [POINTER(c_char), c_size_t, SizePtr]),
+    "kw_version_string": (c_char_p, []),
+    "kw_abi_version": (c_uint32, []),
+}
+
+
+# --- discovery --------------------------------------------------------------------------------
+
+
+def _repo_root(pkg_dir: str) -> str | None:
+    """The knotwork repository holding this package (``pkg_dir/../../..``), if it is one."""
+    root = os.path.normpath(os.path.join(pkg_dir, os.pardir, os.pardir, os.pardir))
+    try:
+        with open(os.path.join(root, "Cargo.toml"), encoding="utf-8") as f:
+            manifest = f.read()
+    except OSError:
+        return None
+    if re.search(r'^\s*name\s*=\s*"knotwork"', manifest, re.MULTILINE) is None:
+        return None
+    return root
+
+
+def _recorded_path(pkg_dir: str) -> str | None:
+    """The library path recorded in ``_libpath.py`` at install time, if any."""
+    try:
+        with open(os.path.join(pkg_dir, "_libpath.py"), encoding="utf-8") as f:
+            text = f.read()
+    except OSError:
+        return None
+    m = re.search(r'^LIBRARY_PATH\s*=\s*(["\'])(.+?)\1\s*$', text, re.MULTILINE)
+    return m.group(2) if m else None
+
+
+def _iter_candidates(pkg_dir: str, env):
+    explicit = env.get(ENV_LIBRARY)
+    if explicit:
+        yield ("env", os.path.abspath(explicit))
+        return
+    bundled: list[str] = []
+    for pattern in _BUNDLED_GLOBS:
+        for path in sorted(glob.glob(os.path.join(glob.escape(pkg_dir), pattern))):
+            if path not in bundled:
+                bundled.append(path)
+    for path in bundled:
+        yield ("bundled", path)
+    recorded = _recorded_path(pkg_dir)
+    if recorded:
+        yield ("recorded", os.path.abspath(recorded))
+    root = _repo_root(pkg_dir)
+    target_dir = env.get("CARGO_TARGET_DIR")
+    if target_dir and (os.path.isabs(target_dir) or root is not None):
+        base = os.path.join(root or "", target_dir)
+        for profile in ("release", "debug"):
+            yield ("cargo-target-dir", os.path.abspath(os.path.join(base, profile, _LIB_FILE)))
+    if root is not None:
+        for profile in ("release", "debug"):
+            yield ("repository", os.path.join(root, "target", profile, _LIB_FILE))
+    # Last, and only when reached: find_library may run ldconfig or a compiler.
+    found = ctypes.util.find_library("knotwork")
+    if found:
+        yield ("system", found)
+    if sys.platform.startswith("linux") and found != _SONAME:
+        yield ("system", _SONAME)
+
+
+def candidates(pkg_dir: str = _PKG_DIR, environ=None) -> list[tuple[str, str]]:
+    """The places searched for the library, in order, as ``(origin, path_or_name)`` pairs.
+
+    ``origin`` is one of ``"env"``, ``"bundled"``, ``"recorded"``, ``"cargo-target-dir"``,
+    ``"repository"`` and ``"system"``. File candidates are absolute paths and are used only
+    if the file exists; ``"system"`` candidates are names handed to the dynamic loader.
+    """
+    return list(_iter_candidates(pkg_dir, os.environ if environ is None else environ))
+
+
+# --- loading ----------------------------------------------------------------------------------
+
+
+class _DlInfo(ctypes.Structure):
+    _fields_ = [
+        ("dli_fname", c_char_p),
+        ("dli_fbase", ctypes.c_void_p),
+        ("dli_sname", c_char_p),
+        ("dli_saddr", ctypes.c_void_p),
+    ]
+
+
+def _loaded_file(lib: ctypes.CDLL, fallback: str) -> str:
+    """The file the dynamic loader mapped for ``lib`` (via ``dladdr``), else ``fallback``."""
+    if sys.platform == "win32":
+        return fallback
+    try:
+        libc = ctypes.CDLL(None)
+        dladdr = libc.dladdr
+    except (OSError, AttributeError):
+        try:
+            dladdr = ctypes.CDLL(ctypes.util.find_library("dl")).dladdr
+        except (OSError, AttributeError, TypeError):
+            return fallback
+    dladdr.argtypes = [ctypes.c_void_p, POINTER(_DlInfo)]
+    dladdr.restype = c_int
+    info = _DlInfo()
+    addr = ctypes.cast(lib.kw_abi_version, ctypes.c_void_p)
+    if dladdr(addr, ctypes.byref(info)) == 0 or not info.dli_fname:
+        return fallback
+    name = os.fsdecode(info.dli_fname)
+    return os.path.abspath(name) if os.path.exists(name) else fallback
+
+
+def open_library(path: str, expected_abi: int = ABI_VERSION) -> ctypes.CDLL:
+    """Loads the library at ``path`` (a file path or a loader name), checks its ABI revision
+    and declares every function. Raises :class:`~knotwork.LibraryLoadError` (OSError from the
+    loader, missing symbols) or :class:`~knotwork.AbiMismatchError`."""
+    try:
+        lib = ctypes.CDLL(path)
+    except OSError as e:
+        raise LibraryLoadError(f"cannot load the knotwork library {path!r}: {e}") from e
+    try:
+        abi = lib.kw_abi_version
+    except AttributeError as e:
+        raise LibraryLoadError(f"{path!r} is not a knotwork library (no kw_abi_version symbol)") from e
+    abi.argtypes = []
+    abi.restype = c_uint32
+    found = abi()
+    if found != expected_abi:
+        raise AbiMismatchError(
+            f"the knotwork library {path!r} has ABI revision {found}, but this Python package "
+            f"was written for ABI revision {expected_abi}; install a matching library or point "
+            f"{ENV_LIBRARY} at one"
+        )
+    for name, (restype, argtypes) in SIGNATURES.items():
+        try:
+            fn = getattr(lib, name)
+        except AttributeError as e:
+            raise LibraryLoadError(f"the knotwork library {path!r} lacks the function {name}") from e
+        fn.restype = restype
+        fn.argtypes = argtypes
+    return lib
+
+
+def _load() -> tuple[ctypes.CDLL, str, str]:
+    tried: list[str] = []
+    for origin, path in _iter_candidates(_PKG_DIR, os.environ):
+        if origin == "env":
+            if not os.path.exists(path):
+                raise LibraryNotFoundError(
+                    f"{ENV_LIBRARY} is set to {os.environ.get(ENV_LIBRARY)!r}, but {path!r} does not exist"
+                )
+            try:
+                lib = open_library(path)
+            except LibraryLoadError as e:
+                raise type(e)(f"{ENV_LIBRARY}={os.environ.get(ENV_LIBRARY)!r}: {e}") from e
+            return lib, path, origin
+        if origin == "system":
+            try:
+                lib = open_library(path)
+            except LibraryLoadError as e:
+                if not isinstance(e.__cause__, OSError) or isinstance(e, AbiMismatchError):
+                    raise
+                tried.append(f"system loader: {path} ({e.__cause__})")
+                continue
+            return lib, _loaded_file(lib, path), origin
+        if not os.path.isfile(path):
+            tried.append(f"{origin}: {path}")
+            continue
+        # The first existing file is the library: any problem with it is reported, not skipped.
+        return open_library(path), path, origin
+    raise LibraryNotFoundError(
+        "the knotwork shared library was not found. Build it (cargo build --release in the "
+        f"repository), copy {_LIB_FILE} into the package directory {_PKG_DIR!r}, install it "
+        f"where the dynamic loader finds it, or set {ENV_LIBRARY} to its path. Searched:\n  "
+        + "\n  ".join(tried)
+    )
+
+
+lib, LIBRARY_PATH, LIBRARY_ORIGIN = _load()
+
+
+# --- calls ------------------------------------------------------------------------------------
+
+
+def last_error_message() -> str:
+    """The thread's last C error message (``kw_last_error_message``, two-call pattern)."""
+    needed = c_size_t(0)
+    lib.kw_last_error_message(None, 0, ctypes.byref(needed))
+    for _ in range(4):
+        size = max(needed.value, 1)
+        buf = ctypes.create_string_buffer(size)
+        status = lib.kw_last_error_message(buf, size, ctypes.byref(needed))
+        if status == 0:
+            return buf.value.decode("utf-8", errors="replace")
+        if status != 101:  # anything but BUFFER_TOO_SMALL: no message to be had
+            break
+    return ""
+
+
+def status_name(code: int) -> str:
+    """The C name of a status code (``kw_status_str``)."""
+    return lib.kw_status_str(int(code)).decode("ascii", errors="replace")
+
+
+def error_for(code: int) -> Exception:
+    """The exception for a failed call's status, carrying the thread's C message. Must be
+    called right after the failing call, on the same thread."""
+    message = last_error_message()
+    return error_class_for(code)(message, int(code), status_name(code))
+
+
+def check(code: int) -> None:
+    """Raises the matching :class:`~knotwork.KnotworkError` subclass unless ``code`` is 0."""
+    if code != 0:
+        raise error_for(code)
+
+
+def as_double_ptr(array):
+    """A ``double *`` to the data of a C-contiguous float64 numpy array."""
+    return array.ctypes.data_as(DoublePtr)
