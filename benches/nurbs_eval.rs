@@ -29,7 +29,7 @@ fn curve(rng: &mut Rng) -> NurbsCurve {
     knots.extend(vec![1.0; p + 1]);
     let pts: Vec<f64> = (0..3 * n).map(|_| rng.next_f64() * 10.0).collect();
     let w: Vec<f64> = (0..n).map(|_| 0.5 + 1.5 * rng.next_f64()).collect();
-    NurbsCurve::try_new(3, p, knots, &pts, Some(&w)).unwrap()
+    NurbsCurve::try_new(3, p, &knots, &pts, Some(&w)).unwrap()
 }
 
 fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {

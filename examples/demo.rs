@@ -31,7 +31,7 @@ fn circle(c: [f64; 2], r: f64) -> knotwork::Result<NurbsCurve> {
         .collect();
     let w = [1., s, 1., s, 1., s, 1., s, 1.];
     let knots = vec![0., 0., 0., 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1., 1., 1.];
-    NurbsCurve::try_new(2, 2, knots, &pts, Some(&w))
+    NurbsCurve::try_new(2, 2, &knots, &pts, Some(&w))
 }
 
 /// A random clamped cubic in 3D with non-uniform knots (fixed seed, so the output is stable).
@@ -51,7 +51,7 @@ fn random_curve(n: usize) -> knotwork::Result<NurbsCurve> {
     let pts: Vec<f64> = (0..n)
         .flat_map(|i| [i as f64, 4.0 * next() - 2.0, 4.0 * next() - 2.0])
         .collect();
-    NurbsCurve::try_bspline(3, 3, knots, &pts)
+    NurbsCurve::try_bspline(3, 3, &knots, &pts)
 }
 
 /// Reads the small text format of `examples/data/*.curve`.
@@ -81,7 +81,7 @@ fn read_curve(path: &Path) -> Result<NurbsCurve, Box<dyn std::error::Error>> {
             _ => {}
         }
     }
-    Ok(NurbsCurve::try_new(dim, degree, knots, &pts, Some(&w))?)
+    Ok(NurbsCurve::try_new(dim, degree, &knots, &pts, Some(&w))?)
 }
 
 /// Samples `m` points with tangents and writes `t, x.., dx..` rows.

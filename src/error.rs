@@ -166,7 +166,7 @@ impl fmt::Display for Error {
                 found,
             } => write!(f, "{found} {what} given, {expected} required"),
             Error::NonFinite { kind, index, value } => {
-                write!(f, "{kind} at index {index} is not finite ({value})")
+                write!(f, "{kind} at index {index} is not finite ({value:?})")
             }
             Error::InvalidDimension { dimension } => write!(
                 f,
@@ -192,7 +192,7 @@ impl fmt::Display for Error {
                 value,
             } => write!(
                 f,
-                "knot vector not non-decreasing at index {index} ({value} < {previous})"
+                "knot vector not non-decreasing at index {index} ({value:?} < {previous:?})"
             ),
             Error::KnotMultiplicity {
                 index,
@@ -201,19 +201,19 @@ impl fmt::Display for Error {
                 max,
             } => write!(
                 f,
-                "knot {value} starting at index {index} has multiplicity {multiplicity}, at most {max} allowed there"
+                "knot {value:?} starting at index {index} has multiplicity {multiplicity}, at most {max} allowed there"
             ),
             Error::InvalidWeight { index, value } => {
-                write!(f, "weight at index {index} is {value}, weights must be > 0")
+                write!(f, "weight at index {index} is {value:?}, weights must be > 0")
             }
             Error::EmptyDomain { start, end } => {
-                write!(f, "parametric domain [{start}, {end}] is empty")
+                write!(f, "parametric domain [{start:?}, {end:?}] is empty")
             }
             Error::ParameterOutOfDomain { t, start, end } => {
                 if t.is_nan() {
-                    write!(f, "parameter is NaN (domain [{start}, {end}])")
+                    write!(f, "parameter is NaN (domain [{start:?}, {end:?}])")
                 } else {
-                    write!(f, "parameter {t} outside the domain [{start}, {end}]")
+                    write!(f, "parameter {t:?} outside the domain [{start:?}, {end:?}]")
                 }
             }
         }

@@ -7,7 +7,7 @@
 //! ```
 //! use knotwork::NurbsCurve;
 //! // A quadratic Bezier arc y = x^2 on [0, 1] as a clamped B-spline.
-//! let c = NurbsCurve::try_bspline(2, 2, vec![0., 0., 0., 1., 1., 1.], &[0., 0., 0.5, 0., 1., 1.])?;
+//! let c = NurbsCurve::try_bspline(2, 2, &[0., 0., 0., 1., 1., 1.], &[0., 0., 0.5, 0., 1., 1.])?;
 //! let p = c.evaluate(0.5)?;
 //! assert!((p[1] - p[0] * p[0]).abs() < 1e-15);
 //! # Ok::<(), knotwork::Error>(())

@@ -49,9 +49,10 @@ fn random_curve(rng: &mut Rng, dim: usize, p: usize, rational: bool) -> Option<N
     let clamped = rng.f() < 0.5;
     let knots = random_knots(rng, n, p, clamped);
     let pts: Vec<f64> = (0..n * dim).map(|_| rng.f() * 4.0 - 2.0).collect();
-    let w: Vec<f64> = (0..n).map(|_| 10f64.powf(rng.f() * 2.0 - 1.0)).collect();
+    // Log-uniform weights in 1e-3..1e3: large ratios expose precision loss near span ends.
+    let w: Vec<f64> = (0..n).map(|_| 10f64.powf(rng.f() * 6.0 - 3.0)).collect();
     // Unclamped random vectors can produce an empty domain; those are skipped.
-    NurbsCurve::try_new(dim, p, knots, &pts, rational.then_some(&w[..])).ok()
+    NurbsCurve::try_new(dim, p, &knots, &pts, rational.then_some(&w[..])).ok()
 }
 
 fn params(c: &NurbsCurve, rng: &mut Rng) -> Vec<f64> {
@@ -143,6 +144,29 @@ fn derivatives_match_central_differences() {
     }
 }
 
+/// A linear rational segment with weights 1e3 and 1e-3, one ulp before its end: the closed
+/// form w1 s / (w0 (1 - s) + w1 s), with 1 - s taken exactly as (3 - t) / 3.
+#[test]
+fn extreme_weights_near_span_end() {
+    let c = NurbsCurve::try_new(1, 1, &[0., 0., 3., 3.], &[0., 1.], Some(&[1e3, 1e-3])).unwrap();
+    let t = 3f64.next_down();
+    let (s, s1) = (t / 3.0, (3.0 - t) / 3.0);
+    let exact = 1e-3 * s / (1e3 * s1 + 1e-3 * s);
+    let v = c.evaluate(t).unwrap()[0];
+    assert!((v - exact).abs() <= 4.0 * f64::EPSILON, "{v} vs {exact}");
+    // The same through de Boor (degree 6 > the Bezier-table limit): degree-elevated line.
+    let mut k = vec![0.0; 7];
+    k.extend([3.0; 7]);
+    let pts: Vec<f64> = (0..7).map(|i| i as f64 / 6.0).collect();
+    let w: Vec<f64> = (0..7)
+        .map(|i| if i % 2 == 0 { 1e3 } else { 1e-3 })
+        .collect();
+    let c6 = NurbsCurve::try_new(1, 6, &k, &pts, Some(&w)).unwrap();
+    let d = c6.derivatives(t, 0).unwrap()[0];
+    let e = c6.evaluate(t).unwrap()[0];
+    assert!((d - e).abs() <= 8.0 * f64::EPSILON, "{e} vs {d}");
+}
+
 /// Moving the control points by an affine map moves every curve point by the same map.
 #[test]
 fn affine_invariance() {
@@ -164,14 +188,8 @@ fn affine_invariance() {
             continue;
         };
         let moved: Vec<f64> = c.control_points().chunks(3).flat_map(apply).collect();
-        let c2 = NurbsCurve::try_new(
-            3,
-            p,
-            c.knots().as_slice().to_vec(),
-            &moved,
-            c.weights().as_deref(),
-        )
-        .unwrap();
+        let c2 = NurbsCurve::try_new(3, p, c.knots().as_slice(), &moved, c.weights().as_deref())
+            .unwrap();
         for t in params(&c, &mut rng) {
             let a = apply(&c.evaluate(t).unwrap());
             let b = c2.evaluate(t).unwrap();
@@ -212,7 +230,7 @@ fn polynomial_reproduction_through_polar_form() {
             s
         };
         let pts: Vec<f64> = (0..n).map(|i| polar(&knots[i + 1..=i + p])).collect();
-        let Ok(c) = NurbsCurve::try_bspline(1, p, knots, &pts) else {
+        let Ok(c) = NurbsCurve::try_bspline(1, p, &knots, &pts) else {
             continue;
         };
         let f = |t: f64, d: usize| -> f64 {

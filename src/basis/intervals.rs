@@ -78,7 +78,10 @@ impl IntervalIndex {
             return last;
         }
         let mut j = self.table[self.bucket(t)] as usize;
-        // Stops by `j = last` because `b_{last+1} > t`.
+        // One branch-free step covers nearly every query, so random query orders cost no
+        // mispredictions; the loop (stopping by `j = last` because `b_{last+1} > t`) only runs
+        // for buckets holding several breakpoints.
+        j += (self.breaks[j + 1] <= t) as usize;
         while self.breaks[j + 1] <= t {
             j += 1;
         }

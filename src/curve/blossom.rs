@@ -34,11 +34,16 @@ pub fn blossom(
         let r = r + 1;
         for q in (r..=p).rev() {
             let j = span - p + q;
-            let a = (tr - knots[j]) / (knots[j + p - r + 1] - knots[j]);
+            let (lo_knot, hi_knot) = (knots[j], knots[j + p - r + 1]);
+            // `1 - α` from its own difference keeps full relative precision when `t_r` is near
+            // `hi_knot`; forming it as `1 - α` would not.
+            let inv = 1.0 / (hi_knot - lo_knot);
+            let a = (tr - lo_knot) * inv;
+            let a1 = (hi_knot - tr) * inv;
             let (lo, hi) = d.split_at_mut(q);
             let prev = &lo[q - 1];
             for c in 0..stride {
-                hi[0][c] = (1.0 - a) * prev[c] + a * hi[0][c];
+                hi[0][c] = a1 * prev[c] + a * hi[0][c];
             }
         }
     }

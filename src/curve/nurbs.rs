@@ -48,7 +48,7 @@ impl NurbsCurve {
     pub fn try_new(
         dimension: usize,
         degree: usize,
-        knots: Vec<f64>,
+        knots: &[f64],
         points: &[f64],
         weights: Option<&[f64]>,
     ) -> Result<Self> {
@@ -92,7 +92,15 @@ impl NurbsCurve {
                 found: knots.len(),
             });
         }
-        let knots = KnotVector::try_new(degree, knots)?;
+        // Copied only now that its length is known to be consistent with the points.
+        let mut owned = Vec::new();
+        owned
+            .try_reserve_exact(knots.len())
+            .map_err(|_| Error::AllocationFailed {
+                bytes: knots.len().saturating_mul(8),
+            })?;
+        owned.extend_from_slice(knots);
+        let knots = KnotVector::try_new(degree, owned)?;
         if let Some((index, &value)) = points.iter().enumerate().find(|(_, x)| !x.is_finite()) {
             return Err(Error::NonFinite {
                 kind: InputKind::Point,
@@ -149,7 +157,7 @@ impl NurbsCurve {
     pub fn try_bspline(
         dimension: usize,
         degree: usize,
-        knots: Vec<f64>,
+        knots: &[f64],
         points: &[f64],
     ) -> Result<Self> {
         Self::try_new(dimension, degree, knots, points, None)
@@ -417,7 +425,7 @@ mod tests {
         ];
         let w = [1., r, 1., r, 1., r, 1., r, 1.];
         let k = vec![0., 0., 0., 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1., 1., 1.];
-        NurbsCurve::try_new(2, 2, k, &pts, Some(&w)).unwrap()
+        NurbsCurve::try_new(2, 2, &k, &pts, Some(&w)).unwrap()
     }
 
     #[test]
@@ -461,7 +469,7 @@ mod tests {
     #[test]
     fn polynomial_reproduction_and_derivative_orders() {
         let pts = [0., 1., 3., -2.];
-        let c = NurbsCurve::try_bspline(1, 3, vec![0., 0., 0., 0., 1., 1., 1., 1.], &pts).unwrap();
+        let c = NurbsCurve::try_bspline(1, 3, &[0., 0., 0., 0., 1., 1., 1., 1.], &pts).unwrap();
         for i in 0..=20 {
             let t = i as f64 / 20.0;
             let s = 1.0 - t;
@@ -489,7 +497,7 @@ mod tests {
         // Quadratic with knot 1 of multiplicity 2: C0 at t = 1, control point P2 interpolated.
         let k = vec![0., 0., 0., 1., 1., 2., 2., 2.];
         let pts = [0., 0., 1., 0., 1., 1., 3., 1., 3., 3.];
-        let c = NurbsCurve::try_bspline(2, 2, k, &pts).unwrap();
+        let c = NurbsCurve::try_bspline(2, 2, &k, &pts).unwrap();
         let d = c.derivatives(1.0, 1).unwrap();
         assert_eq!(&d[..2], &[1.0, 1.0]);
         // Right-hand tangent 2 (P3 - P2) / (u5 - u3) ... = 2 * (2, 0) / 1.
@@ -528,26 +536,26 @@ mod tests {
     fn rejects_bad_curves() {
         let k4 = vec![0., 0., 1., 1.];
         assert!(matches!(
-            NurbsCurve::try_bspline(5, 1, k4.clone(), &[0.; 10]),
+            NurbsCurve::try_bspline(5, 1, &k4, &[0.; 10]),
             Err(Error::InvalidDimension { dimension: 5 })
         ));
         assert!(matches!(
-            NurbsCurve::try_bspline(1, 1, vec![0., 0., 1.], &[0., 1.]),
+            NurbsCurve::try_bspline(1, 1, &[0., 0., 1.], &[0., 1.]),
             Err(Error::KnotCountMismatch {
                 expected: 4,
                 found: 3
             })
         ));
         assert!(matches!(
-            NurbsCurve::try_bspline(1, 2, k4.clone(), &[0., 1.]),
+            NurbsCurve::try_bspline(1, 2, &k4, &[0., 1.]),
             Err(Error::TooFewControlPoints { .. })
         ));
         assert!(matches!(
-            NurbsCurve::try_new(1, 1, k4.clone(), &[0., 1.], Some(&[1.0, 0.0])),
+            NurbsCurve::try_new(1, 1, &k4, &[0., 1.], Some(&[1.0, 0.0])),
             Err(Error::InvalidWeight { index: 1, .. })
         ));
         assert!(matches!(
-            NurbsCurve::try_new(1, 1, k4.clone(), &[0., f64::INFINITY], None),
+            NurbsCurve::try_new(1, 1, &k4, &[0., f64::INFINITY], None),
             Err(Error::NonFinite {
                 kind: InputKind::Point,
                 index: 1,
@@ -555,7 +563,7 @@ mod tests {
             })
         ));
         assert!(matches!(
-            NurbsCurve::try_new(1, 1, k4, &[0., 1.], Some(&[1.0, f64::NAN])),
+            NurbsCurve::try_new(1, 1, &k4, &[0., 1.], Some(&[1.0, f64::NAN])),
             Err(Error::NonFinite {
                 kind: InputKind::Weight,
                 ..

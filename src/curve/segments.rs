@@ -19,7 +19,8 @@ pub const SEGMENT_MAX_DEGREE: usize = 5;
 /// Bezier control points of every non-empty span.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BezierSegments {
-    /// Per segment (one per interval of [`KnotVector::breakpoints`]): `[u_i, 1 / (u_{i+1} - u_i), b_0 … b_p]`, each `b_k` of `stride` values.
+    /// Per segment (one per interval of [`KnotVector::breakpoints`]):
+    /// `[u_i, u_{i+1}, 1 / (u_{i+1} - u_i), b_0 … b_p]`, each `b_k` of `stride` values.
     blocks: Vec<f64>,
     block: usize,
 }
@@ -29,7 +30,7 @@ impl BezierSegments {
     pub fn build(knots: &KnotVector, points: &[f64], stride: usize) -> Result<Self> {
         let p = knots.degree();
         let u = knots.as_slice();
-        let block = 2 + (p + 1) * stride;
+        let block = 3 + (p + 1) * stride;
         let segments = knots.breakpoints().len() - 1;
         let mut blocks = try_zeroed(checked_len(segments, block, "Bezier segments")?)?;
         let mut args = [0.0; SEGMENT_MAX_DEGREE];
@@ -37,12 +38,13 @@ impl BezierSegments {
             let i = knots.interval_span(seg);
             let b = &mut blocks[seg * block..(seg + 1) * block];
             b[0] = u[i];
-            b[1] = 1.0 / (u[i + 1] - u[i]);
+            b[1] = u[i + 1];
+            b[2] = 1.0 / (u[i + 1] - u[i]);
             for k in 0..=p {
                 for (m, a) in args[..p].iter_mut().enumerate() {
                     *a = if m < p - k { u[i] } else { u[i + 1] };
                 }
-                let dst = &mut b[2 + k * stride..2 + (k + 1) * stride];
+                let dst = &mut b[3 + k * stride..3 + (k + 1) * stride];
                 blossom(u, points, stride, i, &args[..p], dst);
             }
         }
@@ -50,12 +52,16 @@ impl BezierSegments {
     }
 
     /// The homogeneous point at `t` in interval `seg` (`P1 = p + 1`, `S` = stride), by the Bernstein
-    /// triangle `B_k^j = (1 - s) B_k^{j-1} + s B_{k-1}^{j-1}` at `s = (t - u_i) / (u_{i+1} - u_i)`.
+    /// triangle `B_k^j = (1 - s) B_k^{j-1} + s B_{k-1}^{j-1}` at `s = (t - u_i) / (u_{i+1} - u_i)`,
+    /// with `1 - s` computed as `(u_{i+1} - t) / (u_{i+1} - u_i)`.
     #[inline(always)]
     pub fn eval<const S: usize, const P1: usize>(&self, seg: usize, t: f64) -> [f64; S] {
-        let b = &self.blocks[seg * self.block..seg * self.block + 2 + P1 * S];
-        let s = (t - b[0]) * b[1];
-        let s1 = 1.0 - s;
+        let b = &self.blocks[seg * self.block..seg * self.block + 3 + P1 * S];
+        // Both local coordinates from their own knot difference: `1 - s` would lose the
+        // relative precision of the small one near a span end, which large weight ratios then
+        // amplify (up to 1e-10 of the curve size with weights 1e-3..1e3).
+        let s = (t - b[0]) * b[2];
+        let s1 = (b[1] - t) * b[2];
         let mut bern = [0.0f64; P1];
         bern[0] = 1.0;
         for j in 1..P1 {
@@ -68,7 +74,7 @@ impl BezierSegments {
             bern[j] = saved;
         }
         let mut acc = [0.0f64; S];
-        for (bk, h) in bern.iter().zip(b[2..].chunks_exact(S)) {
+        for (bk, h) in bern.iter().zip(b[3..].chunks_exact(S)) {
             for c in 0..S {
                 acc[c] += bk * h[c];
             }

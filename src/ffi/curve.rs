@@ -85,13 +85,7 @@ pub unsafe extern "C" fn kw_nurbs_curve_new(
             // SAFETY: caller contract on weights.
             Some(unsafe { slice(weights, weight_count, "weights")? })
         };
-        let mut kv = Vec::new();
-        kv.try_reserve_exact(knots.len())
-            .map_err(|_| Error::AllocationFailed {
-                bytes: knots.len() * 8,
-            })?;
-        kv.extend_from_slice(knots);
-        let curve = NurbsCurve::try_new(dimension, degree, kv, points, weights)?;
+        let curve = NurbsCurve::try_new(dimension, degree, knots, points, weights)?;
         // SAFETY: `out` checked non-NULL above; writable by contract.
         unsafe { out.write(into_handle(Arc::new(curve))) };
         Ok(())
@@ -295,6 +289,9 @@ unsafe fn copy_out(
     needed: *mut usize,
 ) -> Result<()> {
     non_null(needed, "needed")?;
+    if out.is_null() && out_len != 0 {
+        return Err(Error::NullPointer { argument: "out" });
+    }
     // SAFETY: checked non-NULL.
     unsafe { needed.write(values.len()) };
     if out_len < values.len() {

@@ -200,12 +200,12 @@ pub unsafe extern "C" fn kw_last_error_message(
         LAST_ERROR.with(|m| {
             let m = m.borrow();
             let required = m.len() + 1;
+            if buf.is_null() && len != 0 {
+                return kw_status::KW_STATUS_NULL_POINTER;
+            }
             if !needed.is_null() {
                 // SAFETY: non-NULL `needed` points to a writable size_t (caller contract).
                 unsafe { *needed = required };
-            }
-            if buf.is_null() && len != 0 {
-                return kw_status::KW_STATUS_NULL_POINTER;
             }
             if len < required {
                 return kw_status::KW_STATUS_BUFFER_TOO_SMALL;

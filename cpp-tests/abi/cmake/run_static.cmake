@@ -1,0 +1,16 @@
+# cmake -DEXE=abi_static_link -DREADELF=readelf -P run_static.cmake
+# Runs the statically linked happy-path test and checks it does not need libknotwork.so.
+execute_process(COMMAND "${EXE}" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${EXE} failed (${rc})")
+endif()
+if(READELF)
+  execute_process(COMMAND "${READELF}" -d "${EXE}" RESULT_VARIABLE rc OUTPUT_VARIABLE dyn)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "readelf -d ${EXE} failed")
+  endif()
+  if(dyn MATCHES "libknotwork")
+    message(FATAL_ERROR "statically linked test still needs the shared library:\n${dyn}")
+  endif()
+  message(STATUS "no dependency on libknotwork.so")
+endif()

@@ -1,0 +1,106 @@
+/* Version and status-name queries: KW_ABI_VERSION == kw_abi_version(); kw_version_string() is
+ * "MAJOR.MINOR.PATCH" from the header macros; kw_status_str names every status exactly and
+ * gives "KW_STATUS_UNKNOWN" for any other code. */
+#include "kw_test.h"
+
+#include <limits.h>
+#include <stdint.h>
+
+#define NAMED(s) {s, #s}
+static const struct {
+    kw_status code;
+    const char *name;
+} STATUSES[] = {
+    NAMED(KW_STATUS_OK),
+    NAMED(KW_STATUS_NULL_POINTER),
+    NAMED(KW_STATUS_BUFFER_TOO_SMALL),
+    NAMED(KW_STATUS_SIZE_OVERFLOW),
+    NAMED(KW_STATUS_ALLOCATION_FAILED),
+    NAMED(KW_STATUS_INVALID_ARGUMENT),
+    NAMED(KW_STATUS_COUNT_MISMATCH),
+    NAMED(KW_STATUS_NON_FINITE),
+    NAMED(KW_STATUS_PARAMETER_OUT_OF_DOMAIN),
+    NAMED(KW_STATUS_INVALID_DIMENSION),
+    NAMED(KW_STATUS_INVALID_DEGREE),
+    NAMED(KW_STATUS_KNOT_COUNT_MISMATCH),
+    NAMED(KW_STATUS_TOO_FEW_CONTROL_POINTS),
+    NAMED(KW_STATUS_KNOTS_DECREASING),
+    NAMED(KW_STATUS_KNOT_MULTIPLICITY),
+    NAMED(KW_STATUS_INVALID_WEIGHT),
+    NAMED(KW_STATUS_EMPTY_DOMAIN),
+    NAMED(KW_STATUS_PANIC),
+};
+enum { N_STATUSES = sizeof STATUSES / sizeof STATUSES[0] };
+
+static int is_status(int32_t code) {
+    size_t i;
+    for (i = 0; i < N_STATUSES; i++)
+        if ((int32_t)STATUSES[i].code == code) return 1;
+    return 0;
+}
+
+int main(void) {
+    char expected[64];
+    const char *v = kw_version_string();
+    size_t i;
+    int32_t code;
+
+    /* ABI revision */
+    if (kw_abi_version() != KW_ABI_VERSION)
+        KWT_FAIL("kw_abi_version() = %u, header KW_ABI_VERSION = %u", (unsigned)kw_abi_version(),
+                 (unsigned)KW_ABI_VERSION);
+
+    /* version string */
+    snprintf(expected, sizeof expected, "%d.%d.%d", KW_VERSION_MAJOR, KW_VERSION_MINOR,
+             KW_VERSION_PATCH);
+    if (v == NULL)
+        KWT_FAIL("kw_version_string() returned NULL");
+    else if (strcmp(v, expected) != 0)
+        KWT_FAIL("kw_version_string() = \"%s\", macros give \"%s\"", v, expected);
+    else if (kw_version_string() != v)
+        KWT_FAIL("kw_version_string() is not a static string");
+    printf("version %s, ABI %u\n", v ? v : "(null)", (unsigned)kw_abi_version());
+
+    /* every status has its exact name, and a static one */
+    for (i = 0; i < N_STATUSES; i++) {
+        const char *s = kw_status_str((int32_t)STATUSES[i].code);
+        if (s == NULL || strcmp(s, STATUSES[i].name) != 0)
+            KWT_FAIL("kw_status_str(%d) = \"%s\", expected \"%s\"", (int)STATUSES[i].code,
+                     s ? s : "(null)", STATUSES[i].name);
+        else if (kw_status_str((int32_t)STATUSES[i].code) != s)
+            KWT_FAIL("kw_status_str(%d) is not a static string", (int)STATUSES[i].code);
+    }
+
+    /* every other code in and around the used blocks is unknown, as are the extremes */
+    for (code = -2; code <= 1000; code++) {
+        const char *s;
+        if (is_status(code)) continue;
+        s = kw_status_str(code);
+        if (s == NULL || strcmp(s, "KW_STATUS_UNKNOWN") != 0)
+            KWT_FAIL("kw_status_str(%d) = \"%s\", expected \"KW_STATUS_UNKNOWN\"", (int)code,
+                     s ? s : "(null)");
+    }
+    {
+        const int32_t extremes[4] = {INT32_MIN, INT32_MIN + 1, INT32_MAX, -100};
+        for (i = 0; i < 4; i++) {
+            const char *s = kw_status_str(extremes[i]);
+            if (s == NULL || strcmp(s, "KW_STATUS_UNKNOWN") != 0)
+                KWT_FAIL("kw_status_str(%d) = \"%s\"", (int)extremes[i], s ? s : "(null)");
+        }
+    }
+    /* the name queries record no error */
+    {
+        size_t needed = KWT_SENTINEL_SIZE;
+        kw_status st = kw_last_error_message(NULL, 0, &needed);
+        if (st != KW_STATUS_BUFFER_TOO_SMALL || needed != 1)
+            KWT_FAIL("fresh thread: last error should be empty (needed 1), got %s, needed %zu",
+                     kw_status_str(st), needed);
+    }
+
+    if (kwt_failures) {
+        fprintf(stderr, "%d failures\n", kwt_failures);
+        return 1;
+    }
+    printf("%d statuses named, unknown codes -2..1000 and extremes checked\n", (int)N_STATUSES);
+    return 0;
+}

@@ -1,0 +1,38 @@
+# Cross-checks of knotwork against Open CASCADE (Debian: libocct-foundation-dev,
+# libocct-modeling-data-dev). Included from ../CMakeLists.txt when find_package(OpenCASCADE) succeeds.
+#
+# The OCCT libraries are linked by path rather than through the imported targets: Debian's
+# OpenCASCADEFoundationClassesTargets.cmake gives TKernel the interface libraries
+# /usr/lib/x86_64-linux-gnu/libtbb.so and libtbbmalloc.so, which only exist with libtbb-dev
+# installed (libTKernel.so itself needs only the runtime libtbb.so.12, resolved by the loader).
+# The OCCT headers are SYSTEM includes, so their warnings (e.g. std::iterator deprecation) do
+# not trip -Werror.
+
+set(KW_OCCT_COMPONENTS TKernel TKMath TKG2d TKG3d TKGeomBase)
+set(KW_OCCT_LIBRARY_PATHS)
+foreach(lib IN LISTS KW_OCCT_COMPONENTS)
+  find_library(KW_OCCT_${lib}_LIBRARY NAMES ${lib} HINTS "${OpenCASCADE_LIBRARY_DIR}")
+  if(NOT KW_OCCT_${lib}_LIBRARY)
+    message(FATAL_ERROR "Open CASCADE library ${lib} not found (OpenCASCADE_LIBRARY_DIR=${OpenCASCADE_LIBRARY_DIR})")
+  endif()
+  list(APPEND KW_OCCT_LIBRARY_PATHS "${KW_OCCT_${lib}_LIBRARY}")
+endforeach()
+find_package(Threads REQUIRED)
+
+add_library(kw_occt INTERFACE)
+target_include_directories(kw_occt SYSTEM INTERFACE "${OpenCASCADE_INCLUDE_DIR}")
+target_link_libraries(kw_occt INTERFACE ${KW_OCCT_LIBRARY_PATHS} Threads::Threads)
+
+# Evaluation and derivatives of random B-spline / NURBS curves against Geom(2d)_BSplineCurve.
+add_executable(test_occt_nurbs test_occt_nurbs.cpp)
+target_compile_options(test_occt_nurbs PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_nurbs PRIVATE knotwork::knotwork kw_occt)
+add_test(NAME occt_nurbs_eval COMMAND test_occt_nurbs)
+set_tests_properties(occt_nurbs_eval PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
+# Benchmark (not a test): build it and run it by hand, e.g.
+#   /path/to/build/occt/bench_occt_nurbs            (see the header of bench_occt_nurbs.cpp)
+# Always -O2 whatever the build type, so the numbers are comparable with Debian's -O2 OCCT.
+add_executable(bench_occt_nurbs bench_occt_nurbs.cpp)
+target_compile_options(bench_occt_nurbs PRIVATE ${KW_WARNINGS} -O2)
+target_link_libraries(bench_occt_nurbs PRIVATE knotwork::knotwork kw_occt)
