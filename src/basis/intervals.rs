@@ -23,15 +23,17 @@ impl IntervalIndex {
         debug_assert!(breaks.len() >= 2 && breaks.windows(2).all(|w| w[0] < w[1]));
         let intervals = breaks.len() - 1;
         let buckets = (4 * intervals).clamp(1, 1 << 22);
+        // One spare entry: for `t` in the range, `(t - b_0) * scale` is at most
+        // `buckets (1 + 2 eps) < buckets + 1`, so `bucket(t) <= buckets` without clamping.
         let mut index = IntervalIndex {
             scale: buckets as f64 / (breaks[intervals] - breaks[0]),
-            table: vec![0; buckets],
+            table: vec![0; buckets + 1],
             breaks,
         };
         let mut next = 0usize;
         for j in 0..intervals {
             let reach = if j + 1 == intervals {
-                buckets - 1
+                buckets
             } else {
                 index.bucket(index.breaks[j + 1])
             };
@@ -43,12 +45,12 @@ impl IntervalIndex {
         index
     }
 
-    /// The bucket of `t`, clamped to the table. Conversion through `i64` is one instruction on
-    /// x86-64, unlike the saturating conversion to `usize`.
+    /// The bucket of `t` in `[b_0, b_m]`: in `0..=buckets`, an index of the table.
+    /// Conversion through `i64` is one instruction on x86-64, unlike the saturating
+    /// conversion to `usize`; `t >= b_0` keeps it non-negative.
     #[inline(always)]
     fn bucket(&self, t: f64) -> usize {
-        let k = ((t - self.breaks[0]) * self.scale) as i64;
-        k.clamp(0, self.table.len() as i64 - 1) as usize
+        ((t - self.breaks[0]) * self.scale) as i64 as usize
     }
 
     /// The breakpoints.

@@ -16,6 +16,11 @@ use crate::limits::{checked_len, try_zeroed};
 /// Highest degree for which the Bezier table is built.
 pub const SEGMENT_MAX_DEGREE: usize = 5;
 
+/// `binomial(n, k)` as a float (exact for the small `n` used here).
+fn binomial(n: usize, k: usize) -> f64 {
+    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+}
+
 /// Bezier control points of every non-empty span.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BezierSegments {
@@ -46,14 +51,21 @@ impl BezierSegments {
                 }
                 let dst = &mut b[3 + k * stride..3 + (k + 1) * stride];
                 blossom(u, points, stride, i, &args[..p], dst);
+                // Stored pre-multiplied by binomial(p, k), so evaluation needs only the
+                // monomials s^k (1 - s)^(p - k).
+                let binom = binomial(p, k);
+                for x in dst.iter_mut() {
+                    *x *= binom;
+                }
             }
         }
         Ok(BezierSegments { blocks, block })
     }
 
-    /// The homogeneous point at `t` in interval `seg` (`P1 = p + 1`, `S` = stride), by the Bernstein
-    /// triangle `B_k^j = (1 - s) B_k^{j-1} + s B_{k-1}^{j-1}` at `s = (t - u_i) / (u_{i+1} - u_i)`,
-    /// with `1 - s` computed as `(u_{i+1} - t) / (u_{i+1} - u_i)`.
+    /// The homogeneous point at `t` in interval `seg` (`P1 = p + 1`, `S` = stride):
+    /// `Σ_k binomial(p, k) b_k s^k (1 - s)^(p - k)` at `s = (t - u_i) / (u_{i+1} - u_i)`, with
+    /// `1 - s` computed as `(u_{i+1} - t) / (u_{i+1} - u_i)`. Every term is a product of
+    /// non-negative factors, so the Bernstein weights carry only a few ulps of relative error.
     #[inline(always)]
     pub fn eval<const S: usize, const P1: usize>(&self, seg: usize, t: f64) -> [f64; S] {
         let b = &self.blocks[seg * self.block..seg * self.block + 3 + P1 * S];
@@ -62,16 +74,16 @@ impl BezierSegments {
         // amplify (up to 1e-10 of the curve size with weights 1e-3..1e3).
         let s = (t - b[0]) * b[2];
         let s1 = (b[1] - t) * b[2];
+        // B_k(s) / binomial(p, k) = s^k (1 - s)^(p - k), from two power tables.
+        let mut ps = [1.0f64; P1];
+        let mut ps1 = [1.0f64; P1];
+        for k in 1..P1 {
+            ps[k] = ps[k - 1] * s;
+            ps1[k] = ps1[k - 1] * s1;
+        }
         let mut bern = [0.0f64; P1];
-        bern[0] = 1.0;
-        for j in 1..P1 {
-            let mut saved = 0.0;
-            for bk in bern[..j].iter_mut() {
-                let tmp = *bk;
-                *bk = saved + s1 * tmp;
-                saved = s * tmp;
-            }
-            bern[j] = saved;
+        for (k, bk) in bern.iter_mut().enumerate() {
+            *bk = ps[k] * ps1[P1 - 1 - k];
         }
         let mut acc = [0.0f64; S];
         for (bk, h) in bern.iter().zip(b[3..].chunks_exact(S)) {

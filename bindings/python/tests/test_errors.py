@@ -154,7 +154,7 @@ def test_empty_domain(raw):
     msg = construction_error(
         raw, knotwork.EmptyDomainError, knotwork.Status.EMPTY_DOMAIN, 2, [0, 1, 2, 2, 3, 4], np.zeros((3, 2))
     )
-    assert msg == "parametric domain [2, 2] is empty"
+    assert msg == "parametric domain [2.0, 2.0] is empty"
 
 
 # --- 1xx: counts and parameters -------------------------------------------------------------
@@ -187,9 +187,9 @@ def test_evaluate_out_of_domain(raw, curve_and_raw_handle, t):
     e = expect(info, knotwork.ParameterOutOfDomainError, knotwork.Status.PARAMETER_OUT_OF_DOMAIN)
     assert c_status == 107 and e.message == c_message
     if math.isnan(t):
-        assert e.message == "parameter is NaN (domain [0, 1])"
+        assert e.message == "parameter is NaN (domain [0.0, 1.0])"
     else:
-        assert e.message.endswith("outside the domain [0, 1]")
+        assert e.message.endswith("outside the domain [0.0, 1.0]")
 
 
 @pytest.mark.parametrize("t", BAD_PARAMS)
@@ -227,7 +227,7 @@ def test_derivatives_out_of_domain(raw, curve_and_raw_handle, t):
 
 def test_derivatives_array_out_of_domain(curve_and_raw_handle):
     curve, _ = curve_and_raw_handle
-    with pytest.raises(knotwork.ParameterOutOfDomainError, match="parameter 3 outside"):
+    with pytest.raises(knotwork.ParameterOutOfDomainError, match=r"parameter 3\.0 outside"):
         curve.derivatives([0.5, 3.0], 1)
 
 
@@ -343,7 +343,7 @@ def test_error_message_is_per_thread():
             try:
                 curve.evaluate(t)
             except knotwork.ParameterOutOfDomainError as e:
-                if str(e) != f"parameter {int(t)} outside the domain [0, 1]":
+                if str(e) != f"parameter {float(t)!r} outside the domain [0.0, 1.0]":
                     errors.append(str(e))
             curve.evaluate(0.3)  # successful calls in between leave the message alone
 
