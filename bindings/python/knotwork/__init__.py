@@ -70,7 +70,7 @@ from ._errors import (
     TooFewControlPointsError,
     error_class_for,
 )
-from . import _ffi
+from . import _errors, _ffi
 from ._ffi import ABI_VERSION
 from ._curve import NurbsCurve
 
@@ -107,27 +107,4 @@ __all__ = [
     "abi_version",
     "library_path",
     "library_origin",
-    "Status",
-    "KnotworkError",
-    "NullPointerError",
-    "BufferTooSmallError",
-    "SizeOverflowError",
-    "AllocationFailedError",
-    "InvalidArgumentError",
-    "CountMismatchError",
-    "NonFiniteError",
-    "ParameterOutOfDomainError",
-    "InvalidDimensionError",
-    "InvalidDegreeError",
-    "KnotCountMismatchError",
-    "TooFewControlPointsError",
-    "KnotsDecreasingError",
-    "KnotMultiplicityError",
-    "InvalidWeightError",
-    "EmptyDomainError",
-    "PanicError",
-    "LibraryLoadError",
-    "LibraryNotFoundError",
-    "AbiMismatchError",
-    "error_class_for",
-]
+] + _errors.__all__
