@@ -52,6 +52,10 @@ typedef enum kw_status {
   KW_STATUS_NON_FINITE = 106,
   // An evaluation parameter outside the domain, or NaN. Parameters are never clamped.
   KW_STATUS_PARAMETER_OUT_OF_DOMAIN = 107,
+  // A result (point or derivative) overflows double precision; nothing was written. Only
+  // input at the limits of the range (huge weight ratios, knot spacings near 1e-300) does
+  // this.
+  KW_STATUS_RESULT_NOT_FINITE = 108,
   // Dimension outside 1..=4.
   KW_STATUS_INVALID_DIMENSION = 200,
   // Degree 0 or above 25.

@@ -131,6 +131,14 @@ pub enum Error {
         /// Domain end.
         end: f64,
     },
+    /// A result (point or derivative) is not representable in double precision: valid input at
+    /// the limits of the range, e.g. knot spacings near 1e-300 for a high derivative.
+    ResultNotFinite {
+        /// What was computed.
+        what: &'static str,
+        /// Index of the first non-finite value in the output.
+        index: usize,
+    },
     /// An evaluation parameter lies outside the domain or is NaN. Parameters are never clamped.
     ParameterOutOfDomain {
         /// The parameter.
@@ -209,6 +217,10 @@ impl fmt::Display for Error {
             Error::EmptyDomain { start, end } => {
                 write!(f, "parametric domain [{start:?}, {end:?}] is empty")
             }
+            Error::ResultNotFinite { what, index } => write!(
+                f,
+                "{what} at output index {index} overflows double precision (input at the limits of the range)"
+            ),
             Error::ParameterOutOfDomain { t, start, end } => {
                 if t.is_nan() {
                     write!(f, "parameter is NaN (domain [{start:?}, {end:?}])")

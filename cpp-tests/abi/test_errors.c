@@ -677,6 +677,39 @@ static void rule_derivative_order(void) {
     kw_nurbs_curve_free(c);
 }
 
+/* Valid input at the limits of the double range: results that overflow are errors, and
+ * nothing is written. A line from 0 to 1e300 over [0, 1e-100] has slope 1e400. */
+static void rule_result_not_finite(void) {
+    const double knots[] = {0, 0, 1e-100, 1e-100};
+    const double pts[] = {0, 1e300};
+    kw_nurbs_curve *c = NULL;
+    double out[4];
+    EXPECT_OK(kw_nurbs_curve_new(1, 1, knots, 4, pts, 2, NULL, 0, &c));
+    if (c == NULL) return;
+    EXPECT_OK(kw_nurbs_curve_evaluate(c, 5e-101, out, 1));
+    kwt_fill(out, 4);
+    EXPECT_ERROR(kw_nurbs_curve_derivatives(c, 5e-101, 1, out, 4), KW_STATUS_RESULT_NOT_FINITE,
+                 "derivative");
+    KWT_UNTOUCHED(out, 4);
+    kw_nurbs_curve_free(c);
+    {
+        /* Weights at the smallest subnormal: 1 / w(t) overflows for every point. */
+        const double k2[] = {0, 0, 1, 1};
+        const double p2[] = {1, 2};
+        const double w2[] = {4.9406564584124654e-324, 4.9406564584124654e-324};
+        const double ts[] = {0.0, 0.5};
+        EXPECT_OK(kw_nurbs_curve_new(1, 1, k2, 4, p2, 2, w2, 2, &c));
+        if (c == NULL) return;
+        kwt_fill(out, 4);
+        EXPECT_ERROR(kw_nurbs_curve_evaluate_many(c, ts, 2, out, 2), KW_STATUS_RESULT_NOT_FINITE,
+                     "point");
+        KWT_UNTOUCHED(out, 4);
+        EXPECT_ERROR(kw_nurbs_curve_evaluate(c, 0.5, out, 1), KW_STATUS_RESULT_NOT_FINITE, NULL);
+        KWT_UNTOUCHED(out, 4);
+        kw_nurbs_curve_free(c);
+    }
+}
+
 /* ---------------------------------------------------------------------------------------- */
 /* Output buffers too small.                                                                 */
 
@@ -971,6 +1004,7 @@ static const struct {
     RULE(param_evaluate_many),
     RULE(param_derivatives),
     RULE(derivative_order),
+    RULE(result_not_finite),
     RULE(buffer_evaluate),
     RULE(buffer_evaluate_many),
     RULE(buffer_derivatives),

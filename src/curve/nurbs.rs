@@ -35,6 +35,35 @@ pub struct NurbsCurve {
     rational: bool,
     /// Cached Bezier form of every span for degrees up to [`SEGMENT_MAX_DEGREE`].
     segments: Option<BezierSegments>,
+    /// Whether every point is provably finite (see [`points_provably_finite`]); if not,
+    /// evaluation checks its results before writing them.
+    finite_points: bool,
+}
+
+/// Fails with [`Error::ResultNotFinite`] at the first non-finite value (`offset` is added to
+/// the reported index).
+fn check_finite(values: &[f64], offset: usize) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(Error::ResultNotFinite {
+            what: "point coordinate",
+            index: offset + i,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A point is a convex combination of the control points computed as `h(t) / w(t)`, with
+/// `h(t)` a convex combination of the homogeneous points. It stays finite when the
+/// homogeneous values (times the binomials, at most 10, of the Bezier table) are far from
+/// overflow and the weights far from underflow: the largest of the `p + 1` Bernstein or
+/// B-spline weights is at least `1 / (p + 1)`, so `w(t) >= w_min / 26`.
+fn points_provably_finite(hpoints: &[f64], stride: usize) -> bool {
+    let max_h = hpoints.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let min_w = hpoints
+        .chunks_exact(stride)
+        .map(|h| h[stride - 1])
+        .fold(f64::INFINITY, f64::min);
+    max_h <= f64::MAX / 1024.0 && min_w >= 1e-300
 }
 
 impl NurbsCurve {
@@ -140,16 +169,18 @@ impl NurbsCurve {
             });
         }
         let segments = if degree <= SEGMENT_MAX_DEGREE {
-            Some(BezierSegments::build(&knots, &hpoints, stride)?)
+            Some(BezierSegments::build(&knots, &hpoints, stride)?).filter(BezierSegments::is_finite)
         } else {
             None
         };
+        let finite_points = points_provably_finite(&hpoints, stride);
         Ok(NurbsCurve {
             dim: dimension,
             knots,
             hpoints,
             rational: weights.is_some(),
             segments,
+            finite_points,
         })
     }
 
@@ -233,7 +264,12 @@ impl NurbsCurve {
                 provided: out.len(),
             });
         }
-        self.eval_unchecked(t, out);
+        let mut p = [0.0; MAX_DIMENSION];
+        self.eval_unchecked(t, &mut p[..self.dim]);
+        if !self.finite_points {
+            check_finite(&p[..self.dim], 0)?;
+        }
+        out[..self.dim].copy_from_slice(&p[..self.dim]);
         Ok(())
     }
 
@@ -260,6 +296,17 @@ impl NurbsCurve {
             self.knots.check_parameter(t)?;
         }
         let out = &mut out[..needed];
+        if !self.finite_points {
+            // Curves near the limits of the double range: a first pass without writing, so
+            // that a non-finite result is reported with `out` untouched.
+            let mut scratch = [0.0; 1024];
+            let per = scratch.len() / self.dim;
+            for (c, tc) in ts.chunks(per).enumerate() {
+                let sc = &mut scratch[..tc.len() * self.dim];
+                self.eval_batch(tc, sc);
+                check_finite(sc, c * per * self.dim)?;
+            }
+        }
         #[cfg(feature = "parallel")]
         if ts.len() >= PARALLEL_THRESHOLD {
             use rayon::prelude::*;
@@ -365,42 +412,59 @@ impl NurbsCurve {
         let kb = order.min(p);
         let mut nders = vec![0.0; (kb + 1) * (p + 1)];
         ders_basis_funs(knots, span, t, p, kb, &mut nders);
+        let local = &self.hpoints[(span - p) * s..(span + 1) * s];
+        // A rational curve is unchanged when all homogeneous points are scaled alike; scaling
+        // the span's points so that its largest weight is 1 keeps A^(k) and w^(k) from
+        // overflowing when weights are huge.
+        let scale = if self.rational {
+            1.0 / local.chunks_exact(s).map(|h| h[s - 1]).fold(0.0, f64::max)
+        } else {
+            1.0
+        };
         // Homogeneous derivatives A^(k) (with w^(k) last); zero above the degree.
         let mut hd = vec![0.0; (order + 1) * s];
         for k in 0..=kb {
             let row = &mut hd[k * s..(k + 1) * s];
-            for j in 0..=p {
-                let nk = nders[k * (p + 1) + j];
-                let h = &self.hpoints[(span - p + j) * s..(span - p + j + 1) * s];
+            for (j, h) in local.chunks_exact(s).enumerate() {
+                let nk = nders[k * (p + 1) + j] * scale;
                 for c in 0..s {
                     row[c] += nk * h[c];
                 }
             }
         }
-        let out = &mut out[..needed];
         let d = self.dim;
+        let mut res = vec![0.0; needed];
         if !self.rational {
             for k in 0..=order {
-                out[k * d..(k + 1) * d].copy_from_slice(&hd[k * s..k * s + d]);
+                res[k * d..(k + 1) * d].copy_from_slice(&hd[k * s..k * s + d]);
             }
-            return Ok(());
-        }
-        let w0 = hd[d];
-        let mut binom = vec![0.0f64; order + 1];
-        for k in 0..=order {
-            // binom holds row k of Pascal's triangle.
-            binom[k] = 1.0;
-            for i in (1..k).rev() {
-                binom[i] += binom[i - 1];
-            }
-            for c in 0..d {
-                let mut v = hd[k * s + c];
-                for i in 1..=k {
-                    v -= binom[i] * hd[i * s + d] * out[(k - i) * d + c];
+        } else {
+            let w0 = hd[d];
+            let mut binom = vec![0.0f64; order + 1];
+            for k in 0..=order {
+                // binom holds row k of Pascal's triangle.
+                binom[k] = 1.0;
+                for i in (1..k).rev() {
+                    binom[i] += binom[i - 1];
                 }
-                out[k * d + c] = v / w0;
+                for c in 0..d {
+                    let mut v = hd[k * s + c];
+                    for i in 1..=k {
+                        v -= binom[i] * hd[i * s + d] * res[(k - i) * d + c];
+                    }
+                    res[k * d + c] = v / w0;
+                }
             }
         }
+        // Extreme but valid input (knot spacings near 1e-300, say) can make a derivative
+        // exceed the double range; that is reported, never returned as inf or NaN.
+        if let Some(index) = res.iter().position(|v| !v.is_finite()) {
+            return Err(Error::ResultNotFinite {
+                what: "derivative",
+                index,
+            });
+        }
+        out[..needed].copy_from_slice(&res);
         Ok(())
     }
 
@@ -569,6 +633,57 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    /// Results beyond the double range are errors, and nothing is written.
+    #[test]
+    fn non_finite_results_are_reported() {
+        // Slope 1e300 / 1e-100 = 1e400: the point is fine, the derivative overflows.
+        let c = NurbsCurve::try_bspline(1, 1, &[0., 0., 1e-100, 1e-100], &[0., 1e300]).unwrap();
+        assert!(c.evaluate(5e-101).is_ok());
+        let mut out = [3.0; 2];
+        assert!(matches!(
+            c.derivatives_into(5e-101, 1, &mut out),
+            Err(Error::ResultNotFinite { index: 1, .. })
+        ));
+        assert_eq!(out, [3.0; 2]);
+        // Weights at the smallest subnormal: 1 / w(t) overflows.
+        let w = [5e-324, 5e-324];
+        let c = NurbsCurve::try_new(1, 1, &[0., 0., 1., 1.], &[1., 2.], Some(&w)).unwrap();
+        assert!(matches!(
+            c.evaluate(0.5),
+            Err(Error::ResultNotFinite { .. })
+        ));
+        let mut many = [3.0; 3];
+        assert!(matches!(
+            c.evaluate_many_into(&[0.0, 0.5, 1.0], &mut many),
+            Err(Error::ResultNotFinite { .. })
+        ));
+        assert_eq!(many, [3.0; 3]);
+    }
+
+    /// Huge weight ratios do not overflow the rational derivatives: scaling the homogeneous
+    /// points is exact, so the result equals that of the curve with weights divided by 1e300.
+    #[test]
+    fn huge_weights_derivatives_are_scale_invariant() {
+        // Second derivatives of the basis reach ~2 / (0.01 * 0.02) = 1e4, so 1e307 * 1e4
+        // overflows unless the homogeneous points are scaled first.
+        let k = [0., 0., 0., 0.01, 0.02, 1., 1., 1.];
+        let pts = [0., 0., 0.1, 0.2, 0.3, 0.1, 0.4, 0., 0.5, 0.5];
+        let ws = [0.5, 1.0, 0.25, 1.0, 0.7];
+        let w: Vec<f64> = ws.iter().map(|x| x * 1e307).collect();
+        let a = NurbsCurve::try_new(2, 2, &k, &pts, Some(&w)).unwrap();
+        let b = NurbsCurve::try_new(2, 2, &k, &pts, Some(&ws)).unwrap();
+        for t in [0.0, 0.004, 0.01, 0.015, 0.5, 1.0] {
+            let da = a.derivatives(t, 4).unwrap();
+            let db = b.derivatives(t, 4).unwrap();
+            for (ra, rb) in da.chunks(2).zip(db.chunks(2)) {
+                let mag = rb.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for (x, y) in ra.iter().zip(rb) {
+                    assert!((x - y).abs() <= 1e-12 * mag, "t={t}: {x} vs {y}");
+                }
+            }
+        }
     }
 
     /// The bucketed batch path and the single-point path agree bit for bit in any order.

@@ -62,6 +62,12 @@ impl BezierSegments {
         Ok(BezierSegments { blocks, block })
     }
 
+    /// Whether every stored value is finite (the binomial scaling can overflow homogeneous
+    /// values within a factor 10 of the double range; such curves evaluate by de Boor).
+    pub fn is_finite(&self) -> bool {
+        self.blocks.iter().all(|v| v.is_finite())
+    }
+
     /// The homogeneous point at `t` in interval `seg` (`P1 = p + 1`, `S` = stride):
     /// `Σ_k binomial(p, k) b_k s^k (1 - s)^(p - k)` at `s = (t - u_i) / (u_{i+1} - u_i)`, with
     /// `1 - s` computed as `(u_{i+1} - t) / (u_{i+1} - u_i)`. Every term is a product of

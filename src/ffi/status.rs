@@ -30,6 +30,10 @@ pub enum kw_status {
     KW_STATUS_NON_FINITE = 106,
     /// An evaluation parameter outside the domain, or NaN. Parameters are never clamped.
     KW_STATUS_PARAMETER_OUT_OF_DOMAIN = 107,
+    /// A result (point or derivative) overflows double precision; nothing was written. Only
+    /// input at the limits of the range (huge weight ratios, knot spacings near 1e-300) does
+    /// this.
+    KW_STATUS_RESULT_NOT_FINITE = 108,
     /// Dimension outside 1..=4.
     KW_STATUS_INVALID_DIMENSION = 200,
     /// Degree 0 or above 25.
@@ -52,7 +56,7 @@ pub enum kw_status {
 
 impl kw_status {
     /// Every status, for iteration in tests and in `kw_status_str`.
-    pub const ALL: [kw_status; 18] = [
+    pub const ALL: [kw_status; 19] = [
         kw_status::KW_STATUS_OK,
         kw_status::KW_STATUS_NULL_POINTER,
         kw_status::KW_STATUS_BUFFER_TOO_SMALL,
@@ -62,6 +66,7 @@ impl kw_status {
         kw_status::KW_STATUS_COUNT_MISMATCH,
         kw_status::KW_STATUS_NON_FINITE,
         kw_status::KW_STATUS_PARAMETER_OUT_OF_DOMAIN,
+        kw_status::KW_STATUS_RESULT_NOT_FINITE,
         kw_status::KW_STATUS_INVALID_DIMENSION,
         kw_status::KW_STATUS_INVALID_DEGREE,
         kw_status::KW_STATUS_KNOT_COUNT_MISMATCH,
@@ -86,6 +91,7 @@ impl kw_status {
             KW_STATUS_COUNT_MISMATCH => "KW_STATUS_COUNT_MISMATCH\0",
             KW_STATUS_NON_FINITE => "KW_STATUS_NON_FINITE\0",
             KW_STATUS_PARAMETER_OUT_OF_DOMAIN => "KW_STATUS_PARAMETER_OUT_OF_DOMAIN\0",
+            KW_STATUS_RESULT_NOT_FINITE => "KW_STATUS_RESULT_NOT_FINITE\0",
             KW_STATUS_INVALID_DIMENSION => "KW_STATUS_INVALID_DIMENSION\0",
             KW_STATUS_INVALID_DEGREE => "KW_STATUS_INVALID_DEGREE\0",
             KW_STATUS_KNOT_COUNT_MISMATCH => "KW_STATUS_KNOT_COUNT_MISMATCH\0",
@@ -111,6 +117,7 @@ impl From<&Error> for kw_status {
             Error::CountMismatch { .. } => KW_STATUS_COUNT_MISMATCH,
             Error::NonFinite { .. } => KW_STATUS_NON_FINITE,
             Error::ParameterOutOfDomain { .. } => KW_STATUS_PARAMETER_OUT_OF_DOMAIN,
+            Error::ResultNotFinite { .. } => KW_STATUS_RESULT_NOT_FINITE,
             Error::InvalidDimension { .. } => KW_STATUS_INVALID_DIMENSION,
             Error::InvalidDegree { .. } => KW_STATUS_INVALID_DEGREE,
             Error::KnotCountMismatch { .. } => KW_STATUS_KNOT_COUNT_MISMATCH,

@@ -65,6 +65,7 @@ from ._errors import (
     NullPointerError,
     PanicError,
     ParameterOutOfDomainError,
+    ResultNotFiniteError,
     SizeOverflowError,
     Status,
     TooFewControlPointsError,

@@ -27,6 +27,7 @@ __all__ = [
     "CountMismatchError",
     "NonFiniteError",
     "ParameterOutOfDomainError",
+    "ResultNotFiniteError",
     "InvalidDimensionError",
     "InvalidDegreeError",
     "KnotCountMismatchError",
@@ -59,6 +60,7 @@ class Status(enum.IntEnum):
     COUNT_MISMATCH = 105
     NON_FINITE = 106
     PARAMETER_OUT_OF_DOMAIN = 107
+    RESULT_NOT_FINITE = 108
     INVALID_DIMENSION = 200
     INVALID_DEGREE = 201
     KNOT_COUNT_MISMATCH = 202
@@ -162,6 +164,13 @@ class ParameterOutOfDomainError(KnotworkError, ValueError):
     status_code = Status.PARAMETER_OUT_OF_DOMAIN
 
 
+class ResultNotFiniteError(KnotworkError, ArithmeticError):
+    """``KW_STATUS_RESULT_NOT_FINITE``: a point or derivative overflows double precision (input at
+    the limits of the range); nothing was returned."""
+
+    status_code = Status.RESULT_NOT_FINITE
+
+
 class InvalidDimensionError(KnotworkError, ValueError):
     """``KW_STATUS_INVALID_DIMENSION``: control-point dimension outside 1..=4."""
 
@@ -228,6 +237,7 @@ _BY_STATUS: dict[int, type[KnotworkError]] = {
         CountMismatchError,
         NonFiniteError,
         ParameterOutOfDomainError,
+        ResultNotFiniteError,
         InvalidDimensionError,
         InvalidDegreeError,
         KnotCountMismatchError,

@@ -393,3 +393,15 @@ def test_non_finite_reaches_c_through_int_and_list_inputs(raw):
         knotwork.NurbsCurve(1, [float("-inf"), 0, 1, 1], LINE_PTS)
     with pytest.raises(knotwork.NonFiniteError, match="control point coordinate at index 1"):
         knotwork.NurbsCurve(1, LINE_KNOTS, [[0, float("inf")], [1, 1]])
+
+
+def test_result_not_finite():
+    # A line from 0 to 1e300 over [0, 1e-100]: the point is fine, the slope 1e400 is not.
+    curve = knotwork.NurbsCurve(1, [0, 0, 1e-100, 1e-100], [0.0, 1e300])
+    assert np.isfinite(curve.evaluate(5e-101)).all()
+    with pytest.raises(knotwork.ResultNotFiniteError) as info:
+        curve.derivatives(5e-101, 1)
+    assert isinstance(info.value, knotwork.KnotworkError)
+    assert isinstance(info.value, ArithmeticError)
+    assert info.value.status == knotwork.Status.RESULT_NOT_FINITE
+    assert "overflows double precision" in str(info.value)
