@@ -21,6 +21,7 @@ pub mod error;
 #[allow(unsafe_code)]
 pub mod ffi;
 pub mod limits;
+pub mod math;
 
 pub use basis::KnotVector;
 pub use curve::NurbsCurve;

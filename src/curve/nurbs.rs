@@ -20,6 +20,7 @@ use crate::basis::bspline::ders_basis_funs;
 use crate::basis::KnotVector;
 use crate::error::{Error, InputKind, Result};
 use crate::limits::{checked_len, MAX_CONTROL_POINTS, MAX_DERIVATIVE_ORDER, MAX_DIMENSION};
+use crate::math::{DVec2, DVec3};
 
 /// Number of parameters above which [`NurbsCurve::evaluate_many_into`] splits the work across
 /// threads (below it the scheduling overhead outweighs the gain).
@@ -468,6 +469,41 @@ impl NurbsCurve {
         Ok(())
     }
 
+    /// A 3D curve from glam points (`weights`: `None` for a polynomial B-spline).
+    pub fn try_from_points3(
+        degree: usize,
+        knots: &[f64],
+        points: &[DVec3],
+        weights: Option<&[f64]>,
+    ) -> Result<Self> {
+        let flat: Vec<f64> = points.iter().flat_map(|p| p.to_array()).collect();
+        Self::try_new(3, degree, knots, &flat, weights)
+    }
+
+    /// A 2D curve from glam points (`weights`: `None` for a polynomial B-spline).
+    pub fn try_from_points2(
+        degree: usize,
+        knots: &[f64],
+        points: &[DVec2],
+        weights: Option<&[f64]>,
+    ) -> Result<Self> {
+        let flat: Vec<f64> = points.iter().flat_map(|p| p.to_array()).collect();
+        Self::try_new(2, degree, knots, &flat, weights)
+    }
+
+    /// The point at `t` of a 3D curve as a `DVec3`; 1D and 2D curves are padded with zeros,
+    /// a 4D curve is an [`Error::InvalidDimension`].
+    pub fn point3(&self, t: f64) -> Result<DVec3> {
+        if self.dim > 3 {
+            return Err(Error::InvalidDimension {
+                dimension: self.dim,
+            });
+        }
+        let mut p = [0.0; 3];
+        self.evaluate_into(t, &mut p[..self.dim])?;
+        Ok(DVec3::from_array(p))
+    }
+
     /// Derivatives `C, C', …, C^(order)` at `t`, derivative-major.
     pub fn derivatives(&self, t: f64, order: usize) -> Result<Vec<f64>> {
         let mut out = vec![0.0; (order.min(MAX_DERIVATIVE_ORDER) + 1) * self.dim];
@@ -684,6 +720,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The glam conveniences agree with the flat-array API.
+    #[test]
+    fn glam_points() {
+        let pts = [
+            DVec3::new(0., 0., 0.),
+            DVec3::new(1., 2., 0.),
+            DVec3::new(3., 1., 1.),
+        ];
+        let c = NurbsCurve::try_from_points3(2, &[0., 0., 0., 1., 1., 1.], &pts, None).unwrap();
+        let p = c.point3(0.5).unwrap();
+        assert_eq!(p.to_array().to_vec(), c.evaluate(0.5).unwrap());
+        assert_eq!(c.point3(1.0).unwrap(), pts[2]);
+        let q = [DVec2::new(0., 0.), DVec2::new(1., 1.)];
+        let c2 = NurbsCurve::try_from_points2(1, &[0., 0., 1., 1.], &q, None).unwrap();
+        assert_eq!(c2.point3(0.5).unwrap(), DVec3::new(0.5, 0.5, 0.0));
     }
 
     /// The bucketed batch path and the single-point path agree bit for bit in any order.

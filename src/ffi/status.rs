@@ -1,7 +1,7 @@
 //! Status codes, the thread-local error message and the panic boundary.
 
+use libc::c_char;
 use std::cell::RefCell;
-use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::error::Error;

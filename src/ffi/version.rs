@@ -1,6 +1,6 @@
 //! Version queries.
 
-use std::ffi::c_char;
+use libc::c_char;
 
 use super::status::guard_value;
 
