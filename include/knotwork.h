@@ -31,7 +31,8 @@
 #define KW_ABI_VERSION 1
 
 // Result of every fallible knotwork function. Codes are numbered in blocks and never reused:
-// 0 success; 1xx arguments, buffers and sizes; 2xx curve definitions; 9xx internal errors.
+// 0 success; 1xx arguments, buffers and sizes; 2xx curve definitions; 3xx curve operations;
+// 9xx internal errors.
 typedef enum kw_status {
   // Success.
   KW_STATUS_OK = 0,
@@ -56,6 +57,8 @@ typedef enum kw_status {
   // input at the limits of the range (huge weight ratios, knot spacings near 1e-300) does
   // this.
   KW_STATUS_RESULT_NOT_FINITE = 108,
+  // An index outside the valid range (the message gives index and length).
+  KW_STATUS_INDEX_OUT_OF_RANGE = 109,
   // Dimension outside 1..=4.
   KW_STATUS_INVALID_DIMENSION = 200,
   // Degree 0 or above 25.
@@ -72,6 +75,12 @@ typedef enum kw_status {
   KW_STATUS_INVALID_WEIGHT = 206,
   // The parametric domain has zero length.
   KW_STATUS_EMPTY_DOMAIN = 207,
+  // A tolerance is zero, negative, infinite or NaN.
+  KW_STATUS_INVALID_TOLERANCE = 300,
+  // The value is not an interior knot of the curve.
+  KW_STATUS_KNOT_NOT_FOUND = 301,
+  // A knot is to be removed more times than its multiplicity.
+  KW_STATUS_MULTIPLICITY_EXCEEDED = 302,
   // A panic was caught at the ABI boundary. Always a knotwork bug; please report it.
   KW_STATUS_PANIC = 900,
 } kw_status;
@@ -79,6 +88,20 @@ typedef enum kw_status {
 // Opaque handle to an immutable B-spline or NURBS curve. Safe to read from many threads at
 // once. Create with `kw_nurbs_curve_new`, release with `kw_nurbs_curve_free`.
 typedef struct kw_nurbs_curve kw_nurbs_curve;
+
+// Opaque list of curves (e.g. Bezier segments). Read with `kw_nurbs_curve_list_len` and
+// `kw_nurbs_curve_list_get`, release with `kw_nurbs_curve_list_free`.
+typedef struct kw_nurbs_curve_list kw_nurbs_curve_list;
+
+// A 3D vector passed by value.
+typedef struct kw_vec3 {
+  // x coordinate.
+  double x;
+  // y coordinate.
+  double y;
+  // z coordinate.
+  double z;
+} kw_vec3;
 
 #ifdef __cplusplus
 extern "C" {
@@ -216,6 +239,152 @@ enum kw_status kw_nurbs_curve_weights(const struct kw_nurbs_curve *curve,
                                       double *out,
                                       size_t out_len,
                                       size_t *needed);
+
+// Inserts the knot `u` `times` times (Boehm). The result describes the same curve.
+// Errors: `u` outside the domain or NaN, a resulting multiplicity above the degree
+// (degree + 1 at the first and last knot value).
+//
+// # Safety
+// `curve` must be a live handle; `out` a writable pointer.
+enum kw_status kw_nurbs_curve_insert_knot(const struct kw_nurbs_curve *curve,
+                                          double u,
+                                          size_t times,
+                                          struct kw_nurbs_curve **out);
+
+// Inserts all `knot_count` values of the non-decreasing array `knots` at once (knot
+// refinement, The NURBS Book A5.4). The result describes the same curve.
+//
+// # Safety
+// `curve` live; `knots` holds `knot_count` doubles; `out` writable.
+enum kw_status kw_nurbs_curve_refine(const struct kw_nurbs_curve *curve,
+                                     const double *knots,
+                                     size_t knot_count,
+                                     struct kw_nurbs_curve **out);
+
+// Removes the interior knot `u` up to `times` times while the curve moves by at most `tol`.
+// `*out` receives the new curve, `*removed` how many removals succeeded (possibly 0, then
+// `*out` is a copy) and `*error` the largest deviation measured (32 samples per span).
+// Errors: `tol` not positive and finite, `u` not an interior knot, `times` above its
+// multiplicity.
+//
+// # Safety
+// `curve` live; `out`, `removed`, `error` writable.
+enum kw_status kw_nurbs_curve_remove_knot(const struct kw_nurbs_curve *curve,
+                                          double u,
+                                          size_t times,
+                                          double tol,
+                                          struct kw_nurbs_curve **out,
+                                          size_t *removed,
+                                          double *error);
+
+// Raises the degree by `times` (The NURBS Book A5.9). Unclamped curves are clamped first;
+// the curve over its domain is unchanged. Errors: a resulting degree above 25.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_elevate_degree(const struct kw_nurbs_curve *curve,
+                                             size_t times,
+                                             struct kw_nurbs_curve **out);
+
+// Splits at `t` (strictly inside the domain) into the pieces over `[a, t]` (`*left`) and
+// `[t, b]` (`*right`). Both outputs are written, or neither.
+//
+// # Safety
+// `curve` live; `left`, `right` writable.
+enum kw_status kw_nurbs_curve_split(const struct kw_nurbs_curve *curve,
+                                    double t,
+                                    struct kw_nurbs_curve **left,
+                                    struct kw_nurbs_curve **right);
+
+// The piece over `[t0, t1]` (inside the domain, `t0 < t1`) with the same parameterization.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_segment(const struct kw_nurbs_curve *curve,
+                                      double t0,
+                                      double t1,
+                                      struct kw_nurbs_curve **out);
+
+// The same curve with a clamped knot vector over the same domain.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_clamp(const struct kw_nurbs_curve *curve,
+                                    struct kw_nurbs_curve **out);
+
+// The curve traversed backwards over the same domain: `C'(t) = C(a + b - t)`.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_reverse(const struct kw_nurbs_curve *curve,
+                                      struct kw_nurbs_curve **out);
+
+// The same curve with its domain mapped affinely onto `[start, end]` (finite, `start < end`).
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_reparameterize(const struct kw_nurbs_curve *curve,
+                                             double start,
+                                             double end,
+                                             struct kw_nurbs_curve **out);
+
+// The Bezier segments of the curve, one per non-empty knot interval of the domain, in order.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_to_bezier(const struct kw_nurbs_curve *curve,
+                                        struct kw_nurbs_curve_list **out);
+
+// The number of curves in the list.
+//
+// # Safety
+// `list` live; `out` writable.
+enum kw_status kw_nurbs_curve_list_len(const struct kw_nurbs_curve_list *list, size_t *out);
+
+// A new handle to curve `index` of the list (free it with `kw_nurbs_curve_free`; it stays
+// valid after the list is freed). Errors: `index` out of range.
+//
+// # Safety
+// `list` live; `out` writable.
+enum kw_status kw_nurbs_curve_list_get(const struct kw_nurbs_curve_list *list,
+                                       size_t index,
+                                       struct kw_nurbs_curve **out);
+
+// Releases a list. `NULL` is a no-op.
+//
+// # Safety
+// `list` must be NULL or a live list handle, not used again afterwards.
+void kw_nurbs_curve_list_free(struct kw_nurbs_curve_list *list);
+
+// The full circle of `radius` around `center` in the plane with normal `normal` (3D,
+// 9 control points, domain [0, 1], exact). It starts at `center + radius x̂`, `x̂` the unit
+// vector along `normal × e` for the coordinate axis `e` least aligned with the normal, and
+// runs counter-clockwise seen from the normal's tip. Errors (`KW_STATUS_INVALID_ARGUMENT`):
+// radius not positive and finite, zero or non-finite normal, non-finite centre.
+//
+// # Safety
+// `out` must be writable.
+enum kw_status kw_nurbs_curve_circle(struct kw_vec3 center,
+                                     struct kw_vec3 normal,
+                                     double radius,
+                                     struct kw_nurbs_curve **out);
+
+// The elliptical arc `center + rx cos θ x̂ + ry sin θ ŷ`, θ from `start` to `end` radians
+// (`0 < end - start <= 2π`), as an exact 3D rational quadratic on [0, 1]. `x_axis` and
+// `y_axis` are normalized but not orthogonalized: they must be perpendicular (|cos| ≤ 1e-12).
+// A circular arc is `rx == ry`. Errors (`KW_STATUS_INVALID_ARGUMENT`): radii not positive and
+// finite, bad sweep, zero or non-perpendicular axes, non-finite input.
+//
+// # Safety
+// `out` must be writable.
+enum kw_status kw_nurbs_curve_ellipse_arc(struct kw_vec3 center,
+                                          struct kw_vec3 x_axis,
+                                          struct kw_vec3 y_axis,
+                                          double rx,
+                                          double ry,
+                                          double start,
+                                          double end,
+                                          struct kw_nurbs_curve **out);
 
 // The static name of a status code (e.g. `"KW_STATUS_NULL_POINTER"`), or
 // `"KW_STATUS_UNKNOWN"` for a value that is not a status. Never NULL; do not free.

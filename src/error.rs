@@ -139,6 +139,32 @@ pub enum Error {
         /// Index of the first non-finite value in the output.
         index: usize,
     },
+    /// An index is outside `0..len`.
+    IndexOutOfRange {
+        /// The index given.
+        index: usize,
+        /// The number of elements.
+        len: usize,
+    },
+    /// A tolerance is zero, negative, infinite or NaN.
+    InvalidTolerance {
+        /// The tolerance given.
+        value: f64,
+    },
+    /// The value is not an interior knot of the curve (knot removal).
+    KnotNotFound {
+        /// The value given.
+        value: f64,
+    },
+    /// A knot is to be removed more times than it occurs.
+    MultiplicityExceeded {
+        /// The knot.
+        value: f64,
+        /// Its multiplicity.
+        multiplicity: usize,
+        /// The number of removals requested.
+        requested: usize,
+    },
     /// An evaluation parameter lies outside the domain or is NaN. Parameters are never clamped.
     ParameterOutOfDomain {
         /// The parameter.
@@ -220,6 +246,23 @@ impl fmt::Display for Error {
             Error::ResultNotFinite { what, index } => write!(
                 f,
                 "{what} at output index {index} overflows double precision (input at the limits of the range)"
+            ),
+            Error::IndexOutOfRange { index, len } => {
+                write!(f, "index {index} out of range (length {len})")
+            }
+            Error::InvalidTolerance { value } => {
+                write!(f, "tolerance {value:?} is not positive and finite")
+            }
+            Error::KnotNotFound { value } => {
+                write!(f, "{value:?} is not an interior knot of the curve")
+            }
+            Error::MultiplicityExceeded {
+                value,
+                multiplicity,
+                requested,
+            } => write!(
+                f,
+                "knot {value:?} has multiplicity {multiplicity}, cannot remove it {requested} times"
             ),
             Error::ParameterOutOfDomain { t, start, end } => {
                 if t.is_nan() {

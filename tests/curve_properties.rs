@@ -5,69 +5,8 @@
 
 use knotwork::NurbsCurve;
 
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        ((self.f() * n as f64) as usize).min(n - 1)
-    }
-}
-
-/// Random knots for `n` control points of degree `p`: non-uniform, interior multiplicities up
-/// to `p`, clamped or not.
-fn random_knots(rng: &mut Rng, n: usize, p: usize, clamped: bool) -> Vec<f64> {
-    let m = n + p + 1;
-    let mut k = Vec::with_capacity(m);
-    let mut x = 0.0;
-    if clamped {
-        k.extend(std::iter::repeat_n(0.0, p + 1));
-    }
-    while k.len() < m {
-        x += 0.05 + rng.f();
-        let mult = 1 + rng.below(p);
-        for _ in 0..mult {
-            if k.len() < m - if clamped { p + 1 } else { 0 } {
-                k.push(x);
-            }
-        }
-        if clamped && k.len() == m - (p + 1) {
-            x += 0.05 + rng.f();
-            k.extend(std::iter::repeat_n(x, p + 1));
-        }
-    }
-    k
-}
-
-fn random_curve(rng: &mut Rng, dim: usize, p: usize, rational: bool) -> Option<NurbsCurve> {
-    let n = p + 1 + rng.below(12);
-    let clamped = rng.f() < 0.5;
-    let knots = random_knots(rng, n, p, clamped);
-    let pts: Vec<f64> = (0..n * dim).map(|_| rng.f() * 4.0 - 2.0).collect();
-    // Log-uniform weights in 1e-3..1e3: large ratios expose precision loss near span ends.
-    let w: Vec<f64> = (0..n).map(|_| 10f64.powf(rng.f() * 6.0 - 3.0)).collect();
-    // Unclamped random vectors can produce an empty domain; those are skipped.
-    NurbsCurve::try_new(dim, p, &knots, &pts, rational.then_some(&w[..])).ok()
-}
-
-fn params(c: &NurbsCurve, rng: &mut Rng) -> Vec<f64> {
-    let (a, b) = c.domain();
-    let mut ts: Vec<f64> = (0..40).map(|_| a + (b - a) * rng.f()).collect();
-    ts.extend(
-        c.knots()
-            .as_slice()
-            .iter()
-            .copied()
-            .filter(|&u| u >= a && u <= b),
-    );
-    ts.extend([a, b]);
-    ts
-}
+mod common;
+use common::*;
 
 /// Reference point by the plain sum of basis functions times homogeneous points (A4.1),
 /// computed through `derivatives(t, 0)`, which shares no code with the evaluators.

@@ -63,3 +63,33 @@ pub fn de_boor(
     let args = [t; MAX_DEGREE];
     blossom(knots, points, stride, span, &args[..p], out);
 }
+
+/// The `p + 1` Bezier control points of the piece on `span` over `[u_span, u_{span+1}]`:
+/// `b_k = blossom(u_span^(p-k), u_{span+1}^k)` (homogeneous, stride `stride`, into `out`).
+pub fn bezier_points(
+    knots: &[f64],
+    points: &[f64],
+    stride: usize,
+    span: usize,
+    p: usize,
+    out: &mut [f64],
+) {
+    let mut args = [0.0; MAX_DEGREE];
+    for k in 0..=p {
+        for (m, a) in args[..p].iter_mut().enumerate() {
+            *a = if m < p - k {
+                knots[span]
+            } else {
+                knots[span + 1]
+            };
+        }
+        blossom(
+            knots,
+            points,
+            stride,
+            span,
+            &args[..p],
+            &mut out[k * stride..(k + 1) * stride],
+        );
+    }
+}

@@ -1,7 +1,9 @@
 //! Curves. For now: B-spline and NURBS curves ([`NurbsCurve`]).
 
 pub mod blossom;
+pub mod conic;
 pub mod nurbs;
+pub mod ops;
 pub mod segments;
 
 pub use nurbs::NurbsCurve;

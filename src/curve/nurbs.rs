@@ -169,17 +169,37 @@ impl NurbsCurve {
                 value: hpoints[index],
             });
         }
-        let segments = if degree <= SEGMENT_MAX_DEGREE {
+        Self::from_parts(dimension, knots, hpoints, weights.is_some())
+    }
+
+    /// Assembles a curve from a validated knot vector and homogeneous points (stride
+    /// `dim + 1`, weights positive and finite): the common end of the constructors and of every
+    /// operation that derives one curve from another.
+    pub(crate) fn from_parts(
+        dim: usize,
+        knots: KnotVector,
+        hpoints: Vec<f64>,
+        rational: bool,
+    ) -> Result<Self> {
+        let stride = dim + 1;
+        debug_assert_eq!(hpoints.len(), knots.control_point_count() * stride);
+        if let Some(index) = hpoints.iter().position(|x| !x.is_finite()) {
+            return Err(Error::ResultNotFinite {
+                what: "homogeneous control point",
+                index,
+            });
+        }
+        let segments = if knots.degree() <= SEGMENT_MAX_DEGREE {
             Some(BezierSegments::build(&knots, &hpoints, stride)?).filter(BezierSegments::is_finite)
         } else {
             None
         };
         let finite_points = points_provably_finite(&hpoints, stride);
         Ok(NurbsCurve {
-            dim: dimension,
+            dim,
             knots,
             hpoints,
-            rational: weights.is_some(),
+            rational,
             segments,
             finite_points,
         })

@@ -8,7 +8,7 @@
 //! order of the queries. Built for degrees up to [`SEGMENT_MAX_DEGREE`] (memory is `p + 1`
 //! times the control points); higher degrees evaluate with de Boor directly.
 
-use super::blossom::blossom;
+use super::blossom::bezier_points;
 use crate::basis::KnotVector;
 use crate::error::Result;
 use crate::limits::{checked_len, try_zeroed};
@@ -38,23 +38,18 @@ impl BezierSegments {
         let block = 3 + (p + 1) * stride;
         let segments = knots.breakpoints().len() - 1;
         let mut blocks = try_zeroed(checked_len(segments, block, "Bezier segments")?)?;
-        let mut args = [0.0; SEGMENT_MAX_DEGREE];
         for seg in 0..segments {
             let i = knots.interval_span(seg);
             let b = &mut blocks[seg * block..(seg + 1) * block];
             b[0] = u[i];
             b[1] = u[i + 1];
             b[2] = 1.0 / (u[i + 1] - u[i]);
+            bezier_points(u, points, stride, i, p, &mut b[3..]);
+            // Stored pre-multiplied by binomial(p, k), so evaluation needs only the
+            // monomials s^k (1 - s)^(p - k).
             for k in 0..=p {
-                for (m, a) in args[..p].iter_mut().enumerate() {
-                    *a = if m < p - k { u[i] } else { u[i + 1] };
-                }
-                let dst = &mut b[3 + k * stride..3 + (k + 1) * stride];
-                blossom(u, points, stride, i, &args[..p], dst);
-                // Stored pre-multiplied by binomial(p, k), so evaluation needs only the
-                // monomials s^k (1 - s)^(p - k).
                 let binom = binomial(p, k);
-                for x in dst.iter_mut() {
+                for x in b[3 + k * stride..3 + (k + 1) * stride].iter_mut() {
                     *x *= binom;
                 }
             }

@@ -20,13 +20,13 @@ type Handle = Arc<NurbsCurve>;
 
 /// # Safety
 /// `ptr` must be NULL or a live handle from this module.
-unsafe fn curve_ref<'a>(ptr: *const kw_nurbs_curve) -> Result<&'a NurbsCurve> {
+pub(crate) unsafe fn curve_ref<'a>(ptr: *const kw_nurbs_curve) -> Result<&'a NurbsCurve> {
     non_null(ptr, "curve")?;
     // SAFETY: non-NULL handles are `Box<Handle>` pointers made by `into_handle`.
     Ok(unsafe { &*(ptr as *const Handle) })
 }
 
-fn into_handle(curve: Handle) -> *mut kw_nurbs_curve {
+pub(crate) fn into_handle(curve: Handle) -> *mut kw_nurbs_curve {
     Box::into_raw(Box::new(curve)) as *mut kw_nurbs_curve
 }
 

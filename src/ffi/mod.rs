@@ -7,10 +7,12 @@
 #![allow(non_camel_case_types)]
 
 pub mod curve;
+pub mod curve_ops;
 pub mod status;
 mod util;
 pub mod version;
 
 pub use curve::*;
+pub use curve_ops::*;
 pub use status::*;
 pub use version::*;

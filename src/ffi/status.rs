@@ -7,7 +7,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::error::Error;
 
 /// Result of every fallible knotwork function. Codes are numbered in blocks and never reused:
-/// 0 success; 1xx arguments, buffers and sizes; 2xx curve definitions; 9xx internal errors.
+/// 0 success; 1xx arguments, buffers and sizes; 2xx curve definitions; 3xx curve operations;
+/// 9xx internal errors.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum kw_status {
@@ -34,6 +35,8 @@ pub enum kw_status {
     /// input at the limits of the range (huge weight ratios, knot spacings near 1e-300) does
     /// this.
     KW_STATUS_RESULT_NOT_FINITE = 108,
+    /// An index outside the valid range (the message gives index and length).
+    KW_STATUS_INDEX_OUT_OF_RANGE = 109,
     /// Dimension outside 1..=4.
     KW_STATUS_INVALID_DIMENSION = 200,
     /// Degree 0 or above 25.
@@ -50,13 +53,19 @@ pub enum kw_status {
     KW_STATUS_INVALID_WEIGHT = 206,
     /// The parametric domain has zero length.
     KW_STATUS_EMPTY_DOMAIN = 207,
+    /// A tolerance is zero, negative, infinite or NaN.
+    KW_STATUS_INVALID_TOLERANCE = 300,
+    /// The value is not an interior knot of the curve.
+    KW_STATUS_KNOT_NOT_FOUND = 301,
+    /// A knot is to be removed more times than its multiplicity.
+    KW_STATUS_MULTIPLICITY_EXCEEDED = 302,
     /// A panic was caught at the ABI boundary. Always a knotwork bug; please report it.
     KW_STATUS_PANIC = 900,
 }
 
 impl kw_status {
     /// Every status, for iteration in tests and in `kw_status_str`.
-    pub const ALL: [kw_status; 19] = [
+    pub const ALL: [kw_status; 23] = [
         kw_status::KW_STATUS_OK,
         kw_status::KW_STATUS_NULL_POINTER,
         kw_status::KW_STATUS_BUFFER_TOO_SMALL,
@@ -67,6 +76,7 @@ impl kw_status {
         kw_status::KW_STATUS_NON_FINITE,
         kw_status::KW_STATUS_PARAMETER_OUT_OF_DOMAIN,
         kw_status::KW_STATUS_RESULT_NOT_FINITE,
+        kw_status::KW_STATUS_INDEX_OUT_OF_RANGE,
         kw_status::KW_STATUS_INVALID_DIMENSION,
         kw_status::KW_STATUS_INVALID_DEGREE,
         kw_status::KW_STATUS_KNOT_COUNT_MISMATCH,
@@ -75,6 +85,9 @@ impl kw_status {
         kw_status::KW_STATUS_KNOT_MULTIPLICITY,
         kw_status::KW_STATUS_INVALID_WEIGHT,
         kw_status::KW_STATUS_EMPTY_DOMAIN,
+        kw_status::KW_STATUS_INVALID_TOLERANCE,
+        kw_status::KW_STATUS_KNOT_NOT_FOUND,
+        kw_status::KW_STATUS_MULTIPLICITY_EXCEEDED,
         kw_status::KW_STATUS_PANIC,
     ];
 
@@ -92,6 +105,7 @@ impl kw_status {
             KW_STATUS_NON_FINITE => "KW_STATUS_NON_FINITE\0",
             KW_STATUS_PARAMETER_OUT_OF_DOMAIN => "KW_STATUS_PARAMETER_OUT_OF_DOMAIN\0",
             KW_STATUS_RESULT_NOT_FINITE => "KW_STATUS_RESULT_NOT_FINITE\0",
+            KW_STATUS_INDEX_OUT_OF_RANGE => "KW_STATUS_INDEX_OUT_OF_RANGE\0",
             KW_STATUS_INVALID_DIMENSION => "KW_STATUS_INVALID_DIMENSION\0",
             KW_STATUS_INVALID_DEGREE => "KW_STATUS_INVALID_DEGREE\0",
             KW_STATUS_KNOT_COUNT_MISMATCH => "KW_STATUS_KNOT_COUNT_MISMATCH\0",
@@ -100,6 +114,9 @@ impl kw_status {
             KW_STATUS_KNOT_MULTIPLICITY => "KW_STATUS_KNOT_MULTIPLICITY\0",
             KW_STATUS_INVALID_WEIGHT => "KW_STATUS_INVALID_WEIGHT\0",
             KW_STATUS_EMPTY_DOMAIN => "KW_STATUS_EMPTY_DOMAIN\0",
+            KW_STATUS_INVALID_TOLERANCE => "KW_STATUS_INVALID_TOLERANCE\0",
+            KW_STATUS_KNOT_NOT_FOUND => "KW_STATUS_KNOT_NOT_FOUND\0",
+            KW_STATUS_MULTIPLICITY_EXCEEDED => "KW_STATUS_MULTIPLICITY_EXCEEDED\0",
             KW_STATUS_PANIC => "KW_STATUS_PANIC\0",
         }
     }
@@ -126,6 +143,10 @@ impl From<&Error> for kw_status {
             Error::KnotMultiplicity { .. } => KW_STATUS_KNOT_MULTIPLICITY,
             Error::InvalidWeight { .. } => KW_STATUS_INVALID_WEIGHT,
             Error::EmptyDomain { .. } => KW_STATUS_EMPTY_DOMAIN,
+            Error::IndexOutOfRange { .. } => KW_STATUS_INDEX_OUT_OF_RANGE,
+            Error::InvalidTolerance { .. } => KW_STATUS_INVALID_TOLERANCE,
+            Error::KnotNotFound { .. } => KW_STATUS_KNOT_NOT_FOUND,
+            Error::MultiplicityExceeded { .. } => KW_STATUS_MULTIPLICITY_EXCEEDED,
         }
     }
 }

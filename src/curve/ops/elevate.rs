@@ -1,0 +1,198 @@
+//! Degree elevation (Piegl & Tiller 1994; The NURBS Book A5.9).
+
+use crate::basis::KnotVector;
+use crate::curve::NurbsCurve;
+use crate::error::{Error, Result};
+use crate::limits::MAX_DEGREE;
+
+fn binomial(n: usize, k: usize) -> f64 {
+    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+}
+
+/// `out = Σ_j c_j · pts[j]` over homogeneous points of stride `s`.
+fn axpy_into(out: &mut [f64], c: f64, x: &[f64]) {
+    for (o, v) in out.iter_mut().zip(x) {
+        *o += c * v;
+    }
+}
+
+/// `a ← α a + (1 - α) b` for homogeneous points.
+fn blend(a: &mut [f64], alpha: f64, b: &[f64]) {
+    for (x, y) in a.iter_mut().zip(b) {
+        *x = alpha * *x + (1.0 - alpha) * y;
+    }
+}
+
+impl NurbsCurve {
+    /// The same curve with its degree raised by `times` (The NURBS Book A5.9: each Bezier
+    /// segment is extracted by knot insertion, elevated with the coefficients
+    /// `binom(p, j) binom(t, i-j) / binom(p+t, i)`, and the knots are removed again so that
+    /// every interior knot keeps its continuity; its multiplicity grows by `times`). An
+    /// unclamped curve is clamped first (the result is clamped; the curve over its domain is
+    /// unchanged).
+    ///
+    /// Errors: a resulting degree above 25 ([`Error::InvalidDegree`]).
+    // Index-heavy by nature: kept close to the published algorithm so it can be checked
+    // against it line by line.
+    #[allow(clippy::needless_range_loop)]
+    pub fn elevate_degree(&self, times: usize) -> Result<NurbsCurve> {
+        if times == 0 {
+            return Ok(self.clone());
+        }
+        let p = self.degree();
+        if p + times > MAX_DEGREE {
+            return Err(Error::InvalidDegree {
+                degree: p.saturating_add(times),
+            });
+        }
+        let clamped;
+        let c = if self.knots().is_clamped() {
+            self
+        } else {
+            clamped = self.clamp()?;
+            &clamped
+        };
+        let s = c.dimension() + 1;
+        let u = c.knots().as_slice();
+        let pw = c.homogeneous_points();
+        let t = times;
+        let m = u.len() - 1;
+        let ph = p + t;
+        let ph2 = ph / 2;
+        // Bezier degree-elevation coefficients.
+        let mut bezalfs = vec![vec![0.0; p + 1]; ph + 1];
+        bezalfs[0][0] = 1.0;
+        bezalfs[ph][p] = 1.0;
+        for i in 1..=ph2 {
+            let inv = 1.0 / binomial(ph, i);
+            for j in i.saturating_sub(t)..=p.min(i) {
+                bezalfs[i][j] = inv * binomial(p, j) * binomial(t, i - j);
+            }
+        }
+        for i in ph2 + 1..ph {
+            for j in i.saturating_sub(t)..=p.min(i) {
+                bezalfs[i][j] = bezalfs[ph - i][p - j];
+            }
+        }
+        let segments = c.knots().breakpoints().len() - 1;
+        let nh = c.control_point_count() + t * segments;
+        let mut qw = vec![0.0; nh * s];
+        let mut uh = vec![0.0; nh + ph + 1];
+        let mut bpts = vec![0.0; (p + 1) * s];
+        let mut ebpts = vec![0.0; (ph + 1) * s];
+        let mut next_bpts = vec![0.0; p.saturating_sub(1).max(1) * s];
+        let mut alfs = vec![0.0; p.max(1)];
+        let mut kind = ph + 1;
+        let mut r: isize = -1;
+        let mut a = p;
+        let mut b = p + 1;
+        let mut cind = 1;
+        let mut ua = u[0];
+        qw[..s].copy_from_slice(&pw[..s]);
+        for x in uh[..=ph].iter_mut() {
+            *x = ua;
+        }
+        bpts.copy_from_slice(&pw[..(p + 1) * s]);
+        while b < m {
+            let i0 = b;
+            while b < m && u[b] == u[b + 1] {
+                b += 1;
+            }
+            let mul = b - i0 + 1;
+            let ub = u[b];
+            let oldr = r;
+            r = p as isize - mul as isize;
+            let lbz = if oldr > 0 { (oldr as usize + 2) / 2 } else { 1 };
+            let rbz = if r > 0 {
+                ph - (r as usize).div_ceil(2)
+            } else {
+                ph
+            };
+            if r > 0 {
+                // Insert u_b r times to isolate the Bezier segment.
+                let numer = ub - ua;
+                for k in (mul + 1..=p).rev() {
+                    alfs[k - mul - 1] = numer / (u[a + k] - ua);
+                }
+                for j in 1..=r as usize {
+                    let save = r as usize - j;
+                    let sidx = mul + j;
+                    for k in (sidx..=p).rev() {
+                        let (lo, hi) = bpts.split_at_mut(k * s);
+                        blend(&mut hi[..s], alfs[k - sidx], &lo[(k - 1) * s..]);
+                    }
+                    next_bpts[save * s..(save + 1) * s].copy_from_slice(&bpts[p * s..(p + 1) * s]);
+                }
+            }
+            // Degree-elevate the Bezier segment (points lbz..=ph are used below).
+            for i in lbz..=ph {
+                let e = &mut ebpts[i * s..(i + 1) * s];
+                e.fill(0.0);
+                for j in i.saturating_sub(t)..=p.min(i) {
+                    axpy_into(e, bezalfs[i][j], &bpts[j * s..(j + 1) * s]);
+                }
+            }
+            if oldr > 1 {
+                // Remove the knot u_a oldr - 1 times.
+                let oldr = oldr as usize;
+                let den = ub - ua;
+                let bet = (ub - uh[kind - 1]) / den;
+                for tr in 1..oldr {
+                    // The removal window widens by one on each side per step.
+                    let (first, last) = (kind - 1 - tr, kind - 1 + tr);
+                    let (mut i, mut j) = (first, last);
+                    let mut kj = j as isize - kind as isize + 1;
+                    while j as isize - i as isize > tr as isize {
+                        if i < cind {
+                            let alf = (ub - uh[i]) / (ua - uh[i]);
+                            let (lo, hi) = qw.split_at_mut(i * s);
+                            blend(&mut hi[..s], alf, &lo[(i - 1) * s..]);
+                        }
+                        if j >= lbz {
+                            let kj_u = kj as usize;
+                            let gam = if j - tr <= kind - ph + oldr {
+                                (ub - uh[j - tr]) / den
+                            } else {
+                                bet
+                            };
+                            let (lo, hi) = ebpts.split_at_mut((kj_u + 1) * s);
+                            blend(&mut lo[kj_u * s..], gam, &hi[..s]);
+                        }
+                        i += 1;
+                        j -= 1;
+                        kj -= 1;
+                    }
+                }
+            }
+            if a != p {
+                // Load the knot u_a.
+                for _ in 0..ph - oldr.max(0) as usize {
+                    uh[kind] = ua;
+                    kind += 1;
+                }
+            }
+            for j in lbz..=rbz {
+                qw[cind * s..(cind + 1) * s].copy_from_slice(&ebpts[j * s..(j + 1) * s]);
+                cind += 1;
+            }
+            if b < m {
+                let rr = r.max(0) as usize;
+                bpts[..rr * s].copy_from_slice(&next_bpts[..rr * s]);
+                for j in rr..=p {
+                    let src = (b - p + j) * s;
+                    bpts[j * s..(j + 1) * s].copy_from_slice(&pw[src..src + s]);
+                }
+                a = b;
+                b += 1;
+                ua = ub;
+            } else {
+                for i in 0..=ph {
+                    uh[kind + i] = ub;
+                }
+            }
+        }
+        debug_assert_eq!(cind, nh);
+        let kv = KnotVector::try_new(ph, uh)?;
+        NurbsCurve::from_parts(c.dimension(), kv, qw, c.is_rational())
+    }
+}

@@ -1,0 +1,155 @@
+//! Knot insertion (Boehm) and knot refinement.
+
+use super::point;
+use crate::basis::KnotVector;
+use crate::curve::NurbsCurve;
+use crate::error::{Error, Result};
+use crate::limits::{checked_len, MAX_CONTROL_POINTS};
+
+/// One insertion of `u` into `(knots, pts)` of degree `p` (Boehm 1980; The NURBS Book eq. 5.15):
+/// with `u_k <= u <= u_{k+1}`, `Q_i = α_i P_i + (1 - α_i) P_{i-1}` for `k-p < i <= k`,
+/// `α_i = (u - u_i) / (u_{i+p} - u_i)`, the other points shifted. Valid with `u` at either end
+/// of the span (the new points are blossoms of the same polynomial piece), which lets the
+/// domain end of an unclamped curve use its last span.
+fn boehm_insert(
+    p: usize,
+    knots: &[f64],
+    pts: &[f64],
+    s: usize,
+    k: usize,
+    u: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let n = pts.len() / s;
+    let mut q = Vec::with_capacity(pts.len() + s);
+    q.extend_from_slice(&pts[..(k + 1 - p) * s]);
+    for i in k + 1 - p..=k {
+        let a = (u - knots[i]) / (knots[i + p] - knots[i]);
+        let (pi, pm) = (point(pts, s, i), point(pts, s, i - 1));
+        q.extend(pi.iter().zip(pm).map(|(x, y)| a * x + (1.0 - a) * y));
+    }
+    q.extend_from_slice(&pts[k * s..n * s]);
+    let mut kn = Vec::with_capacity(knots.len() + 1);
+    kn.extend_from_slice(&knots[..=k]);
+    kn.push(u);
+    kn.extend_from_slice(&knots[k + 1..]);
+    (kn, q)
+}
+
+impl NurbsCurve {
+    /// Inserts the knot `u` `times` times (Boehm's algorithm, The NURBS Book A5.1 in its
+    /// one-knot-at-a-time form; the span is the right-hand one inside the domain and the last
+    /// non-empty one at its end). The curve is unchanged as a point set and parametrically.
+    ///
+    /// Errors: `u` outside the domain or NaN ([`Error::ParameterOutOfDomain`]); a resulting
+    /// multiplicity above the degree inside the vector, or above degree + 1 at its first or
+    /// last value ([`Error::KnotMultiplicity`]).
+    pub fn insert_knot(&self, u: f64, times: usize) -> Result<NurbsCurve> {
+        self.knots().check_parameter(u)?;
+        let p = self.degree();
+        let have = self.knots().multiplicity(u);
+        let ks = self.knots().as_slice();
+        let at_end = u == ks[0] || u == ks[ks.len() - 1];
+        let max = if at_end { p + 1 } else { p };
+        if have + times > max {
+            let index = ks.iter().position(|&k| k == u).unwrap_or(0);
+            return Err(Error::KnotMultiplicity {
+                index,
+                value: u,
+                multiplicity: have + times,
+                max,
+            });
+        }
+        // One Boehm step at a time: independent of the refinement algorithm below, which the
+        // tests check against it.
+        self.insert_knots_boehm(&vec![u; times])
+    }
+
+    /// Inserts every knot of the non-decreasing list `new_knots` at once (knot refinement,
+    /// The NURBS Book A5.4): `O(n + r p)` for `r` new knots instead of `r` separate
+    /// insertions. The curve is unchanged.
+    ///
+    /// Errors: a knot outside the domain or NaN; the list not non-decreasing
+    /// ([`Error::KnotsDecreasing`], with its index); a resulting multiplicity above the limits
+    /// ([`Error::KnotMultiplicity`]); more control points than the resource limit.
+    pub fn refine(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
+        if new_knots.is_empty() {
+            return Ok(self.clone());
+        }
+        for &x in new_knots {
+            self.knots().check_parameter(x)?;
+        }
+        if let Some(index) = (1..new_knots.len()).find(|&i| new_knots[i] < new_knots[i - 1]) {
+            return Err(Error::KnotsDecreasing {
+                index,
+                previous: new_knots[index - 1],
+                value: new_knots[index],
+            });
+        }
+        let n = self.control_point_count();
+        if n + new_knots.len() > MAX_CONTROL_POINTS {
+            return Err(Error::SizeOverflow {
+                what: "refined control points",
+            });
+        }
+        let s = self.dimension() + 1;
+        let p = self.degree();
+        let (u, pw) = (self.knots().as_slice(), self.homogeneous_points());
+        let x = new_knots;
+        let r = x.len();
+        // The NURBS Book A5.4 with its `n` = count - 1, `r` = number of new knots - 1.
+        let nb = n - 1;
+        let m = nb + p + 1;
+        let a = self.knots().find_span(x[0]);
+        let b = self.knots().find_span(x[r - 1]) + 1;
+        let mut ubar = vec![0.0; u.len() + r];
+        let mut qw = crate::limits::try_zeroed(checked_len(n + r, s, "refined control points")?)?;
+        qw[..(a + 1 - p) * s].copy_from_slice(&pw[..(a + 1 - p) * s]);
+        qw[(b - 1 + r) * s..].copy_from_slice(&pw[(b - 1) * s..]);
+        ubar[..=a].copy_from_slice(&u[..=a]);
+        ubar[b + p + r..].copy_from_slice(&u[b + p..=m]);
+        let mut i = b + p - 1;
+        let mut k = b + p + r - 1;
+        for j in (0..r).rev() {
+            while x[j] <= u[i] && i > a {
+                qw[(k - p - 1) * s..(k - p) * s].copy_from_slice(point(pw, s, i - p - 1));
+                ubar[k] = u[i];
+                k -= 1;
+                i -= 1;
+            }
+            qw.copy_within((k - p) * s..(k - p + 1) * s, (k - p - 1) * s);
+            for l in 1..=p {
+                let ind = k - p + l;
+                let alfa = ubar[k + l] - x[j];
+                if alfa == 0.0 {
+                    qw.copy_within(ind * s..(ind + 1) * s, (ind - 1) * s);
+                } else {
+                    let alfa = alfa / (ubar[k + l] - u[i - p + l]);
+                    for c in 0..s {
+                        qw[(ind - 1) * s + c] =
+                            alfa * qw[(ind - 1) * s + c] + (1.0 - alfa) * qw[ind * s + c];
+                    }
+                }
+            }
+            ubar[k] = x[j];
+            k = k.wrapping_sub(1);
+        }
+        let kv = KnotVector::try_new(p, ubar)?;
+        NurbsCurve::from_parts(self.dimension(), kv, qw, self.is_rational())
+    }
+
+    /// Knot insertion by repeated single Boehm steps.
+    fn insert_knots_boehm(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
+        let s = self.dimension() + 1;
+        let p = self.degree();
+        let mut kv = self.knots().clone();
+        let mut pts = self.homogeneous_points().to_vec();
+        for &u in new_knots {
+            kv.check_parameter(u)?;
+            let k = kv.find_span(u);
+            let (kn, q) = boehm_insert(p, kv.as_slice(), &pts, s, k, u);
+            kv = KnotVector::try_new(p, kn)?;
+            pts = q;
+        }
+        NurbsCurve::from_parts(self.dimension(), kv, pts, self.is_rational())
+    }
+}
