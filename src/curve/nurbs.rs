@@ -17,6 +17,8 @@
 use super::blossom::de_boor;
 use super::segments::{BezierSegments, SEGMENT_MAX_DEGREE};
 use crate::basis::bspline::ders_basis_funs;
+use std::sync::OnceLock;
+
 use crate::basis::KnotVector;
 use crate::error::{Error, InputKind, Result};
 use crate::limits::{checked_len, MAX_CONTROL_POINTS, MAX_DERIVATIVE_ORDER, MAX_DIMENSION};
@@ -27,18 +29,30 @@ use crate::math::{DVec2, DVec3};
 pub const PARALLEL_THRESHOLD: usize = 16 * 1024;
 
 /// A B-spline or NURBS curve. Immutable once built, so it can be shared between threads.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct NurbsCurve {
     dim: usize,
     knots: KnotVector,
     /// Homogeneous control points, stride `dim + 1`: `(w x_1, …, w x_dim, w)`.
     hpoints: Vec<f64>,
     rational: bool,
-    /// Cached Bezier form of every span for degrees up to [`SEGMENT_MAX_DEGREE`].
-    segments: Option<BezierSegments>,
+    /// Cached Bezier form of every span for degrees up to [`SEGMENT_MAX_DEGREE`], built on
+    /// the first evaluation (so chains of operations do not pay for tables they never use).
+    segments: OnceLock<Option<BezierSegments>>,
     /// Whether every point is provably finite (see [`points_provably_finite`]); if not,
     /// evaluation checks its results before writing them.
     finite_points: bool,
+}
+
+/// Curves are equal when their definitions are (dimension, knots, homogeneous points and
+/// whether weights were given); caches do not take part.
+impl PartialEq for NurbsCurve {
+    fn eq(&self, other: &Self) -> bool {
+        self.dim == other.dim
+            && self.rational == other.rational
+            && self.knots == other.knots
+            && self.hpoints == other.hpoints
+    }
 }
 
 /// Fails with [`Error::ResultNotFinite`] at the first non-finite value (`offset` is added to
@@ -189,18 +203,13 @@ impl NurbsCurve {
                 index,
             });
         }
-        let segments = if knots.degree() <= SEGMENT_MAX_DEGREE {
-            Some(BezierSegments::build(&knots, &hpoints, stride)?).filter(BezierSegments::is_finite)
-        } else {
-            None
-        };
         let finite_points = points_provably_finite(&hpoints, stride);
         Ok(NurbsCurve {
             dim,
             knots,
             hpoints,
             rational,
-            segments,
+            segments: OnceLock::new(),
             finite_points,
         })
     }
@@ -213,6 +222,20 @@ impl NurbsCurve {
         points: &[f64],
     ) -> Result<Self> {
         Self::try_new(dimension, degree, knots, points, None)
+    }
+
+    /// The Bezier table, built on first use. `None` above [`SEGMENT_MAX_DEGREE`], or when the
+    /// table would not be finite (homogeneous values within a factor 10 of the double range)
+    /// or could not be allocated: those curves evaluate by de Boor.
+    fn segments(&self) -> Option<&BezierSegments> {
+        self.segments
+            .get_or_init(|| {
+                (self.degree() <= SEGMENT_MAX_DEGREE)
+                    .then(|| BezierSegments::build(&self.knots, &self.hpoints, self.dim + 1).ok())
+                    .flatten()
+                    .filter(BezierSegments::is_finite)
+            })
+            .as_ref()
     }
 
     /// Euclidean dimension of the control points.
@@ -353,7 +376,7 @@ impl NurbsCurve {
     /// Chooses the kernel once per batch: the stride `S = dim + 1` and, for the Bezier-table
     /// path, the degree (as `P1 = p + 1`) become compile-time constants so every loop unrolls.
     fn eval_batch_s<const S: usize>(&self, ts: &[f64], out: &mut [f64]) {
-        let Some(seg) = &self.segments else {
+        let Some(seg) = self.segments() else {
             for (t, o) in ts.iter().zip(out.chunks_exact_mut(S - 1)) {
                 let span = self.knots.find_span(*t);
                 let mut h = [0.0; S];
