@@ -86,6 +86,16 @@ fn insert_and_refine_leave_the_curve_unchanged() {
             max_rel_diff(&c, &r, &ts, |t| t) <= TOL,
             "refine moved the curve"
         );
+        // The Oslo algorithm computes the same control points point by point.
+        let oslo = c.refine_oslo(&x).unwrap();
+        assert_eq!(oslo.knots().as_slice(), r.knots().as_slice());
+        let hs = r
+            .homogeneous_points()
+            .iter()
+            .fold(1.0f64, |m, v| m.max(v.abs()));
+        for (p, q) in oslo.homogeneous_points().iter().zip(r.homogeneous_points()) {
+            assert!((p - q).abs() <= 1e-12 * hs, "Oslo {p} vs refine {q}");
+        }
         // Refinement equals one-at-a-time insertion.
         let mut one = c.clone();
         for &k in &x {
@@ -301,6 +311,29 @@ fn clamp_reverse_and_reparameterize() {
         assert!(
             max_rel_diff(&c, &cl, &ts, |t| t) <= TOL,
             "clamp moved the curve"
+        );
+        let un = cl.unclamp().unwrap();
+        assert_eq!(un.domain(), (a, b));
+        let uk = un.knots().as_slice();
+        // The knot before each domain end is now distinct from it (the extension copies the
+        // spacing at the other end, so it may itself repeat knots).
+        let (pp, m) = (c.degree(), uk.len());
+        assert!(
+            uk[pp - 1] < uk[pp] && uk[m - pp] > uk[m - pp - 1],
+            "still clamped: {uk:?}"
+        );
+        assert!(!un.knots().is_clamped());
+        let d = max_rel_diff(&c, &un, &ts, |t| t);
+        // Unclamping extrapolates control points (divisions by α and 1 - α); in homogeneous
+        // space that costs a few digits, and projecting multiplies a homogeneous error by up to
+        // w_max / w_min. Measured here: 1.6e-13 polynomial, 3.5e-10 with weights over 1e6.
+        let ratio = c.weights().map_or(1.0, |w| {
+            w.iter().fold(0.0f64, |m, &x| m.max(x)) / w.iter().fold(f64::INFINITY, |m, &x| m.min(x))
+        });
+        assert!(
+            d <= 1e-12 * ratio,
+            "unclamp moved the curve by {d:e} (p = {})",
+            c.degree()
         );
         let rv = c.reverse().unwrap();
         assert_eq!(rv.domain(), (a, b));

@@ -137,6 +137,69 @@ impl NurbsCurve {
         NurbsCurve::from_parts(self.dimension(), kv, qw, self.is_rational())
     }
 
+    /// Knot refinement by the Oslo algorithm (Cohen, Lyche & Riesenfeld 1980, in the form of
+    /// Lyche & Mørken 1986): each new control point is computed on its own as the blossom
+    /// `Q_j = F_μ(τ_{j+1}, …, τ_{j+p})` of the old curve on the span `μ` with
+    /// `u_μ <= τ_j < u_{μ+1}` (clamped to the domain spans), `τ` being the refined knot
+    /// vector. `O(p²)` per point and independent per point, so it suits inserting knots
+    /// everywhere at once; it gives the same curve as [`NurbsCurve::refine`], which the tests
+    /// check. Same inputs and errors as `refine`.
+    pub fn refine_oslo(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
+        for &x in new_knots {
+            self.knots().check_parameter(x)?;
+        }
+        if let Some(index) = (1..new_knots.len()).find(|&i| new_knots[i] < new_knots[i - 1]) {
+            return Err(Error::KnotsDecreasing {
+                index,
+                previous: new_knots[index - 1],
+                value: new_knots[index],
+            });
+        }
+        let n = self.control_point_count();
+        if n + new_knots.len() > MAX_CONTROL_POINTS {
+            return Err(Error::SizeOverflow {
+                what: "refined control points",
+            });
+        }
+        let (p, s) = (self.degree(), self.dimension() + 1);
+        let u = self.knots().as_slice();
+        // Merge the two sorted knot lists.
+        let mut tau = Vec::with_capacity(u.len() + new_knots.len());
+        let (mut i, mut j) = (0, 0);
+        while i < u.len() || j < new_knots.len() {
+            if j == new_knots.len() || (i < u.len() && u[i] <= new_knots[j]) {
+                tau.push(u[i]);
+                i += 1;
+            } else {
+                tau.push(new_knots[j]);
+                j += 1;
+            }
+        }
+        let kv = KnotVector::try_new(p, tau)?;
+        let tau = kv.as_slice();
+        let m = kv.control_point_count();
+        let pts = self.homogeneous_points();
+        let (da, db) = self.domain();
+        let r = new_knots.len();
+        let mut q = crate::limits::try_zeroed(checked_len(m, s, "refined control points")?)?;
+        for (jj, qj) in q.chunks_exact_mut(s).enumerate() {
+            let (lo, hi) = (tau[jj].max(da), tau[jj + p + 1].min(db));
+            if lo < hi {
+                // The refined span holding `lo` lies in the support of the new B-spline and
+                // inside the old piece μ, whose blossom therefore gives Q_j.
+                let mu = self.knots().find_span(lo);
+                crate::curve::blossom::blossom(u, pts, s, mu, &tau[jj + 1..=jj + p], qj);
+            } else if tau[jj + p + 1] <= da {
+                // Support entirely before the domain (unclamped start): untouched, as in Boehm.
+                qj.copy_from_slice(&pts[jj * s..(jj + 1) * s]);
+            } else {
+                // Support entirely after the domain: shifted by the r new knots.
+                qj.copy_from_slice(&pts[(jj - r) * s..(jj - r + 1) * s]);
+            }
+        }
+        NurbsCurve::from_parts(self.dimension(), kv, q, self.is_rational())
+    }
+
     /// Knot insertion by repeated single Boehm steps.
     fn insert_knots_boehm(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
         let s = self.dimension() + 1;

@@ -42,6 +42,48 @@ impl NurbsCurve {
         NurbsCurve::from_parts(self.dimension(), kv, pts, self.is_rational())
     }
 
+    /// The same curve over the same domain with its end knots spread out (the inverse of
+    /// [`NurbsCurve::clamp`]; The NURBS Book A12.1): the `p` knots before the domain continue
+    /// the spacing found at the other end of the domain, as a periodic vector would (so they
+    /// repeat where the knots there repeat), and the control points next to each end are
+    /// re-solved by inverting the insertion steps, so the curve on the domain is unchanged.
+    /// An unclamped input is clamped first.
+    pub fn unclamp(&self) -> Result<NurbsCurve> {
+        let c = self.clamp()?;
+        let p = c.degree();
+        let s = c.dimension() + 1;
+        let mut u = c.knots().as_slice().to_vec();
+        let mut pw = c.homogeneous_points().to_vec();
+        let n = c.control_point_count() - 1; // book notation: last index
+        let lerp = |pw: &mut [f64], dst: usize, a: usize, b: usize, fa: f64, fb: f64, den: f64| {
+            for k in 0..s {
+                pw[dst * s + k] = (fa * pw[a * s + k] - fb * pw[b * s + k]) / den;
+            }
+        };
+        for i in 0..p.saturating_sub(1) {
+            // Left end.
+            u[p - i - 1] = u[p - i] - (u[n - i + 1] - u[n - i]);
+            let mut k = p - 1;
+            for j in (0..=i).rev() {
+                let alfa = (u[p] - u[k]) / (u[p + j + 1] - u[k]);
+                lerp(&mut pw, j, j, j + 1, 1.0, alfa, 1.0 - alfa);
+                k -= 1;
+            }
+        }
+        u[0] = u[1] - (u[n - p + 2] - u[n - p + 1]);
+        for i in 0..p.saturating_sub(1) {
+            // Right end.
+            u[n + i + 2] = u[n + i + 1] + (u[p + i + 1] - u[p + i]);
+            for j in (0..=i).rev() {
+                let alfa = (u[n + 1] - u[n - j]) / (u[n - j + i + 2] - u[n - j]);
+                lerp(&mut pw, n - j, n - j, n - j - 1, 1.0, 1.0 - alfa, alfa);
+            }
+        }
+        u[n + p + 1] = u[n + p] + (u[2 * p] - u[2 * p - 1]);
+        let kv = KnotVector::try_new(p, u)?;
+        NurbsCurve::from_parts(c.dimension(), kv, pw, c.is_rational())
+    }
+
     /// Splits the curve at `t` (strictly inside the domain) into the pieces over `[a, t]` and
     /// `[t, b]`, both clamped at `t`: `t` is inserted up to multiplicity `p`, which makes the
     /// curve interpolate its control point there.
