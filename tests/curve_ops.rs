@@ -196,6 +196,24 @@ fn removal_errors() {
 }
 
 #[test]
+fn huge_counts_are_errors_not_overflows() {
+    let c = curves(11, 3).remove(0);
+    let (a, b) = c.domain();
+    assert!(matches!(
+        c.elevate_degree(usize::MAX),
+        Err(Error::InvalidDegree { .. })
+    ));
+    assert!(matches!(
+        c.insert_knot(0.5 * (a + b), usize::MAX),
+        Err(Error::KnotMultiplicity { .. })
+    ));
+    assert!(matches!(
+        c.remove_knot(0.5 * (a + b), usize::MAX, 1e-6),
+        Err(Error::KnotNotFound { .. })
+    ));
+}
+
+#[test]
 fn insertion_errors() {
     let c =
         NurbsCurve::try_bspline(1, 2, &[0., 0., 0., 0.5, 1., 1., 1.], &[0., 1., 2., 3.]).unwrap();
@@ -273,6 +291,7 @@ fn split_segment_and_bezier_pieces_match_the_curve() {
         let (t0, t1) = (a + (b - a) * 0.2 * rng.f(), b - (b - a) * 0.2 * rng.f());
         let sgm = c.segment(t0, t1).unwrap();
         assert_eq!(sgm.domain(), (t0, t1));
+        assert!(sgm.knots().is_clamped());
         let st = grid(t0, t1, 50);
         assert!(max_rel_diff(&c, &sgm, &st, |x| x) <= TOL);
         // Bezier pieces: one per interval, each clamped with degree + 1 control points.

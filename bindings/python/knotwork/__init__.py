@@ -15,6 +15,16 @@ arrays in and out::
     circle.evaluate(np.linspace(0, 1, 5))     # shape (5, 2)
     circle.derivatives(0.1, 2)                # shape (3, 2): point, C', C''
 
+Operations return new curves (curves are immutable): ``insert_knot``, ``refine``,
+``remove_knot`` (a :class:`KnotRemoval` ``(curve, removed, error)``), ``elevate_degree``,
+``split``, ``segment``, ``clamp``, ``reverse``, ``reparameterize`` and ``to_bezier`` (a list).
+:func:`circle`, :func:`arc` and :func:`ellipse_arc` build exact conics (3-D, domain [0, 1],
+angles in radians)::
+
+    left, right = circle.split(0.5)
+    bumped = circle.elevate_degree()          # degree 3, the same curve
+    quarter = knotwork.arc([0, 0, 0], [1, 0, 0], [0, 1, 0], 2.0, 0.0, np.pi / 2)
+
 Errors raise :class:`KnotworkError` subclasses, one per C status (e.g.
 :class:`KnotsDecreasingError`, :class:`ParameterOutOfDomainError`), whose ``str()`` is the C
 library's message and whose ``status`` / ``status_name`` give the code.
@@ -51,16 +61,20 @@ from ._errors import (
     BufferTooSmallError,
     CountMismatchError,
     EmptyDomainError,
+    IndexOutOfRangeError,
     InvalidArgumentError,
     InvalidDegreeError,
     InvalidDimensionError,
+    InvalidToleranceError,
     InvalidWeightError,
     KnotCountMismatchError,
     KnotMultiplicityError,
+    KnotNotFoundError,
     KnotsDecreasingError,
     KnotworkError,
     LibraryLoadError,
     LibraryNotFoundError,
+    MultiplicityExceededError,
     NonFiniteError,
     NullPointerError,
     PanicError,
@@ -73,7 +87,8 @@ from ._errors import (
 )
 from . import _errors, _ffi
 from ._ffi import ABI_VERSION
-from ._curve import NurbsCurve
+from ._curve import KnotRemoval, NurbsCurve
+from ._conic import arc, circle, ellipse_arc
 
 
 def version() -> str:
@@ -104,6 +119,10 @@ __version__ = version()
 __all__ = [
     "ABI_VERSION",
     "NurbsCurve",
+    "KnotRemoval",
+    "circle",
+    "arc",
+    "ellipse_arc",
     "version",
     "abi_version",
     "library_path",

@@ -6,13 +6,14 @@ import ctypes
 import operator
 import weakref
 from ctypes import byref, c_bool, c_double, c_size_t
+from typing import NamedTuple
 
 import numpy as np
 
 from . import _ffi
 from ._ffi import as_double_ptr, check, lib
 
-__all__ = ["NurbsCurve"]
+__all__ = ["NurbsCurve", "KnotRemoval"]
 
 
 def _float_array(value, what: str) -> np.ndarray:
@@ -41,9 +42,34 @@ def _count(value, what: str) -> int:
     return n
 
 
+def _real(value, what: str) -> float:
+    """A real scalar (Python or numpy number, 0-d array) as a float; NaN and infinities pass
+    through unchanged, for the C layer to report."""
+    if isinstance(value, (str, bytes)) or np.ndim(value) != 0:
+        raise TypeError(f"{what} must be a real number, got {type(value).__name__}")
+    if np.iscomplexobj(value):
+        raise TypeError(f"{what} must be real, got a complex number")
+    try:
+        return float(value)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"{what} must be a real number: {e}") from None
+
+
 def _read_only(a: np.ndarray) -> np.ndarray:
     a.setflags(write=False)
     return a
+
+
+class KnotRemoval(NamedTuple):
+    """The result of :meth:`NurbsCurve.remove_knot`; unpacks as ``curve, removed, error``."""
+
+    #: The curve with the knot removed ``removed`` times (an equal copy when ``removed == 0``).
+    curve: "NurbsCurve"
+    #: How many removals succeeded (``0 <= removed <= times``).
+    removed: int
+    #: The largest distance between the input and :attr:`curve`, measured by the library at 32
+    #: parameters per span of the input and at every knot (0.0 when nothing was removed).
+    error: float
 
 
 class NurbsCurve:
@@ -258,6 +284,169 @@ class NurbsCurve:
             row = out[i]
             check(lib.kw_nurbs_curve_derivatives(self._handle, float(ti), order, as_double_ptr(row), row.size))
         return out.reshape(ts.shape + (rows, self._dim))
+
+    # --- operations: each returns new curves; the input is never modified ------------------
+
+    def _derive(self, fn, *args) -> "NurbsCurve":
+        """Calls ``fn(handle, *args, &out)`` and adopts ``out``."""
+        out = _ffi.CurvePtr()
+        check(fn(self._handle, *args, byref(out)))
+        return type(self)._from_handle(out)
+
+    def insert_knot(self, t, times=1) -> "NurbsCurve":
+        """The same curve with the knot ``t`` inserted ``times`` times (Boehm's algorithm;
+        ``kw_nurbs_curve_insert_knot``).
+
+        The result is the same curve, point by point and parametrically, with ``times`` more
+        knots and control points (``times == 0`` gives an equal copy). ``t`` may be any
+        parameter of the :attr:`domain`, including an existing knot or a domain end.
+
+        Raises :class:`~knotwork.ParameterOutOfDomainError` for ``t`` outside the domain or
+        NaN, and :class:`~knotwork.KnotMultiplicityError` if the multiplicity of ``t`` would
+        exceed the degree (degree + 1 at the first and last knot value).
+        """
+        return self._derive(lib.kw_nurbs_curve_insert_knot, _real(t, "t"), _count(times, "times"))
+
+    def refine(self, knots) -> "NurbsCurve":
+        """The same curve with every value of ``knots`` inserted at once (knot refinement, The
+        NURBS Book A5.4; ``kw_nurbs_curve_refine``): equivalent to inserting them one by one,
+        but faster. ``knots`` is a 1-D, non-decreasing array-like of parameters in the
+        :attr:`domain`; repeated values are inserted repeatedly. An empty list gives an equal
+        copy.
+
+        Raises :class:`~knotwork.KnotsDecreasingError` (the message names the index) when
+        ``knots`` decreases somewhere, :class:`~knotwork.ParameterOutOfDomainError` for a value
+        outside the domain or NaN, :class:`~knotwork.KnotMultiplicityError` for a resulting
+        multiplicity above the limits, and a plain :class:`ValueError` for a non-1-D array.
+        """
+        k = _float_array(knots, "knots")
+        if k.ndim != 1:
+            raise ValueError(f"knots must be a 1-D array, got shape {k.shape}")
+        # The C ABI wants a non-NULL pointer even for zero values.
+        buf = k if k.shape[0] else np.zeros(1)
+        return self._derive(lib.kw_nurbs_curve_refine, as_double_ptr(buf), k.shape[0])
+
+    def remove_knot(self, t, times=1, tol=1e-9) -> KnotRemoval:
+        """Removes the interior knot ``t`` up to ``times`` times while the curve moves by at
+        most ``tol`` (Euclidean distance, in the units of the control points; The NURBS Book
+        A5.8; ``kw_nurbs_curve_remove_knot``).
+
+        Returns a :class:`KnotRemoval` ``(curve, removed, error)``: the new curve, how many
+        removals succeeded (stopping at the first that would move the curve by more than
+        ``tol``; possibly 0, then ``curve`` is an equal copy) and the largest deviation the
+        library measured (32 samples per span). Removing a knot just inserted with
+        :meth:`insert_knot` gives the original knots back::
+
+            curve, removed, error = c.insert_knot(0.3, 2).remove_knot(0.3, 2)
+
+        Raises :class:`~knotwork.InvalidToleranceError` for ``tol`` zero, negative, infinite
+        or NaN, :class:`~knotwork.KnotNotFoundError` when ``t`` is not an interior knot (a
+        domain end is not one), and :class:`~knotwork.MultiplicityExceededError` when
+        ``times`` exceeds the multiplicity of ``t``.
+        """
+        out = _ffi.CurvePtr()
+        removed = c_size_t()
+        error = c_double()
+        check(
+            lib.kw_nurbs_curve_remove_knot(
+                self._handle,
+                _real(t, "t"),
+                _count(times, "times"),
+                _real(tol, "tol"),
+                byref(out),
+                byref(removed),
+                byref(error),
+            )
+        )
+        return KnotRemoval(type(self)._from_handle(out), removed.value, error.value)
+
+    def elevate_degree(self, times=1) -> "NurbsCurve":
+        """The same curve with its degree raised by ``times`` (The NURBS Book A5.9;
+        ``kw_nurbs_curve_elevate_degree``). The curve over its :attr:`domain` is unchanged.
+
+        An unclamped curve is clamped first, so the result is always clamped (end knots of
+        multiplicity degree + 1); every interior knot keeps its continuity, its multiplicity
+        growing by ``times``. ``times == 0`` gives an equal copy.
+
+        Raises :class:`~knotwork.InvalidDegreeError` if the new degree would exceed 25.
+        """
+        return self._derive(lib.kw_nurbs_curve_elevate_degree, _count(times, "times"))
+
+    def split(self, t) -> tuple["NurbsCurve", "NurbsCurve"]:
+        """The two pieces over ``[a, t]`` and ``[t, b]`` of the :attr:`domain` ``[a, b]``,
+        with the original parameterization (``kw_nurbs_curve_split``). Both are clamped at
+        ``t`` (they meet at the point ``C(t)``); at ``a`` and ``b`` they keep the original
+        knots, so the pieces of an unclamped curve are unclamped there.
+
+        Raises :class:`~knotwork.ParameterOutOfDomainError` unless ``a < t < b`` strictly.
+        """
+        left, right = _ffi.CurvePtr(), _ffi.CurvePtr()
+        check(lib.kw_nurbs_curve_split(self._handle, _real(t, "t"), byref(left), byref(right)))
+        cls = type(self)
+        try:
+            first = cls._from_handle(left)
+        except BaseException:
+            lib.kw_nurbs_curve_free(right)
+            raise
+        return first, cls._from_handle(right)
+
+    def segment(self, t0, t1) -> "NurbsCurve":
+        """The piece over ``[t0, t1]`` with the original parameterization
+        (``kw_nurbs_curve_segment``); ``t0 < t1``, both in the :attr:`domain` (either may be
+        a domain end). The piece is clamped at ``t0`` and ``t1`` where they lie strictly inside
+        the domain; ``segment(a, b)`` is :meth:`clamp`.
+
+        Raises :class:`~knotwork.ParameterOutOfDomainError` for a parameter outside the domain
+        or NaN and :class:`~knotwork.InvalidArgumentError` when ``t0 >= t1``.
+        """
+        return self._derive(lib.kw_nurbs_curve_segment, _real(t0, "t0"), _real(t1, "t1"))
+
+    def clamp(self) -> "NurbsCurve":
+        """The same curve over the same :attr:`domain` with a clamped knot vector (end knots
+        of multiplicity degree + 1, so the curve starts and ends at its first and last
+        control points; ``kw_nurbs_curve_clamp``). A clamped curve gives an equal copy."""
+        return self._derive(lib.kw_nurbs_curve_clamp)
+
+    def reverse(self) -> "NurbsCurve":
+        """The curve traversed backwards over the same :attr:`domain` ``[a, b]``:
+        ``reversed(t) == self(a + b - t)`` (reversed knots, control points and weights;
+        ``kw_nurbs_curve_reverse``)."""
+        return self._derive(lib.kw_nurbs_curve_reverse)
+
+    def reparameterize(self, start, end) -> "NurbsCurve":
+        """The same curve with its :attr:`domain` ``[a, b]`` mapped affinely onto
+        ``[start, end]``: ``new(start + (t - a) (end - start) / (b - a)) == self(t)``. The
+        control points and weights are unchanged; the new domain is exactly ``(start, end)``
+        (``kw_nurbs_curve_reparameterize``).
+
+        Raises :class:`~knotwork.InvalidArgumentError` unless ``start < end``, both finite.
+        """
+        return self._derive(lib.kw_nurbs_curve_reparameterize, _real(start, "start"), _real(end, "end"))
+
+    def to_bezier(self) -> list["NurbsCurve"]:
+        """The Bezier segments of the curve, one per non-empty knot interval of the
+        :attr:`domain`, in order (``kw_nurbs_curve_to_bezier``). Each is a clamped curve of the
+        same degree with ``degree + 1`` control points over its interval ``[u_i, u_{i+1}]``,
+        with the original parameterization; unclamped curves are decomposed too.
+
+        Each returned curve owns its own handle (the C list is freed before returning).
+        """
+        lst = _ffi.CurveListPtr()
+        check(lib.kw_nurbs_curve_to_bezier(self._handle, byref(lst)))
+        if not lst:
+            raise RuntimeError("knotwork returned a NULL curve list with status OK (a knotwork bug)")
+        cls = type(self)
+        try:
+            count = c_size_t()
+            check(lib.kw_nurbs_curve_list_len(lst, byref(count)))
+            pieces = []
+            for i in range(count.value):
+                out = _ffi.CurvePtr()
+                check(lib.kw_nurbs_curve_list_get(lst, i, byref(out)))
+                pieces.append(cls._from_handle(out))
+        finally:
+            lib.kw_nurbs_curve_list_free(lst)
+        return pieces
 
     # --- misc ----------------------------------------------------------------------------
 

@@ -28,6 +28,7 @@ __all__ = [
     "NonFiniteError",
     "ParameterOutOfDomainError",
     "ResultNotFiniteError",
+    "IndexOutOfRangeError",
     "InvalidDimensionError",
     "InvalidDegreeError",
     "KnotCountMismatchError",
@@ -36,6 +37,9 @@ __all__ = [
     "KnotMultiplicityError",
     "InvalidWeightError",
     "EmptyDomainError",
+    "InvalidToleranceError",
+    "KnotNotFoundError",
+    "MultiplicityExceededError",
     "PanicError",
     "LibraryLoadError",
     "LibraryNotFoundError",
@@ -48,7 +52,7 @@ class Status(enum.IntEnum):
     """Mirror of the C ``kw_status`` enum (``KW_STATUS_<NAME>`` is ``Status.<NAME>``).
 
     Codes are numbered in blocks and never reused: 0 success; 1xx arguments, buffers and
-    sizes; 2xx curve definitions; 9xx internal errors.
+    sizes; 2xx curve definitions; 3xx curve operations; 9xx internal errors.
     """
 
     OK = 0
@@ -61,6 +65,7 @@ class Status(enum.IntEnum):
     NON_FINITE = 106
     PARAMETER_OUT_OF_DOMAIN = 107
     RESULT_NOT_FINITE = 108
+    INDEX_OUT_OF_RANGE = 109
     INVALID_DIMENSION = 200
     INVALID_DEGREE = 201
     KNOT_COUNT_MISMATCH = 202
@@ -69,6 +74,9 @@ class Status(enum.IntEnum):
     KNOT_MULTIPLICITY = 205
     INVALID_WEIGHT = 206
     EMPTY_DOMAIN = 207
+    INVALID_TOLERANCE = 300
+    KNOT_NOT_FOUND = 301
+    MULTIPLICITY_EXCEEDED = 302
     PANIC = 900
 
     @property
@@ -171,6 +179,14 @@ class ResultNotFiniteError(KnotworkError, ArithmeticError):
     status_code = Status.RESULT_NOT_FINITE
 
 
+class IndexOutOfRangeError(KnotworkError, IndexError):
+    """``KW_STATUS_INDEX_OUT_OF_RANGE``: an index outside the valid range (the message gives
+    index and length). Only reachable through the low-level ``knotwork._ffi.lib`` (e.g.
+    ``kw_nurbs_curve_list_get``): the public API never passes an index it has not checked."""
+
+    status_code = Status.INDEX_OUT_OF_RANGE
+
+
 class InvalidDimensionError(KnotworkError, ValueError):
     """``KW_STATUS_INVALID_DIMENSION``: control-point dimension outside 1..=4."""
 
@@ -220,6 +236,27 @@ class EmptyDomainError(KnotworkError, ValueError):
     status_code = Status.EMPTY_DOMAIN
 
 
+class InvalidToleranceError(KnotworkError, ValueError):
+    """``KW_STATUS_INVALID_TOLERANCE``: a tolerance is zero, negative, infinite or NaN (e.g. the
+    ``tol`` of :meth:`NurbsCurve.remove_knot <knotwork.NurbsCurve.remove_knot>`)."""
+
+    status_code = Status.INVALID_TOLERANCE
+
+
+class KnotNotFoundError(KnotworkError, ValueError, LookupError):
+    """``KW_STATUS_KNOT_NOT_FOUND``: the value is not an interior knot of the curve (knot
+    removal). Also a :class:`LookupError`."""
+
+    status_code = Status.KNOT_NOT_FOUND
+
+
+class MultiplicityExceededError(KnotworkError, ValueError):
+    """``KW_STATUS_MULTIPLICITY_EXCEEDED``: a knot is to be removed more times than its
+    multiplicity."""
+
+    status_code = Status.MULTIPLICITY_EXCEEDED
+
+
 class PanicError(KnotworkError, RuntimeError):
     """``KW_STATUS_PANIC``: a panic was caught at the C boundary. Always a knotwork bug."""
 
@@ -238,6 +275,7 @@ _BY_STATUS: dict[int, type[KnotworkError]] = {
         NonFiniteError,
         ParameterOutOfDomainError,
         ResultNotFiniteError,
+        IndexOutOfRangeError,
         InvalidDimensionError,
         InvalidDegreeError,
         KnotCountMismatchError,
@@ -246,6 +284,9 @@ _BY_STATUS: dict[int, type[KnotworkError]] = {
         KnotMultiplicityError,
         InvalidWeightError,
         EmptyDomainError,
+        InvalidToleranceError,
+        KnotNotFoundError,
+        MultiplicityExceededError,
         PanicError,
     )
 }

@@ -65,7 +65,25 @@ class kw_nurbs_curve(ctypes.Structure):
     _fields_: list = []
 
 
+class kw_nurbs_curve_list(ctypes.Structure):
+    """Opaque ``struct kw_nurbs_curve_list`` (e.g. the Bezier segments of a curve); only
+    pointers to it are used. Read with ``kw_nurbs_curve_list_len`` / ``_get``, release with
+    ``kw_nurbs_curve_list_free``."""
+
+    _fields_: list = []
+
+
+class kw_vec3(ctypes.Structure):
+    """``struct kw_vec3``: a 3D vector passed by value (three doubles)."""
+
+    _fields_ = [("x", c_double), ("y", c_double), ("z", c_double)]
+
+    def __repr__(self) -> str:
+        return f"kw_vec3({self.x!r}, {self.y!r}, {self.z!r})"
+
+
 CurvePtr = POINTER(kw_nurbs_curve)
+CurveListPtr = POINTER(kw_nurbs_curve_list)
 DoublePtr = POINTER(c_double)
 SizePtr = POINTER(c_size_t)
 kw_status = c_int  # a C enum is int-sized
@@ -90,6 +108,27 @@ SIGNATURES: dict[str, tuple[object, list]] = {
     "kw_nurbs_curve_knots": (kw_status, [CurvePtr, DoublePtr, c_size_t, SizePtr]),
     "kw_nurbs_curve_control_points": (kw_status, [CurvePtr, DoublePtr, c_size_t, SizePtr]),
     "kw_nurbs_curve_weights": (kw_status, [CurvePtr, DoublePtr, c_size_t, SizePtr]),
+    "kw_nurbs_curve_insert_knot": (kw_status, [CurvePtr, c_double, c_size_t, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_refine": (kw_status, [CurvePtr, DoublePtr, c_size_t, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_remove_knot": (
+        kw_status,
+        [CurvePtr, c_double, c_size_t, c_double, POINTER(CurvePtr), SizePtr, DoublePtr],
+    ),
+    "kw_nurbs_curve_elevate_degree": (kw_status, [CurvePtr, c_size_t, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_split": (kw_status, [CurvePtr, c_double, POINTER(CurvePtr), POINTER(CurvePtr)]),
+    "kw_nurbs_curve_segment": (kw_status, [CurvePtr, c_double, c_double, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_clamp": (kw_status, [CurvePtr, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_reverse": (kw_status, [CurvePtr, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_reparameterize": (kw_status, [CurvePtr, c_double, c_double, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_to_bezier": (kw_status, [CurvePtr, POINTER(CurveListPtr)]),
+    "kw_nurbs_curve_list_len": (kw_status, [CurveListPtr, SizePtr]),
+    "kw_nurbs_curve_list_get": (kw_status, [CurveListPtr, c_size_t, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_list_free": (None, [CurveListPtr]),
+    "kw_nurbs_curve_circle": (kw_status, [kw_vec3, kw_vec3, c_double, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_ellipse_arc": (
+        kw_status,
+        [kw_vec3, kw_vec3, kw_vec3, c_double, c_double, c_double, c_double, POINTER(CurvePtr)],
+    ),
     "kw_status_str": (c_char_p, [c_int32]),
     "kw_last_error_message": (kw_status, [POINTER(c_char), c_size_t, SizePtr]),
     "kw_version_string": (c_char_p, []),

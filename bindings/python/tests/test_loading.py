@@ -4,6 +4,7 @@ status mirrored)."""
 
 from __future__ import annotations
 
+import ctypes
 import os
 import re
 import shutil
@@ -230,6 +231,8 @@ _BASE_TYPES = {
     "char": c_char,
     "enum kw_status": c_int,
     "struct kw_nurbs_curve": _ffi.kw_nurbs_curve,
+    "struct kw_nurbs_curve_list": _ffi.kw_nurbs_curve_list,
+    "struct kw_vec3": _ffi.kw_vec3,
 }
 
 
@@ -276,6 +279,22 @@ def test_every_header_function_is_declared_with_its_types():
         assert py_args == argtypes, name
         fn = getattr(_ffi.lib, name)
         assert fn.restype == restype and list(fn.argtypes) == argtypes, name
+
+
+@needs_header
+def test_by_value_structs_match_the_header():
+    """Every by-value struct of the header has the same fields, types and order in ctypes
+    (``kw_vec3`` is passed by value, so a layout mismatch would corrupt every argument)."""
+    with open(HEADER) as f:
+        text = f.read()
+    structs = re.findall(r"typedef struct (\w+) \{(.*?)\} \1;", text, re.S)
+    assert [name for name, _ in structs] == ["kw_vec3"]
+    for name, body in structs:
+        body = re.sub(r"//[^\n]*", "", body)
+        fields = [tuple(decl.split()) for decl in body.split(";") if decl.strip()]
+        py = getattr(_ffi, name)
+        assert [(n, t) for n, t in py._fields_] == [(f, _BASE_TYPES[t]) for t, f in fields], name
+    assert ctypes.sizeof(_ffi.kw_vec3) == 3 * ctypes.sizeof(c_double)
 
 
 @needs_header

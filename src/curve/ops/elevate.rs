@@ -40,7 +40,7 @@ impl NurbsCurve {
             return Ok(self.clone());
         }
         let p = self.degree();
-        if p + times > MAX_DEGREE {
+        if times > MAX_DEGREE - p {
             return Err(Error::InvalidDegree {
                 degree: p.saturating_add(times),
             });

@@ -50,12 +50,13 @@ impl NurbsCurve {
         let ks = self.knots().as_slice();
         let at_end = u == ks[0] || u == ks[ks.len() - 1];
         let max = if at_end { p + 1 } else { p };
-        if have + times > max {
-            let index = ks.iter().position(|&k| k == u).unwrap_or(0);
+        if times > max - have {
+            // Where the value is (or would be inserted) in the knot vector.
+            let index = ks.partition_point(|&k| k < u);
             return Err(Error::KnotMultiplicity {
                 index,
                 value: u,
-                multiplicity: have + times,
+                multiplicity: have.saturating_add(times),
                 max,
             });
         }

@@ -129,8 +129,9 @@ impl NurbsCurve {
         Ok((left, right))
     }
 
-    /// The piece of the curve over `[t0, t1]` (inside the domain, `t0 < t1`), clamped, with
-    /// the same parameterization (Open CASCADE's `Segment`).
+    /// The piece of the curve over `[t0, t1]` (inside the domain, `t0 < t1`) with the same
+    /// parameterization (Open CASCADE's `Segment`). The result is clamped at `t0` and `t1`
+    /// (an end that coincides with an unclamped domain end is clamped too).
     pub fn segment(&self, t0: f64, t1: f64) -> Result<NurbsCurve> {
         let (a, b) = self.domain();
         for t in [t0, t1] {
