@@ -261,6 +261,17 @@ enum kw_status kw_nurbs_curve_refine(const struct kw_nurbs_curve *curve,
                                      size_t knot_count,
                                      struct kw_nurbs_curve **out);
 
+// Knot refinement by the Oslo algorithm: every new control point computed independently as
+// a blossom of the old curve. Same inputs, result (to rounding) and errors as
+// `kw_nurbs_curve_refine`.
+//
+// # Safety
+// `curve` live; `knots` holds `knot_count` doubles; `out` writable.
+enum kw_status kw_nurbs_curve_refine_oslo(const struct kw_nurbs_curve *curve,
+                                          const double *knots,
+                                          size_t knot_count,
+                                          struct kw_nurbs_curve **out);
+
 // Removes the interior knot `u` up to `times` times while the curve moves by at most `tol`.
 // `*out` receives the new curve, `*removed` how many removals succeeded (possibly 0, then
 // `*out` is a copy) and `*error` the largest deviation measured (32 samples per span).
@@ -311,6 +322,14 @@ enum kw_status kw_nurbs_curve_segment(const struct kw_nurbs_curve *curve,
 // `curve` live; `out` writable.
 enum kw_status kw_nurbs_curve_clamp(const struct kw_nurbs_curve *curve,
                                     struct kw_nurbs_curve **out);
+
+// The same curve over the same domain with unclamped end knots (The NURBS Book A12.1): the
+// knots beyond each domain end continue the spacing at the other end.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_unclamp(const struct kw_nurbs_curve *curve,
+                                      struct kw_nurbs_curve **out);
 
 // The curve traversed backwards over the same domain: `C'(t) = C(a + b - t)`.
 //
@@ -385,6 +404,21 @@ enum kw_status kw_nurbs_curve_ellipse_arc(struct kw_vec3 center,
                                           double start,
                                           double end,
                                           struct kw_nurbs_curve **out);
+
+// The conic arc from `p0` to `p2` with end tangent directions `t0`, `t2` passing through `p`:
+// a 3D rational quadratic Bezier on [0, 1] whose middle control point is the intersection of
+// the tangent lines (ellipse, parabola or hyperbola as the middle weight is below, at or above
+// 1). Errors (`KW_STATUS_INVALID_ARGUMENT`): non-finite input, parallel or skew tangent lines,
+// `p` off the plane or outside the control triangle.
+//
+// # Safety
+// `out` must be writable.
+enum kw_status kw_nurbs_curve_conic_arc(struct kw_vec3 p0,
+                                        struct kw_vec3 t0,
+                                        struct kw_vec3 p2,
+                                        struct kw_vec3 t2,
+                                        struct kw_vec3 p,
+                                        struct kw_nurbs_curve **out);
 
 // The static name of a status code (e.g. `"KW_STATUS_NULL_POINTER"`), or
 // `"KW_STATUS_UNKNOWN"` for a value that is not a status. Never NULL; do not free.

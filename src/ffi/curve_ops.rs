@@ -74,6 +74,25 @@ pub unsafe extern "C" fn kw_nurbs_curve_refine(
     unsafe { unary(curve, out, |c| c.refine(knots?)) }
 }
 
+/// Knot refinement by the Oslo algorithm: every new control point computed independently as
+/// a blossom of the old curve. Same inputs, result (to rounding) and errors as
+/// `kw_nurbs_curve_refine`.
+///
+/// # Safety
+/// `curve` live; `knots` holds `knot_count` doubles; `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn kw_nurbs_curve_refine_oslo(
+    curve: *const kw_nurbs_curve,
+    knots: *const f64,
+    knot_count: usize,
+    out: *mut *mut kw_nurbs_curve,
+) -> kw_status {
+    // SAFETY: caller contract on `knots`.
+    let knots = unsafe { slice(knots, knot_count, "knots") };
+    // SAFETY: forwarded caller contract.
+    unsafe { unary(curve, out, |c| c.refine_oslo(knots?)) }
+}
+
 /// Removes the interior knot `u` up to `times` times while the curve moves by at most `tol`.
 /// `*out` receives the new curve, `*removed` how many removals succeeded (possibly 0, then
 /// `*out` is a copy) and `*error` the largest deviation measured (32 samples per span).
@@ -177,6 +196,20 @@ pub unsafe extern "C" fn kw_nurbs_curve_clamp(
 ) -> kw_status {
     // SAFETY: forwarded caller contract.
     unsafe { unary(curve, out, NurbsCurve::clamp) }
+}
+
+/// The same curve over the same domain with unclamped end knots (The NURBS Book A12.1): the
+/// knots beyond each domain end continue the spacing at the other end.
+///
+/// # Safety
+/// `curve` live; `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn kw_nurbs_curve_unclamp(
+    curve: *const kw_nurbs_curve,
+    out: *mut *mut kw_nurbs_curve,
+) -> kw_status {
+    // SAFETY: forwarded caller contract.
+    unsafe { unary(curve, out, NurbsCurve::unclamp) }
 }
 
 /// The curve traversed backwards over the same domain: `C'(t) = C(a + b - t)`.
@@ -375,6 +408,32 @@ pub unsafe extern "C" fn kw_nurbs_curve_ellipse_arc(
             start,
             end,
         )?;
+        // SAFETY: checked non-NULL.
+        unsafe { emit(out, c) };
+        Ok(())
+    })
+}
+
+/// The conic arc from `p0` to `p2` with end tangent directions `t0`, `t2` passing through `p`:
+/// a 3D rational quadratic Bezier on [0, 1] whose middle control point is the intersection of
+/// the tangent lines (ellipse, parabola or hyperbola as the middle weight is below, at or above
+/// 1). Errors (`KW_STATUS_INVALID_ARGUMENT`): non-finite input, parallel or skew tangent lines,
+/// `p` off the plane or outside the control triangle.
+///
+/// # Safety
+/// `out` must be writable.
+#[no_mangle]
+pub unsafe extern "C" fn kw_nurbs_curve_conic_arc(
+    p0: kw_vec3,
+    t0: kw_vec3,
+    p2: kw_vec3,
+    t2: kw_vec3,
+    p: kw_vec3,
+    out: *mut *mut kw_nurbs_curve,
+) -> kw_status {
+    guard(|| {
+        non_null(out, "out")?;
+        let c = NurbsCurve::conic_arc(p0.into(), t0.into(), p2.into(), t2.into(), p.into())?;
         // SAFETY: checked non-NULL.
         unsafe { emit(out, c) };
         Ok(())

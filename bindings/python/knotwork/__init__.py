@@ -88,7 +88,7 @@ from ._errors import (
 from . import _errors, _ffi
 from ._ffi import ABI_VERSION
 from ._curve import KnotRemoval, NurbsCurve
-from ._conic import arc, circle, ellipse_arc
+from ._conic import arc, circle, conic_arc, ellipse_arc
 
 
 def version() -> str:
@@ -121,6 +121,7 @@ __all__ = [
     "NurbsCurve",
     "KnotRemoval",
     "circle",
+    "conic_arc",
     "arc",
     "ellipse_arc",
     "version",

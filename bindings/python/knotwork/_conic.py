@@ -17,7 +17,7 @@ from . import _ffi
 from ._curve import NurbsCurve, _real
 from ._ffi import check, lib
 
-__all__ = ["circle", "arc", "ellipse_arc"]
+__all__ = ["circle", "arc", "ellipse_arc", "conic_arc"]
 
 
 def _vec3(value, what: str) -> _ffi.kw_vec3:
@@ -95,3 +95,21 @@ def arc(center, x_axis, y_axis, radius, start, end) -> NurbsCurve:
     Raises :class:`~knotwork.InvalidArgumentError` as :func:`ellipse_arc` does.
     """
     return ellipse_arc(center, x_axis, y_axis, radius, radius, start, end)
+
+
+def conic_arc(p0, t0, p2, t2, p) -> NurbsCurve:
+    """The conic arc from ``p0`` to ``p2`` with end tangent directions ``t0`` and ``t2`` that
+    passes through ``p`` (``kw_nurbs_curve_conic_arc``): a 3-D rational quadratic on
+    ``[0, 1]`` whose middle control point is where the tangent lines meet. Its middle weight is
+    below 1 for an ellipse, 1 for a parabola and above 1 for a hyperbola.
+
+    Raises :class:`~knotwork.InvalidArgumentError` for parallel or skew tangent lines, or a
+    point ``p`` off their plane or outside the control triangle.
+    """
+    out = _ffi.CurvePtr()
+    check(
+        lib.kw_nurbs_curve_conic_arc(
+            _vec3(p0, "p0"), _vec3(t0, "t0"), _vec3(p2, "p2"), _vec3(t2, "t2"), _vec3(p, "p"), byref(out)
+        )
+    )
+    return _adopt(out)

@@ -326,6 +326,15 @@ class NurbsCurve:
         buf = k if k.shape[0] else np.zeros(1)
         return self._derive(lib.kw_nurbs_curve_refine, as_double_ptr(buf), k.shape[0])
 
+    def refine_oslo(self, knots) -> "NurbsCurve":
+        """As :meth:`refine`, by the Oslo algorithm (each new control point computed on its own
+        as a blossom of the curve; ``kw_nurbs_curve_refine_oslo``). Same result to rounding."""
+        k = _float_array(knots, "knots")
+        if k.ndim != 1:
+            raise ValueError(f"knots must be a 1-D array, got shape {k.shape}")
+        buf = k if k.shape[0] else np.zeros(1)
+        return self._derive(lib.kw_nurbs_curve_refine_oslo, as_double_ptr(buf), k.shape[0])
+
     def remove_knot(self, t, times=1, tol=1e-9) -> KnotRemoval:
         """Removes the interior knot ``t`` up to ``times`` times while the curve moves by at
         most ``tol`` (Euclidean distance, in the units of the control points; The NURBS Book
@@ -406,6 +415,12 @@ class NurbsCurve:
         of multiplicity degree + 1, so the curve starts and ends at its first and last
         control points; ``kw_nurbs_curve_clamp``). A clamped curve gives an equal copy."""
         return self._derive(lib.kw_nurbs_curve_clamp)
+
+    def unclamp(self) -> "NurbsCurve":
+        """The same curve over the same :attr:`domain` with unclamped end knots (The NURBS Book
+        A12.1; ``kw_nurbs_curve_unclamp``): the knots beyond each end continue the spacing at
+        the other end, and the control points next to the ends are re-solved."""
+        return self._derive(lib.kw_nurbs_curve_unclamp)
 
     def reverse(self) -> "NurbsCurve":
         """The curve traversed backwards over the same :attr:`domain` ``[a, b]``:

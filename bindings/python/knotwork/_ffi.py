@@ -110,6 +110,7 @@ SIGNATURES: dict[str, tuple[object, list]] = {
     "kw_nurbs_curve_weights": (kw_status, [CurvePtr, DoublePtr, c_size_t, SizePtr]),
     "kw_nurbs_curve_insert_knot": (kw_status, [CurvePtr, c_double, c_size_t, POINTER(CurvePtr)]),
     "kw_nurbs_curve_refine": (kw_status, [CurvePtr, DoublePtr, c_size_t, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_refine_oslo": (kw_status, [CurvePtr, DoublePtr, c_size_t, POINTER(CurvePtr)]),
     "kw_nurbs_curve_remove_knot": (
         kw_status,
         [CurvePtr, c_double, c_size_t, c_double, POINTER(CurvePtr), SizePtr, DoublePtr],
@@ -118,6 +119,7 @@ SIGNATURES: dict[str, tuple[object, list]] = {
     "kw_nurbs_curve_split": (kw_status, [CurvePtr, c_double, POINTER(CurvePtr), POINTER(CurvePtr)]),
     "kw_nurbs_curve_segment": (kw_status, [CurvePtr, c_double, c_double, POINTER(CurvePtr)]),
     "kw_nurbs_curve_clamp": (kw_status, [CurvePtr, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_unclamp": (kw_status, [CurvePtr, POINTER(CurvePtr)]),
     "kw_nurbs_curve_reverse": (kw_status, [CurvePtr, POINTER(CurvePtr)]),
     "kw_nurbs_curve_reparameterize": (kw_status, [CurvePtr, c_double, c_double, POINTER(CurvePtr)]),
     "kw_nurbs_curve_to_bezier": (kw_status, [CurvePtr, POINTER(CurveListPtr)]),
@@ -128,6 +130,10 @@ SIGNATURES: dict[str, tuple[object, list]] = {
     "kw_nurbs_curve_ellipse_arc": (
         kw_status,
         [kw_vec3, kw_vec3, kw_vec3, c_double, c_double, c_double, c_double, POINTER(CurvePtr)],
+    ),
+    "kw_nurbs_curve_conic_arc": (
+        kw_status,
+        [kw_vec3, kw_vec3, kw_vec3, kw_vec3, kw_vec3, POINTER(CurvePtr)],
     ),
     "kw_status_str": (c_char_p, [c_int32]),
     "kw_last_error_message": (kw_status, [POINTER(c_char), c_size_t, SizePtr]),

@@ -916,3 +916,33 @@ def test_insert_knot_huge_times_is_an_error():
     c = _cubic3d()
     with pytest.raises(knotwork.KnotMultiplicityError):
         c.insert_knot(0.5, 2**64 - 1)
+
+
+def test_refine_oslo_equals_refine():
+    c = _cubic3d()
+    a, b = c.domain
+    knots = np.sort(np.random.default_rng(5).uniform(a, b, 25))
+    r, o = c.refine(knots), c.refine_oslo(knots)
+    assert np.array_equal(r.knots, o.knots)
+    assert np.max(np.abs(r.points - o.points)) <= 1e-12 * np.max(np.abs(r.points))
+    with pytest.raises(knotwork.KnotsDecreasingError, match="index 1"):
+        c.refine_oslo([0.6, 0.5])
+
+
+def test_unclamp_keeps_the_curve():
+    c = _cubic3d()
+    u = c.unclamp()
+    assert not np.all(u.knots[: u.degree + 1] == u.knots[0])
+    ts = np.linspace(*c.domain, 200)
+    assert np.max(np.abs(u.evaluate(ts) - c.evaluate(ts))) <= 1e-10 * np.max(np.abs(c.points))
+    assert u.domain == c.domain
+
+
+def test_conic_arc_through_a_point():
+    # Parabola y = x^2 from (-1, 1) to (1, 1) through the origin: middle weight 1.
+    c = knotwork.conic_arc([-1, 1, 0], [1, -2, 0], [1, 1, 0], [1, 2, 0], [0, 0, 0])
+    assert abs(c.weights[1] - 1.0) <= 1e-15
+    p = c.evaluate(np.linspace(0, 1, 101))
+    assert np.max(np.abs(p[:, 1] - p[:, 0] ** 2)) <= 1e-14
+    with pytest.raises(knotwork.InvalidArgumentError, match="parallel"):
+        knotwork.conic_arc([0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 0, 0], [0.5, 0.2, 0])
