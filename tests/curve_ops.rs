@@ -388,3 +388,19 @@ fn clamp_reverse_and_reparameterize() {
         Err(Error::InvalidArgument(_))
     ));
 }
+
+/// At high degrees re-solving the end control points loses the curve; that is refused, not
+/// returned.
+#[test]
+fn unstable_unclamping_is_refused() {
+    let p = 20;
+    let mut k = vec![0.0; p + 1];
+    k.extend(vec![1.0; p + 1]);
+    let pts: Vec<f64> = (0..=p).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
+    let c = NurbsCurve::try_bspline(1, p, &k, &pts).unwrap();
+    assert!(matches!(c.unclamp(), Err(Error::InvalidArgument(m)) if m.contains("unstable")));
+    // A cubic is fine.
+    let c3 = NurbsCurve::try_bspline(1, 3, &[0., 0., 0., 0., 1., 1., 1., 1.], &[0., 1., -1., 2.])
+        .unwrap();
+    assert!(c3.unclamp().is_ok());
+}

@@ -4,13 +4,15 @@
 #   abi_version         KW_ABI_VERSION / kw_abi_version, version string, kw_status_str
 #   abi_errors_<rule>   one test per bad-input rule (test_errors.c, rules read from its table)
 #   abi_lifecycle       happy path: create, clone, evaluate, every accessor, free
+#   abi_ops_lifecycle   happy path of every curve operation, the curve list and the conics:
+#                       every handle created and freed, results checked against the input
 #   abi_threads         one curve read from several threads; thread-local messages; batch path
 #   abi_exact_math      circle / arc exactness, polynomial reproduction via the blossom
 #   abi_static_link     the happy path linked against knotwork::knotwork_static
 #   abi_consumer_*      the examples/c consumers configured, built and run against the prefix
-# Runtime checks: every test of the version/errors/lifecycle/threads/exact-math executables runs
-# also as <name>_asan (ASan+UBSan build of the same sources) and <name>_valgrind (memcheck on
-# the plain build).
+# Runtime checks: every test of the version/errors/lifecycle/ops-lifecycle/threads/exact-math
+# executables runs also as <name>_asan (ASan+UBSan build of the same sources) and
+# <name>_valgrind (memcheck on the plain build).
 
 # The installed prefix (find_package sets knotwork_DIR to <prefix>/lib/cmake/knotwork).
 get_filename_component(KW_PREFIX "${knotwork_DIR}/../../.." ABSOLUTE)
@@ -126,6 +128,9 @@ set_tests_properties(abi_errors_rule_table abi_errors_unknown_rule PROPERTIES LA
 
 kw_abi_executable(abi_lifecycle test_lifecycle.c)
 kw_abi_test(abi_lifecycle abi_lifecycle)
+
+kw_abi_executable(abi_ops_lifecycle test_ops_lifecycle.c)
+kw_abi_test(abi_ops_lifecycle abi_ops_lifecycle)
 
 find_package(Threads REQUIRED)
 kw_abi_executable(abi_threads test_threads.c)

@@ -86,6 +86,11 @@ static inline kw_nurbs_curve *kwt_sentinel_handle(void) {
     return (kw_nurbs_curve *)(void *)&object;
 }
 #define KWT_SENTINEL_HANDLE (kwt_sentinel_handle())
+static inline kw_nurbs_curve_list *kwt_sentinel_list(void) {
+    static char object;
+    return (kw_nurbs_curve_list *)(void *)&object;
+}
+#define KWT_SENTINEL_LIST (kwt_sentinel_list())
 
 static inline void kwt_fill(double *buf, size_t n) {
     size_t i;

@@ -10,12 +10,17 @@
  * sentinels and compared afterwards). Rules also check the nearest valid input succeeds, so a
  * rule cannot pass by rejecting everything.
  */
+/* mmap/mprotect/sigaction for the guard page of rule size_limit_refine */
+#define _DEFAULT_SOURCE
 #include "kw_test.h"
 
 #include <float.h>
 #include <math.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stdint.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 /* ---------------------------------------------------------------------------------------- */
 /* Fixtures: a clamped quadratic in 3D with 5 control points (knots 0 0 0 .3 .6 1 1 1).      */
@@ -969,6 +974,941 @@ static void rule_weights_count_mismatch(void) {
 }
 
 /* ---------------------------------------------------------------------------------------- */
+/* Curve operations, the curve list and the conic constructors.                              */
+/* Every failing call leaves every out-pointer alone: *out, *left and *right, *removed and   */
+/* *error, *list. A handle written anyway is reported and freed (so the leak checkers stay   */
+/* quiet about it).                                                                          */
+
+static void handle_untouched(const char *file, int line, const char *what, kw_nurbs_curve **h) {
+    if (*h != KWT_SENTINEL_HANDLE) {
+        kwt_fail(file, line, "%s written (%p) by a failing call", what, (void *)*h);
+        if (*h != NULL) kw_nurbs_curve_free(*h);
+        *h = KWT_SENTINEL_HANDLE;
+    }
+}
+#define EXPECT_HANDLE_UNTOUCHED(h) handle_untouched(__FILE__, __LINE__, #h, &(h))
+
+static void list_untouched(const char *file, int line, const char *what, kw_nurbs_curve_list **l) {
+    if (*l != KWT_SENTINEL_LIST) {
+        kwt_fail(file, line, "%s written (%p) by a failing call", what, (void *)*l);
+        if (*l != NULL) kw_nurbs_curve_list_free(*l);
+        *l = KWT_SENTINEL_LIST;
+    }
+}
+#define EXPECT_LIST_UNTOUCHED(l) list_untouched(__FILE__, __LINE__, #l, &(l))
+
+/* The message of the last EXPECT_OP_FAILS / EXPECT_REMOVE_FAILS / EXPECT_SPLIT_FAILS. */
+static const char *op_msg = "";
+
+/* `fn(args..., &out)` must fail with `want` (message containing `substr` unless NULL) and
+ * leave *out alone. */
+#define EXPECT_OP_FAILS(want, substr, fn, ...)                               \
+    do {                                                                     \
+        kw_nurbs_curve *out_ = KWT_SENTINEL_HANDLE;                          \
+        op_msg = EXPECT_ERROR(fn(__VA_ARGS__, &out_), (want), (substr));     \
+        EXPECT_HANDLE_UNTOUCHED(out_);                                       \
+    } while (0)
+
+/* `fn(args..., &out)` must succeed with a new handle, which is freed (the valid neighbour). */
+#define EXPECT_OP_OK(fn, ...)                                                \
+    do {                                                                     \
+        kw_nurbs_curve *out_ = KWT_SENTINEL_HANDLE;                          \
+        EXPECT_OK(fn(__VA_ARGS__, &out_));                                   \
+        if (out_ == NULL || out_ == KWT_SENTINEL_HANDLE)                     \
+            KWT_FAIL("%s succeeded without writing a handle", #fn);          \
+        else                                                                 \
+            kw_nurbs_curve_free(out_);                                       \
+    } while (0)
+
+#define EXPECT_REMOVE_FAILS(want, substr, c, u, times, tol)                                   \
+    do {                                                                                      \
+        kw_nurbs_curve *out_ = KWT_SENTINEL_HANDLE;                                           \
+        size_t removed_ = KWT_SENTINEL_SIZE;                                                  \
+        double error_ = KWT_SENTINEL_DOUBLE;                                                  \
+        op_msg = EXPECT_ERROR(                                                                \
+            kw_nurbs_curve_remove_knot((c), (u), (times), (tol), &out_, &removed_, &error_),  \
+            (want), (substr));                                                                \
+        EXPECT_HANDLE_UNTOUCHED(out_);                                                        \
+        EXPECT_SIZE_UNTOUCHED(removed_);                                                      \
+        KWT_UNTOUCHED(&error_, 1);                                                            \
+    } while (0)
+
+/* remove_knot that must succeed: all three outputs written, at most `times` removals. */
+#define EXPECT_REMOVE_OK(c, u, times, tol)                                                    \
+    do {                                                                                      \
+        kw_nurbs_curve *out_ = KWT_SENTINEL_HANDLE;                                           \
+        size_t removed_ = KWT_SENTINEL_SIZE;                                                  \
+        double error_ = KWT_SENTINEL_DOUBLE;                                                  \
+        EXPECT_OK(                                                                            \
+            kw_nurbs_curve_remove_knot((c), (u), (times), (tol), &out_, &removed_, &error_)); \
+        if (out_ == NULL || out_ == KWT_SENTINEL_HANDLE)                                      \
+            KWT_FAIL("remove_knot succeeded without writing *out");                           \
+        else                                                                                  \
+            kw_nurbs_curve_free(out_);                                                        \
+        if (removed_ > (size_t)(times))                                                       \
+            KWT_FAIL("remove_knot: *removed = %zu for times = %zu", removed_, (size_t)(times)); \
+        if (!(error_ >= 0.0 && error_ <= DBL_MAX))                                            \
+            KWT_FAIL("remove_knot: *error = %g not written or not finite", error_);           \
+    } while (0)
+
+#define EXPECT_SPLIT_FAILS(want, substr, c, t)                                                \
+    do {                                                                                      \
+        kw_nurbs_curve *left_ = KWT_SENTINEL_HANDLE, *right_ = KWT_SENTINEL_HANDLE;           \
+        op_msg = EXPECT_ERROR(kw_nurbs_curve_split((c), (t), &left_, &right_), (want),        \
+                              (substr));                                                      \
+        EXPECT_HANDLE_UNTOUCHED(left_);                                                       \
+        EXPECT_HANDLE_UNTOUCHED(right_);                                                      \
+    } while (0)
+
+#define EXPECT_SPLIT_OK(c, t)                                                                 \
+    do {                                                                                      \
+        kw_nurbs_curve *left_ = KWT_SENTINEL_HANDLE, *right_ = KWT_SENTINEL_HANDLE;           \
+        EXPECT_OK(kw_nurbs_curve_split((c), (t), &left_, &right_));                           \
+        if (left_ == NULL || left_ == KWT_SENTINEL_HANDLE || right_ == NULL ||                \
+            right_ == KWT_SENTINEL_HANDLE || left_ == right_) {                               \
+            KWT_FAIL("split succeeded with left %p, right %p", (void *)left_, (void *)right_); \
+        } else {                                                                              \
+            kw_nurbs_curve_free(left_);                                                       \
+            kw_nurbs_curve_free(right_);                                                      \
+        }                                                                                     \
+    } while (0)
+
+/* Unclamped quadratic: knots 0..7, 5 points, domain [u2, u5] = [2, 5]. */
+static kw_nurbs_curve *make_unclamped(void) {
+    static const double k[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    kw_nurbs_curve *c = NULL;
+    kw_status st = kw_nurbs_curve_new(DIM, DEG, k, 8, POINTS, NPTS, WEIGHTS, NPTS, &c);
+    if (st != KW_STATUS_OK || c == NULL) {
+        KWT_FAIL("fixture (unclamped) failed: %s: %s", kw_status_str(st), kwt_last_error());
+        exit(1);
+    }
+    return c;
+}
+
+static kw_nurbs_curve_list *make_list(const kw_nurbs_curve *c) {
+    kw_nurbs_curve_list *l = NULL;
+    kw_status st = kw_nurbs_curve_to_bezier(c, &l);
+    if (st != KW_STATUS_OK || l == NULL) {
+        KWT_FAIL("fixture kw_nurbs_curve_to_bezier failed: %s: %s", kw_status_str(st),
+                 kwt_last_error());
+        exit(1);
+    }
+    return l;
+}
+
+static const kw_vec3 V_ZERO = {0, 0, 0}, V_X = {1, 0, 0}, V_Y = {0, 1, 0}, V_Z = {0, 0, 1};
+static const kw_vec3 V_CENTER = {1, -2, 0.5};
+#define TWO_PI 6.283185307179586
+/* conic_arc: the quarter of the unit circle from (1, 0, 0) to (0, 1, 0) through 45 degrees;
+ * the tangent lines meet at (1, 1, 0) */
+static const kw_vec3 A_P0 = {1, 0, 0}, A_T0 = {0, 1, 0}, A_P2 = {0, 1, 0}, A_T2 = {-1, 0, 0};
+static const kw_vec3 A_P = {0.70710678118654757, 0.70710678118654757, 0};
+
+/* --- NULL pointers ------------------------------------------------------------------------ */
+
+/* The operations with one curve in and one handle out: insert_knot, elevate_degree, segment,
+ * clamp, unclamp, reverse, reparameterize. */
+static void rule_null_unary_ops(void) {
+    kw_nurbs_curve *c = make_nurbs(), *u = make_unclamped();
+    printf(" kw_nurbs_curve_insert_knot\n");
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", kw_nurbs_curve_insert_knot, NULL, 0.5, 1);
+    EXPECT_ERROR(kw_nurbs_curve_insert_knot(c, 0.5, 1, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, c, 0.5, 1);
+    printf(" kw_nurbs_curve_elevate_degree\n");
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", kw_nurbs_curve_elevate_degree, NULL, 1);
+    EXPECT_ERROR(kw_nurbs_curve_elevate_degree(c, 1, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_elevate_degree, c, 1);
+    printf(" kw_nurbs_curve_segment\n");
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", kw_nurbs_curve_segment, NULL, 0.2, 0.7);
+    EXPECT_ERROR(kw_nurbs_curve_segment(c, 0.2, 0.7, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_segment, c, 0.2, 0.7);
+    printf(" kw_nurbs_curve_clamp\n");
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", kw_nurbs_curve_clamp, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_clamp(u, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_clamp, u);
+    printf(" kw_nurbs_curve_unclamp\n");
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", kw_nurbs_curve_unclamp, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_unclamp(c, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_unclamp, c);
+    printf(" kw_nurbs_curve_reverse\n");
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", kw_nurbs_curve_reverse, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_reverse(c, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_reverse, c);
+    printf(" kw_nurbs_curve_reparameterize\n");
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", kw_nurbs_curve_reparameterize, NULL, 2.0,
+                    5.0);
+    EXPECT_ERROR(kw_nurbs_curve_reparameterize(c, 2.0, 5.0, NULL), KW_STATUS_NULL_POINTER,
+                 "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_reparameterize, c, 2.0, 5.0);
+    kw_nurbs_curve_free(c);
+    kw_nurbs_curve_free(u);
+}
+
+/* kw_nurbs_curve_refine and kw_nurbs_curve_refine_oslo: same inputs, results and errors. */
+typedef kw_status (*refine_fn)(const kw_nurbs_curve *, const double *, size_t, kw_nurbs_curve **);
+static const char *volatile current_refiner = "";
+static void for_each_refiner(void (*check)(refine_fn)) {
+    static const struct {
+        const char *name;
+        refine_fn fn;
+    } refiners[2] = {{"kw_nurbs_curve_refine", kw_nurbs_curve_refine},
+                     {"kw_nurbs_curve_refine_oslo", kw_nurbs_curve_refine_oslo}};
+    size_t i;
+    for (i = 0; i < 2; i++) {
+        current_refiner = refiners[i].name;
+        printf(" %s\n", refiners[i].name);
+        fflush(stdout); /* rule size_limit_refine may end in the SIGSEGV handler */
+        check(refiners[i].fn);
+    }
+}
+
+static void check_null_refine(refine_fn refine) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double k[2] = {0.2, 0.7};
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`curve`", refine, NULL, k, 2);
+    EXPECT_OP_FAILS(KW_STATUS_NULL_POINTER, "`knots`", refine, c, NULL, 2);
+    EXPECT_ERROR(refine(c, k, 2, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(refine, c, k, 2);
+    kw_nurbs_curve_free(c);
+}
+static void rule_null_refine(void) { for_each_refiner(check_null_refine); }
+
+static void rule_null_remove_knot(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve *out = KWT_SENTINEL_HANDLE;
+    size_t removed = KWT_SENTINEL_SIZE;
+    double error = KWT_SENTINEL_DOUBLE;
+    EXPECT_ERROR(kw_nurbs_curve_remove_knot(NULL, 0.3, 1, 100.0, &out, &removed, &error),
+                 KW_STATUS_NULL_POINTER, "`curve`");
+    EXPECT_HANDLE_UNTOUCHED(out);
+    EXPECT_SIZE_UNTOUCHED(removed);
+    KWT_UNTOUCHED(&error, 1);
+    EXPECT_ERROR(kw_nurbs_curve_remove_knot(c, 0.3, 1, 100.0, NULL, &removed, &error),
+                 KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_SIZE_UNTOUCHED(removed);
+    KWT_UNTOUCHED(&error, 1);
+    EXPECT_ERROR(kw_nurbs_curve_remove_knot(c, 0.3, 1, 100.0, &out, NULL, &error),
+                 KW_STATUS_NULL_POINTER, "`removed`");
+    EXPECT_HANDLE_UNTOUCHED(out);
+    KWT_UNTOUCHED(&error, 1);
+    EXPECT_ERROR(kw_nurbs_curve_remove_knot(c, 0.3, 1, 100.0, &out, &removed, NULL),
+                 KW_STATUS_NULL_POINTER, "`error`");
+    EXPECT_HANDLE_UNTOUCHED(out);
+    EXPECT_SIZE_UNTOUCHED(removed);
+    /* the valid neighbour: a generous tolerance removes the simple knot 0.3 once */
+    EXPECT_OK(kw_nurbs_curve_remove_knot(c, 0.3, 1, 100.0, &out, &removed, &error));
+    KWT_CHECK(out != NULL && out != KWT_SENTINEL_HANDLE);
+    KWT_CHECK(removed == 1);
+    KWT_CHECK(error >= 0.0 && error <= 100.0);
+    if (out != KWT_SENTINEL_HANDLE) kw_nurbs_curve_free(out);
+    kw_nurbs_curve_free(c);
+}
+
+static void rule_null_split(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve *left = KWT_SENTINEL_HANDLE, *right = KWT_SENTINEL_HANDLE;
+    EXPECT_SPLIT_FAILS(KW_STATUS_NULL_POINTER, "`curve`", NULL, 0.5);
+    EXPECT_ERROR(kw_nurbs_curve_split(c, 0.5, NULL, &right), KW_STATUS_NULL_POINTER, "`left`");
+    EXPECT_HANDLE_UNTOUCHED(right); /* both or neither */
+    EXPECT_ERROR(kw_nurbs_curve_split(c, 0.5, &left, NULL), KW_STATUS_NULL_POINTER, "`right`");
+    EXPECT_HANDLE_UNTOUCHED(left);
+    EXPECT_ERROR(kw_nurbs_curve_split(c, 0.5, NULL, NULL), KW_STATUS_NULL_POINTER, NULL);
+    EXPECT_SPLIT_OK(c, 0.5);
+    kw_nurbs_curve_free(c);
+}
+
+static void rule_null_to_bezier(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve_list *l = KWT_SENTINEL_LIST;
+    EXPECT_ERROR(kw_nurbs_curve_to_bezier(NULL, &l), KW_STATUS_NULL_POINTER, "`curve`");
+    EXPECT_LIST_UNTOUCHED(l);
+    EXPECT_ERROR(kw_nurbs_curve_to_bezier(c, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OK(kw_nurbs_curve_to_bezier(c, &l));
+    KWT_CHECK(l != NULL && l != KWT_SENTINEL_LIST);
+    if (l != KWT_SENTINEL_LIST) kw_nurbs_curve_list_free(l);
+    kw_nurbs_curve_free(c);
+}
+
+static void rule_null_list(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve_list *l = make_list(c);
+    kw_nurbs_curve *h = KWT_SENTINEL_HANDLE;
+    size_t n = KWT_SENTINEL_SIZE;
+    EXPECT_ERROR(kw_nurbs_curve_list_len(NULL, &n), KW_STATUS_NULL_POINTER, "`list`");
+    EXPECT_SIZE_UNTOUCHED(n);
+    EXPECT_ERROR(kw_nurbs_curve_list_len(l, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_ERROR(kw_nurbs_curve_list_get(NULL, 0, &h), KW_STATUS_NULL_POINTER, "`list`");
+    EXPECT_HANDLE_UNTOUCHED(h);
+    EXPECT_ERROR(kw_nurbs_curve_list_get(l, 0, NULL), KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OK(kw_nurbs_curve_list_len(l, &n));
+    KWT_CHECK(n == 3);
+    EXPECT_OP_OK(kw_nurbs_curve_list_get, l, 0);
+    kw_nurbs_curve_list_free(l);
+    kw_nurbs_curve_free(c);
+}
+
+static void rule_null_list_free(void) {
+    char before[512];
+    prime();
+    snprintf(before, sizeof before, "%s", kwt_last_error());
+    kw_nurbs_curve_list_free(NULL); /* no-op: must not crash nor record an error */
+    checks++;
+    if (strcmp(before, kwt_last_error()) != 0)
+        KWT_FAIL("kw_nurbs_curve_list_free(NULL) changed the last error to \"%s\"",
+                 kwt_last_error());
+}
+
+static void rule_null_conics(void) {
+    EXPECT_ERROR(kw_nurbs_curve_circle(V_CENTER, V_Z, 2.0, NULL), KW_STATUS_NULL_POINTER,
+                 "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_circle, V_CENTER, V_Z, 2.0);
+    EXPECT_ERROR(kw_nurbs_curve_ellipse_arc(V_CENTER, V_X, V_Y, 2.0, 1.0, 0.0, 1.0, NULL),
+                 KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_ellipse_arc, V_CENTER, V_X, V_Y, 2.0, 1.0, 0.0, 1.0);
+    EXPECT_ERROR(kw_nurbs_curve_conic_arc(A_P0, A_T0, A_P2, A_T2, A_P, NULL),
+                 KW_STATUS_NULL_POINTER, "`out`");
+    EXPECT_OP_OK(kw_nurbs_curve_conic_arc, A_P0, A_T0, A_P2, A_T2, A_P);
+}
+
+/* --- the list handle -------------------------------------------------------------------- */
+
+static void rule_list_index_out_of_range(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve_list *l = make_list(c);
+    const size_t bad[4] = {3, 4, 1000, SIZE_MAX};
+    size_t i, n = KWT_SENTINEL_SIZE;
+    EXPECT_OK(kw_nurbs_curve_list_len(l, &n));
+    if (n != 3) KWT_FAIL("to_bezier of knots 0 0 0 .3 .6 1 1 1 gave %zu segments, expected 3", n);
+    for (i = 0; i < 4; i++) {
+        EXPECT_OP_FAILS(KW_STATUS_INDEX_OUT_OF_RANGE, NULL, kw_nurbs_curve_list_get, l, bad[i]);
+        if (!kwt_has_number(op_msg, bad[i]) || !kwt_has_number(op_msg, 3))
+            KWT_FAIL("message \"%s\" should give the index %zu and the length 3", op_msg, bad[i]);
+    }
+    n = KWT_SENTINEL_SIZE;
+    EXPECT_OK(kw_nurbs_curve_list_len(l, &n)); /* the list is unchanged */
+    KWT_CHECK(n == 3);
+    EXPECT_OP_OK(kw_nurbs_curve_list_get, l, 2); /* the last valid index */
+    kw_nurbs_curve_list_free(l);
+    kw_nurbs_curve_free(c);
+}
+
+/* Handles from _get are independent of the list (and of the curve it came from): they stay
+ * valid after both are freed; each _get is a new handle to free (ASan/valgrind check the
+ * ownership). */
+static void rule_list_get_outlives_list(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve_list *l = make_list(c);
+    kw_nurbs_curve *h[3] = {NULL, NULL, NULL}, *again = NULL;
+    double before[3][DIM], after[3][DIM], a[3], b[3];
+    size_t i;
+    kw_nurbs_curve_free(c); /* the list does not depend on the curve either */
+    for (i = 0; i < 3; i++) {
+        EXPECT_OK(kw_nurbs_curve_list_get(l, i, &h[i]));
+        if (h[i] == NULL) {
+            KWT_FAIL("list_get(%zu) gave NULL", i);
+            return;
+        }
+        EXPECT_OK(kw_nurbs_curve_domain(h[i], &a[i], &b[i]));
+        EXPECT_OK(kw_nurbs_curve_evaluate(h[i], 0.5 * (a[i] + b[i]), before[i], DIM));
+    }
+    EXPECT_OK(kw_nurbs_curve_list_get(l, 1, &again));
+    if (again == h[1]) KWT_FAIL("two list_get calls returned the same handle");
+    kw_nurbs_curve_list_free(l);
+    for (i = 0; i < 3; i++) {
+        double s = 0, e = 0;
+        EXPECT_OK(kw_nurbs_curve_domain(h[i], &s, &e));
+        KWT_CHECK(s == a[i] && e == b[i]);
+        EXPECT_OK(kw_nurbs_curve_evaluate(h[i], 0.5 * (a[i] + b[i]), after[i], DIM));
+        if (memcmp(before[i], after[i], sizeof before[i]) != 0)
+            KWT_FAIL("segment %zu evaluates differently after the list was freed", i);
+    }
+    KWT_CHECK(a[0] == 0.0 && b[0] == 0.3 && a[1] == 0.3 && b[1] == 0.6 && a[2] == 0.6 &&
+              b[2] == 1.0);
+    kw_nurbs_curve_free(again);
+    for (i = 0; i < 3; i++) kw_nurbs_curve_free(h[i]);
+}
+
+/* --- insert_knot / refine ---------------------------------------------------------------- */
+
+static void rule_insert_knot_out_of_domain(void) {
+    kw_nurbs_curve *c = make_nurbs(), *u = make_unclamped();
+    double bad[8];
+    size_t nbad = bad_params(bad), i;
+    for (i = 0; i < nbad; i++)
+        EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, isnan(bad[i]) ? "NaN" : NULL,
+                        kw_nurbs_curve_insert_knot, c, bad[i], 1);
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "1.5", kw_nurbs_curve_insert_knot, c, 1.5,
+                    1);
+    /* unclamped, domain [2, 5]: inside the knot range is not inside the domain */
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_nurbs_curve_insert_knot, u, 1.0, 1);
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_nurbs_curve_insert_knot, u, 6.0, 1);
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_nurbs_curve_insert_knot, u,
+                    nextafter(2.0, 0.0), 1);
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_nurbs_curve_insert_knot, u,
+                    nextafter(5.0, 6.0), 1);
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, c, nextafter(0.0, 1.0), 1);
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, c, nextafter(1.0, 0.0), 2);
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, u, 2.0, 1);
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, u, 5.0, 1);
+    kw_nurbs_curve_free(c);
+    kw_nurbs_curve_free(u);
+}
+
+static void rule_insert_knot_multiplicity(void) {
+    kw_nurbs_curve *c = make_nurbs(), *u = make_unclamped();
+    /* degree 2: an interior knot at most twice */
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 3", kw_nurbs_curve_insert_knot, c,
+                    0.5, 3);
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 3", kw_nurbs_curve_insert_knot, c,
+                    0.3, 2); /* already once */
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, NULL, kw_nurbs_curve_insert_knot, c, 0.5,
+                    (size_t)1 << 40);
+    if (!kwt_has_number(op_msg, ((size_t)1 << 40)))
+        KWT_FAIL("message \"%s\" should give the resulting multiplicity 1099511627776", op_msg);
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 3", kw_nurbs_curve_insert_knot, u,
+                    5.0, 2); /* the domain end of an unclamped curve is an interior knot */
+    /* the clamped ends at most degree + 1 = 3 times: already full */
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 4", kw_nurbs_curve_insert_knot, c,
+                    0.0, 1);
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 4", kw_nurbs_curve_insert_knot, c,
+                    1.0, 1);
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, c, 0.5, 2);
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, c, 0.3, 1);
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, c, 0.0, 0); /* zero insertions: a copy */
+    EXPECT_OP_OK(kw_nurbs_curve_insert_knot, u, 5.0, 1);
+    kw_nurbs_curve_free(c);
+    kw_nurbs_curve_free(u);
+}
+
+/* `times` so large that existing multiplicity + times wraps around size_t: still a
+ * multiplicity error, not a panic or a silently wrong result. */
+static void rule_insert_knot_times_huge(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, NULL, kw_nurbs_curve_insert_knot, c, 0.5,
+                    SIZE_MAX); /* new knot */
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, NULL, kw_nurbs_curve_insert_knot, c, 0.3,
+                    SIZE_MAX); /* multiplicity 1: 1 + SIZE_MAX wraps to 0 */
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, NULL, kw_nurbs_curve_insert_knot, c, 0.0,
+                    SIZE_MAX - 2); /* multiplicity 3: wraps to 0 */
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, NULL, kw_nurbs_curve_insert_knot, c, 1.0,
+                    SIZE_MAX); /* wraps to 2 */
+    kw_nurbs_curve_free(c);
+}
+
+static void check_refine_decreasing(refine_fn refine) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double k1[3] = {0.2, 0.1, 0.5};
+    const double k3[4] = {0.1, 0.2, 0.5, 0.4};
+    const double k2[3] = {0.5, 0.5, 0.2};
+    const double ok[4] = {0.1, 0.1, 0.5, 0.5};
+    EXPECT_OP_FAILS(KW_STATUS_KNOTS_DECREASING, "index 1", refine, c, k1, 3);
+    EXPECT_OP_FAILS(KW_STATUS_KNOTS_DECREASING, "index 3", refine, c, k3, 4);
+    EXPECT_OP_FAILS(KW_STATUS_KNOTS_DECREASING, "index 2", refine, c, k2, 3);
+    EXPECT_OP_OK(refine, c, ok, 4);
+    kw_nurbs_curve_free(c);
+}
+static void rule_refine_decreasing(void) { for_each_refiner(check_refine_decreasing); }
+
+static void check_refine_out_of_domain(refine_fn refine) {
+    kw_nurbs_curve *c = make_nurbs(), *u = make_unclamped();
+    double bad[8];
+    size_t nbad = bad_params(bad), i, pos;
+    for (i = 0; i < nbad; i++) {
+        for (pos = 0; pos < 3; pos++) { /* first, middle, last */
+            double k[3] = {0.2, 0.5, 0.7};
+            k[pos] = bad[i];
+            EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, isnan(bad[i]) ? "NaN" : NULL,
+                            refine, c, k, 3);
+        }
+    }
+    {
+        const double k[3] = {0.2, 1.5, 1.7};
+        const double ku[2] = {1.0, 3.0}; /* inside the knot range, outside the domain [2, 5] */
+        const double ku_ok[2] = {2.0, 5.0};
+        EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "1.5", refine, c, k, 3);
+        EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, refine, u, ku, 2);
+        EXPECT_OP_OK(refine, u, ku_ok, 2);
+    }
+    kw_nurbs_curve_free(c);
+    kw_nurbs_curve_free(u);
+}
+static void rule_refine_out_of_domain(void) { for_each_refiner(check_refine_out_of_domain); }
+
+static void check_refine_multiplicity(refine_fn refine) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double k1[2] = {0.3, 0.3}, k2[3] = {0.5, 0.5, 0.5}, k3[1] = {0.0}, k4[2] = {0.2, 1.0};
+    const double ok[3] = {0.3, 0.5, 0.5};
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 3", refine, c, k1, 2);
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 3", refine, c, k2, 3);
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 4", refine, c, k3, 1);
+    EXPECT_OP_FAILS(KW_STATUS_KNOT_MULTIPLICITY, "multiplicity 4", refine, c, k4, 2);
+    EXPECT_OP_OK(refine, c, ok, 3);
+    EXPECT_OP_OK(refine, c, ok, 0); /* nothing to insert: a copy */
+    kw_nurbs_curve_free(c);
+}
+static void rule_refine_multiplicity(void) { for_each_refiner(check_refine_multiplicity); }
+
+/* knot_count whose byte size overflows (or exceeds isize): rejected before the array is read. */
+static void check_size_overflow_refine(refine_fn refine) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double k[4] = {0.1, 0.2, 0.5, 0.7};
+    const size_t counts[4] = {SIZE_MAX / 4, SIZE_MAX, SIZE_MAX / 8 + 1, SIZE_MAX / 16 + 1};
+    size_t i;
+    for (i = 0; i < 4; i++)
+        EXPECT_OP_FAILS(KW_STATUS_SIZE_OVERFLOW, NULL, refine, c, k, counts[i]);
+    EXPECT_OP_OK(refine, c, k, 4);
+    kw_nurbs_curve_free(c);
+}
+static void rule_size_overflow_refine(void) { for_each_refiner(check_size_overflow_refine); }
+
+/* A knot_count whose byte size fits but whose result exceeds the control point limit (2^28):
+ * like kw_nurbs_curve_new (rule size_overflow_new), rejected with SIZE_OVERFLOW before the
+ * knots are read. The 4 valid knots sit at the end of a page followed by an inaccessible one,
+ * so reading past them faults instead of silently reading stack or heap. */
+static void segv_handler(int sig) {
+    static const char m[] =
+        " read past the knots array (a count above the control point limit must be rejected "
+        "before the knots are read)\n";
+    const char *name = current_refiner;
+    (void)sig;
+    if (write(2, "\nFAIL: ", 7) < 0 || write(2, name, strlen(name)) < 0 ||
+        write(2, m, sizeof m - 1) < 0)
+        _exit(1);
+    _exit(1);
+}
+
+static void check_size_limit_refine(refine_fn refine) {
+    kw_nurbs_curve *c = make_nurbs();
+    const long page = sysconf(_SC_PAGESIZE);
+    unsigned char *mem;
+    double *k;
+    const size_t counts[2] = {(size_t)1 << 28, ((size_t)1 << 40) + 3};
+    struct sigaction sa;
+    size_t i;
+    mem = mmap(NULL, 2 * (size_t)page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mem == MAP_FAILED || mprotect(mem + page, (size_t)page, PROT_NONE) != 0) {
+        KWT_FAIL("mmap/mprotect failed");
+        return;
+    }
+    k = (double *)(void *)(mem + page) - 4;
+    k[0] = 0.1, k[1] = 0.2, k[2] = 0.5, k[3] = 0.7;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = segv_handler;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGSEGV, &sa, NULL);
+    sigaction(SIGBUS, &sa, NULL);
+    EXPECT_OP_OK(refine, c, k, 4); /* the guard is where it should be */
+    for (i = 0; i < 2; i++)
+        EXPECT_OP_FAILS(KW_STATUS_SIZE_OVERFLOW, NULL, refine, c, k, counts[i]);
+    signal(SIGSEGV, SIG_DFL);
+    signal(SIGBUS, SIG_DFL);
+    munmap(mem, 2 * (size_t)page);
+    kw_nurbs_curve_free(c);
+}
+static void rule_size_limit_refine(void) { for_each_refiner(check_size_limit_refine); }
+
+/* --- remove_knot -------------------------------------------------------------------------- */
+
+static void rule_remove_knot_tolerance(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double bad[6] = {0.0, -0.0, -1e-3, NAN, INFINITY, -INFINITY};
+    const char *names[6] = {"tolerance", "tolerance", "tolerance", "NaN", "inf", "inf"};
+    size_t i;
+    for (i = 0; i < 6; i++) EXPECT_REMOVE_FAILS(KW_STATUS_INVALID_TOLERANCE, names[i], c, 0.3, 1, bad[i]);
+    EXPECT_REMOVE_OK(c, 0.3, 1, DBL_TRUE_MIN); /* smallest positive tolerance */
+    EXPECT_REMOVE_OK(c, 0.3, 1, DBL_MAX);
+    kw_nurbs_curve_free(c);
+}
+
+static void rule_remove_knot_not_found(void) {
+    kw_nurbs_curve *c = make_nurbs(), *u = make_unclamped();
+    const double bad[8] = {0.5, 0.0, 1.0, NAN, -1.0, 2.0, INFINITY, 0.30000000000000004};
+    const char *names[8] = {"0.5", NULL, NULL, "NaN", NULL, NULL, NULL, "0.30000000000000004"};
+    size_t i;
+    for (i = 0; i < 8; i++)
+        EXPECT_REMOVE_FAILS(KW_STATUS_KNOT_NOT_FOUND, names[i], c, bad[i], 1, 1e-3);
+    /* unclamped, domain [2, 5]: a knot outside the domain, and the domain ends */
+    EXPECT_REMOVE_FAILS(KW_STATUS_KNOT_NOT_FOUND, NULL, u, 1.0, 1, 1e9);
+    EXPECT_REMOVE_FAILS(KW_STATUS_KNOT_NOT_FOUND, NULL, u, 2.0, 1, 1e9);
+    EXPECT_REMOVE_FAILS(KW_STATUS_KNOT_NOT_FOUND, NULL, u, 5.0, 1, 1e9);
+    EXPECT_REMOVE_FAILS(KW_STATUS_KNOT_NOT_FOUND, NULL, u, 6.0, 1, 1e9);
+    EXPECT_REMOVE_OK(c, 0.3, 1, 1e-3);
+    EXPECT_REMOVE_OK(c, 0.6, 1, 1e9);
+    EXPECT_REMOVE_OK(u, 3.0, 1, 1e9);
+    kw_nurbs_curve_free(c);
+    kw_nurbs_curve_free(u);
+}
+
+static void rule_remove_knot_multiplicity_exceeded(void) {
+    kw_nurbs_curve *c = make_nurbs(), *d = NULL;
+    const double kd[8] = {0, 0, 0, 0.5, 0.5, 1, 1, 1};
+    EXPECT_REMOVE_FAILS(KW_STATUS_MULTIPLICITY_EXCEEDED, "multiplicity 1", c, 0.3, 2, 1e9);
+    EXPECT_REMOVE_FAILS(KW_STATUS_MULTIPLICITY_EXCEEDED, "multiplicity 1", c, 0.3, SIZE_MAX, 1e9);
+    if (!kwt_has_number(op_msg, SIZE_MAX))
+        KWT_FAIL("message \"%s\" should give the number of removals requested", op_msg);
+    EXPECT_OK(kw_nurbs_curve_new(DIM, DEG, kd, 8, POINTS, NPTS, WEIGHTS, NPTS, &d));
+    if (d != NULL) {
+        EXPECT_REMOVE_FAILS(KW_STATUS_MULTIPLICITY_EXCEEDED, "multiplicity 2", d, 0.5, 3, 1e9);
+        EXPECT_REMOVE_OK(d, 0.5, 2, 1e9);
+        EXPECT_REMOVE_OK(d, 0.5, 0, 1e-3); /* zero removals: a copy */
+        kw_nurbs_curve_free(d);
+    }
+    EXPECT_REMOVE_OK(c, 0.3, 1, 1e9);
+    kw_nurbs_curve_free(c);
+}
+
+/* --- elevate_degree ------------------------------------------------------------------------- */
+
+static void rule_elevate_degree_limit(void) {
+    kw_nurbs_curve *c = make_nurbs(), *e = NULL;
+    size_t degree = 0;
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_DEGREE, "26", kw_nurbs_curve_elevate_degree, c, 24);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_DEGREE, "102", kw_nurbs_curve_elevate_degree, c, 100);
+    EXPECT_OK(kw_nurbs_curve_elevate_degree(c, 23, &e)); /* degree 25: the highest valid */
+    if (e != NULL) {
+        EXPECT_OK(kw_nurbs_curve_degree(e, &degree));
+        KWT_CHECK(degree == 25);
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_DEGREE, "26", kw_nurbs_curve_elevate_degree, e, 1);
+        EXPECT_OP_OK(kw_nurbs_curve_elevate_degree, e, 0);
+        kw_nurbs_curve_free(e);
+    }
+    kw_nurbs_curve_free(c);
+}
+
+/* degree + times wrapping around size_t is still above 25. */
+static void rule_elevate_degree_times_huge(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    const size_t times[4] = {SIZE_MAX, SIZE_MAX - 1, SIZE_MAX - 2, SIZE_MAX / 2};
+    size_t i;
+    for (i = 0; i < 4; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_DEGREE, NULL, kw_nurbs_curve_elevate_degree, c,
+                        times[i]);
+    kw_nurbs_curve_free(c);
+}
+
+/* --- split / segment / reparameterize -------------------------------------------------------- */
+
+static void rule_split_out_of_domain(void) {
+    kw_nurbs_curve *c = make_nurbs(), *u = make_unclamped();
+    double bad[8];
+    size_t nbad = bad_params(bad), i;
+    /* the domain ends: a piece would be empty */
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, c, 0.0);
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, c, 1.0);
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, c, -0.0);
+    for (i = 0; i < nbad; i++)
+        EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, isnan(bad[i]) ? "NaN" : NULL, c,
+                           bad[i]);
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "1.5", c, 1.5);
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, u, 2.0);
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, u, 5.0);
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, u, 1.0);
+    EXPECT_SPLIT_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, u, 6.0);
+    EXPECT_SPLIT_OK(c, 0.3); /* at a knot */
+    EXPECT_SPLIT_OK(c, 0.5);
+    EXPECT_SPLIT_OK(c, nextafter(0.0, 1.0));
+    EXPECT_SPLIT_OK(c, nextafter(1.0, 0.0));
+    EXPECT_SPLIT_OK(u, 3.5);
+    kw_nurbs_curve_free(c);
+    kw_nurbs_curve_free(u);
+}
+
+static void rule_segment_empty(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double t[6][2] = {{0.5, 0.5}, {0.6, 0.5}, {1.0, 0.0}, {0.0, 0.0}, {1.0, 1.0}, {0.7, 0.3}};
+    size_t i;
+    for (i = 0; i < 6; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, NULL, kw_nurbs_curve_segment, c, t[i][0],
+                        t[i][1]);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "0.6", kw_nurbs_curve_segment, c, 0.6, 0.5);
+    EXPECT_OP_OK(kw_nurbs_curve_segment, c, 0.0, 1.0);
+    EXPECT_OP_OK(kw_nurbs_curve_segment, c, 0.3, 0.6);
+    EXPECT_OP_OK(kw_nurbs_curve_segment, c, 0.2, nextafter(0.2, 1.0));
+    kw_nurbs_curve_free(c);
+}
+
+static void rule_segment_out_of_domain(void) {
+    kw_nurbs_curve *c = make_nurbs(), *u = make_unclamped();
+    double bad[8];
+    size_t nbad = bad_params(bad), i;
+    for (i = 0; i < nbad; i++) {
+        /* bad start with a valid end above it, bad end with a valid start below it */
+        EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, isnan(bad[i]) ? "NaN" : NULL,
+                        kw_nurbs_curve_segment, c, bad[i], 1.0);
+        EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, isnan(bad[i]) ? "NaN" : NULL,
+                        kw_nurbs_curve_segment, c, 0.0, bad[i]);
+    }
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_nurbs_curve_segment, c, -INFINITY,
+                    INFINITY);
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_nurbs_curve_segment, u, 1.0, 3.0);
+    EXPECT_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_nurbs_curve_segment, u, 3.0, 6.0);
+    EXPECT_OP_OK(kw_nurbs_curve_segment, u, 2.0, 5.0);
+    EXPECT_OP_OK(kw_nurbs_curve_segment, u, 2.5, 4.5);
+    kw_nurbs_curve_free(c);
+    kw_nurbs_curve_free(u);
+}
+
+static void rule_reparameterize_invalid(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double t[10][2] = {{1, 1},     {2, 1},         {0, 0},        {-0.0, 0.0},
+                             {NAN, 1},   {0, NAN},       {NAN, NAN},    {0, INFINITY},
+                             {-INFINITY, 0}, {INFINITY, INFINITY}};
+    size_t i;
+    for (i = 0; i < 10; i++) {
+        const char *want = NULL;
+        if (isnan(t[i][0]) || isnan(t[i][1])) want = "NaN";
+        else if (isinf(t[i][0]) || isinf(t[i][1])) want = "inf";
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, want, kw_nurbs_curve_reparameterize, c,
+                        t[i][0], t[i][1]);
+    }
+    EXPECT_OP_OK(kw_nurbs_curve_reparameterize, c, -1.0, 1.0);
+    EXPECT_OP_OK(kw_nurbs_curve_reparameterize, c, 0.0, 1.0);
+    EXPECT_OP_OK(kw_nurbs_curve_reparameterize, c, 1e6, 1e6 + 3.0);
+    kw_nurbs_curve_free(c);
+}
+
+/* Valid-looking input at the limits of the double range: a subnormal domain length, a span
+ * whose length overflows, a domain one ulp wide, unclamping next to a span of 1e-300. Any
+ * outcome but a panic is acceptable: a curve that evaluates at its domain ends, or an error
+ * with a message of its own and nothing written. */
+static void check_extreme(const char *what, kw_status st, kw_nurbs_curve *out) {
+    checks++;
+    if (st == KW_STATUS_PANIC) {
+        KWT_FAIL("%s: KW_STATUS_PANIC (\"%s\")", what, kwt_last_error());
+    } else if (st == KW_STATUS_OK) {
+        double a = 0, b = 0, p[DIM];
+        if (out == NULL || out == KWT_SENTINEL_HANDLE) {
+            KWT_FAIL("%s: OK without a handle", what);
+            return;
+        }
+        if (KWT_STATUS(kw_nurbs_curve_domain(out, &a, &b), KW_STATUS_OK)) {
+            (void)KWT_STATUS(kw_nurbs_curve_evaluate(out, a, p, DIM), KW_STATUS_OK);
+            (void)KWT_STATUS(kw_nurbs_curve_evaluate(out, b, p, DIM), KW_STATUS_OK);
+        }
+        printf("  ok  %-34s %s: domain [%g, %g]\n", "KW_STATUS_OK", what, a, b);
+        kw_nurbs_curve_free(out);
+    } else {
+        const char *m = kwt_last_error();
+        if (m[0] == '\0' || strcmp(m, primed) == 0)
+            KWT_FAIL("%s: %s without a message of its own (\"%s\")", what, kw_status_str(st), m);
+        if (out != KWT_SENTINEL_HANDLE) KWT_FAIL("%s: *out written on failure", what);
+        printf("  ok  %-34s %s: \"%s\"\n", kw_status_str(st), what, m);
+    }
+}
+
+static void rule_extreme_domains(void) {
+    kw_nurbs_curve *c = make_nurbs(), *out;
+    const double spans[4][2] = {
+        {0.0, 1e-310}, {0.0, 4.9406564584124654e-322}, {-1.7e308, 1.7e308}, {1.0, 1.0000000000000002}};
+    size_t i;
+    for (i = 0; i < 4; i++) {
+        char what[96];
+        kw_status st;
+        snprintf(what, sizeof what, "reparameterize [%g, %.17g]", spans[i][0], spans[i][1]);
+        out = KWT_SENTINEL_HANDLE;
+        prime();
+        st = kw_nurbs_curve_reparameterize(c, spans[i][0], spans[i][1], &out);
+        check_extreme(what, st, out);
+    }
+    {
+        /* unclamping a curve with a span of 1e-300 next to one of length 1: the re-solved end
+         * control points overflow */
+        const double k[7] = {0, 0, 0, 1e-300, 1, 1, 1};
+        kw_nurbs_curve *t = NULL;
+        kw_status st;
+        EXPECT_OK(kw_nurbs_curve_new(DIM, DEG, k, 7, POINTS, 4, NULL, 0, &t));
+        if (t != NULL) {
+            out = KWT_SENTINEL_HANDLE;
+            prime();
+            st = kw_nurbs_curve_unclamp(t, &out);
+            check_extreme("unclamp, spans 1e-300 and 1", st, out);
+            kw_nurbs_curve_free(t);
+        }
+    }
+    {
+        /* the same knots given directly to kw_nurbs_curve_new */
+        const double k[NKNOTS] = {0, 0, 0, 3e-321, 6e-321, 1e-320, 1e-320, 1e-320};
+        kw_status st;
+        out = KWT_SENTINEL_HANDLE;
+        prime();
+        st = kw_nurbs_curve_new(DIM, DEG, k, NKNOTS, POINTS, NPTS, NULL, 0, &out);
+        check_extreme("new, domain [0, 1e-320]", st, out);
+    }
+    kw_nurbs_curve_free(c);
+}
+
+/* --- conics ------------------------------------------------------------------------------------- */
+
+static void rule_circle_invalid(void) {
+    const double radii[6] = {0.0, -0.0, -1.0, NAN, INFINITY, -INFINITY};
+    const kw_vec3 normals[4] = {{0, 0, 0}, {NAN, 0, 1}, {0, INFINITY, 0}, {-0.0, 0, -0.0}};
+    const kw_vec3 centers[3] = {{NAN, 0, 0}, {0, 0, -INFINITY}, {0, INFINITY, NAN}};
+    size_t i;
+    for (i = 0; i < 6; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "radius", kw_nurbs_curve_circle, V_CENTER,
+                        V_Z, radii[i]);
+    for (i = 0; i < 4; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "normal", kw_nurbs_curve_circle, V_CENTER,
+                        normals[i], 1.0);
+    for (i = 0; i < 3; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "center", kw_nurbs_curve_circle, centers[i],
+                        V_Z, 1.0);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, NULL, kw_nurbs_curve_circle, V_CENTER, V_ZERO, -1.0);
+    EXPECT_OP_OK(kw_nurbs_curve_circle, V_CENTER, V_Z, DBL_TRUE_MIN);
+    EXPECT_OP_OK(kw_nurbs_curve_circle, V_CENTER, V_Z, 1e300);
+    {
+        const kw_vec3 n = {0, 0, -1e-3};
+        EXPECT_OP_OK(kw_nurbs_curve_circle, V_CENTER, n, 1.0);
+    }
+}
+
+static void rule_ellipse_arc_invalid(void) {
+    const kw_vec3 xy = {1, 1, 0}, nearly = {1e-9, 1, 0}, inf_axis = {INFINITY, 0, 0};
+    const kw_vec3 nan_center = {0, NAN, 0};
+    const double sweeps[8][2] = {{1, 1},         {1, 0},        {0, TWO_PI + 1e-9}, {0, 7},
+                                 {NAN, 1},       {0, INFINITY}, {-INFINITY, 0},     {0, NAN}};
+    const double radii[6][2] = {{0, 1}, {1, 0}, {-1, 1}, {1, NAN}, {INFINITY, 1}, {1, -INFINITY}};
+    const char *radius_names[6] = {"rx", "ry", "rx", "ry", "rx", "ry"};
+    size_t i;
+    /* axes */
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "axis", kw_nurbs_curve_ellipse_arc, V_CENTER,
+                    V_ZERO, V_Y, 1.0, 1.0, 0.0, 1.0);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "axis", kw_nurbs_curve_ellipse_arc, V_CENTER, V_X,
+                    V_ZERO, 1.0, 1.0, 0.0, 1.0);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "perpendicular", kw_nurbs_curve_ellipse_arc,
+                    V_CENTER, V_X, xy, 1.0, 1.0, 0.0, 1.0);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "perpendicular", kw_nurbs_curve_ellipse_arc,
+                    V_CENTER, V_X, nearly, 1.0, 1.0, 0.0, 1.0);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "perpendicular", kw_nurbs_curve_ellipse_arc,
+                    V_CENTER, V_X, V_X, 1.0, 1.0, 0.0, 1.0);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "axis", kw_nurbs_curve_ellipse_arc, V_CENTER,
+                    inf_axis, V_Y, 1.0, 1.0, 0.0, 1.0);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "center", kw_nurbs_curve_ellipse_arc, nan_center,
+                    V_X, V_Y, 1.0, 1.0, 0.0, 1.0);
+    /* sweep: zero, negative, above 2π, non-finite */
+    for (i = 0; i < 8; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "sweep", kw_nurbs_curve_ellipse_arc, V_CENTER,
+                        V_X, V_Y, 1.0, 1.0, sweeps[i][0], sweeps[i][1]);
+    /* radii */
+    for (i = 0; i < 6; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, radius_names[i], kw_nurbs_curve_ellipse_arc,
+                        V_CENTER, V_X, V_Y, radii[i][0], radii[i][1], 0.0, 1.0);
+    /* valid neighbours */
+    EXPECT_OP_OK(kw_nurbs_curve_ellipse_arc, V_CENTER, V_X, V_Y, 1.0, 1.0, 0.0, TWO_PI);
+    EXPECT_OP_OK(kw_nurbs_curve_ellipse_arc, V_CENTER, V_X, V_Y, 3.0, 0.5, -TWO_PI / 2,
+                 TWO_PI / 2);
+    EXPECT_OP_OK(kw_nurbs_curve_ellipse_arc, V_CENTER, V_X, V_Y, 1.0, 1.0, 1.0,
+                 nextafter(1.0, 2.0));
+    {
+        const kw_vec3 almost = {1e-13, 1, 0}; /* |cos| <= 1e-12 */
+        EXPECT_OP_OK(kw_nurbs_curve_ellipse_arc, V_CENTER, V_X, almost, 1.0, 2.0, 0.0, 1.0);
+    }
+    EXPECT_OP_OK(kw_nurbs_curve_ellipse_arc, V_CENTER, V_X, V_Y, DBL_TRUE_MIN, 1.0, 0.0, 1.0);
+}
+
+static void rule_conic_arc_invalid(void) {
+    const kw_vec3 nan3 = {NAN, 0, 0}, inf3 = {0, INFINITY, 0}, zero = {0, 0, 0};
+    const kw_vec3 skew_t2 = {-1, 0, 1};       /* p2 + r (-1, 0, 1) misses the line x = 1, z = 0 */
+    const kw_vec3 off_plane = {0.7, 0.7, 0.1}; /* not in the plane z = 0 of the triangle */
+    const kw_vec3 outside[4] = {{2, 2, 0},     /* beyond the apex (1, 1, 0) */
+                                {0.5, 0.5, 0}, /* on the chord p0 p2 */
+                                {1, 1, 0},     /* the apex itself */
+                                {1, 0, 0}};    /* p0 */
+    size_t i;
+    /* non-finite input, in each argument */
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "p0", kw_nurbs_curve_conic_arc, nan3, A_T0, A_P2,
+                    A_T2, A_P);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "t0", kw_nurbs_curve_conic_arc, A_P0, inf3, A_P2,
+                    A_T2, A_P);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "p2", kw_nurbs_curve_conic_arc, A_P0, A_T0, inf3,
+                    A_T2, A_P);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "t2", kw_nurbs_curve_conic_arc, A_P0, A_T0, A_P2,
+                    nan3, A_P);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "finite", kw_nurbs_curve_conic_arc, A_P0, A_T0,
+                    A_P2, A_T2, nan3);
+    /* tangent lines parallel (or a zero tangent), skew */
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "parallel", kw_nurbs_curve_conic_arc, A_P0, A_T0,
+                    A_P2, A_T0, A_P);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, NULL, kw_nurbs_curve_conic_arc, A_P0, zero, A_P2,
+                    A_T2, A_P);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, NULL, kw_nurbs_curve_conic_arc, A_P0, A_T0, A_P2,
+                    zero, A_P);
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "intersect", kw_nurbs_curve_conic_arc, A_P0,
+                    A_T0, A_P2, skew_t2, A_P);
+    /* the point off the plane, outside the control triangle or on its boundary */
+    EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "plane", kw_nurbs_curve_conic_arc, A_P0, A_T0,
+                    A_P2, A_T2, off_plane);
+    for (i = 0; i < 4; i++)
+        EXPECT_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, NULL, kw_nurbs_curve_conic_arc, A_P0, A_T0,
+                        A_P2, A_T2, outside[i]);
+    /* valid neighbours: ellipse (the circle), parabola, hyperbola; reversed tangent directions
+     * give the same lines */
+    {
+        const kw_vec3 parabola = {0.75, 0.75, 0}, hyperbola = {0.9, 0.9, 0};
+        const kw_vec3 t0r = {0, -1, 0}, t2r = {1, 0, 0};
+        EXPECT_OP_OK(kw_nurbs_curve_conic_arc, A_P0, A_T0, A_P2, A_T2, A_P);
+        EXPECT_OP_OK(kw_nurbs_curve_conic_arc, A_P0, A_T0, A_P2, A_T2, parabola);
+        EXPECT_OP_OK(kw_nurbs_curve_conic_arc, A_P0, A_T0, A_P2, A_T2, hyperbola);
+        EXPECT_OP_OK(kw_nurbs_curve_conic_arc, A_P0, t0r, A_P2, t2r, A_P);
+    }
+}
+
+static int near3(const double *a, const double *b) {
+    size_t i;
+    for (i = 0; i < DIM; i++)
+        if (!(fabs(a[i] - b[i]) <= 1e-14)) return 0;
+    return 1;
+}
+
+/* Directions are normalized: any finite, non-zero length is a valid normal or axis, even when
+ * its squared length under- or overflows. The result equals the one for the unit direction. */
+static void rule_conic_direction_scale(void) {
+    const double scales[4] = {1e200, 1e-200, 1e300, 4.9406564584124654e-324};
+    kw_nurbs_curve *ref = NULL, *e_ref = NULL;
+    double p_ref[DIM], q_ref[DIM];
+    size_t i;
+    EXPECT_OK(kw_nurbs_curve_circle(V_CENTER, V_Z, 2.0, &ref));
+    EXPECT_OK(kw_nurbs_curve_ellipse_arc(V_CENTER, V_X, V_Y, 2.0, 1.0, 0.25, 2.0, &e_ref));
+    if (ref == NULL || e_ref == NULL) return;
+    EXPECT_OK(kw_nurbs_curve_evaluate(ref, 0.3, p_ref, DIM));
+    EXPECT_OK(kw_nurbs_curve_evaluate(e_ref, 0.3, q_ref, DIM));
+    for (i = 0; i < 4; i++) {
+        const kw_vec3 n = {0, 0, scales[i]}, x = {scales[i], 0, 0}, y = {0, scales[i], 0};
+        kw_nurbs_curve *c = NULL;
+        double p[DIM];
+        printf(" direction length %g\n", scales[i]);
+        checks++;
+        if (KWT_STATUS(kw_nurbs_curve_circle(V_CENTER, n, 2.0, &c), KW_STATUS_OK)) {
+            if (KWT_STATUS(kw_nurbs_curve_evaluate(c, 0.3, p, DIM), KW_STATUS_OK) &&
+                !near3(p, p_ref))
+                KWT_FAIL("circle with normal (0, 0, %g) differs from the one with (0, 0, 1)",
+                         scales[i]);
+            kw_nurbs_curve_free(c);
+        }
+        checks++;
+        c = NULL;
+        if (KWT_STATUS(kw_nurbs_curve_ellipse_arc(V_CENTER, x, V_Y, 2.0, 1.0, 0.25, 2.0, &c),
+                       KW_STATUS_OK)) {
+            if (KWT_STATUS(kw_nurbs_curve_evaluate(c, 0.3, p, DIM), KW_STATUS_OK) &&
+                !near3(p, q_ref))
+                KWT_FAIL("ellipse arc with x axis (%g, 0, 0) differs", scales[i]);
+            kw_nurbs_curve_free(c);
+        }
+        checks++;
+        c = NULL;
+        if (KWT_STATUS(kw_nurbs_curve_ellipse_arc(V_CENTER, V_X, y, 2.0, 1.0, 0.25, 2.0, &c),
+                       KW_STATUS_OK)) {
+            if (KWT_STATUS(kw_nurbs_curve_evaluate(c, 0.3, p, DIM), KW_STATUS_OK) &&
+                !near3(p, q_ref))
+                KWT_FAIL("ellipse arc with y axis (0, %g, 0) differs", scales[i]);
+            kw_nurbs_curve_free(c);
+        }
+    }
+    kw_nurbs_curve_free(ref);
+    kw_nurbs_curve_free(e_ref);
+}
+
+/* ---------------------------------------------------------------------------------------- */
 
 #define RULE(name) {#name, rule_##name}
 static const struct {
@@ -1016,6 +1956,38 @@ static const struct {
     RULE(size_overflow_evaluate_many),
     RULE(size_limit_knot_count),
     RULE(weights_count_mismatch),
+    RULE(null_unary_ops),
+    RULE(null_refine),
+    RULE(null_remove_knot),
+    RULE(null_split),
+    RULE(null_to_bezier),
+    RULE(null_list),
+    RULE(null_list_free),
+    RULE(null_conics),
+    RULE(list_index_out_of_range),
+    RULE(list_get_outlives_list),
+    RULE(insert_knot_out_of_domain),
+    RULE(insert_knot_multiplicity),
+    RULE(insert_knot_times_huge),
+    RULE(refine_decreasing),
+    RULE(refine_out_of_domain),
+    RULE(refine_multiplicity),
+    RULE(size_overflow_refine),
+    RULE(size_limit_refine),
+    RULE(remove_knot_tolerance),
+    RULE(remove_knot_not_found),
+    RULE(remove_knot_multiplicity_exceeded),
+    RULE(elevate_degree_limit),
+    RULE(elevate_degree_times_huge),
+    RULE(split_out_of_domain),
+    RULE(segment_empty),
+    RULE(segment_out_of_domain),
+    RULE(reparameterize_invalid),
+    RULE(extreme_domains),
+    RULE(circle_invalid),
+    RULE(ellipse_arc_invalid),
+    RULE(conic_arc_invalid),
+    RULE(conic_direction_scale),
 };
 enum { N_RULES = sizeof RULES / sizeof RULES[0] };
 

@@ -1,35 +1,42 @@
 /* Version and status-name queries: KW_ABI_VERSION == kw_abi_version(); kw_version_string() is
- * "MAJOR.MINOR.PATCH" from the header macros; kw_status_str names every status exactly and
- * gives "KW_STATUS_UNKNOWN" for any other code. */
+ * "MAJOR.MINOR.PATCH" from the header macros; every status has its documented value and
+ * kw_status_str names it exactly; any other code gives "KW_STATUS_UNKNOWN". */
 #include "kw_test.h"
 
 #include <limits.h>
 #include <stdint.h>
 
-#define NAMED(s) {s, #s}
+/* Name and numeric value of every status: the values are ABI (codes are never reused), so they
+ * are pinned here, not only taken from the header. */
+#define NAMED(s, v) {s, #s, v}
 static const struct {
     kw_status code;
     const char *name;
+    int value;
 } STATUSES[] = {
-    NAMED(KW_STATUS_OK),
-    NAMED(KW_STATUS_NULL_POINTER),
-    NAMED(KW_STATUS_BUFFER_TOO_SMALL),
-    NAMED(KW_STATUS_SIZE_OVERFLOW),
-    NAMED(KW_STATUS_ALLOCATION_FAILED),
-    NAMED(KW_STATUS_INVALID_ARGUMENT),
-    NAMED(KW_STATUS_COUNT_MISMATCH),
-    NAMED(KW_STATUS_NON_FINITE),
-    NAMED(KW_STATUS_PARAMETER_OUT_OF_DOMAIN),
-    NAMED(KW_STATUS_RESULT_NOT_FINITE),
-    NAMED(KW_STATUS_INVALID_DIMENSION),
-    NAMED(KW_STATUS_INVALID_DEGREE),
-    NAMED(KW_STATUS_KNOT_COUNT_MISMATCH),
-    NAMED(KW_STATUS_TOO_FEW_CONTROL_POINTS),
-    NAMED(KW_STATUS_KNOTS_DECREASING),
-    NAMED(KW_STATUS_KNOT_MULTIPLICITY),
-    NAMED(KW_STATUS_INVALID_WEIGHT),
-    NAMED(KW_STATUS_EMPTY_DOMAIN),
-    NAMED(KW_STATUS_PANIC),
+    NAMED(KW_STATUS_OK, 0),
+    NAMED(KW_STATUS_NULL_POINTER, 100),
+    NAMED(KW_STATUS_BUFFER_TOO_SMALL, 101),
+    NAMED(KW_STATUS_SIZE_OVERFLOW, 102),
+    NAMED(KW_STATUS_ALLOCATION_FAILED, 103),
+    NAMED(KW_STATUS_INVALID_ARGUMENT, 104),
+    NAMED(KW_STATUS_COUNT_MISMATCH, 105),
+    NAMED(KW_STATUS_NON_FINITE, 106),
+    NAMED(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, 107),
+    NAMED(KW_STATUS_RESULT_NOT_FINITE, 108),
+    NAMED(KW_STATUS_INDEX_OUT_OF_RANGE, 109),
+    NAMED(KW_STATUS_INVALID_DIMENSION, 200),
+    NAMED(KW_STATUS_INVALID_DEGREE, 201),
+    NAMED(KW_STATUS_KNOT_COUNT_MISMATCH, 202),
+    NAMED(KW_STATUS_TOO_FEW_CONTROL_POINTS, 203),
+    NAMED(KW_STATUS_KNOTS_DECREASING, 204),
+    NAMED(KW_STATUS_KNOT_MULTIPLICITY, 205),
+    NAMED(KW_STATUS_INVALID_WEIGHT, 206),
+    NAMED(KW_STATUS_EMPTY_DOMAIN, 207),
+    NAMED(KW_STATUS_INVALID_TOLERANCE, 300),
+    NAMED(KW_STATUS_KNOT_NOT_FOUND, 301),
+    NAMED(KW_STATUS_MULTIPLICITY_EXCEEDED, 302),
+    NAMED(KW_STATUS_PANIC, 900),
 };
 enum { N_STATUSES = sizeof STATUSES / sizeof STATUSES[0] };
 
@@ -62,8 +69,11 @@ int main(void) {
         KWT_FAIL("kw_version_string() is not a static string");
     printf("version %s, ABI %u\n", v ? v : "(null)", (unsigned)kw_abi_version());
 
-    /* every status has its exact name, and a static one */
+    /* every status has its documented value, its exact name, and a static one */
     for (i = 0; i < N_STATUSES; i++) {
+        if ((int)STATUSES[i].code != STATUSES[i].value)
+            KWT_FAIL("%s = %d in the header, expected %d", STATUSES[i].name,
+                     (int)STATUSES[i].code, STATUSES[i].value);
         const char *s = kw_status_str((int32_t)STATUSES[i].code);
         if (s == NULL || strcmp(s, STATUSES[i].name) != 0)
             KWT_FAIL("kw_status_str(%d) = \"%s\", expected \"%s\"", (int)STATUSES[i].code,

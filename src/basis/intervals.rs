@@ -22,11 +22,18 @@ impl IntervalIndex {
     pub fn new(breaks: Vec<f64>) -> Self {
         debug_assert!(breaks.len() >= 2 && breaks.windows(2).all(|w| w[0] < w[1]));
         let intervals = breaks.len() - 1;
-        let buckets = (4 * intervals).clamp(1, 1 << 22);
+        let mut buckets = (4 * intervals).clamp(1, 1 << 22);
+        let mut scale = buckets as f64 / (breaks[intervals] - breaks[0]);
+        if !scale.is_finite() {
+            // A range so short (below ~1e-302) that the scale overflows: one bucket, and the
+            // lookup walks the breakpoints. Correct, merely linear, for such ranges.
+            buckets = 1;
+            scale = 0.0;
+        }
         // One spare entry: for `t` in the range, `(t - b_0) * scale` is at most
         // `buckets (1 + 2 eps) < buckets + 1`, so `bucket(t) <= buckets` without clamping.
         let mut index = IntervalIndex {
-            scale: buckets as f64 / (breaks[intervals] - breaks[0]),
+            scale,
             table: vec![0; buckets + 1],
             breaks,
         };
@@ -121,6 +128,8 @@ mod tests {
                 1e3,
             ],
             (0..1000).map(|i| (i as f64).powi(3)).collect(),
+            // A range whose bucket scale would overflow.
+            vec![0.0, 3e-321, 6e-321, 1e-320],
         ];
         for b in sets {
             let idx = IntervalIndex::new(b.clone());

@@ -5,6 +5,19 @@ use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
 use crate::math::DVec3;
 
+/// The unit vector along `v`, scaled by its largest component first so that directions whose
+/// squared length would underflow or overflow (1e-200, 1e200) still normalize.
+fn unit(v: DVec3, what: &str) -> Result<DVec3> {
+    let m = v.abs().max_element();
+    if v.is_finite() && m > 0.0 {
+        Ok((v / m).normalize())
+    } else {
+        Err(Error::InvalidArgument(format!(
+            "{what} {v:?} has zero length or is not finite"
+        )))
+    }
+}
+
 fn finite3(v: DVec3, what: &str) -> Result<()> {
     if v.is_finite() {
         Ok(())
@@ -53,9 +66,7 @@ impl NurbsCurve {
                 "arc from {start:?} to {end:?} rad: the sweep must be in (0, 2π]"
             )));
         }
-        let (Some(xh), Some(yh)) = (x_axis.try_normalize(), y_axis.try_normalize()) else {
-            return Err(Error::InvalidArgument("axis of zero length".into()));
-        };
+        let (xh, yh) = (unit(x_axis, "x axis")?, unit(y_axis, "y axis")?);
         if xh.dot(yh).abs() > 1e-12 {
             return Err(Error::InvalidArgument(format!(
                 "axes are not perpendicular (cosine {:?})",
@@ -156,10 +167,12 @@ impl NurbsCurve {
     /// coordinate axis `e` least aligned with the normal, and running counter-clockwise seen
     /// from the normal's tip. 9 control points, 4 quarter arcs, domain `[0, 1]`.
     pub fn circle(center: DVec3, normal: DVec3, radius: f64) -> Result<NurbsCurve> {
-        finite3(normal, "normal")?;
-        let n = normal
-            .try_normalize()
-            .ok_or_else(|| Error::InvalidArgument("normal of zero length".into()))?;
+        if !(radius > 0.0 && radius.is_finite()) {
+            return Err(Error::InvalidArgument(format!(
+                "radius {radius:?} must be positive and finite"
+            )));
+        }
+        let n = unit(normal, "normal")?;
         let a = n.abs();
         let e = if a.x <= a.y && a.x <= a.z {
             DVec3::X
@@ -292,6 +305,10 @@ mod tests {
         .is_err());
         let z = DVec3::ZERO;
         assert!(NurbsCurve::circle(z, DVec3::Z, 0.0).is_err());
+        // Tiny and huge directions are directions all the same.
+        assert!(NurbsCurve::circle(z, DVec3::new(0., 0., 1e-200), 1.0).is_ok());
+        assert!(NurbsCurve::circle(z, DVec3::new(0., 0., 1e200), 1.0).is_ok());
+        assert!(NurbsCurve::circle(z, DVec3::new(5e-324, 0., 0.), 1.0).is_ok());
         assert!(NurbsCurve::circle(z, DVec3::ZERO, 1.0).is_err());
         assert!(NurbsCurve::circle(z, DVec3::new(f64::NAN, 0.0, 1.0), 1.0).is_err());
         assert!(NurbsCurve::ellipse_arc(

@@ -76,6 +76,13 @@ impl NurbsCurve {
         if new_knots.is_empty() {
             return Ok(self.clone());
         }
+        // Checked before any knot is read, so an absurd count cannot walk off a buffer.
+        if self.control_point_count() + new_knots.len().min(MAX_CONTROL_POINTS) > MAX_CONTROL_POINTS
+        {
+            return Err(Error::SizeOverflow {
+                what: "refined control points",
+            });
+        }
         for &x in new_knots {
             self.knots().check_parameter(x)?;
         }
@@ -146,6 +153,13 @@ impl NurbsCurve {
     /// everywhere at once; it gives the same curve as [`NurbsCurve::refine`], which the tests
     /// check. Same inputs and errors as `refine`.
     pub fn refine_oslo(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
+        // Checked before any knot is read, so an absurd count cannot walk off a buffer.
+        if self.control_point_count() + new_knots.len().min(MAX_CONTROL_POINTS) > MAX_CONTROL_POINTS
+        {
+            return Err(Error::SizeOverflow {
+                what: "refined control points",
+            });
+        }
         for &x in new_knots {
             self.knots().check_parameter(x)?;
         }

@@ -4,6 +4,10 @@ use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
 
+/// Largest deviation, relative to the control-point size, that [`NurbsCurve::unclamp`]
+/// accepts.
+pub const UNCLAMP_TOLERANCE: f64 = 1e-8;
+
 impl NurbsCurve {
     /// The same curve over the same domain with a clamped knot vector (end knots of
     /// multiplicity degree + 1): the domain ends are inserted up to multiplicity `p`, after
@@ -47,7 +51,9 @@ impl NurbsCurve {
     /// the spacing found at the other end of the domain, as a periodic vector would (so they
     /// repeat where the knots there repeat), and the control points next to each end are
     /// re-solved by inverting the insertion steps, so the curve on the domain is unchanged.
-    /// An unclamped input is clamped first.
+    /// An unclamped input is clamped first. The result is checked against the input (32
+    /// samples per span) and refused with [`Error::InvalidArgument`] if it moved by more than
+    /// [`UNCLAMP_TOLERANCE`] of the control-point size, which happens at high degrees.
     pub fn unclamp(&self) -> Result<NurbsCurve> {
         let c = self.clamp()?;
         let p = c.degree();
@@ -81,7 +87,23 @@ impl NurbsCurve {
         }
         u[n + p + 1] = u[n + p] + (u[2 * p] - u[2 * p - 1]);
         let kv = KnotVector::try_new(p, u)?;
-        NurbsCurve::from_parts(c.dimension(), kv, pw, c.is_rational())
+        let out = NurbsCurve::from_parts(c.dimension(), kv, pw, c.is_rational())?;
+        // Re-solving the end control points divides by α and 1 - α; at high degrees the
+        // error grows fast (1e-6 of the curve at degree 15), so the result is verified and
+        // refused rather than returned when it has moved.
+        let size = c
+            .control_points()
+            .iter()
+            .fold(f64::MIN_POSITIVE, |m, x| m.max(x.abs()));
+        let dev = c.max_distance_to(&out)?;
+        if dev > UNCLAMP_TOLERANCE * size {
+            return Err(Error::InvalidArgument(format!(
+                "unclamping this degree-{p} curve is numerically unstable (it would move by {dev:e}, \
+                 {:e} of its size)",
+                dev / size
+            )));
+        }
+        Ok(out)
     }
 
     /// Splits the curve at `t` (strictly inside the domain) into the pieces over `[a, t]` and
