@@ -437,6 +437,82 @@ const char *kw_status_str(int32_t code);
 // or point to a writable `size_t`.
 enum kw_status kw_last_error_message(char *buf, size_t len, size_t *needed);
 
+// `levels` steps of Chaikin corner cutting on a polygon of `point_count` points of
+// `dimension` (1..=4) coordinates; open polygons give `2n - 2` points per step, closed `2n`.
+// The limit is the uniform quadratic B-spline. At most 30 levels and 2^26 output points.
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out` `out_len` writable doubles (or
+// NULL with `out_len == 0`); `needed` writable.
+enum kw_status kw_subdivide_chaikin(const double *points,
+                                    size_t point_count,
+                                    size_t dimension,
+                                    size_t levels,
+                                    bool closed,
+                                    double *out,
+                                    size_t out_len,
+                                    size_t *needed);
+
+// `levels` steps of Lane–Riesenfeld refinement of `degree` (double, then average `degree`
+// times); open polygons give `2n - degree` points per step, closed `2n`.
+//
+// # Safety
+// As for `kw_subdivide_chaikin`.
+enum kw_status kw_subdivide_lane_riesenfeld(const double *points,
+                                            size_t point_count,
+                                            size_t dimension,
+                                            size_t degree,
+                                            size_t levels,
+                                            bool closed,
+                                            double *out,
+                                            size_t out_len,
+                                            size_t *needed);
+
+// `levels` steps of the interpolating 4-point scheme with tension `w` (1/16 classically);
+// open polygons (`2n - 1` points per step) use linearly extrapolated neighbours at the ends.
+//
+// # Safety
+// As for `kw_subdivide_chaikin`.
+enum kw_status kw_subdivide_four_point(const double *points,
+                                       size_t point_count,
+                                       size_t dimension,
+                                       size_t levels,
+                                       double w,
+                                       bool closed,
+                                       double *out,
+                                       size_t out_len,
+                                       size_t *needed);
+
+// `levels` steps of the binary scheme with the given mask (`mask_len` coefficients; even and
+// odd ones must each sum to 1): `Q_i = Σ_k mask[k] P_{(i-k)/2}` over `i - k` even. Open
+// polygons keep the outputs whose non-zero taps all fall on points; closed ones wrap.
+//
+// # Safety
+// As for `kw_subdivide_chaikin`; `mask` holds `mask_len` doubles.
+enum kw_status kw_subdivide_mask(const double *points,
+                                 size_t point_count,
+                                 size_t dimension,
+                                 const double *mask,
+                                 size_t mask_len,
+                                 size_t levels,
+                                 bool closed,
+                                 double *out,
+                                 size_t out_len,
+                                 size_t *needed);
+
+// The limit curve of Lane–Riesenfeld subdivision of `degree` as a B-spline: uniform knots
+// `0 … n + degree` (domain `[degree, n]`) for an open polygon; for a closed one the first
+// `degree` points repeated at the end (domain `[degree, n + degree]`).
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out` writable.
+enum kw_status kw_lane_riesenfeld_limit(const double *points,
+                                        size_t point_count,
+                                        size_t dimension,
+                                        size_t degree,
+                                        bool closed,
+                                        struct kw_nurbs_curve **out);
+
 // The library version as a static NUL-terminated string, `"MAJOR.MINOR.PATCH"`.
 const char *kw_version_string(void);
 

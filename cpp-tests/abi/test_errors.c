@@ -682,6 +682,73 @@ static void rule_derivative_order(void) {
     kw_nurbs_curve_free(c);
 }
 
+/* Curve subdivision: every pointer checked, the two-call size convention, limits on levels
+ * and output size, masks that are not affine invariant, too-short polygons. */
+static void rule_subdivision(void) {
+    const double poly[] = {0, 0, 1, 2, 3, 2.5, 4, 0, 6, 1, 7, 3};
+    const double bad_mask[] = {0.5, 0.5};
+    const double chaikin_mask[] = {0.25, 0.75, 0.75, 0.25};
+    double out[64];
+    size_t needed = KWT_SENTINEL_SIZE;
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    /* Size query, then a buffer one short, then the real call. */
+    EXPECT_ERROR(kw_subdivide_chaikin(poly, 6, 2, 1, false, NULL, 0, &needed),
+                 KW_STATUS_BUFFER_TOO_SMALL, "20");
+    if (needed != 20) KWT_FAIL("chaikin of 6 open points: needed %zu, want 20", needed);
+    kwt_fill(out, 64);
+    EXPECT_ERROR(kw_subdivide_chaikin(poly, 6, 2, 1, false, out, 19, &needed),
+                 KW_STATUS_BUFFER_TOO_SMALL, "20");
+    KWT_UNTOUCHED(out, 64);
+    EXPECT_OK(kw_subdivide_chaikin(poly, 6, 2, 1, false, out, 64, &needed));
+    if (out[0] != 0.25 || out[1] != 0.5) KWT_FAIL("chaikin first point (%g, %g)", out[0], out[1]);
+    /* NULL pointers. */
+    kwt_fill(out, 64);
+    EXPECT_ERROR(kw_subdivide_chaikin(NULL, 6, 2, 1, false, out, 64, &needed),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_subdivide_chaikin(poly, 6, 2, 1, false, out, 64, NULL),
+                 KW_STATUS_NULL_POINTER, "needed");
+    EXPECT_ERROR(kw_subdivide_chaikin(poly, 6, 2, 1, false, NULL, 64, &needed),
+                 KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_subdivide_mask(poly, 6, 2, NULL, 4, 1, false, out, 64, &needed),
+                 KW_STATUS_NULL_POINTER, "mask");
+    EXPECT_ERROR(kw_lane_riesenfeld_limit(NULL, 6, 2, 3, false, &c), KW_STATUS_NULL_POINTER,
+                 "points");
+    EXPECT_ERROR(kw_lane_riesenfeld_limit(poly, 6, 2, 3, false, NULL), KW_STATUS_NULL_POINTER,
+                 "out");
+    /* Limits, masks, dimensions, short polygons, non-finite input. */
+    EXPECT_ERROR(kw_subdivide_lane_riesenfeld(poly, 6, 2, 3, 31, false, out, 64, &needed),
+                 KW_STATUS_INVALID_ARGUMENT, "31");
+    EXPECT_ERROR(kw_subdivide_four_point(poly, 6, 2, 25, 0.0625, true, out, 64, &needed),
+                 KW_STATUS_SIZE_OVERFLOW, NULL);
+    EXPECT_ERROR(kw_subdivide_chaikin(poly, SIZE_MAX / 2, 3, 1, false, out, 64, &needed),
+                 KW_STATUS_SIZE_OVERFLOW, NULL);
+    EXPECT_ERROR(kw_subdivide_mask(poly, 6, 2, bad_mask, 2, 1, false, out, 64, &needed),
+                 KW_STATUS_INVALID_ARGUMENT, "sum to 1");
+    EXPECT_ERROR(kw_subdivide_chaikin(poly, 2, 6, 1, false, out, 64, &needed),
+                 KW_STATUS_INVALID_DIMENSION, "6");
+    EXPECT_ERROR(kw_subdivide_lane_riesenfeld(poly, 2, 2, 3, 1, false, out, 64, &needed),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_subdivide_lane_riesenfeld(poly, 6, 2, 0, 1, false, out, 64, &needed),
+                 KW_STATUS_INVALID_DEGREE, NULL);
+    {
+        const double nanpoly[] = {0, 0, 1, NAN};
+        EXPECT_ERROR(kw_subdivide_chaikin(nanpoly, 2, 2, 1, false, out, 64, &needed),
+                     KW_STATUS_NON_FINITE, "3");
+    }
+    KWT_UNTOUCHED(out, 64);
+    if (c != KWT_SENTINEL_HANDLE) KWT_FAIL("kw_lane_riesenfeld_limit wrote *out on failure");
+    /* The mask form of Chaikin matches, and the limit curve exists. */
+    {
+        double a[64], b[64];
+        EXPECT_OK(kw_subdivide_chaikin(poly, 6, 2, 2, true, a, 64, &needed));
+        EXPECT_OK(kw_subdivide_mask(poly, 6, 2, chaikin_mask, 4, 2, true, b, 64, &needed));
+        for (size_t i = 0; i < needed; i++)
+            if (fabs(a[i] - b[i]) > 1e-14) KWT_FAIL("chaikin vs mask differ at %zu", i);
+        EXPECT_OK(kw_lane_riesenfeld_limit(poly, 6, 2, 3, true, &c));
+        kw_nurbs_curve_free(c);
+    }
+}
+
 /* Valid input at the limits of the double range: results that overflow are errors, and
  * nothing is written. A line from 0 to 1e300 over [0, 1e-100] has slope 1e400. */
 static void rule_result_not_finite(void) {
@@ -1945,6 +2012,7 @@ static const struct {
     RULE(param_derivatives),
     RULE(derivative_order),
     RULE(result_not_finite),
+    RULE(subdivision),
     RULE(buffer_evaluate),
     RULE(buffer_evaluate_many),
     RULE(buffer_derivatives),

@@ -5,5 +5,6 @@ pub mod conic;
 pub mod nurbs;
 pub mod ops;
 pub mod segments;
+pub mod subdivision;
 
 pub use nurbs::NurbsCurve;

@@ -282,7 +282,7 @@ pub unsafe extern "C" fn kw_nurbs_curve_domain(
 /// # Safety
 /// `out` must point to `out_len` writable doubles (or be NULL with `out_len == 0`); `needed`
 /// writable.
-unsafe fn copy_out(
+pub(crate) unsafe fn copy_out(
     values: &[f64],
     out: *mut f64,
     out_len: usize,

@@ -9,10 +9,12 @@
 pub mod curve;
 pub mod curve_ops;
 pub mod status;
+pub mod subdivision;
 mod util;
 pub mod version;
 
 pub use curve::*;
 pub use curve_ops::*;
 pub use status::*;
+pub use subdivision::*;
 pub use version::*;

@@ -89,6 +89,7 @@ from . import _errors, _ffi
 from ._ffi import ABI_VERSION
 from ._curve import KnotRemoval, NurbsCurve
 from ._conic import arc, circle, conic_arc, ellipse_arc
+from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 
 
 def version() -> str:
@@ -121,6 +122,11 @@ __all__ = [
     "NurbsCurve",
     "KnotRemoval",
     "circle",
+    "chaikin",
+    "four_point",
+    "lane_riesenfeld",
+    "lane_riesenfeld_limit",
+    "subdivide",
     "conic_arc",
     "arc",
     "ellipse_arc",

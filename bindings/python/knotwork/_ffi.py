@@ -135,6 +135,26 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         kw_status,
         [kw_vec3, kw_vec3, kw_vec3, kw_vec3, kw_vec3, POINTER(CurvePtr)],
     ),
+    "kw_subdivide_chaikin": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_bool, DoublePtr, c_size_t, SizePtr],
+    ),
+    "kw_subdivide_lane_riesenfeld": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_size_t, c_bool, DoublePtr, c_size_t, SizePtr],
+    ),
+    "kw_subdivide_four_point": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_double, c_bool, DoublePtr, c_size_t, SizePtr],
+    ),
+    "kw_subdivide_mask": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, DoublePtr, c_size_t, c_size_t, c_bool, DoublePtr, c_size_t, SizePtr],
+    ),
+    "kw_lane_riesenfeld_limit": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_bool, POINTER(CurvePtr)],
+    ),
     "kw_status_str": (c_char_p, [c_int32]),
     "kw_last_error_message": (kw_status, [POINTER(c_char), c_size_t, SizePtr]),
     "kw_version_string": (c_char_p, []),
