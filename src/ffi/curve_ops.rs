@@ -39,6 +39,23 @@ unsafe fn unary(
     })
 }
 
+/// Builds a curve with `make` and writes its handle to `*out`.
+///
+/// # Safety
+/// `out` NULL or writable.
+unsafe fn construct(
+    out: *mut *mut kw_nurbs_curve,
+    make: impl FnOnce() -> Result<NurbsCurve>,
+) -> kw_status {
+    guard(|| {
+        non_null(out, "out")?;
+        let c = make()?;
+        // SAFETY: checked above.
+        unsafe { emit(out, c) };
+        Ok(())
+    })
+}
+
 /// Inserts the knot `u` `times` times (Boehm). The result describes the same curve.
 /// Errors: `u` outside the domain or NaN, a resulting multiplicity above the degree
 /// (degree + 1 at the first and last knot value).
@@ -368,13 +385,12 @@ pub unsafe extern "C" fn kw_nurbs_curve_circle(
     radius: f64,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let c = NurbsCurve::circle(center.into(), normal.into(), radius)?;
-        // SAFETY: checked non-NULL.
-        unsafe { emit(out, c) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe {
+        construct(out, || {
+            NurbsCurve::circle(center.into(), normal.into(), radius)
+        })
+    }
 }
 
 /// The elliptical arc `center + rx cos θ x̂ + ry sin θ ŷ`, θ from `start` to `end` radians
@@ -397,21 +413,20 @@ pub unsafe extern "C" fn kw_nurbs_curve_ellipse_arc(
     end: f64,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let c = NurbsCurve::ellipse_arc(
-            center.into(),
-            x_axis.into(),
-            y_axis.into(),
-            rx,
-            ry,
-            start,
-            end,
-        )?;
-        // SAFETY: checked non-NULL.
-        unsafe { emit(out, c) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe {
+        construct(out, || {
+            NurbsCurve::ellipse_arc(
+                center.into(),
+                x_axis.into(),
+                y_axis.into(),
+                rx,
+                ry,
+                start,
+                end,
+            )
+        })
+    }
 }
 
 /// The conic arc from `p0` to `p2` with end tangent directions `t0`, `t2` passing through `p`:
@@ -431,11 +446,10 @@ pub unsafe extern "C" fn kw_nurbs_curve_conic_arc(
     p: kw_vec3,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let c = NurbsCurve::conic_arc(p0.into(), t0.into(), p2.into(), t2.into(), p.into())?;
-        // SAFETY: checked non-NULL.
-        unsafe { emit(out, c) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe {
+        construct(out, || {
+            NurbsCurve::conic_arc(p0.into(), t0.into(), p2.into(), t2.into(), p.into())
+        })
+    }
 }

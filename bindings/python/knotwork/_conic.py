@@ -11,10 +11,8 @@ from __future__ import annotations
 
 from ctypes import byref
 
-import numpy as np
-
 from . import _ffi
-from ._curve import NurbsCurve, _real
+from ._curve import NurbsCurve, _float_array, _real
 from ._ffi import check, lib
 
 __all__ = ["circle", "arc", "ellipse_arc", "conic_arc"]
@@ -23,12 +21,7 @@ __all__ = ["circle", "arc", "ellipse_arc", "conic_arc"]
 def _vec3(value, what: str) -> _ffi.kw_vec3:
     """A 3-vector as a ``kw_vec3`` (NaN and infinities pass through, for the C layer to
     report)."""
-    if np.iscomplexobj(value):
-        raise TypeError(f"{what} must be real, got a complex array")
-    try:
-        a = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise type(e)(f"{what} must be convertible to a float64 array: {e}") from e
+    a = _float_array(value, what)
     if a.shape != (3,):
         raise ValueError(f"{what} must be a 3-vector, got shape {a.shape}")
     return _ffi.kw_vec3(float(a[0]), float(a[1]), float(a[2]))

@@ -76,29 +76,8 @@ impl NurbsCurve {
         if new_knots.is_empty() {
             return Ok(self.clone());
         }
-        // Checked before any knot is read, so an absurd count cannot walk off a buffer.
-        if self.control_point_count() + new_knots.len().min(MAX_CONTROL_POINTS) > MAX_CONTROL_POINTS
-        {
-            return Err(Error::SizeOverflow {
-                what: "refined control points",
-            });
-        }
-        for &x in new_knots {
-            self.knots().check_parameter(x)?;
-        }
-        if let Some(index) = (1..new_knots.len()).find(|&i| new_knots[i] < new_knots[i - 1]) {
-            return Err(Error::KnotsDecreasing {
-                index,
-                previous: new_knots[index - 1],
-                value: new_knots[index],
-            });
-        }
+        self.check_new_knots(new_knots)?;
         let n = self.control_point_count();
-        if n + new_knots.len() > MAX_CONTROL_POINTS {
-            return Err(Error::SizeOverflow {
-                what: "refined control points",
-            });
-        }
         let s = self.dimension() + 1;
         let p = self.degree();
         let (u, pw) = (self.knots().as_slice(), self.homogeneous_points());
@@ -153,29 +132,7 @@ impl NurbsCurve {
     /// everywhere at once; it gives the same curve as [`NurbsCurve::refine`], which the tests
     /// check. Same inputs and errors as `refine`.
     pub fn refine_oslo(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
-        // Checked before any knot is read, so an absurd count cannot walk off a buffer.
-        if self.control_point_count() + new_knots.len().min(MAX_CONTROL_POINTS) > MAX_CONTROL_POINTS
-        {
-            return Err(Error::SizeOverflow {
-                what: "refined control points",
-            });
-        }
-        for &x in new_knots {
-            self.knots().check_parameter(x)?;
-        }
-        if let Some(index) = (1..new_knots.len()).find(|&i| new_knots[i] < new_knots[i - 1]) {
-            return Err(Error::KnotsDecreasing {
-                index,
-                previous: new_knots[index - 1],
-                value: new_knots[index],
-            });
-        }
-        let n = self.control_point_count();
-        if n + new_knots.len() > MAX_CONTROL_POINTS {
-            return Err(Error::SizeOverflow {
-                what: "refined control points",
-            });
-        }
+        self.check_new_knots(new_knots)?;
         let (p, s) = (self.degree(), self.dimension() + 1);
         let u = self.knots().as_slice();
         // Merge the two sorted knot lists.
@@ -213,6 +170,29 @@ impl NurbsCurve {
             }
         }
         NurbsCurve::from_parts(self.dimension(), kv, q, self.is_rational())
+    }
+
+    /// The checks shared by the refinement algorithms: the size limit first (before any knot
+    /// is read, so an absurd count cannot walk off a caller's buffer), then every new knot in
+    /// the domain, then the list non-decreasing.
+    fn check_new_knots(&self, new_knots: &[f64]) -> Result<()> {
+        if self.control_point_count() + new_knots.len().min(MAX_CONTROL_POINTS) > MAX_CONTROL_POINTS
+        {
+            return Err(Error::SizeOverflow {
+                what: "refined control points",
+            });
+        }
+        for &x in new_knots {
+            self.knots().check_parameter(x)?;
+        }
+        if let Some(index) = (1..new_knots.len()).find(|&i| new_knots[i] < new_knots[i - 1]) {
+            return Err(Error::KnotsDecreasing {
+                index,
+                previous: new_knots[index - 1],
+                value: new_knots[index],
+            });
+        }
+        Ok(())
     }
 
     /// Knot insertion by repeated single Boehm steps.
