@@ -404,3 +404,58 @@ fn unstable_unclamping_is_refused() {
         .unwrap();
     assert!(c3.unclamp().is_ok());
 }
+
+/// A removal whose solution needs a negative weight is refused even at a huge tolerance
+/// (found by the Open CASCADE cross-check: the accepted curve had a pole).
+#[test]
+#[allow(clippy::excessive_precision)] // the curve as printed with %.17g by the cross-check
+fn removal_never_creates_non_positive_weights() {
+    let a = 0.22238886020941323;
+    let b = 4.46925341789375;
+    let mut k = vec![a; 10];
+    k.push(2.0653596666572787);
+    k.extend(vec![b; 10]);
+    let pts = [
+        0.0061416101771206901,
+        0.048397213481441242,
+        -0.035007078236966853,
+        0.056533488981303531,
+        0.016907494036968597,
+        -0.01403838917628596,
+        0.028392345981697965,
+        0.017996414241033647,
+        0.020074542348114656,
+        0.039035104641797269,
+        -0.020082382147067215,
+        0.042266935977530493,
+        -0.015415225653833315,
+        0.052474946535684221,
+        -0.031495846988904369,
+        0.045028117722320134,
+        0.041222799379919392,
+        0.069723065313224405,
+        -0.012741199908191787,
+        0.00080444761210104326,
+        -0.035716089269292567,
+        0.012318232995028804,
+    ];
+    let w = [
+        20.535601532658031,
+        38.103974245771163,
+        0.038461275240143103,
+        0.098232500216554997,
+        30.610556635825507,
+        0.17705213848892834,
+        2.1081274011660236,
+        0.12587079160538225,
+        0.04114554092964836,
+        4.6251648339703566,
+        38.113007021086247,
+    ];
+    let c = NurbsCurve::try_new(2, 9, &k, &pts, Some(&w)).unwrap();
+    let r = c.remove_knot(2.0653596666572787, 1, 1000.0).unwrap();
+    if r.removed > 0 {
+        assert!(r.curve.weights().unwrap().iter().all(|&w| w > 0.0));
+        assert!(r.error <= 1000.0);
+    }
+}

@@ -36,3 +36,18 @@ set_tests_properties(occt_nurbs_eval PROPERTIES LABELS "occt;crosscheck" TIMEOUT
 add_executable(bench_occt_nurbs bench_occt_nurbs.cpp)
 target_compile_options(bench_occt_nurbs PRIVATE ${KW_WARNINGS} -O2)
 target_link_libraries(bench_occt_nurbs PRIVATE knotwork::knotwork kw_occt)
+
+# Curve operations (knot insertion, refinement, removal, degree elevation, segment/split) on random
+# curves against Geom(2d)_BSplineCurve, and circles/arcs against GC_Make* + GeomConvert.
+# Helpers shared with bench_occt_ops in occt_common.hpp.
+add_executable(test_occt_ops test_occt_ops.cpp)
+target_compile_options(test_occt_ops PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_ops PRIVATE knotwork::knotwork kw_occt)
+add_test(NAME occt_curve_ops COMMAND test_occt_ops)
+set_tests_properties(occt_curve_ops PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
+# Benchmark of knot insertion/refinement and degree elevation against OCCT (not a test; run by
+# hand, see the header of bench_occt_ops.cpp). -O2 like bench_occt_nurbs.
+add_executable(bench_occt_ops bench_occt_ops.cpp)
+target_compile_options(bench_occt_ops PRIVATE ${KW_WARNINGS} -O2)
+target_link_libraries(bench_occt_ops PRIVATE knotwork::knotwork kw_occt)

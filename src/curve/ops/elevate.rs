@@ -193,6 +193,103 @@ impl NurbsCurve {
         }
         debug_assert_eq!(cind, nh);
         let kv = KnotVector::try_new(ph, uh)?;
-        NurbsCurve::from_parts(c.dimension(), kv, qw, c.is_rational())
+        let first = NurbsCurve::from_parts(c.dimension(), kv.clone(), qw.clone(), c.is_rational())?;
+        // A5.9's knot-removal blends exceed 1 where knots are unevenly spaced, and at high
+        // degrees that costs digits (up to 1e-10 of the size at degree 9). One step of
+        // iterative refinement (two steps) on the collocation system at the Greville abscissae (banded and
+        // totally positive, so Gaussian elimination without pivoting is stable; de Boor 1976)
+        // restores them; the better result, measured against the input, is returned.
+        let Some(refined) =
+            collocation_refine(c, &kv, &qw).and_then(|q1| collocation_refine(c, &kv, &q1))
+        else {
+            return Ok(first);
+        };
+        let second = NurbsCurve::from_parts(c.dimension(), kv, refined, c.is_rational())?;
+        if c.max_distance_to(&second)? < c.max_distance_to(&first)? {
+            Ok(second)
+        } else {
+            Ok(first)
+        }
     }
+}
+
+/// One step of iterative refinement of the control points `q` (homogeneous, for the knot
+/// vector `kv`) of a curve that should equal `c`: with `A` the collocation matrix of `kv`'s
+/// B-splines at their Greville abscissae `g_k` and `h_k` the homogeneous points of `c` there,
+/// returns `q + A⁻¹ (h - A q)`. `None` if a pivot vanishes (never for distinct Greville points
+/// of a valid vector, by Schoenberg–Whitney, but checked rather than assumed).
+fn collocation_refine(c: &NurbsCurve, kv: &KnotVector, q: &[f64]) -> Option<Vec<f64>> {
+    use crate::basis::bspline::{basis_funs, ORDER_MAX};
+    let ph = kv.degree();
+    let tau = kv.as_slice();
+    let m = kv.control_point_count();
+    let s = c.dimension() + 1;
+    let (p, u, pw) = (c.degree(), c.knots().as_slice(), c.homogeneous_points());
+    let (a, b) = c.domain();
+    // Band storage: row k holds columns k - ph ..= k + ph at offsets 0 ..= 2 ph.
+    let w = 2 * ph + 1;
+    let mut band = vec![0.0; m * w];
+    let mut rhs = vec![0.0; m * s];
+    let mut nb = [0.0; ORDER_MAX];
+    for k in 0..m {
+        let g = (tau[k + 1..=k + ph].iter().sum::<f64>() / ph as f64).clamp(a, b);
+        // Row k: the new B-splines at g.
+        let span = kv.find_span(g);
+        basis_funs(tau, span, g, ph, &mut nb);
+        for (jj, &v) in nb[..=ph].iter().enumerate() {
+            let col = span - ph + jj;
+            let off = (col + ph).checked_sub(k).filter(|&o| o < w)?;
+            band[k * w + off] = v;
+        }
+        // Residual h_k - (A q)_k in homogeneous coordinates.
+        let sp = c.knots().find_span(g);
+        let mut no = [0.0; ORDER_MAX];
+        basis_funs(u, sp, g, p, &mut no);
+        let r = &mut rhs[k * s..(k + 1) * s];
+        for (i, &v) in no[..=p].iter().enumerate() {
+            for (x, y) in r
+                .iter_mut()
+                .zip(&pw[(sp - p + i) * s..(sp - p + i + 1) * s])
+            {
+                *x += v * y;
+            }
+        }
+        for (jj, &v) in nb[..=ph].iter().enumerate() {
+            let col = span - ph + jj;
+            for (x, y) in r.iter_mut().zip(&q[col * s..(col + 1) * s]) {
+                *x -= v * y;
+            }
+        }
+    }
+    // Gaussian elimination without pivoting on the band, then back substitution.
+    for k in 0..m {
+        let piv = band[k * w + ph];
+        if piv == 0.0 || !piv.is_finite() {
+            return None;
+        }
+        for r in k + 1..(k + ph + 1).min(m) {
+            let f = band[r * w + (k + ph - r)] / piv;
+            if f == 0.0 {
+                continue;
+            }
+            for col in k..(k + ph + 1).min(m) {
+                band[r * w + (col + ph - r)] -= f * band[k * w + (col + ph - k)];
+            }
+            for x in 0..s {
+                rhs[r * s + x] -= f * rhs[k * s + x];
+            }
+        }
+    }
+    let mut delta = vec![0.0; m * s];
+    for k in (0..m).rev() {
+        for x in 0..s {
+            let mut v = rhs[k * s + x];
+            for col in k + 1..(k + ph + 1).min(m) {
+                v -= band[k * w + (col + ph - k)] * delta[col * s + x];
+            }
+            delta[k * s + x] = v / band[k * w + ph];
+        }
+    }
+    let out: Vec<f64> = q.iter().zip(&delta).map(|(a, d)| a + d).collect();
+    out.iter().all(|v| v.is_finite()).then_some(out)
 }

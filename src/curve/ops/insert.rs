@@ -124,12 +124,14 @@ impl NurbsCurve {
         NurbsCurve::from_parts(self.dimension(), kv, qw, self.is_rational())
     }
 
-    /// Knot refinement by the Oslo algorithm (Cohen, Lyche & Riesenfeld 1980, in the form of
-    /// Lyche & Mørken 1986): each new control point is computed on its own as the blossom
-    /// `Q_j = F_μ(τ_{j+1}, …, τ_{j+p})` of the old curve on the span `μ` with
-    /// `u_μ <= τ_j < u_{μ+1}` (clamped to the domain spans), `τ` being the refined knot
-    /// vector. `O(p²)` per point and independent per point, so it suits inserting knots
-    /// everywhere at once; it gives the same curve as [`NurbsCurve::refine`], which the tests
+    /// Knot refinement by the Oslo algorithm (Cohen, Lyche & Riesenfeld 1980, algorithm 1):
+    /// each new control point `Q_j = Σ_i α_{i,p}(j) P_i` is computed on its own from the
+    /// discrete B-splines `α`, by the recurrence
+    /// `α_{i,k}(j) = ω_{i,k}(τ_{j+k}) α_{i,k-1}(j) + (1 - ω_{i+1,k}(τ_{j+k})) α_{i+1,k-1}(j)`
+    /// started at the old span `μ` with `u_μ <= τ_j < u_{μ+1}` (`τ` the refined vector).
+    /// Every factor is non-negative, so each point is a convex combination of old ones and the
+    /// algorithm is as stable as Boehm's. `O(p²)` per point and independent per point; the
+    /// same curve and control points as [`NurbsCurve::refine`] to rounding, which the tests
     /// check. Same inputs and errors as `refine`.
     pub fn refine_oslo(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
         self.check_new_knots(new_knots)?;
@@ -151,22 +153,57 @@ impl NurbsCurve {
         let tau = kv.as_slice();
         let m = kv.control_point_count();
         let pts = self.homogeneous_points();
-        let (da, db) = self.domain();
+        let n = self.control_point_count();
         let r = new_knots.len();
         let mut q = crate::limits::try_zeroed(checked_len(m, s, "refined control points")?)?;
-        for (jj, qj) in q.chunks_exact_mut(s).enumerate() {
-            let (lo, hi) = (tau[jj].max(da), tau[jj + p + 1].min(db));
-            if lo < hi {
-                // The refined span holding `lo` lies in the support of the new B-spline and
-                // inside the old piece μ, whose blossom therefore gives Q_j.
-                let mu = self.knots().find_span(lo);
-                crate::curve::blossom::blossom(u, pts, s, mu, &tau[jj + 1..=jj + p], qj);
-            } else if tau[jj + p + 1] <= da {
-                // Support entirely before the domain (unclamped start): untouched, as in Boehm.
-                qj.copy_from_slice(&pts[jj * s..(jj + 1) * s]);
-            } else {
-                // Support entirely after the domain: shifted by the r new knots.
-                qj.copy_from_slice(&pts[(jj - r) * s..(jj - r + 1) * s]);
+        let mut alpha = vec![0.0; p + 1];
+        for (j, qj) in q.chunks_exact_mut(s).enumerate() {
+            if tau[j] >= u[n] {
+                // Support entirely after the domain (unclamped end): shifted by the r knots.
+                qj.copy_from_slice(&pts[(j - r) * s..(j - r + 1) * s]);
+                continue;
+            }
+            // μ with u_μ <= τ_j < u_{μ+1}; alpha[k - (μ - i)] holds α_{i,k}(j), i = μ-k..=μ.
+            let mu = u[..=n].partition_point(|&x| x <= tau[j]) - 1;
+            alpha[0] = 1.0;
+            for k in 1..=p {
+                let x = tau[j + k];
+                // New row: α_{i,k} = ω_{i,k}(x) α_{i,k-1} + (1 - ω_{i+1,k}(x)) α_{i+1,k-1}, with
+                // ω_{i,k}(x) = (x - u_i) / (u_{i+k} - u_i) (0 where the difference is 0). Every
+                // factor is non-negative, so the result is a convex combination.
+                let mut next = vec![0.0; k + 1];
+                for (slot, nx) in next.iter_mut().enumerate() {
+                    // slot 0 is i = μ - k, slot k is i = μ.
+                    let Some(i) = (mu + slot).checked_sub(k) else {
+                        continue;
+                    };
+                    let mut v = 0.0;
+                    if slot >= 1 {
+                        // α_{i,k-1} lives at slot - 1 of the previous row.
+                        let den = u[i + k] - u[i];
+                        if den > 0.0 {
+                            v += (x - u[i]) / den * alpha[slot - 1];
+                        }
+                    }
+                    if slot < k {
+                        // α_{i+1,k-1} lives at slot of the previous row.
+                        let den = u[i + k + 1] - u[i + 1];
+                        if den > 0.0 {
+                            v += (u[i + k + 1] - x) / den * alpha[slot];
+                        }
+                    }
+                    *nx = v;
+                }
+                alpha[..=k].copy_from_slice(&next);
+            }
+            for (slot, &aij) in alpha.iter().enumerate() {
+                if let Some(i) = (mu + slot).checked_sub(p) {
+                    if aij != 0.0 {
+                        for (o, v) in qj.iter_mut().zip(&pts[i * s..(i + 1) * s]) {
+                            *o += aij * v;
+                        }
+                    }
+                }
             }
         }
         NurbsCurve::from_parts(self.dimension(), kv, q, self.is_rational())

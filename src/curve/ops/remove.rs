@@ -36,6 +36,19 @@ impl NurbsCurve {
     /// knot ([`Error::KnotNotFound`]); `times` above its multiplicity
     /// ([`Error::MultiplicityExceeded`]).
     pub fn remove_knot(&self, u: f64, times: usize, tol: f64) -> Result<KnotRemoval> {
+        let mut times = times;
+        loop {
+            let r = self.remove_knot_once(u, times, tol)?;
+            // The homogeneous criterion bounds the deviation; the sampled check guards the
+            // bound against rounding, retrying with one removal fewer if it is exceeded.
+            if r.error <= tol || r.removed == 0 {
+                return Ok(r);
+            }
+            times = r.removed - 1;
+        }
+    }
+
+    fn remove_knot_once(&self, u: f64, times: usize, tol: f64) -> Result<KnotRemoval> {
         if !(tol > 0.0 && tol.is_finite()) {
             return Err(Error::InvalidTolerance { value: tol });
         }
@@ -110,7 +123,22 @@ impl NurbsCurve {
                     .collect();
                 dist(point(&pw, s, i), &blend) <= tolh
             };
-            if !removable {
+            // A removal that would need a zero or negative weight is no removal: the result
+            // would not be a valid NURBS (its curve has poles), whatever the tolerance.
+            let weights_ok = {
+                let (mut i, mut j) = (first, last);
+                let mut ok = true;
+                while j as isize - i as isize > t as isize {
+                    for idx in [i - off, j - off] {
+                        let w = temp[idx * s + d];
+                        ok &= w > 0.0 && w.is_finite();
+                    }
+                    i += 1;
+                    j -= 1;
+                }
+                ok
+            };
+            if !removable || !weights_ok {
                 break;
             }
             let (mut i, mut j) = (first, last);

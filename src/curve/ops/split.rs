@@ -167,13 +167,10 @@ impl NurbsCurve {
         let mid = if t0 > a {
             self.split(t0)?.1
         } else {
-            self.clamp()?
+            self.clone()
         };
-        if t1 < b {
-            Ok(mid.split(t1)?.0)
-        } else {
-            Ok(mid)
-        }
+        let piece = if t1 < b { mid.split(t1)?.0 } else { mid };
+        piece.clamp()
     }
 
     /// The Bezier segments of the curve, one per non-empty knot interval of the domain, each a
