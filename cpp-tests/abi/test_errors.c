@@ -1240,8 +1240,29 @@ static void check_null_refine(refine_fn refine) {
 }
 static void rule_null_refine(void) { for_each_refiner(check_null_refine); }
 
-static void rule_null_remove_knot(void) {
+/* A removal whose solution needs a weight <= 0 is refused at any tolerance: the fixture's
+ * quadratic, knot 0.3, needs weight (0.5 - 0.5 * 1) / 0.5 = 0 for the new first point. */
+static void rule_remove_knot_needs_positive_weight(void) {
     kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve *out = KWT_SENTINEL_HANDLE;
+    size_t removed = KWT_SENTINEL_SIZE;
+    double error = KWT_SENTINEL_DOUBLE;
+    EXPECT_OK(kw_nurbs_curve_remove_knot(c, 0.3, 1, 1e100, &out, &removed, &error));
+    KWT_CHECK(removed == 0);
+    KWT_CHECK(error == 0.0);
+    if (out != KWT_SENTINEL_HANDLE && out != NULL) {
+        size_t n = 0;
+        EXPECT_OK(kw_nurbs_curve_control_point_count(out, &n));
+        KWT_CHECK(n == NPTS);
+        kw_nurbs_curve_free(out);
+    }
+    kw_nurbs_curve_free(c);
+}
+
+static void rule_null_remove_knot(void) {
+    /* Polynomial: with the fixture's weights the removal of 0.3 would need a zero weight,
+     * which knotwork refuses at any tolerance (see rule remove_knot_needs_positive_weight). */
+    kw_nurbs_curve *c = make_bspline();
     kw_nurbs_curve *out = KWT_SENTINEL_HANDLE;
     size_t removed = KWT_SENTINEL_SIZE;
     double error = KWT_SENTINEL_DOUBLE;
@@ -2027,6 +2048,7 @@ static const struct {
     RULE(null_unary_ops),
     RULE(null_refine),
     RULE(null_remove_knot),
+    RULE(remove_knot_needs_positive_weight),
     RULE(null_split),
     RULE(null_to_bezier),
     RULE(null_list),

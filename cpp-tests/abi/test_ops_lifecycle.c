@@ -26,7 +26,10 @@ static const double KNOTS[NKNOTS] = {0, 0, 0, 0, 0.25, 0.6, 1, 1, 1, 1};
 static const double POINTS[NPTS * DIM] = {
     0, 0, 0, /**/ 1, 2, 0.5, /**/ 2.5, -1, 1, /**/ 3, 0.5, 2, /**/ 4, 1, -1, /**/ 5, 0, 0,
 };
-static const double WEIGHTS[NPTS] = {1, 0.5, 2, 0.75, 3, 1};
+/* Weights for which removing the knot 0.25 has a valid (positive-weight) solution; with
+ * {1, 0.5, 2, 0.75, 3, 1} the removal would need a weight <= 0 and is refused (tested below). */
+static const double WEIGHTS[NPTS] = {1, 2, 2, 1.5, 3, 1};
+static const double WEIGHTS_NO_REMOVAL[NPTS] = {1, 0.5, 2, 0.75, 3, 1};
 /* Absolute tolerance for "the same curve" (control polygon coordinates are at most 5). */
 static const double TOL = 1e-12;
 
@@ -653,6 +656,20 @@ static void check_conic_arc(void) {
 int main(void) {
     run(NULL);
     run(WEIGHTS);
+    {
+        /* These weights make the removal need a weight <= 0: refused, input returned. */
+        kw_nurbs_curve *c = NULL, *o = NULL;
+        size_t removed = 99;
+        double error = -1;
+        if (kw_nurbs_curve_new(DIM, DEG, KNOTS, NKNOTS, POINTS, NPTS, WEIGHTS_NO_REMOVAL, NPTS, &c) !=
+                KW_STATUS_OK ||
+            kw_nurbs_curve_remove_knot(c, 0.25, 1, 1e3, &o, &removed, &error) != KW_STATUS_OK)
+            KWT_FAIL("remove_knot with WEIGHTS_NO_REMOVAL failed: %s", kwt_last_error());
+        else if (removed != 0 || error != 0.0)
+            KWT_FAIL("remove_knot needing a weight <= 0: removed %zu, error %g", removed, error);
+        kw_nurbs_curve_free(o);
+        kw_nurbs_curve_free(c);
+    }
     {
         const kw_vec3 center = {1, -2, 0.5}, nz = {0, 0, 2}, n123 = {1, 2, 3};
         /* normal along z: the least aligned axis is x, x̂ = ẑ × x̂ = ŷ */
