@@ -249,9 +249,14 @@ fn degree_elevation_keeps_the_curve_and_raises_multiplicities() {
         assert_eq!(e.degree(), c.degree() + t);
         assert_eq!(e.domain(), c.domain());
         let ts = params(&c, &mut rng);
+        let d = max_rel_diff(&c, &e, &ts, |x| x);
         assert!(
-            max_rel_diff(&c, &e, &ts, |x| x) <= TOL,
-            "elevation moved the curve"
+            d <= TOL,
+            "elevation moved the curve by {d:e}: p={} t={t} rational={} w={:?} k={:?}",
+            c.degree(),
+            c.is_rational(),
+            c.weights(),
+            c.knots().as_slice()
         );
         // Every interior breakpoint gains t in multiplicity (after clamping, ends are p+t+1).
         let cl = c.clamp().unwrap();

@@ -1,5 +1,6 @@
 //! Degree elevation (Piegl & Tiller 1994; The NURBS Book A5.9).
 
+use crate::basis::bspline::{basis_funs, ORDER_MAX};
 use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
@@ -83,6 +84,8 @@ impl NurbsCurve {
         let mut next_bpts = vec![0.0; p.saturating_sub(1).max(1) * s];
         let mut alfs = vec![0.0; p.max(1)];
         let mut kind = ph + 1;
+        // Largest |1 - 2 f| over the removal blends f: 1 when every blend is convex.
+        let mut worst_blend = 1.0f64;
         let mut r: isize = -1;
         let mut a = p;
         let mut b = p + 1;
@@ -145,6 +148,7 @@ impl NurbsCurve {
                     while j as isize - i as isize > tr as isize {
                         if i < cind {
                             let alf = (ub - uh[i]) / (ua - uh[i]);
+                            worst_blend = worst_blend.max((1.0 - 2.0 * alf).abs());
                             let (lo, hi) = qw.split_at_mut(i * s);
                             blend(&mut hi[..s], alf, &lo[(i - 1) * s..]);
                         }
@@ -155,6 +159,7 @@ impl NurbsCurve {
                             } else {
                                 bet
                             };
+                            worst_blend = worst_blend.max((1.0 - 2.0 * gam).abs());
                             let (lo, hi) = ebpts.split_at_mut((kj_u + 1) * s);
                             blend(&mut lo[kj_u * s..], gam, &hi[..s]);
                         }
@@ -193,103 +198,160 @@ impl NurbsCurve {
         }
         debug_assert_eq!(cind, nh);
         let kv = KnotVector::try_new(ph, uh)?;
-        let first = NurbsCurve::from_parts(c.dimension(), kv.clone(), qw.clone(), c.is_rational())?;
         // A5.9's knot-removal blends exceed 1 where knots are unevenly spaced, and at high
-        // degrees that costs digits (up to 1e-10 of the size at degree 9). One step of
-        // iterative refinement (two steps) on the collocation system at the Greville abscissae (banded and
-        // totally positive, so Gaussian elimination without pivoting is stable; de Boor 1976)
-        // restores them; the better result, measured against the input, is returned.
-        let Some(refined) =
-            collocation_refine(c, &kv, &qw).and_then(|q1| collocation_refine(c, &kv, &q1))
-        else {
-            return Ok(first);
-        };
-        let second = NurbsCurve::from_parts(c.dimension(), kv, refined, c.is_rational())?;
-        if c.max_distance_to(&second)? < c.max_distance_to(&first)? {
-            Ok(second)
-        } else {
-            Ok(first)
+        // degrees that costs digits (up to 1e-10 of the size at degree 9). Iterative refinement
+        // on the collocation system at the Greville abscissae (banded and totally positive, so
+        // Gaussian elimination without pivoting is stable; de Boor 1976) restores them. Each
+        // step is kept only while it lowers the (homogeneous) collocation residual.
+        let mut q = qw;
+        // Convex blends lose nothing; only extrapolating ones call for the refinement (which
+        // works in homogeneous space and so is the weaker of the two where weights are small).
+        let needs_refinement = worst_blend > 1.0 + 1e-12;
+        if let Some(sys) = needs_refinement.then(|| Collocation::new(c, &kv)).flatten() {
+            let mut r = sys.residual(&q);
+            for _ in 0..3 {
+                let rn = sys.norm(&r);
+                if rn == 0.0 {
+                    break;
+                }
+                let next: Vec<f64> = q
+                    .iter()
+                    .zip(sys.solve(r.clone()))
+                    .map(|(a, d)| a + d)
+                    .collect();
+                let rnext = sys.residual(&next);
+                if sys.norm(&rnext) >= rn || next.iter().any(|v| !v.is_finite()) {
+                    break;
+                }
+                q = next;
+                r = rnext;
+            }
         }
+        NurbsCurve::from_parts(c.dimension(), kv, q, c.is_rational())
     }
 }
 
-/// One step of iterative refinement of the control points `q` (homogeneous, for the knot
-/// vector `kv`) of a curve that should equal `c`: with `A` the collocation matrix of `kv`'s
-/// B-splines at their Greville abscissae `g_k` and `h_k` the homogeneous points of `c` there,
-/// returns `q + A⁻¹ (h - A q)`. `None` if a pivot vanishes (never for distinct Greville points
-/// of a valid vector, by Schoenberg–Whitney, but checked rather than assumed).
-fn collocation_refine(c: &NurbsCurve, kv: &KnotVector, q: &[f64]) -> Option<Vec<f64>> {
-    use crate::basis::bspline::{basis_funs, ORDER_MAX};
-    let ph = kv.degree();
-    let tau = kv.as_slice();
-    let m = kv.control_point_count();
-    let s = c.dimension() + 1;
-    let (p, u, pw) = (c.degree(), c.knots().as_slice(), c.homogeneous_points());
-    let (a, b) = c.domain();
-    // Band storage: row k holds columns k - ph ..= k + ph at offsets 0 ..= 2 ph.
-    let w = 2 * ph + 1;
-    let mut band = vec![0.0; m * w];
-    let mut rhs = vec![0.0; m * s];
-    let mut nb = [0.0; ORDER_MAX];
-    for k in 0..m {
-        let g = (tau[k + 1..=k + ph].iter().sum::<f64>() / ph as f64).clamp(a, b);
-        // Row k: the new B-splines at g.
-        let span = kv.find_span(g);
-        basis_funs(tau, span, g, ph, &mut nb);
-        for (jj, &v) in nb[..=ph].iter().enumerate() {
-            let col = span - ph + jj;
-            let off = (col + ph).checked_sub(k).filter(|&o| o < w)?;
-            band[k * w + off] = v;
-        }
-        // Residual h_k - (A q)_k in homogeneous coordinates.
-        let sp = c.knots().find_span(g);
-        let mut no = [0.0; ORDER_MAX];
-        basis_funs(u, sp, g, p, &mut no);
-        let r = &mut rhs[k * s..(k + 1) * s];
-        for (i, &v) in no[..=p].iter().enumerate() {
-            for (x, y) in r
-                .iter_mut()
-                .zip(&pw[(sp - p + i) * s..(sp - p + i + 1) * s])
-            {
-                *x += v * y;
+/// The collocation system of a knot vector's B-splines at its Greville abscissae, factored,
+/// with the homogeneous points of the curve to reproduce at those abscissae.
+struct Collocation {
+    ph: usize,
+    m: usize,
+    s: usize,
+    /// Row k: the first column and the `ph + 1` basis values (for the residual).
+    rows: Vec<(usize, [f64; ORDER_MAX])>,
+    /// LU factors of the band, row k holding columns k - ph ..= k + ph at offsets 0 ..= 2 ph.
+    band: Vec<f64>,
+    /// The homogeneous points of the target curve at the abscissae.
+    h: Vec<f64>,
+}
+
+impl Collocation {
+    /// `None` if a pivot vanishes (never for distinct Greville abscissae of a valid vector, by
+    /// Schoenberg–Whitney, but checked rather than assumed).
+    fn new(c: &NurbsCurve, kv: &KnotVector) -> Option<Self> {
+        let ph = kv.degree();
+        let tau = kv.as_slice();
+        let m = kv.control_point_count();
+        let s = c.dimension() + 1;
+        let (p, u, pw) = (c.degree(), c.knots().as_slice(), c.homogeneous_points());
+        let (a, b) = c.domain();
+        let w = 2 * ph + 1;
+        let mut band = vec![0.0; m * w];
+        let mut h = vec![0.0; m * s];
+        let mut rows = Vec::with_capacity(m);
+        for k in 0..m {
+            let g = (tau[k + 1..=k + ph].iter().sum::<f64>() / ph as f64).clamp(a, b);
+            let span = kv.find_span(g);
+            let mut nb = [0.0; ORDER_MAX];
+            basis_funs(tau, span, g, ph, &mut nb);
+            let col0 = span - ph;
+            for (jj, &v) in nb[..=ph].iter().enumerate() {
+                let off = (col0 + jj + ph).checked_sub(k).filter(|&o| o < w)?;
+                band[k * w + off] = v;
+            }
+            rows.push((col0, nb));
+            let sp = c.knots().find_span(g);
+            let mut no = [0.0; ORDER_MAX];
+            basis_funs(u, sp, g, p, &mut no);
+            for (i, &v) in no[..=p].iter().enumerate() {
+                let src = &pw[(sp - p + i) * s..(sp - p + i + 1) * s];
+                for (x, y) in h[k * s..(k + 1) * s].iter_mut().zip(src) {
+                    *x += v * y;
+                }
             }
         }
-        for (jj, &v) in nb[..=ph].iter().enumerate() {
-            let col = span - ph + jj;
-            for (x, y) in r.iter_mut().zip(&q[col * s..(col + 1) * s]) {
-                *x -= v * y;
+        for k in 0..m {
+            let piv = band[k * w + ph];
+            if piv == 0.0 || !piv.is_finite() {
+                return None;
+            }
+            for r in k + 1..(k + ph + 1).min(m) {
+                let f = band[r * w + (k + ph - r)] / piv;
+                if f == 0.0 {
+                    continue;
+                }
+                band[r * w + (k + ph - r)] = f; // the multiplier, kept for the solves
+                for col in k + 1..(k + ph + 1).min(m) {
+                    band[r * w + (col + ph - r)] -= f * band[k * w + (col + ph - k)];
+                }
             }
         }
+        Some(Collocation {
+            ph,
+            m,
+            s,
+            rows,
+            band,
+            h,
+        })
     }
-    // Gaussian elimination without pivoting on the band, then back substitution.
-    for k in 0..m {
-        let piv = band[k * w + ph];
-        if piv == 0.0 || !piv.is_finite() {
-            return None;
+
+    /// The size of a residual: its largest homogeneous coordinate (the errors of a
+    /// homogeneous-space solve scale with the largest homogeneous values).
+    fn norm(&self, r: &[f64]) -> f64 {
+        r.iter().fold(0.0, |m, x| m.max(x.abs()))
+    }
+
+    /// `h - A q`.
+    fn residual(&self, q: &[f64]) -> Vec<f64> {
+        let s = self.s;
+        let mut r = self.h.clone();
+        for (k, (col0, nb)) in self.rows.iter().enumerate() {
+            for (jj, &v) in nb[..=self.ph].iter().enumerate() {
+                let col = col0 + jj;
+                for (x, y) in r[k * s..(k + 1) * s]
+                    .iter_mut()
+                    .zip(&q[col * s..(col + 1) * s])
+                {
+                    *x -= v * y;
+                }
+            }
         }
-        for r in k + 1..(k + ph + 1).min(m) {
-            let f = band[r * w + (k + ph - r)] / piv;
-            if f == 0.0 {
-                continue;
+        r
+    }
+
+    /// `A⁻¹ r` with the stored LU factors.
+    fn solve(&self, mut r: Vec<f64>) -> Vec<f64> {
+        let (ph, m, s, w) = (self.ph, self.m, self.s, 2 * self.ph + 1);
+        for k in 0..m {
+            for row in k + 1..(k + ph + 1).min(m) {
+                let f = self.band[row * w + (k + ph - row)];
+                if f != 0.0 {
+                    for x in 0..s {
+                        r[row * s + x] -= f * r[k * s + x];
+                    }
+                }
             }
-            for col in k..(k + ph + 1).min(m) {
-                band[r * w + (col + ph - r)] -= f * band[k * w + (col + ph - k)];
-            }
+        }
+        for k in (0..m).rev() {
             for x in 0..s {
-                rhs[r * s + x] -= f * rhs[k * s + x];
+                let mut v = r[k * s + x];
+                for col in k + 1..(k + ph + 1).min(m) {
+                    v -= self.band[k * w + (col + ph - k)] * r[col * s + x];
+                }
+                r[k * s + x] = v / self.band[k * w + ph];
             }
         }
+        r
     }
-    let mut delta = vec![0.0; m * s];
-    for k in (0..m).rev() {
-        for x in 0..s {
-            let mut v = rhs[k * s + x];
-            for col in k + 1..(k + ph + 1).min(m) {
-                v -= band[k * w + (col + ph - k)] * delta[col * s + x];
-            }
-            delta[k * s + x] = v / band[k * w + ph];
-        }
-    }
-    let out: Vec<f64> = q.iter().zip(&delta).map(|(a, d)| a + d).collect();
-    out.iter().all(|v| v.is_finite()).then_some(out)
 }
