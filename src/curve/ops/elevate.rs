@@ -209,7 +209,7 @@ impl NurbsCurve {
         let needs_refinement = worst_blend > 1.0 + 1e-12;
         if let Some(sys) = needs_refinement.then(|| Collocation::new(c, &kv)).flatten() {
             let mut r = sys.residual(&q);
-            for _ in 0..3 {
+            for _ in 0..2 {
                 let rn = sys.norm(&r);
                 if rn == 0.0 {
                     break;
@@ -333,23 +333,36 @@ impl Collocation {
     /// `A⁻¹ r` with the stored LU factors.
     fn solve(&self, mut r: Vec<f64>) -> Vec<f64> {
         let (ph, m, s, w) = (self.ph, self.m, self.s, 2 * self.ph + 1);
-        for k in 0..m {
-            for row in k + 1..(k + ph + 1).min(m) {
-                let f = self.band[row * w + (k + ph - row)];
+        // Forward: row k subtracts its multipliers times the rows above (offsets 0..ph).
+        for k in 1..m {
+            let row = &self.band[k * w..(k + 1) * w];
+            let lo = k.saturating_sub(ph);
+            let (done, rest) = r.split_at_mut(k * s);
+            let rk = &mut rest[..s];
+            for col in lo..k {
+                let f = row[col + ph - k];
                 if f != 0.0 {
-                    for x in 0..s {
-                        r[row * s + x] -= f * r[k * s + x];
+                    for (x, y) in rk.iter_mut().zip(&done[col * s..(col + 1) * s]) {
+                        *x -= f * y;
                     }
                 }
             }
         }
+        // Backward with the upper factor (offsets ph..=2 ph).
         for k in (0..m).rev() {
-            for x in 0..s {
-                let mut v = r[k * s + x];
-                for col in k + 1..(k + ph + 1).min(m) {
-                    v -= self.band[k * w + (col + ph - k)] * r[col * s + x];
+            let row = &self.band[k * w..(k + 1) * w];
+            let hi = (k + ph + 1).min(m);
+            let (head, tail) = r.split_at_mut((k + 1) * s);
+            let rk = &mut head[k * s..];
+            for col in k + 1..hi {
+                let f = row[col + ph - k];
+                for (x, y) in rk.iter_mut().zip(&tail[(col - k - 1) * s..(col - k) * s]) {
+                    *x -= f * y;
                 }
-                r[k * s + x] = v / self.band[k * w + ph];
+            }
+            let piv = row[ph];
+            for x in rk.iter_mut() {
+                *x /= piv;
             }
         }
         r
