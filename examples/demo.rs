@@ -169,5 +169,48 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "  wrote {}",
         sample(&bundled, 500, &out.join("bundled.csv"))?
     );
+
+    // Operations: each gives a new curve that must coincide with the original.
+    let elevated = bundled.elevate_degree(2)?;
+    let refined = bundled.refine(&[0.1, 0.2, 0.4, 0.4, 0.7, 0.9])?;
+    let (left, right) = bundled.split(0.5 * (a + b))?;
+    let deviation = |c: &NurbsCurve, lo: f64, hi: f64| -> knotwork::Result<f64> {
+        let mut worst = 0.0f64;
+        for i in 0..=1000 {
+            let t = (lo + (hi - lo) * i as f64 / 1000.0).min(hi);
+            let (p, q) = (bundled.evaluate(t)?, c.evaluate(t)?);
+            worst = worst.max(
+                p.iter()
+                    .zip(&q)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max),
+            );
+        }
+        Ok(worst)
+    };
+    println!(
+        "operations on the bundled curve (max deviation from it): elevated to degree {} {:.1e}, \
+         refined to {} control points {:.1e}, split halves {:.1e} / {:.1e}",
+        elevated.degree(),
+        deviation(&elevated, a, b)?,
+        refined.control_point_count(),
+        deviation(&refined, a, b)?,
+        deviation(&left, a, 0.5 * (a + b))?,
+        deviation(&right, 0.5 * (a + b), b)?
+    );
+
+    // Chaikin corner cutting of the circle's closed control polygon (8 points), 4 levels.
+    let polygon = c.control_points();
+    let cut = knotwork::curve::subdivision::chaikin(&polygon[..16], 2, 4, true)?;
+    let mut csv = String::from("x,y\n");
+    for q in cut.chunks(2) {
+        let _ = writeln!(csv, "{:.17e},{:.17e}", q[0], q[1]);
+    }
+    std::fs::write(out.join("chaikin.csv"), csv)?;
+    println!(
+        "Chaikin, 4 levels on the circle's closed 8-point control polygon: {} points\n  wrote {}",
+        cut.len() / 2,
+        out.join("chaikin.csv").display()
+    );
     Ok(())
 }
