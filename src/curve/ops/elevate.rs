@@ -5,6 +5,7 @@ use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
 use crate::limits::MAX_DEGREE;
+use crate::math::banded::BandedLu;
 
 fn binomial(n: usize, k: usize) -> f64 {
     (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
@@ -235,12 +236,10 @@ impl NurbsCurve {
 /// with the homogeneous points of the curve to reproduce at those abscissae.
 struct Collocation {
     ph: usize,
-    m: usize,
     s: usize,
     /// Row k: the first column and the `ph + 1` basis values (for the residual).
     rows: Vec<(usize, [f64; ORDER_MAX])>,
-    /// LU factors of the band, row k holding columns k - ph ..= k + ph at offsets 0 ..= 2 ph.
-    band: Vec<f64>,
+    lu: BandedLu,
     /// The homogeneous points of the target curve at the abscissae.
     h: Vec<f64>,
 }
@@ -255,8 +254,7 @@ impl Collocation {
         let s = c.dimension() + 1;
         let (p, u, pw) = (c.degree(), c.knots().as_slice(), c.homogeneous_points());
         let (a, b) = c.domain();
-        let w = 2 * ph + 1;
-        let mut band = vec![0.0; m * w];
+        let mut lu = BandedLu::zeros(m, ph);
         let mut h = vec![0.0; m * s];
         let mut rows = Vec::with_capacity(m);
         for k in 0..m {
@@ -264,12 +262,10 @@ impl Collocation {
             let span = kv.find_span(g);
             let mut nb = [0.0; ORDER_MAX];
             basis_funs(tau, span, g, ph, &mut nb);
-            let col0 = span - ph;
-            for (jj, &v) in nb[..=ph].iter().enumerate() {
-                let off = (col0 + jj + ph).checked_sub(k).filter(|&o| o < w)?;
-                band[k * w + off] = v;
+            if !lu.set_row(k, span - ph, &nb[..=ph]) {
+                return None;
             }
-            rows.push((col0, nb));
+            rows.push((span - ph, nb));
             let sp = c.knots().find_span(g);
             let mut no = [0.0; ORDER_MAX];
             basis_funs(u, sp, g, p, &mut no);
@@ -280,28 +276,11 @@ impl Collocation {
                 }
             }
         }
-        for k in 0..m {
-            let piv = band[k * w + ph];
-            if piv == 0.0 || !piv.is_finite() {
-                return None;
-            }
-            for r in k + 1..(k + ph + 1).min(m) {
-                let f = band[r * w + (k + ph - r)] / piv;
-                if f == 0.0 {
-                    continue;
-                }
-                band[r * w + (k + ph - r)] = f; // the multiplier, kept for the solves
-                for col in k + 1..(k + ph + 1).min(m) {
-                    band[r * w + (col + ph - r)] -= f * band[k * w + (col + ph - k)];
-                }
-            }
-        }
         Some(Collocation {
             ph,
-            m,
             s,
             rows,
-            band,
+            lu: lu.factor()?,
             h,
         })
     }
@@ -330,41 +309,8 @@ impl Collocation {
         r
     }
 
-    /// `A⁻¹ r` with the stored LU factors.
-    fn solve(&self, mut r: Vec<f64>) -> Vec<f64> {
-        let (ph, m, s, w) = (self.ph, self.m, self.s, 2 * self.ph + 1);
-        // Forward: row k subtracts its multipliers times the rows above (offsets 0..ph).
-        for k in 1..m {
-            let row = &self.band[k * w..(k + 1) * w];
-            let lo = k.saturating_sub(ph);
-            let (done, rest) = r.split_at_mut(k * s);
-            let rk = &mut rest[..s];
-            for col in lo..k {
-                let f = row[col + ph - k];
-                if f != 0.0 {
-                    for (x, y) in rk.iter_mut().zip(&done[col * s..(col + 1) * s]) {
-                        *x -= f * y;
-                    }
-                }
-            }
-        }
-        // Backward with the upper factor (offsets ph..=2 ph).
-        for k in (0..m).rev() {
-            let row = &self.band[k * w..(k + 1) * w];
-            let hi = (k + ph + 1).min(m);
-            let (head, tail) = r.split_at_mut((k + 1) * s);
-            let rk = &mut head[k * s..];
-            for col in k + 1..hi {
-                let f = row[col + ph - k];
-                for (x, y) in rk.iter_mut().zip(&tail[(col - k - 1) * s..(col - k) * s]) {
-                    *x -= f * y;
-                }
-            }
-            let piv = row[ph];
-            for x in rk.iter_mut() {
-                *x /= piv;
-            }
-        }
-        r
+    /// `A⁻¹ r`.
+    fn solve(&self, r: Vec<f64>) -> Vec<f64> {
+        self.lu.solve(r, self.s)
     }
 }
