@@ -2,6 +2,7 @@
 
 pub mod blossom;
 pub mod conic;
+pub mod fit;
 pub mod nurbs;
 pub mod ops;
 pub mod segments;
