@@ -17,6 +17,21 @@
 #include <stdint.h>
 
 
+// Parameters `t_k = k / n`.
+#define KW_PARAM_UNIFORM 0
+
+// Parameter steps proportional to the distances between consecutive points.
+#define KW_PARAM_CHORD_LENGTH 1
+
+// Parameter steps proportional to the square roots of those distances.
+#define KW_PARAM_CENTRIPETAL 2
+
+// Interior knots by averaging the parameters (de Boor).
+#define KW_KNOTS_AVERAGE 0
+
+// Uniformly spaced interior knots.
+#define KW_KNOTS_UNIFORM 1
+
 // Major version of the library (also the SONAME suffix).
 #define KW_VERSION_MAJOR 0
 
@@ -419,6 +434,23 @@ enum kw_status kw_nurbs_curve_conic_arc(struct kw_vec3 p0,
                                         struct kw_vec3 t2,
                                         struct kw_vec3 p,
                                         struct kw_nurbs_curve **out);
+
+// The clamped B-spline of `degree` through the `point_count` points (`dimension` coordinates
+// each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
+// (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
+// Errors: an unknown `param` or `knots` value, coinciding consecutive points for chord-length
+// and centripetal parameters (`KW_STATUS_INVALID_ARGUMENT`), too few points for the degree,
+// bad dimension or degree, non-finite coordinates.
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out` writable.
+enum kw_status kw_interpolate(const double *points,
+                              size_t point_count,
+                              size_t dimension,
+                              size_t degree,
+                              uint32_t param,
+                              uint32_t knots,
+                              struct kw_nurbs_curve **out);
 
 // The static name of a status code (e.g. `"KW_STATUS_NULL_POINTER"`), or
 // `"KW_STATUS_UNKNOWN"` for a value that is not a status. Never NULL; do not free.

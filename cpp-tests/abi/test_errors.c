@@ -682,6 +682,39 @@ static void rule_derivative_order(void) {
     kw_nurbs_curve_free(c);
 }
 
+/* Global interpolation: pointers, option values, degenerate input; the happy path hits every
+ * point at its (uniform) parameter. */
+static void rule_interpolate(void) {
+    const double pts[] = {0, 0, 1, 2, 3, 2.5, 4, 0, 6, 1};
+    const double dup[] = {0, 0, 1, 1, 1, 1, 2, 0};
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    EXPECT_ERROR(kw_interpolate(NULL, 5, 2, 3, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_interpolate(pts, 5, 2, 3, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, NULL),
+                 KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_interpolate(pts, 5, 2, 3, 7, KW_KNOTS_AVERAGE, &c), KW_STATUS_INVALID_ARGUMENT,
+                 "7");
+    EXPECT_ERROR(kw_interpolate(pts, 5, 2, 3, KW_PARAM_UNIFORM, 9, &c), KW_STATUS_INVALID_ARGUMENT,
+                 "9");
+    EXPECT_ERROR(kw_interpolate(pts, 5, 2, 5, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_interpolate(dup, 4, 2, 2, KW_PARAM_CHORD_LENGTH, KW_KNOTS_AVERAGE, &c),
+                 KW_STATUS_INVALID_ARGUMENT, "coincide");
+    EXPECT_ERROR(kw_interpolate(pts, 5, 5, 3, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c),
+                 KW_STATUS_INVALID_DIMENSION, NULL);
+    EXPECT_ERROR(kw_interpolate(pts, SIZE_MAX / 2, 2, 3, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c),
+                 KW_STATUS_SIZE_OVERFLOW, NULL);
+    if (c != KWT_SENTINEL_HANDLE) KWT_FAIL("kw_interpolate wrote *out on failure");
+    EXPECT_OK(kw_interpolate(pts, 5, 2, 3, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c));
+    for (int k = 0; k < 5; k++) {
+        double p[2];
+        EXPECT_OK(kw_nurbs_curve_evaluate(c, k / 4.0, p, 2));
+        if (fabs(p[0] - pts[2 * k]) > 1e-12 || fabs(p[1] - pts[2 * k + 1]) > 1e-12)
+            KWT_FAIL("interpolant misses point %d", k);
+    }
+    kw_nurbs_curve_free(c);
+}
+
 /* Curve subdivision: every pointer checked, the two-call size convention, limits on levels
  * and output size, masks that are not affine invariant, too-short polygons. */
 static void rule_subdivision(void) {
@@ -2034,6 +2067,7 @@ static const struct {
     RULE(derivative_order),
     RULE(result_not_finite),
     RULE(subdivision),
+    RULE(interpolate),
     RULE(buffer_evaluate),
     RULE(buffer_evaluate_many),
     RULE(buffer_derivatives),

@@ -8,6 +8,7 @@
 
 pub mod curve;
 pub mod curve_ops;
+pub mod fit;
 pub mod status;
 pub mod subdivision;
 mod util;
@@ -15,6 +16,7 @@ pub mod version;
 
 pub use curve::*;
 pub use curve_ops::*;
+pub use fit::*;
 pub use status::*;
 pub use subdivision::*;
 pub use version::*;

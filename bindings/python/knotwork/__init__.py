@@ -89,6 +89,7 @@ from . import _errors, _ffi
 from ._ffi import ABI_VERSION
 from ._curve import KnotRemoval, NurbsCurve
 from ._conic import arc, circle, conic_arc, ellipse_arc
+from ._fit import interpolate
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 
 
@@ -122,6 +123,7 @@ __all__ = [
     "NurbsCurve",
     "KnotRemoval",
     "circle",
+    "interpolate",
     "chaikin",
     "four_point",
     "lane_riesenfeld",

@@ -155,6 +155,10 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         kw_status,
         [DoublePtr, c_size_t, c_size_t, c_size_t, c_bool, POINTER(CurvePtr)],
     ),
+    "kw_interpolate": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_uint32, c_uint32, POINTER(CurvePtr)],
+    ),
     "kw_status_str": (c_char_p, [c_int32]),
     "kw_last_error_message": (kw_status, [POINTER(c_char), c_size_t, SizePtr]),
     "kw_version_string": (c_char_p, []),

@@ -1,0 +1,69 @@
+//! Curve fitting through the C ABI.
+
+use std::sync::Arc;
+
+use super::curve::{into_handle, kw_nurbs_curve};
+use super::status::{guard, kw_status};
+use super::util::{non_null, slice};
+use crate::curve::fit::{self, KnotPlacement, Parameterization};
+use crate::error::Error;
+use crate::limits::checked_len;
+
+/// Parameters `t_k = k / n`.
+pub const KW_PARAM_UNIFORM: u32 = 0;
+/// Parameter steps proportional to the distances between consecutive points.
+pub const KW_PARAM_CHORD_LENGTH: u32 = 1;
+/// Parameter steps proportional to the square roots of those distances.
+pub const KW_PARAM_CENTRIPETAL: u32 = 2;
+/// Interior knots by averaging the parameters (de Boor).
+pub const KW_KNOTS_AVERAGE: u32 = 0;
+/// Uniformly spaced interior knots.
+pub const KW_KNOTS_UNIFORM: u32 = 1;
+
+/// The clamped B-spline of `degree` through the `point_count` points (`dimension` coordinates
+/// each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
+/// (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
+/// Errors: an unknown `param` or `knots` value, coinciding consecutive points for chord-length
+/// and centripetal parameters (`KW_STATUS_INVALID_ARGUMENT`), too few points for the degree,
+/// bad dimension or degree, non-finite coordinates.
+///
+/// # Safety
+/// `points` holds `point_count * dimension` doubles; `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn kw_interpolate(
+    points: *const f64,
+    point_count: usize,
+    dimension: usize,
+    degree: usize,
+    param: u32,
+    knots: u32,
+    out: *mut *mut kw_nurbs_curve,
+) -> kw_status {
+    guard(|| {
+        non_null(out, "out")?;
+        let method = match param {
+            KW_PARAM_UNIFORM => Parameterization::Uniform,
+            KW_PARAM_CHORD_LENGTH => Parameterization::ChordLength,
+            KW_PARAM_CENTRIPETAL => Parameterization::Centripetal,
+            other => {
+                return Err(Error::InvalidArgument(format!(
+                    "parameterization {other} is not one of KW_PARAM_UNIFORM (0), KW_PARAM_CHORD_LENGTH (1), KW_PARAM_CENTRIPETAL (2)"
+                )))
+            }
+        };
+        let placement = match knots {
+            KW_KNOTS_AVERAGE => KnotPlacement::Average,
+            KW_KNOTS_UNIFORM => KnotPlacement::Uniform,
+            other => return Err(Error::InvalidArgument(format!(
+                "knot placement {other} is not one of KW_KNOTS_AVERAGE (0), KW_KNOTS_UNIFORM (1)"
+            ))),
+        };
+        let len = checked_len(point_count, dimension.max(1), "points")?;
+        // SAFETY: caller contract.
+        let p = unsafe { slice(points, len, "points")? };
+        let c = fit::interpolate(p, dimension, degree, method, placement)?;
+        // SAFETY: checked non-NULL.
+        unsafe { out.write(into_handle(Arc::new(c))) };
+        Ok(())
+    })
+}
