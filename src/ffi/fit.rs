@@ -20,6 +20,27 @@ pub const KW_KNOTS_AVERAGE: u32 = 0;
 /// Uniformly spaced interior knots.
 pub const KW_KNOTS_UNIFORM: u32 = 1;
 
+fn parameterization(code: u32) -> Result<Parameterization, Error> {
+    match code {
+        KW_PARAM_UNIFORM => Ok(Parameterization::Uniform),
+        KW_PARAM_CHORD_LENGTH => Ok(Parameterization::ChordLength),
+        KW_PARAM_CENTRIPETAL => Ok(Parameterization::Centripetal),
+        other => Err(Error::InvalidArgument(format!(
+            "parameterization {other} is not KW_PARAM_UNIFORM (0), _CHORD_LENGTH (1) or _CENTRIPETAL (2)"
+        ))),
+    }
+}
+
+fn knot_placement(code: u32) -> Result<KnotPlacement, Error> {
+    match code {
+        KW_KNOTS_AVERAGE => Ok(KnotPlacement::Average),
+        KW_KNOTS_UNIFORM => Ok(KnotPlacement::Uniform),
+        other => Err(Error::InvalidArgument(format!(
+            "knot placement {other} is not KW_KNOTS_AVERAGE (0) or KW_KNOTS_UNIFORM (1)"
+        ))),
+    }
+}
+
 /// The clamped B-spline of `degree` through the `point_count` points (`dimension` coordinates
 /// each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
 /// (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
@@ -41,23 +62,8 @@ pub unsafe extern "C" fn kw_interpolate(
 ) -> kw_status {
     guard(|| {
         non_null(out, "out")?;
-        let method = match param {
-            KW_PARAM_UNIFORM => Parameterization::Uniform,
-            KW_PARAM_CHORD_LENGTH => Parameterization::ChordLength,
-            KW_PARAM_CENTRIPETAL => Parameterization::Centripetal,
-            other => {
-                return Err(Error::InvalidArgument(format!(
-                    "parameterization {other} is not one of KW_PARAM_UNIFORM (0), KW_PARAM_CHORD_LENGTH (1), KW_PARAM_CENTRIPETAL (2)"
-                )))
-            }
-        };
-        let placement = match knots {
-            KW_KNOTS_AVERAGE => KnotPlacement::Average,
-            KW_KNOTS_UNIFORM => KnotPlacement::Uniform,
-            other => return Err(Error::InvalidArgument(format!(
-                "knot placement {other} is not one of KW_KNOTS_AVERAGE (0), KW_KNOTS_UNIFORM (1)"
-            ))),
-        };
+        let method = parameterization(param)?;
+        let placement = knot_placement(knots)?;
         let len = checked_len(point_count, dimension.max(1), "points")?;
         // SAFETY: caller contract.
         let p = unsafe { slice(points, len, "points")? };
