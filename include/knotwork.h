@@ -17,7 +17,7 @@
 #include <stdint.h>
 
 
-// Parameters `t_k = k / n`.
+// Parameters `t_k = k / (n - 1)` for `n` points.
 #define KW_PARAM_UNIFORM 0
 
 // Parameter steps proportional to the distances between consecutive points.
@@ -439,8 +439,10 @@ enum kw_status kw_nurbs_curve_conic_arc(struct kw_vec3 p0,
 // each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
 // (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
 // Errors: an unknown `param` or `knots` value, coinciding consecutive points for chord-length
-// and centripetal parameters (`KW_STATUS_INVALID_ARGUMENT`), too few points for the degree,
-// bad dimension or degree, non-finite coordinates.
+// and centripetal parameters, a singular or ill-conditioned system (uniform knots with uneven
+// parameters; the result is checked to pass within 1e-9 of the point set's size through every
+// point) (all `KW_STATUS_INVALID_ARGUMENT`), too few points for the degree, bad dimension or
+// degree, non-finite coordinates.
 //
 // # Safety
 // `points` holds `point_count * dimension` doubles; `out` writable.

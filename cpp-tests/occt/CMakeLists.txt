@@ -51,3 +51,16 @@ set_tests_properties(occt_curve_ops PROPERTIES LABELS "occt;crosscheck" TIMEOUT 
 add_executable(bench_occt_ops bench_occt_ops.cpp)
 target_compile_options(bench_occt_ops PRIVATE ${KW_WARNINGS} -O2)
 target_link_libraries(bench_occt_ops PRIVATE knotwork::knotwork kw_occt)
+
+# kw_interpolate against GeomAPI_Interpolate / Geom2dAPI_Interpolate (same parameters, compared as
+# geometry) and against an independent long-double collocation solve. GeomAPI_Interpolate lives
+# in TKGeomAlgo, which the other cross-checks do not need.
+find_library(KW_OCCT_TKGeomAlgo_LIBRARY NAMES TKGeomAlgo HINTS "${OpenCASCADE_LIBRARY_DIR}")
+if(NOT KW_OCCT_TKGeomAlgo_LIBRARY)
+  message(FATAL_ERROR "Open CASCADE library TKGeomAlgo not found (OpenCASCADE_LIBRARY_DIR=${OpenCASCADE_LIBRARY_DIR})")
+endif()
+add_executable(test_occt_interpolate test_occt_interpolate.cpp)
+target_compile_options(test_occt_interpolate PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_interpolate PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
+add_test(NAME occt_interpolate COMMAND test_occt_interpolate)
+set_tests_properties(occt_interpolate PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)

@@ -16,7 +16,7 @@ use crate::math::banded::BandedLu;
 /// How parameters are assigned to the points to interpolate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Parameterization {
-    /// `t_k = k / n`.
+    /// `t_k = k / (n - 1)` for `n` points.
     Uniform,
     /// Steps proportional to the distances between consecutive points.
     ChordLength,
@@ -86,7 +86,8 @@ pub fn parameters(points: &[f64], dim: usize, method: Parameterization) -> Resul
 ///
 /// Errors: dimension outside 1..=4, degree outside 1..=25, fewer than `degree + 1` points,
 /// non-finite coordinates, coinciding consecutive points (chord-length and centripetal), or a
-/// singular system (uniform knots that violate Schoenberg–Whitney for these parameters).
+/// singular or ill-conditioned system (uniform knots with uneven parameters; the result is
+/// checked against the points, within [`INTERPOLATION_TOLERANCE`] of the point set's size).
 pub fn interpolate(
     points: &[f64],
     dim: usize,
@@ -155,7 +156,46 @@ pub fn interpolate(
         )
     })?;
     let ctrl = lu.solve(points.to_vec(), dim);
-    NurbsCurve::try_bspline(dim, p, kv.as_slice(), &ctrl)
+    let curve = NurbsCurve::try_bspline(dim, p, kv.as_slice(), &ctrl)?;
+    // Uniform knots with uneven parameters can leave the system nearly singular (Schoenberg–
+    // Whitney barely met): the solve then succeeds but misses the points. Checked, not assumed.
+    let mut at = vec![0.0; points.len()];
+    curve.evaluate_many_into(&t, &mut at)?;
+    let (lo, hi) = bounding_box(points, dim);
+    let size = lo
+        .iter()
+        .zip(&hi)
+        .map(|(a, b)| (b - a) * (b - a))
+        .sum::<f64>()
+        .sqrt();
+    let miss = at
+        .iter()
+        .zip(points)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    if miss.is_nan() || miss > INTERPOLATION_TOLERANCE * size.max(f64::MIN_POSITIVE) {
+        return Err(Error::InvalidArgument(format!(
+            "the interpolation system is ill-conditioned for these knots and parameters (the \
+             result misses a point by {miss:e}); use averaged knots"
+        )));
+    }
+    Ok(curve)
+}
+
+/// Largest miss, relative to the size of the point set, that [`interpolate`] accepts before
+/// reporting an ill-conditioned system.
+pub const INTERPOLATION_TOLERANCE: f64 = 1e-9;
+
+fn bounding_box(points: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut lo = vec![f64::INFINITY; dim];
+    let mut hi = vec![f64::NEG_INFINITY; dim];
+    for q in points.chunks_exact(dim) {
+        for c in 0..dim {
+            lo[c] = lo[c].min(q[c]);
+            hi[c] = hi[c].max(q[c]);
+        }
+    }
+    (lo, hi)
 }
 
 #[cfg(test)]
@@ -203,6 +243,46 @@ mod tests {
                 assert!((v[0] - e[0]).abs() <= 1e-13 && (v[1] - e[1]).abs() <= 1e-13);
             }
         }
+    }
+
+    /// Uniform knots with very uneven chord-length parameters: either refused, or a curve
+    /// that really passes through the points (never a silent miss).
+    #[test]
+    fn ill_conditioned_uniform_knots_are_refused() {
+        let mut q = Vec::new();
+        for k in 0..20 {
+            let x = if k < 17 {
+                k as f64 * 1e-3
+            } else {
+                10.0 * k as f64
+            };
+            q.extend([x, (k % 3) as f64 * 1e-3]);
+        }
+        match interpolate(
+            &q,
+            2,
+            3,
+            Parameterization::ChordLength,
+            KnotPlacement::Uniform,
+        ) {
+            Err(Error::InvalidArgument(m)) => assert!(m.contains("averaged knots"), "{m}"),
+            Err(e) => panic!("unexpected error {e}"),
+            Ok(c) => {
+                let t = parameters(&q, 2, Parameterization::ChordLength).unwrap();
+                for (k, &tk) in t.iter().enumerate() {
+                    let v = c.evaluate(tk).unwrap();
+                    assert!((v[0] - q[2 * k]).abs() <= 1e-9 * 200.0);
+                }
+            }
+        }
+        assert!(interpolate(
+            &q,
+            2,
+            3,
+            Parameterization::ChordLength,
+            KnotPlacement::Average
+        )
+        .is_ok());
     }
 
     #[test]

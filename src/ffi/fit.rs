@@ -9,7 +9,7 @@ use crate::curve::fit::{self, KnotPlacement, Parameterization};
 use crate::error::Error;
 use crate::limits::checked_len;
 
-/// Parameters `t_k = k / n`.
+/// Parameters `t_k = k / (n - 1)` for `n` points.
 pub const KW_PARAM_UNIFORM: u32 = 0;
 /// Parameter steps proportional to the distances between consecutive points.
 pub const KW_PARAM_CHORD_LENGTH: u32 = 1;
@@ -45,8 +45,10 @@ fn knot_placement(code: u32) -> Result<KnotPlacement, Error> {
 /// each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
 /// (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
 /// Errors: an unknown `param` or `knots` value, coinciding consecutive points for chord-length
-/// and centripetal parameters (`KW_STATUS_INVALID_ARGUMENT`), too few points for the degree,
-/// bad dimension or degree, non-finite coordinates.
+/// and centripetal parameters, a singular or ill-conditioned system (uniform knots with uneven
+/// parameters; the result is checked to pass within 1e-9 of the point set's size through every
+/// point) (all `KW_STATUS_INVALID_ARGUMENT`), too few points for the degree, bad dimension or
+/// degree, non-finite coordinates.
 ///
 /// # Safety
 /// `points` holds `point_count * dimension` doubles; `out` writable.
