@@ -29,8 +29,9 @@ pub enum Parameterization {
 pub enum KnotPlacement {
     /// `u_{j+p} = (t_j + … + t_{j+p-1}) / p` (de Boor's averaging, eq. 9.8).
     Average,
-    /// Uniformly spaced interior knots (can violate Schoenberg–Whitney for uneven parameters;
-    /// reported as an error then).
+    /// Uniformly spaced interior knots. With uneven parameters the system can be singular or
+    /// ill-conditioned (reported as an error), and even an accepted curve may swing far
+    /// between the points; averaged knots are the robust choice.
     Uniform,
 }
 
