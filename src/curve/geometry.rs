@@ -1,0 +1,289 @@
+//! Differential geometry of curves: arc length (adaptive Gauss–Legendre per span), the
+//! parameter at a given length, unit tangent, curvature, torsion and the Frenet frame.
+//!
+//! **Where the frame is undefined.** At a point of zero speed the tangent is taken along the
+//! first non-vanishing derivative (the limit of `C'/|C'|` from the right). Where `C' × C''`
+//! vanishes (straight pieces, inflections) the curvature and torsion are 0 and the principal
+//! normal is the unit vector along `T × e × T` for the coordinate axis `e` least aligned with
+//! `T` (in 2D: `T` turned by +90°), so the frame stays orthonormal and deterministic.
+
+use crate::curve::NurbsCurve;
+use crate::error::{Error, Result};
+use crate::math::DVec3;
+
+/// Gauss–Legendre nodes and weights on [-1, 1], 8 points (symmetric; positive half listed).
+const GL8_X: [f64; 4] = [
+    0.183_434_642_495_649_8,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_3,
+];
+const GL8_W: [f64; 4] = [
+    0.362_683_783_378_362,
+    0.313_706_645_877_887_3,
+    0.222_381_034_453_374_5,
+    0.101_228_536_290_376_3,
+];
+
+/// Deepest bisection of a span in the adaptive quadrature (2^-40 of the span).
+const MAX_DEPTH: u32 = 40;
+
+impl NurbsCurve {
+    /// Speed `|C'(t)|`.
+    fn speed(&self, t: f64) -> Result<f64> {
+        let d = self.derivatives(t, 1)?;
+        Ok(d[self.dimension()..]
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt())
+    }
+
+    fn gl8(&self, a: f64, b: f64) -> Result<f64> {
+        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+        let mut s = 0.0;
+        for (x, w) in GL8_X.iter().zip(GL8_W) {
+            s += w * (self.speed((m - h * x).max(a))? + self.speed((m + h * x).min(b))?);
+        }
+        Ok(s * h)
+    }
+
+    /// Adaptive Gauss–Legendre on `[a, b]`: accept when the 8-point rule on the halves agrees
+    /// with the rule on the whole to `tol` (the halves' sum, the more accurate, is returned).
+    fn length_adaptive(&self, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> Result<f64> {
+        let m = 0.5 * (a + b);
+        let (l, r) = (self.gl8(a, m)?, self.gl8(m, b)?);
+        if (l + r - whole).abs() <= tol || depth >= MAX_DEPTH {
+            return Ok(l + r);
+        }
+        Ok(self.length_adaptive(a, m, l, 0.5 * tol, depth + 1)?
+            + self.length_adaptive(m, b, r, 0.5 * tol, depth + 1)?)
+    }
+
+    /// Length of the curve over `[t0, t1]` (inside the domain) to the absolute tolerance `tol`:
+    /// adaptive 8-point Gauss–Legendre on every knot interval (the speed is smooth inside an
+    /// interval), the tolerance shared in proportion to the interval lengths.
+    pub fn arc_length_between(&self, t0: f64, t1: f64, tol: f64) -> Result<f64> {
+        if !(tol > 0.0 && tol.is_finite()) {
+            return Err(Error::InvalidTolerance { value: tol });
+        }
+        self.knots().check_parameter(t0)?;
+        self.knots().check_parameter(t1)?;
+        let (lo, hi) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+        if lo == hi {
+            return Ok(0.0);
+        }
+        let br = self.knots().breakpoints();
+        let mut total = 0.0;
+        for w in br.windows(2) {
+            let (a, b) = (w[0].max(lo), w[1].min(hi));
+            if a < b {
+                let share = tol * (b - a) / (hi - lo);
+                total += self.length_adaptive(a, b, self.gl8(a, b)?, share, 0)?;
+            }
+        }
+        Ok(total)
+    }
+
+    /// Length of the whole curve to the absolute tolerance `tol`.
+    pub fn arc_length(&self, tol: f64) -> Result<f64> {
+        let (a, b) = self.domain();
+        self.arc_length_between(a, b, tol)
+    }
+
+    /// The parameter `t` with `length(a, t) = s` (`0 <= s <=` the length), to `tol` in length:
+    /// Newton steps on `length(a, t) - s` (derivative: the speed), kept inside a shrinking
+    /// bracket and replaced by bisection when they leave it or the speed vanishes.
+    pub fn param_at_length(&self, s: f64, tol: f64) -> Result<f64> {
+        let total = self.arc_length(tol * 0.25)?;
+        if !(s >= 0.0 && s <= total * (1.0 + 1e-12) + tol) {
+            return Err(Error::InvalidArgument(format!(
+                "length {s:?} outside [0, {total:?}]"
+            )));
+        }
+        let (mut lo, mut hi) = self.domain();
+        let (a, _) = self.domain();
+        let mut t = lo + (hi - lo) * (s / total).clamp(0.0, 1.0);
+        for _ in 0..200 {
+            let f = self.arc_length_between(a, t, tol * 0.25)? - s;
+            if f.abs() <= tol {
+                return Ok(t);
+            }
+            if f > 0.0 {
+                hi = t;
+            } else {
+                lo = t;
+            }
+            let v = self.speed(t)?;
+            let newton = t - f / v;
+            t = if v > 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= f64::EPSILON * (hi.abs() + lo.abs()) {
+                return Ok(t);
+            }
+        }
+        Ok(t)
+    }
+
+    /// Derivatives 1..=3 at `t` as 3D vectors (2D and 1D curves padded with zeros).
+    fn derivs3(&self, t: f64) -> Result<[DVec3; 4]> {
+        if self.dimension() > 3 {
+            return Err(Error::InvalidDimension {
+                dimension: self.dimension(),
+            });
+        }
+        let d = self.dimension();
+        let raw = self.derivatives(t, 3)?;
+        let mut out = [DVec3::ZERO; 4];
+        for (k, o) in out.iter_mut().enumerate() {
+            let mut a = [0.0; 3];
+            a[..d].copy_from_slice(&raw[k * d..(k + 1) * d]);
+            *o = DVec3::from_array(a);
+        }
+        Ok(out)
+    }
+
+    /// Curvature `κ = |C' × C''| / |C'|³` at `t` (curves in 1 to 3 dimensions; 0 where
+    /// `C' × C''` vanishes, including points of zero speed).
+    pub fn curvature(&self, t: f64) -> Result<f64> {
+        let [_, d1, d2, _] = self.derivs3(t)?;
+        let s = d1.length();
+        let c = d1.cross(d2).length();
+        if s == 0.0 || c <= 1e-14 * s * d2.length() {
+            return Ok(0.0);
+        }
+        Ok(c / (s * s * s))
+    }
+
+    /// Torsion `τ = (C' × C'') · C''' / |C' × C''|²` at `t` (0 where `C' × C''` vanishes, and
+    /// for planar curves).
+    pub fn torsion(&self, t: f64) -> Result<f64> {
+        let [_, d1, d2, d3] = self.derivs3(t)?;
+        let b = d1.cross(d2);
+        let bb = b.length_squared();
+        if bb <= 1e-28 * d1.length_squared() * d2.length_squared() || bb == 0.0 {
+            return Ok(0.0);
+        }
+        Ok(b.dot(d3) / bb)
+    }
+
+    /// The Frenet frame `(T, N, B)` at `t` as 3D unit vectors (see the module documentation
+    /// for the conventions where it is undefined).
+    pub fn frame(&self, t: f64) -> Result<[DVec3; 3]> {
+        let [_, d1, d2, d3] = self.derivs3(t)?;
+        let tan = [d1, d2, d3]
+            .into_iter()
+            .find_map(|d| d.try_normalize())
+            .ok_or_else(|| {
+                Error::InvalidArgument(format!(
+                    "the first three derivatives vanish at {t:?}: no tangent direction"
+                ))
+            })?;
+        let b = d1.cross(d2);
+        let normal = if b.length() > 1e-14 * d1.length() * d2.length() && b.length() > 0.0 {
+            b.normalize().cross(tan)
+        } else if self.dimension() <= 2 {
+            DVec3::new(-tan.y, tan.x, 0.0)
+        } else {
+            let a = tan.abs();
+            let e = if a.x <= a.y && a.x <= a.z {
+                DVec3::X
+            } else if a.y <= a.z {
+                DVec3::Y
+            } else {
+                DVec3::Z
+            };
+            tan.cross(e).cross(tan).normalize()
+        };
+        Ok([tan, normal, tan.cross(normal)])
+    }
+
+    /// The osculating circle at `t`: centre `C + N / κ` and radius `1 / κ`. Errors where the
+    /// curvature is 0 (the osculating circle degenerates to the tangent line).
+    pub fn osculating_circle(&self, t: f64) -> Result<(DVec3, f64)> {
+        let k = self.curvature(t)?;
+        if k == 0.0 {
+            return Err(Error::InvalidArgument(format!(
+                "curvature is 0 at {t:?}: the osculating circle is the tangent line"
+            )));
+        }
+        let [_, n, _] = self.frame(t)?;
+        Ok((self.point3(t)? + n / k, 1.0 / k))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::fit::{interpolate, KnotPlacement, Parameterization};
+    use std::f64::consts::TAU;
+
+    /// The exact NURBS circle: length 2πr to the requested tolerance, curvature 1/r, torsion 0,
+    /// osculating circle = the circle itself, and length-parameter round trips.
+    #[test]
+    fn circle_geometry_is_exact() {
+        let r = 2.5;
+        let center = DVec3::new(1.0, -1.0, 0.5);
+        let c = NurbsCurve::circle(center, DVec3::new(0.3, 0.4, 1.0), r).unwrap();
+        for tol in [1e-6, 1e-10, 1e-13] {
+            let l = c.arc_length(tol).unwrap();
+            assert!((l - TAU * r).abs() <= tol, "tol {tol}: {l} vs {}", TAU * r);
+        }
+        for i in 0..20 {
+            let t = i as f64 / 20.0 + 0.013;
+            assert!((c.curvature(t).unwrap() - 1.0 / r).abs() <= 1e-12);
+            assert!(c.torsion(t).unwrap().abs() <= 1e-12);
+            let (cc, rr) = c.osculating_circle(t).unwrap();
+            assert!((cc - center).length() <= 1e-12 && (rr - r).abs() <= 1e-12);
+            let [tt, n, b] = c.frame(t).unwrap();
+            assert!(tt.dot(n).abs() <= 1e-14 && (b.length() - 1.0).abs() <= 1e-14);
+        }
+        let quarter = TAU * r / 4.0;
+        let t = c.param_at_length(quarter, 1e-12).unwrap();
+        assert!((c.arc_length_between(0.0, t, 1e-13).unwrap() - quarter).abs() <= 2e-12);
+        assert!((t - 0.25).abs() <= 1e-11, "{t}");
+    }
+
+    /// A helix interpolated by a quintic B-spline: curvature r/(r²+b²) and torsion b/(r²+b²)
+    /// to the accuracy of the approximation.
+    #[test]
+    fn helix_torsion() {
+        let (r, b) = (2.0, 0.5);
+        let n = 200;
+        let q: Vec<f64> = (0..n)
+            .flat_map(|k| {
+                let s = 4.0 * TAU * k as f64 / (n - 1) as f64;
+                [r * s.cos(), r * s.sin(), b * s]
+            })
+            .collect();
+        let c = interpolate(&q, 3, 5, Parameterization::Uniform, KnotPlacement::Average).unwrap();
+        let (k_exact, tau_exact) = (r / (r * r + b * b), b / (r * r + b * b));
+        for i in 1..20 {
+            let t = i as f64 / 20.0;
+            assert!((c.curvature(t).unwrap() - k_exact).abs() <= 1e-6 * k_exact);
+            assert!((c.torsion(t).unwrap() - tau_exact).abs() <= 1e-4 * tau_exact);
+        }
+    }
+
+    /// A straight line: curvature 0, a well-defined orthonormal frame, and no osculating circle.
+    #[test]
+    fn straight_pieces_have_a_defined_frame() {
+        let c =
+            NurbsCurve::try_bspline(3, 1, &[0., 0., 1., 1.], &[0., 0., 0., 1., 2., 3.]).unwrap();
+        assert_eq!(c.curvature(0.5).unwrap(), 0.0);
+        let [t, n, b] = c.frame(0.5).unwrap();
+        assert!(
+            t.dot(n).abs() <= 1e-15 && n.dot(b).abs() <= 1e-15 && (n.length() - 1.0).abs() <= 1e-15
+        );
+        assert!(c.osculating_circle(0.5).is_err());
+        assert!((c.arc_length(1e-12).unwrap() - 14f64.sqrt()).abs() <= 1e-12);
+        assert!(matches!(
+            c.arc_length(0.0),
+            Err(Error::InvalidTolerance { .. })
+        ));
+        assert!(c.param_at_length(100.0, 1e-9).is_err());
+    }
+}
