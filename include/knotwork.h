@@ -454,6 +454,63 @@ enum kw_status kw_interpolate(const double *points,
                               uint32_t knots,
                               struct kw_nurbs_curve **out);
 
+// Length of the curve between the parameters `t0` and `t1` (either order, inside the
+// domain) to the absolute tolerance `tol` (adaptive Gauss–Legendre per knot interval).
+// Errors: `tol` not positive and finite, parameters outside the domain or NaN.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_arc_length(const struct kw_nurbs_curve *curve,
+                                         double t0,
+                                         double t1,
+                                         double tol,
+                                         double *out);
+
+// The parameter at which the length from the domain start equals `s` (0 ≤ s ≤ length), to
+// `tol` in length. Errors: `s` outside that range (`KW_STATUS_INVALID_ARGUMENT`), bad `tol`.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_param_at_length(const struct kw_nurbs_curve *curve,
+                                              double s,
+                                              double tol,
+                                              double *out);
+
+// Curvature at `t` (curves of dimension 1 to 3; 0 where `C' × C''` vanishes).
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_curvature(const struct kw_nurbs_curve *curve, double t, double *out);
+
+// Torsion at `t` (0 where `C' × C''` vanishes and for planar curves).
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_torsion(const struct kw_nurbs_curve *curve, double t, double *out);
+
+// The Frenet frame at `t`: unit tangent, principal normal and binormal (3D; 2D curves lie in
+// z = 0). Where the normal is undefined (straight pieces, inflections) it is a fixed unit
+// vector perpendicular to the tangent; at zero speed the tangent follows the first
+// non-vanishing derivative. All three outputs are written, or none.
+//
+// # Safety
+// `curve` live; `tangent`, `normal`, `binormal` writable.
+enum kw_status kw_nurbs_curve_frame(const struct kw_nurbs_curve *curve,
+                                    double t,
+                                    struct kw_vec3 *tangent,
+                                    struct kw_vec3 *normal,
+                                    struct kw_vec3 *binormal);
+
+// The osculating circle at `t`: centre and radius. Errors where the curvature is 0
+// (`KW_STATUS_INVALID_ARGUMENT`). Both outputs are written, or neither.
+//
+// # Safety
+// `curve` live; `center`, `radius` writable.
+enum kw_status kw_nurbs_curve_osculating_circle(const struct kw_nurbs_curve *curve,
+                                                double t,
+                                                struct kw_vec3 *center,
+                                                double *radius);
+
 // The static name of a status code (e.g. `"KW_STATUS_NULL_POINTER"`), or
 // `"KW_STATUS_UNKNOWN"` for a value that is not a status. Never NULL; do not free.
 const char *kw_status_str(int32_t code);

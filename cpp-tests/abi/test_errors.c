@@ -682,6 +682,50 @@ static void rule_derivative_order(void) {
     kw_nurbs_curve_free(c);
 }
 
+/* Differential geometry: every pointer, bad tolerances, parameters outside the domain,
+ * 4D curves, a straight line's missing osculating circle; outputs untouched on error. */
+static void rule_geometry(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double lk[] = {0, 0, 1, 1}, lp[] = {0, 0, 0, 1, 2, 3};
+    const double p4[] = {0, 0, 0, 0, 1, 1, 1, 1};
+    kw_nurbs_curve *line = NULL, *c4 = NULL;
+    double out = KWT_SENTINEL_DOUBLE, radius = KWT_SENTINEL_DOUBLE;
+    kw_vec3 a = {KWT_SENTINEL_DOUBLE, 0, 0}, b = a, n = a;
+    EXPECT_OK(kw_nurbs_curve_new(3, 1, lk, 4, lp, 2, NULL, 0, &line));
+    EXPECT_OK(kw_nurbs_curve_new(4, 1, lk, 4, p4, 2, NULL, 0, &c4));
+    EXPECT_ERROR(kw_nurbs_curve_arc_length(NULL, 0, 1, 1e-9, &out), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length(c, 0, 1, 1e-9, NULL), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length(c, 0, 1, 0.0, &out), KW_STATUS_INVALID_TOLERANCE, "0.0");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length(c, 0, 1, NAN, &out), KW_STATUS_INVALID_TOLERANCE, "NaN");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length(c, 0, 1.5, 1e-9, &out), KW_STATUS_PARAMETER_OUT_OF_DOMAIN,
+                 "1.5");
+    EXPECT_ERROR(kw_nurbs_curve_param_at_length(c, -1.0, 1e-9, &out), KW_STATUS_INVALID_ARGUMENT,
+                 NULL);
+    EXPECT_ERROR(kw_nurbs_curve_param_at_length(c, 1e9, 1e-9, &out), KW_STATUS_INVALID_ARGUMENT,
+                 NULL);
+    EXPECT_ERROR(kw_nurbs_curve_curvature(c, NAN, &out), KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "NaN");
+    EXPECT_ERROR(kw_nurbs_curve_curvature(c4, 0.5, &out), KW_STATUS_INVALID_DIMENSION, "4");
+    EXPECT_ERROR(kw_nurbs_curve_torsion(c, 0.5, NULL), KW_STATUS_NULL_POINTER, "out");
+    KWT_UNTOUCHED(&out, 1);
+    EXPECT_ERROR(kw_nurbs_curve_frame(c, 0.5, &a, &b, NULL), KW_STATUS_NULL_POINTER, "binormal");
+    EXPECT_ERROR(kw_nurbs_curve_frame(c, 2.0, &a, &b, &n), KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_osculating_circle(line, 0.5, &a, &radius), KW_STATUS_INVALID_ARGUMENT,
+                 "curvature is 0");
+    EXPECT_ERROR(kw_nurbs_curve_osculating_circle(c, 0.5, NULL, &radius), KW_STATUS_NULL_POINTER,
+                 "center");
+    if (a.x != KWT_SENTINEL_DOUBLE || b.x != KWT_SENTINEL_DOUBLE || n.x != KWT_SENTINEL_DOUBLE)
+        KWT_FAIL("a frame output was written on error");
+    KWT_UNTOUCHED(&radius, 1);
+    /* The happy path: the line's length is |(1, 2, 3)|, its frame orthonormal. */
+    EXPECT_OK(kw_nurbs_curve_arc_length(line, 0, 1, 1e-12, &out));
+    if (fabs(out - sqrt(14.0)) > 1e-12) KWT_FAIL("line length %.17g", out);
+    EXPECT_OK(kw_nurbs_curve_frame(line, 0.5, &a, &b, &n));
+    if (fabs(a.x * b.x + a.y * b.y + a.z * b.z) > 1e-15) KWT_FAIL("frame not orthogonal");
+    kw_nurbs_curve_free(c4);
+    kw_nurbs_curve_free(line);
+    kw_nurbs_curve_free(c);
+}
+
 /* Global interpolation: pointers, option values, degenerate input; the happy path hits every
  * point at its (uniform) parameter. */
 static void rule_interpolate(void) {
@@ -2068,6 +2112,7 @@ static const struct {
     RULE(result_not_finite),
     RULE(subdivision),
     RULE(interpolate),
+    RULE(geometry),
     RULE(buffer_evaluate),
     RULE(buffer_evaluate_many),
     RULE(buffer_derivatives),

@@ -9,6 +9,7 @@
 pub mod curve;
 pub mod curve_ops;
 pub mod fit;
+pub mod geometry;
 pub mod status;
 pub mod subdivision;
 mod util;
@@ -17,6 +18,7 @@ pub mod version;
 pub use curve::*;
 pub use curve_ops::*;
 pub use fit::*;
+pub use geometry::*;
 pub use status::*;
 pub use subdivision::*;
 pub use version::*;

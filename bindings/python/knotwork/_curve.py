@@ -438,6 +438,50 @@ class NurbsCurve:
         """
         return self._derive(lib.kw_nurbs_curve_reparameterize, _real(start, "start"), _real(end, "end"))
 
+    # --- differential geometry ------------------------------------------------------------
+
+    def _scalar(self, fn, *args) -> float:
+        out = c_double()
+        check(fn(self._handle, *args, byref(out)))
+        return out.value
+
+    def arc_length(self, tol=1e-10, t0=None, t1=None) -> float:
+        """Length over ``[t0, t1]`` (default: the whole :attr:`domain`) to the absolute
+        tolerance ``tol`` (adaptive Gauss–Legendre per knot interval;
+        ``kw_nurbs_curve_arc_length``)."""
+        a, b = self.domain
+        t0 = a if t0 is None else _real(t0, "t0")
+        t1 = b if t1 is None else _real(t1, "t1")
+        return self._scalar(lib.kw_nurbs_curve_arc_length, t0, t1, _real(tol, "tol"))
+
+    def param_at_length(self, s, tol=1e-10) -> float:
+        """The parameter where the length from the domain start is ``s``, to ``tol`` in length
+        (``kw_nurbs_curve_param_at_length``)."""
+        return self._scalar(lib.kw_nurbs_curve_param_at_length, _real(s, "s"), _real(tol, "tol"))
+
+    def curvature(self, t) -> float:
+        """Curvature at ``t`` (curves of dimension 1 to 3; 0 on straight pieces)."""
+        return self._scalar(lib.kw_nurbs_curve_curvature, _real(t, "t"))
+
+    def torsion(self, t) -> float:
+        """Torsion at ``t`` (0 for planar curves and where the curvature vanishes)."""
+        return self._scalar(lib.kw_nurbs_curve_torsion, _real(t, "t"))
+
+    def frame(self, t) -> np.ndarray:
+        """The Frenet frame at ``t`` as a (3, 3) array of rows ``T, N, B`` (3-D; see
+        ``kw_nurbs_curve_frame`` for the conventions where the normal is undefined)."""
+        v = [_ffi.kw_vec3() for _ in range(3)]
+        check(lib.kw_nurbs_curve_frame(self._handle, _real(t, "t"), *(byref(x) for x in v)))
+        return np.array([[x.x, x.y, x.z] for x in v])
+
+    def osculating_circle(self, t):
+        """``(center, radius)`` of the osculating circle at ``t`` (``center`` a 3-vector);
+        raises :class:`~knotwork.InvalidArgumentError` where the curvature is 0."""
+        c = _ffi.kw_vec3()
+        r = c_double()
+        check(lib.kw_nurbs_curve_osculating_circle(self._handle, _real(t, "t"), byref(c), byref(r)))
+        return np.array([c.x, c.y, c.z]), r.value
+
     def to_bezier(self) -> list["NurbsCurve"]:
         """The Bezier segments of the curve, one per non-empty knot interval of the
         :attr:`domain`, in order (``kw_nurbs_curve_to_bezier``). Each is a clamped curve of the
