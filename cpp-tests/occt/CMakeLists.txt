@@ -64,3 +64,12 @@ target_compile_options(test_occt_interpolate PRIVATE ${KW_WARNINGS})
 target_link_libraries(test_occt_interpolate PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
 add_test(NAME occt_interpolate COMMAND test_occt_interpolate)
 set_tests_properties(occt_interpolate PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
+# Arc length, parameter at length, curvature and centre of curvature of random 3D curves against
+# GCPnts_AbscissaPoint and GeomLProp_CLProps (TKGeomAlgo found above; GeomAdaptor/GCPnts in
+# TKG3d/TKGeomBase, GeomLProp in TKGeomBase).
+add_executable(test_occt_geometry test_occt_geometry.cpp)
+target_compile_options(test_occt_geometry PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_geometry PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
+add_test(NAME occt_geometry COMMAND test_occt_geometry)
+set_tests_properties(occt_geometry PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
