@@ -3,7 +3,7 @@
 
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
-use crate::math::DVec3;
+use crate::math::{least_aligned_axis, DVec3};
 
 /// The unit vector along `v`, scaled by its largest component first so that directions whose
 /// squared length would underflow or overflow (1e-200, 1e200) still normalize.
@@ -173,15 +173,7 @@ impl NurbsCurve {
             )));
         }
         let n = unit(normal, "normal")?;
-        let a = n.abs();
-        let e = if a.x <= a.y && a.x <= a.z {
-            DVec3::X
-        } else if a.y <= a.z {
-            DVec3::Y
-        } else {
-            DVec3::Z
-        };
-        let x = n.cross(e).normalize();
+        let x = n.cross(least_aligned_axis(n)).normalize();
         let y = n.cross(x);
         Self::ellipse_arc(center, x, y, radius, radius, 0.0, std::f64::consts::TAU)
     }

@@ -9,7 +9,7 @@
 
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
-use crate::math::DVec3;
+use crate::math::{least_aligned_axis, DVec3};
 
 /// Gauss–Legendre nodes and weights on [-1, 1], 8 points (symmetric; positive half listed).
 const GL8_X: [f64; 4] = [
@@ -188,15 +188,7 @@ impl NurbsCurve {
         } else if self.dimension() <= 2 {
             DVec3::new(-tan.y, tan.x, 0.0)
         } else {
-            let a = tan.abs();
-            let e = if a.x <= a.y && a.x <= a.z {
-                DVec3::X
-            } else if a.y <= a.z {
-                DVec3::Y
-            } else {
-                DVec3::Z
-            };
-            tan.cross(e).cross(tan).normalize()
+            tan.cross(least_aligned_axis(tan)).cross(tan).normalize()
         };
         Ok([tan, normal, tan.cross(normal)])
     }

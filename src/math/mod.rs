@@ -3,4 +3,17 @@
 
 pub use glam::{DVec2, DVec3, DVec4};
 
+/// The coordinate axis least aligned with `v` (ties go to x, then y): crossing `v` with it
+/// gives a well-conditioned perpendicular, the usual way to complete a frame around `v`.
+pub fn least_aligned_axis(v: DVec3) -> DVec3 {
+    let a = v.abs();
+    if a.x <= a.y && a.x <= a.z {
+        DVec3::X
+    } else if a.y <= a.z {
+        DVec3::Y
+    } else {
+        DVec3::Z
+    }
+}
+
 pub mod banded;
