@@ -113,13 +113,7 @@ impl KnotVector {
     /// right-hand convention at repeated knots).
     #[cfg(test)]
     fn span_by_search(&self, t: f64) -> usize {
-        let (p, n) = (self.degree, self.control_point_count());
-        if t >= self.knots[n] {
-            return *self.interval_span.last().unwrap() as usize;
-        }
-        // Largest i with u_i <= t, restricted to p..n.
-        let upper = self.knots[..n].partition_point(|&k| k <= t);
-        upper.saturating_sub(1).clamp(p, n - 1)
+        span_by_search(&self.knots, self.degree, t)
     }
 
     /// The degree the vector was validated for.
@@ -219,6 +213,21 @@ impl KnotVector {
         let m = k.len() - 1;
         k[..=p].iter().all(|&x| x == k[0]) && k[m - p..].iter().all(|&x| x == k[m])
     }
+}
+
+/// The span of `t` in a raw knot slice for degree `p`, by binary search, with the convention of
+/// [`KnotVector::find_span`] (right-hand inside, last non-empty span at the domain end). For
+/// vectors in the making, where building the O(1) index would cost more than the lookup.
+pub(crate) fn span_by_search(knots: &[f64], p: usize, t: f64) -> usize {
+    let n = knots.len() - p - 1;
+    if t >= knots[n] {
+        return (p..n).rev().find(|&i| knots[i] < knots[i + 1]).unwrap_or(p);
+    }
+    // Largest i with u_i <= t, restricted to p..n.
+    knots[..n]
+        .partition_point(|&k| k <= t)
+        .saturating_sub(1)
+        .clamp(p, n - 1)
 }
 
 #[cfg(test)]

@@ -53,7 +53,10 @@ impl NurbsCurve {
     fn length_adaptive(&self, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> Result<f64> {
         let m = 0.5 * (a + b);
         let (l, r) = (self.gl8(a, m)?, self.gl8(m, b)?);
-        if (l + r - whole).abs() <= tol || depth >= MAX_DEPTH {
+        // Below the rounding floor of the sums no subdivision can help; without the floor a
+        // tolerance finer than double precision would bisect down to MAX_DEPTH everywhere.
+        let floor = 16.0 * f64::EPSILON * (l + r).abs();
+        if (l + r - whole).abs() <= tol.max(floor) || depth >= MAX_DEPTH {
             return Ok(l + r);
         }
         Ok(self.length_adaptive(a, m, l, 0.5 * tol, depth + 1)?
@@ -101,11 +104,16 @@ impl NurbsCurve {
                 "length {s:?} outside [0, {total:?}]"
             )));
         }
-        let (mut lo, mut hi) = self.domain();
-        let (a, _) = self.domain();
-        let mut t = lo + (hi - lo) * (s / total).clamp(0.0, 1.0);
+        let (a, b) = self.domain();
+        let (mut lo, mut hi) = (a, b);
+        let mut t = a + (b - a) * (s / total).clamp(0.0, 1.0);
+        // Length from a to t, kept up to date by integrating only over each step rather than
+        // from a again; the per-step tolerance keeps 16 steps (more than Newton takes) within
+        // tol / 4 in total.
+        let step_tol = tol / 64.0;
+        let mut len = self.arc_length_between(a, t, step_tol)?;
         for _ in 0..200 {
-            let f = self.arc_length_between(a, t, tol * 0.25)? - s;
+            let f = len - s;
             if f.abs() <= tol {
                 return Ok(t);
             }
@@ -116,14 +124,17 @@ impl NurbsCurve {
             }
             let v = self.speed(t)?;
             let newton = t - f / v;
-            t = if v > 0.0 && newton > lo && newton < hi {
+            let next = if v > 0.0 && newton > lo && newton < hi {
                 newton
             } else {
                 0.5 * (lo + hi)
             };
             if hi - lo <= f64::EPSILON * (hi.abs() + lo.abs()) {
-                return Ok(t);
+                return Ok(next);
             }
+            let d = self.arc_length_between(t, next, step_tol)?;
+            len += if next > t { d } else { -d };
+            t = next;
         }
         Ok(t)
     }

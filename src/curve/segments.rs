@@ -12,14 +12,10 @@ use super::blossom::bezier_points;
 use crate::basis::KnotVector;
 use crate::error::Result;
 use crate::limits::{checked_len, try_zeroed};
+use crate::math::binomial;
 
 /// Highest degree for which the Bezier table is built.
 pub const SEGMENT_MAX_DEGREE: usize = 5;
-
-/// `binomial(n, k)` as a float (exact for the small `n` used here).
-fn binomial(n: usize, k: usize) -> f64 {
-    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
-}
 
 /// Bezier control points of every non-empty span.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,10 +4,9 @@ use std::sync::Arc;
 
 use super::curve::{into_handle, kw_nurbs_curve};
 use super::status::{guard, kw_status};
-use super::util::{non_null, slice};
+use super::util::{non_null, polygon};
 use crate::curve::fit::{self, KnotPlacement, Parameterization};
 use crate::error::Error;
-use crate::limits::checked_len;
 
 /// Parameters `t_k = k / (n - 1)` for `n` points.
 pub const KW_PARAM_UNIFORM: u32 = 0;
@@ -66,9 +65,8 @@ pub unsafe extern "C" fn kw_interpolate(
         non_null(out, "out")?;
         let method = parameterization(param)?;
         let placement = knot_placement(knots)?;
-        let len = checked_len(point_count, dimension.max(1), "points")?;
         // SAFETY: caller contract.
-        let p = unsafe { slice(points, len, "points")? };
+        let p = unsafe { polygon(points, point_count, dimension)? };
         let c = fit::interpolate(p, dimension, degree, method, placement)?;
         // SAFETY: checked non-NULL.
         unsafe { out.write(into_handle(Arc::new(c))) };

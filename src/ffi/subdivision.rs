@@ -6,24 +6,9 @@ use std::sync::Arc;
 
 use super::curve::{copy_out, into_handle, kw_nurbs_curve};
 use super::status::{guard, kw_status};
-use super::util::{non_null, slice};
+use super::util::{non_null, polygon, slice};
 use crate::curve::subdivision::{self, Mask};
 use crate::error::Result;
-use crate::limits::checked_len;
-
-/// The input polygon as a slice of `point_count * dimension` doubles.
-///
-/// # Safety
-/// `points` must hold `point_count * dimension` doubles (or be NULL).
-unsafe fn polygon<'a>(
-    points: *const f64,
-    point_count: usize,
-    dimension: usize,
-) -> Result<&'a [f64]> {
-    let len = checked_len(point_count, dimension.max(1), "points")?;
-    // SAFETY: caller contract.
-    unsafe { slice(points, len, "points") }
-}
 
 /// Runs `f` on the polygon and copies the result out with the two-call convention.
 ///

@@ -47,3 +47,18 @@ pub(crate) fn non_null<T>(ptr: *const T, argument: &'static str) -> Result<()> {
         Ok(())
     }
 }
+
+/// A polygon of `point_count` points of `dimension` coordinates from a C pointer (the
+/// dimension itself is validated by the core; 0 is sized as 1 so that error is the one seen).
+///
+/// # Safety
+/// If non-NULL, `points` must hold `point_count * dimension` readable doubles.
+pub(crate) unsafe fn polygon<'a>(
+    points: *const f64,
+    point_count: usize,
+    dimension: usize,
+) -> Result<&'a [f64]> {
+    let len = checked_len(point_count, dimension.max(1), "points")?;
+    // SAFETY: caller contract.
+    unsafe { slice(points, len, "points") }
+}

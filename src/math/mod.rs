@@ -17,3 +17,8 @@ pub fn least_aligned_axis(v: DVec3) -> DVec3 {
 }
 
 pub mod banded;
+
+/// `binomial(n, k)` as a float, by the product formula (exact for the degrees used here).
+pub fn binomial(n: usize, k: usize) -> f64 {
+    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+}

@@ -6,10 +6,7 @@ use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
 use crate::limits::MAX_DEGREE;
 use crate::math::banded::BandedLu;
-
-fn binomial(n: usize, k: usize) -> f64 {
-    (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
-}
+use crate::math::binomial;
 
 /// `out = Σ_j c_j · pts[j]` over homogeneous points of stride `s`.
 fn axpy_into(out: &mut [f64], c: f64, x: &[f64]) {

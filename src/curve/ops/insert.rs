@@ -1,6 +1,7 @@
 //! Knot insertion (Boehm) and knot refinement.
 
 use super::point;
+use crate::basis::knots::span_by_search;
 use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
@@ -232,19 +233,18 @@ impl NurbsCurve {
         Ok(())
     }
 
-    /// Knot insertion by repeated single Boehm steps.
+    /// Knot insertion by repeated single Boehm steps on raw arrays; the knot vector is
+    /// validated once, at the end. The knots must lie in the domain (checked by the caller).
     fn insert_knots_boehm(&self, new_knots: &[f64]) -> Result<NurbsCurve> {
         let s = self.dimension() + 1;
         let p = self.degree();
-        let mut kv = self.knots().clone();
+        let mut knots = self.knots().as_slice().to_vec();
         let mut pts = self.homogeneous_points().to_vec();
         for &u in new_knots {
-            kv.check_parameter(u)?;
-            let k = kv.find_span(u);
-            let (kn, q) = boehm_insert(p, kv.as_slice(), &pts, s, k, u);
-            kv = KnotVector::try_new(p, kn)?;
-            pts = q;
+            let k = span_by_search(&knots, p, u);
+            (knots, pts) = boehm_insert(p, &knots, &pts, s, k, u);
         }
+        let kv = KnotVector::try_new(p, knots)?;
         NurbsCurve::from_parts(self.dimension(), kv, pts, self.is_rational())
     }
 }
