@@ -96,6 +96,16 @@ typedef enum kw_status {
   KW_STATUS_KNOT_NOT_FOUND = 301,
   // A knot is to be removed more times than its multiplicity.
   KW_STATUS_MULTIPLICITY_EXCEEDED = 302,
+  // Two parameters (or abscissae) that must be distinct are equal.
+  KW_STATUS_REPEATED_PARAMETER = 303,
+  // Two consecutive points coincide where the parameterization needs distinct points.
+  KW_STATUS_COINCIDENT_POINTS = 304,
+  // More subdivision or refinement levels than the documented limit.
+  KW_STATUS_TOO_MANY_LEVELS = 305,
+  // An iteration or a tolerance-driven search did not reach the requested accuracy.
+  KW_STATUS_NOT_CONVERGED = 306,
+  // A linear system is singular or too ill-conditioned for a trustworthy result.
+  KW_STATUS_ILL_CONDITIONED = 307,
   // A panic was caught at the ABI boundary. Always a knotwork bug; please report it.
   KW_STATUS_PANIC = 900,
 } kw_status;
@@ -438,10 +448,11 @@ enum kw_status kw_nurbs_curve_conic_arc(struct kw_vec3 p0,
 // The clamped B-spline of `degree` through the `point_count` points (`dimension` coordinates
 // each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
 // (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
-// Errors: an unknown `param` or `knots` value, coinciding consecutive points for chord-length
-// and centripetal parameters, a singular or ill-conditioned system (uniform knots with uneven
-// parameters; the result is checked to pass within 1e-9 of the point set's size through every
-// point) (all `KW_STATUS_INVALID_ARGUMENT`), too few points for the degree, bad dimension or
+// Errors: an unknown `param` or `knots` value (`KW_STATUS_INVALID_ARGUMENT`), coinciding
+// consecutive points for chord-length and centripetal parameters
+// (`KW_STATUS_COINCIDENT_POINTS`), a singular or ill-conditioned system (uniform knots with
+// uneven parameters; the result is checked to pass within 1e-9 of the point set's size through
+// every point; `KW_STATUS_ILL_CONDITIONED`), too few points for the degree, bad dimension or
 // degree, non-finite coordinates.
 //
 // # Safety

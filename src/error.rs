@@ -165,6 +165,37 @@ pub enum Error {
         /// The number of removals requested.
         requested: usize,
     },
+    /// Two interpolation parameters (or abscissae) that must be distinct are equal.
+    RepeatedParameter {
+        /// Index of the second of the two.
+        index: usize,
+        /// The repeated value.
+        value: f64,
+    },
+    /// Two consecutive points coincide where a parameterization needs distinct points.
+    CoincidentPoints {
+        /// Index of the first point.
+        first: usize,
+        /// Index of the second point.
+        second: usize,
+    },
+    /// More subdivision or refinement levels than the documented limit.
+    TooManyLevels {
+        /// The levels requested.
+        levels: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// An iteration or a tolerance-driven search did not reach the requested accuracy.
+    NotConverged {
+        /// What did not converge, and how far it got.
+        what: String,
+    },
+    /// A linear system is singular or too ill-conditioned to give a trustworthy result.
+    IllConditioned {
+        /// Which system, and why.
+        what: String,
+    },
     /// An evaluation parameter lies outside the domain or is NaN. Parameters are never clamped.
     ParameterOutOfDomain {
         /// The parameter.
@@ -264,6 +295,17 @@ impl fmt::Display for Error {
                 f,
                 "knot {value:?} has multiplicity {multiplicity}, cannot remove it {requested} times"
             ),
+            Error::RepeatedParameter { index, value } => {
+                write!(f, "parameter {index} repeats the value {value:?}")
+            }
+            Error::CoincidentPoints { first, second } => {
+                write!(f, "points {first} and {second} coincide")
+            }
+            Error::TooManyLevels { levels, max } => {
+                write!(f, "{levels} levels requested, at most {max} allowed")
+            }
+            Error::NotConverged { what } => write!(f, "did not converge: {what}"),
+            Error::IllConditioned { what } => write!(f, "ill-conditioned: {what}"),
             Error::ParameterOutOfDomain { t, start, end } => {
                 if t.is_nan() {
                     write!(f, "parameter is NaN (domain [{start:?}, {end:?}])")

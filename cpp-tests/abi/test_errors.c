@@ -743,7 +743,7 @@ static void rule_interpolate(void) {
     EXPECT_ERROR(kw_interpolate(pts, 5, 2, 5, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c),
                  KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
     EXPECT_ERROR(kw_interpolate(dup, 4, 2, 2, KW_PARAM_CHORD_LENGTH, KW_KNOTS_AVERAGE, &c),
-                 KW_STATUS_INVALID_ARGUMENT, "coincide");
+                 KW_STATUS_COINCIDENT_POINTS, "1 and 2");
     EXPECT_ERROR(kw_interpolate(pts, 5, 5, 3, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c),
                  KW_STATUS_INVALID_DIMENSION, NULL);
     EXPECT_ERROR(kw_interpolate(pts, SIZE_MAX / 2, 2, 3, KW_PARAM_UNIFORM, KW_KNOTS_AVERAGE, &c),
@@ -794,7 +794,7 @@ static void rule_subdivision(void) {
                  "out");
     /* Limits, masks, dimensions, short polygons, non-finite input. */
     EXPECT_ERROR(kw_subdivide_lane_riesenfeld(poly, 6, 2, 3, 31, false, out, 64, &needed),
-                 KW_STATUS_INVALID_ARGUMENT, "31");
+                 KW_STATUS_TOO_MANY_LEVELS, "31");
     EXPECT_ERROR(kw_subdivide_four_point(poly, 6, 2, 25, 0.0625, true, out, 64, &needed),
                  KW_STATUS_SIZE_OVERFLOW, NULL);
     EXPECT_ERROR(kw_subdivide_chaikin(poly, SIZE_MAX / 2, 3, 1, false, out, 64, &needed),

@@ -358,11 +358,11 @@ int main(int argc, char** argv) {
         kw_nurbs_curve* raw = nullptr;
         const kw_status st = kw_interpolate(s.flat.data(), static_cast<size_t>(n), static_cast<size_t>(dim), p, param, knots, &raw);
         // Uniform knots with non-uniform parameters may violate the Schoenberg-Whitney conditions
-        // (knotwork then refuses with KW_STATUS_INVALID_ARGUMENT) or nearly so (the collocation
+        // (knotwork then refuses with KW_STATUS_ILL_CONDITIONED) or nearly so (the collocation
         // system is then arbitrarily ill-conditioned): reported, not required.
         const bool ill_posed = knots == KW_KNOTS_UNIFORM && param != KW_PARAM_UNIFORM;
         if (st != KW_STATUS_OK) {
-          if (ill_posed && st == KW_STATUS_INVALID_ARGUMENT)
+          if (ill_posed && st == KW_STATUS_ILL_CONDITIONED)
             ++uniform_knots_rejected;
           else
             table.fail("kw_interpolate", cctx + ": " + kwo::kw_error(st));

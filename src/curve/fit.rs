@@ -38,7 +38,7 @@ pub enum KnotPlacement {
 /// Parameters in `[0, 1]` for `points` (`n * dim` coordinates).
 ///
 /// Errors: fewer than 2 points; for chord-length and centripetal parameters, two consecutive
-/// points that coincide ([`Error::InvalidArgument`], naming them).
+/// points that coincide ([`Error::CoincidentPoints`]).
 pub fn parameters(points: &[f64], dim: usize, method: Parameterization) -> Result<Vec<f64>> {
     let n = points.len() / dim;
     if n < 2 {
@@ -63,10 +63,10 @@ pub fn parameters(points: &[f64], dim: usize, method: Parameterization) -> Resul
             .sum::<f64>()
             .sqrt();
         if d.is_nan() || d <= 0.0 {
-            return Err(Error::InvalidArgument(format!(
-                "points {} and {k} coincide: chord-length and centripetal parameters need distinct consecutive points",
-                k - 1
-            )));
+            return Err(Error::CoincidentPoints {
+                first: k - 1,
+                second: k,
+            });
         }
         steps.push(d.powf(exponent));
     }
@@ -145,16 +145,14 @@ pub fn interpolate(
         let span = kv.find_span(tk);
         basis_funs(kv.as_slice(), span, tk, p, &mut nb);
         if !a.set_row(k, span - p, &nb[..=p]) {
-            return Err(Error::InvalidArgument(
-                "the knots violate the Schoenberg–Whitney conditions for these parameters (use averaged knots)"
+            return Err(Error::IllConditioned {
+                what: "the knots violate the Schoenberg–Whitney conditions (use averaged knots)"
                     .into(),
-            ));
+            });
         }
     }
-    let lu = a.factor().ok_or_else(|| {
-        Error::InvalidArgument(
-            "the interpolation system is singular for these knots and parameters".into(),
-        )
+    let lu = a.factor().ok_or_else(|| Error::IllConditioned {
+        what: "the interpolation system is singular for these knots and parameters".into(),
     })?;
     let ctrl = lu.solve(points.to_vec(), dim);
     let curve = NurbsCurve::try_bspline(dim, p, kv.as_slice(), &ctrl)?;
@@ -175,10 +173,9 @@ pub fn interpolate(
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     if miss.is_nan() || miss > INTERPOLATION_TOLERANCE * size.max(f64::MIN_POSITIVE) {
-        return Err(Error::InvalidArgument(format!(
-            "the interpolation system is ill-conditioned for these knots and parameters (the \
-             result misses a point by {miss:e}); use averaged knots"
-        )));
+        return Err(Error::IllConditioned {
+            what: format!("the interpolant misses a point by {miss:e}; use averaged knots"),
+        });
     }
     Ok(curve)
 }
@@ -266,7 +263,9 @@ mod tests {
             Parameterization::ChordLength,
             KnotPlacement::Uniform,
         ) {
-            Err(Error::InvalidArgument(m)) => assert!(m.contains("averaged knots"), "{m}"),
+            Err(Error::IllConditioned { what }) => {
+                assert!(what.contains("averaged knots"), "{what}")
+            }
             Err(e) => panic!("unexpected error {e}"),
             Ok(c) => {
                 let t = parameters(&q, 2, Parameterization::ChordLength).unwrap();
@@ -294,9 +293,19 @@ mod tests {
             Err(Error::TooFewControlPoints { .. })
         ));
         let dup = [0., 0., 1., 1., 1., 1., 2., 0.];
-        assert!(
-            matches!(interpolate(&dup, 2, 2, Parameterization::ChordLength, KnotPlacement::Average), Err(Error::InvalidArgument(m)) if m.contains("1 and 2"))
-        );
+        assert!(matches!(
+            interpolate(
+                &dup,
+                2,
+                2,
+                Parameterization::ChordLength,
+                KnotPlacement::Average
+            ),
+            Err(Error::CoincidentPoints {
+                first: 1,
+                second: 2
+            })
+        ));
         assert!(interpolate(
             &dup,
             2,

@@ -159,9 +159,10 @@ fn check_polygon(points: &[f64], dim: usize, levels: usize) -> Result<usize> {
         });
     }
     if levels > MAX_SUBDIVISION_LEVELS {
-        return Err(Error::InvalidArgument(format!(
-            "{levels} subdivision levels, at most {MAX_SUBDIVISION_LEVELS} allowed"
-        )));
+        return Err(Error::TooManyLevels {
+            levels,
+            max: MAX_SUBDIVISION_LEVELS,
+        });
     }
     let n = points.len() / dim;
     // The output roughly doubles per level; refuse before allocating.
@@ -441,7 +442,7 @@ mod tests {
         assert!(Mask::new(vec![]).is_err());
         assert!(matches!(
             chaikin(&p, 2, 31, false),
-            Err(Error::InvalidArgument(_))
+            Err(Error::TooManyLevels { levels: 31, .. })
         ));
         assert!(matches!(
             chaikin(&p, 2, 25, false),

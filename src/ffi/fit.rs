@@ -43,10 +43,11 @@ fn knot_placement(code: u32) -> Result<KnotPlacement, Error> {
 /// The clamped B-spline of `degree` through the `point_count` points (`dimension` coordinates
 /// each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
 /// (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
-/// Errors: an unknown `param` or `knots` value, coinciding consecutive points for chord-length
-/// and centripetal parameters, a singular or ill-conditioned system (uniform knots with uneven
-/// parameters; the result is checked to pass within 1e-9 of the point set's size through every
-/// point) (all `KW_STATUS_INVALID_ARGUMENT`), too few points for the degree, bad dimension or
+/// Errors: an unknown `param` or `knots` value (`KW_STATUS_INVALID_ARGUMENT`), coinciding
+/// consecutive points for chord-length and centripetal parameters
+/// (`KW_STATUS_COINCIDENT_POINTS`), a singular or ill-conditioned system (uniform knots with
+/// uneven parameters; the result is checked to pass within 1e-9 of the point set's size through
+/// every point; `KW_STATUS_ILL_CONDITIONED`), too few points for the degree, bad dimension or
 /// degree, non-finite coordinates.
 ///
 /// # Safety

@@ -59,13 +59,23 @@ pub enum kw_status {
     KW_STATUS_KNOT_NOT_FOUND = 301,
     /// A knot is to be removed more times than its multiplicity.
     KW_STATUS_MULTIPLICITY_EXCEEDED = 302,
+    /// Two parameters (or abscissae) that must be distinct are equal.
+    KW_STATUS_REPEATED_PARAMETER = 303,
+    /// Two consecutive points coincide where the parameterization needs distinct points.
+    KW_STATUS_COINCIDENT_POINTS = 304,
+    /// More subdivision or refinement levels than the documented limit.
+    KW_STATUS_TOO_MANY_LEVELS = 305,
+    /// An iteration or a tolerance-driven search did not reach the requested accuracy.
+    KW_STATUS_NOT_CONVERGED = 306,
+    /// A linear system is singular or too ill-conditioned for a trustworthy result.
+    KW_STATUS_ILL_CONDITIONED = 307,
     /// A panic was caught at the ABI boundary. Always a knotwork bug; please report it.
     KW_STATUS_PANIC = 900,
 }
 
 impl kw_status {
     /// Every status, for iteration in tests and in `kw_status_str`.
-    pub const ALL: [kw_status; 23] = [
+    pub const ALL: [kw_status; 28] = [
         kw_status::KW_STATUS_OK,
         kw_status::KW_STATUS_NULL_POINTER,
         kw_status::KW_STATUS_BUFFER_TOO_SMALL,
@@ -88,6 +98,11 @@ impl kw_status {
         kw_status::KW_STATUS_INVALID_TOLERANCE,
         kw_status::KW_STATUS_KNOT_NOT_FOUND,
         kw_status::KW_STATUS_MULTIPLICITY_EXCEEDED,
+        kw_status::KW_STATUS_REPEATED_PARAMETER,
+        kw_status::KW_STATUS_COINCIDENT_POINTS,
+        kw_status::KW_STATUS_TOO_MANY_LEVELS,
+        kw_status::KW_STATUS_NOT_CONVERGED,
+        kw_status::KW_STATUS_ILL_CONDITIONED,
         kw_status::KW_STATUS_PANIC,
     ];
 
@@ -117,6 +132,11 @@ impl kw_status {
             KW_STATUS_INVALID_TOLERANCE => "KW_STATUS_INVALID_TOLERANCE\0",
             KW_STATUS_KNOT_NOT_FOUND => "KW_STATUS_KNOT_NOT_FOUND\0",
             KW_STATUS_MULTIPLICITY_EXCEEDED => "KW_STATUS_MULTIPLICITY_EXCEEDED\0",
+            KW_STATUS_REPEATED_PARAMETER => "KW_STATUS_REPEATED_PARAMETER\0",
+            KW_STATUS_COINCIDENT_POINTS => "KW_STATUS_COINCIDENT_POINTS\0",
+            KW_STATUS_TOO_MANY_LEVELS => "KW_STATUS_TOO_MANY_LEVELS\0",
+            KW_STATUS_NOT_CONVERGED => "KW_STATUS_NOT_CONVERGED\0",
+            KW_STATUS_ILL_CONDITIONED => "KW_STATUS_ILL_CONDITIONED\0",
             KW_STATUS_PANIC => "KW_STATUS_PANIC\0",
         }
     }
@@ -147,6 +167,11 @@ impl From<&Error> for kw_status {
             Error::InvalidTolerance { .. } => KW_STATUS_INVALID_TOLERANCE,
             Error::KnotNotFound { .. } => KW_STATUS_KNOT_NOT_FOUND,
             Error::MultiplicityExceeded { .. } => KW_STATUS_MULTIPLICITY_EXCEEDED,
+            Error::RepeatedParameter { .. } => KW_STATUS_REPEATED_PARAMETER,
+            Error::CoincidentPoints { .. } => KW_STATUS_COINCIDENT_POINTS,
+            Error::TooManyLevels { .. } => KW_STATUS_TOO_MANY_LEVELS,
+            Error::NotConverged { .. } => KW_STATUS_NOT_CONVERGED,
+            Error::IllConditioned { .. } => KW_STATUS_ILL_CONDITIONED,
         }
     }
 }

@@ -40,6 +40,11 @@ __all__ = [
     "InvalidToleranceError",
     "KnotNotFoundError",
     "MultiplicityExceededError",
+    "RepeatedParameterError",
+    "CoincidentPointsError",
+    "TooManyLevelsError",
+    "NotConvergedError",
+    "IllConditionedError",
     "PanicError",
     "LibraryLoadError",
     "LibraryNotFoundError",
@@ -77,6 +82,11 @@ class Status(enum.IntEnum):
     INVALID_TOLERANCE = 300
     KNOT_NOT_FOUND = 301
     MULTIPLICITY_EXCEEDED = 302
+    REPEATED_PARAMETER = 303
+    COINCIDENT_POINTS = 304
+    TOO_MANY_LEVELS = 305
+    NOT_CONVERGED = 306
+    ILL_CONDITIONED = 307
     PANIC = 900
 
     @property
@@ -257,6 +267,41 @@ class MultiplicityExceededError(KnotworkError, ValueError):
     status_code = Status.MULTIPLICITY_EXCEEDED
 
 
+class RepeatedParameterError(KnotworkError, ValueError):
+    """``KW_STATUS_REPEATED_PARAMETER``: two parameters (or abscissae) that must be
+    distinct are equal."""
+
+    status_code = Status.REPEATED_PARAMETER
+
+
+class CoincidentPointsError(KnotworkError, ValueError):
+    """``KW_STATUS_COINCIDENT_POINTS``: two consecutive points coincide where the
+    parameterization needs distinct points."""
+
+    status_code = Status.COINCIDENT_POINTS
+
+
+class TooManyLevelsError(KnotworkError, ValueError):
+    """``KW_STATUS_TOO_MANY_LEVELS``: more subdivision or refinement levels than the
+    documented limit."""
+
+    status_code = Status.TOO_MANY_LEVELS
+
+
+class NotConvergedError(KnotworkError, ArithmeticError):
+    """``KW_STATUS_NOT_CONVERGED``: an iteration or a tolerance-driven search did
+    not reach the requested accuracy. Also an :class:`ArithmeticError`."""
+
+    status_code = Status.NOT_CONVERGED
+
+
+class IllConditionedError(KnotworkError, ArithmeticError):
+    """``KW_STATUS_ILL_CONDITIONED``: a linear system is singular or too
+    ill-conditioned for a trustworthy result. Also an :class:`ArithmeticError`."""
+
+    status_code = Status.ILL_CONDITIONED
+
+
 class PanicError(KnotworkError, RuntimeError):
     """``KW_STATUS_PANIC``: a panic was caught at the C boundary. Always a knotwork bug."""
 
@@ -287,6 +332,11 @@ _BY_STATUS: dict[int, type[KnotworkError]] = {
         InvalidToleranceError,
         KnotNotFoundError,
         MultiplicityExceededError,
+        RepeatedParameterError,
+        CoincidentPointsError,
+        TooManyLevelsError,
+        NotConvergedError,
+        IllConditionedError,
         PanicError,
     )
 }

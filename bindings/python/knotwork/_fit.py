@@ -23,8 +23,9 @@ def interpolate(points, degree=3, param="centripetal", knots="average") -> Nurbs
 
     ``param`` chooses the parameters: ``"uniform"``, ``"chord"`` (chord length) or
     ``"centripetal"``; ``knots`` the interior knots: ``"average"`` (de Boor's averaging) or
-    ``"uniform"``. Raises :class:`~knotwork.InvalidArgumentError` for coinciding consecutive
-    points with chord or centripetal parameters, :class:`~knotwork.TooFewControlPointsError`
+    ``"uniform"``. Raises :class:`~knotwork.CoincidentPointsError` for coinciding consecutive
+    points with chord or centripetal parameters, :class:`~knotwork.IllConditionedError` when
+    uniform knots make the system (nearly) singular, :class:`~knotwork.TooFewControlPointsError`
     for fewer than ``degree + 1`` points, and :class:`ValueError` for an unknown option name.
     """
     if param not in _PARAMS:

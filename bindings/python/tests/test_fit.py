@@ -37,7 +37,7 @@ def test_reproduces_a_cubic():
 def test_bad_interpolation_input():
     with pytest.raises(knotwork.TooFewControlPointsError):
         knotwork.interpolate(PTS[:3], 3)
-    with pytest.raises(knotwork.InvalidArgumentError, match="coincide"):
+    with pytest.raises(knotwork.CoincidentPointsError, match="1 and 2 coincide"):
         knotwork.interpolate([[0, 0], [1, 1], [1, 1], [2, 0]], 2, param="chord")
     with pytest.raises(ValueError):
         knotwork.interpolate(PTS, 3, param="universal")

@@ -843,6 +843,11 @@ def test_new_statuses_are_exported():
         ("INVALID_TOLERANCE", knotwork.InvalidToleranceError, (ValueError,)),
         ("KNOT_NOT_FOUND", knotwork.KnotNotFoundError, (ValueError, LookupError)),
         ("MULTIPLICITY_EXCEEDED", knotwork.MultiplicityExceededError, (ValueError,)),
+        ("REPEATED_PARAMETER", knotwork.RepeatedParameterError, (ValueError,)),
+        ("COINCIDENT_POINTS", knotwork.CoincidentPointsError, (ValueError,)),
+        ("TOO_MANY_LEVELS", knotwork.TooManyLevelsError, (ValueError,)),
+        ("NOT_CONVERGED", knotwork.NotConvergedError, (ArithmeticError,)),
+        ("ILL_CONDITIONED", knotwork.IllConditionedError, (ArithmeticError,)),
     ]:
         status = knotwork.Status[name]
         assert knotwork.error_class_for(status) is cls and cls.status_code is status

@@ -49,7 +49,7 @@ def test_four_point_interpolates_and_reproduces_cubics():
 def test_bad_subdivision_input():
     with pytest.raises(knotwork.InvalidArgumentError, match="sum to 1"):
         knotwork.subdivide(POLY, [0.5, 0.5], 1)
-    with pytest.raises(knotwork.InvalidArgumentError, match="levels"):
+    with pytest.raises(knotwork.TooManyLevelsError, match="31 levels"):
         knotwork.chaikin(POLY, 31)
     with pytest.raises(knotwork.SizeOverflowError):
         knotwork.chaikin(POLY, 25)
