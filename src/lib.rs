@@ -24,7 +24,7 @@ pub mod limits;
 pub mod math;
 
 pub use basis::KnotVector;
-pub use curve::NurbsCurve;
+pub use curve::{BezierCurve, NurbsCurve};
 pub use error::{Error, InputKind, Result};
 
 /// The crate version, `MAJOR.MINOR.PATCH`.

@@ -1,5 +1,6 @@
-//! Curves. For now: B-spline and NURBS curves ([`NurbsCurve`]).
+//! Curves: B-spline and NURBS curves ([`NurbsCurve`]) and Bezier curves ([`BezierCurve`]).
 
+pub mod bezier;
 pub mod blossom;
 pub mod conic;
 pub mod fit;
@@ -9,4 +10,5 @@ pub mod ops;
 pub mod segments;
 pub mod subdivision;
 
+pub use bezier::BezierCurve;
 pub use nurbs::NurbsCurve;
