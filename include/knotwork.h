@@ -110,6 +110,10 @@ typedef enum kw_status {
   KW_STATUS_PANIC = 900,
 } kw_status;
 
+// Opaque handle to an immutable Bezier curve. Safe to read from many threads at once. Create
+// with `kw_bezier_curve_new`, release with `kw_bezier_curve_free`.
+typedef struct kw_bezier_curve kw_bezier_curve;
+
 // Opaque handle to an immutable B-spline or NURBS curve. Safe to read from many threads at
 // once. Create with `kw_nurbs_curve_new`, release with `kw_nurbs_curve_free`.
 typedef struct kw_nurbs_curve kw_nurbs_curve;
@@ -131,6 +135,247 @@ typedef struct kw_vec3 {
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+// Creates a Bezier curve of `dimension` (1..=4) from `point_count` (1..=26) control points;
+// the degree is `point_count - 1`. `points` holds `point_count * dimension` coordinates, point
+// after point. `weights` is NULL (with `weight_count == 0`) for a polynomial curve, or
+// `point_count` positive weights. On success `*out` receives a new handle.
+//
+// # Safety
+// Each non-NULL pointer must point to the number of readable values its count states, and
+// `out` to a writable pointer.
+enum kw_status kw_bezier_curve_new(size_t dimension,
+                                   const double *points,
+                                   size_t point_count,
+                                   const double *weights,
+                                   size_t weight_count,
+                                   struct kw_bezier_curve **out);
+
+// Releases a handle. `NULL` is a no-op.
+//
+// # Safety
+// `curve` must be NULL or a live handle, not used again afterwards.
+void kw_bezier_curve_free(struct kw_bezier_curve *curve);
+
+// A new handle to the same (immutable) curve; both must be freed.
+//
+// # Safety
+// `curve` must be a live handle; `out` a writable pointer.
+enum kw_status kw_bezier_curve_clone(const struct kw_bezier_curve *curve,
+                                     struct kw_bezier_curve **out);
+
+// The degree into `*out`.
+//
+// # Safety
+// `curve` must be a live handle; `out` writable.
+enum kw_status kw_bezier_curve_degree(const struct kw_bezier_curve *curve, size_t *out);
+
+// The dimension of the control points into `*out`.
+//
+// # Safety
+// `curve` must be a live handle; `out` writable.
+enum kw_status kw_bezier_curve_dimension(const struct kw_bezier_curve *curve, size_t *out);
+
+// Whether the curve was created with weights, into `*out`.
+//
+// # Safety
+// `curve` must be a live handle; `out` writable.
+enum kw_status kw_bezier_curve_is_rational(const struct kw_bezier_curve *curve, bool *out);
+
+// The Euclidean control points into `out` (`(degree + 1) * dimension` doubles). `*needed`
+// receives the count, also on `KW_STATUS_BUFFER_TOO_SMALL`, so `out = NULL, out_len = 0`
+// queries the size.
+//
+// # Safety
+// `curve` live; `out` points to `out_len` writable doubles or is NULL with `out_len == 0`;
+// `needed` writable.
+enum kw_status kw_bezier_curve_control_points(const struct kw_bezier_curve *curve,
+                                              double *out,
+                                              size_t out_len,
+                                              size_t *needed);
+
+// The weights into `out` (`degree + 1` doubles; all 1 for a polynomial curve), with the
+// two-call convention of `kw_bezier_curve_control_points`.
+//
+// # Safety
+// As for `kw_bezier_curve_control_points`.
+enum kw_status kw_bezier_curve_weights(const struct kw_bezier_curve *curve,
+                                       double *out,
+                                       size_t out_len,
+                                       size_t *needed);
+
+// The point at `t` (in `[0, 1]`; NaN and values outside are
+// `KW_STATUS_PARAMETER_OUT_OF_DOMAIN`) into `out[0..dimension]`, by de Casteljau's algorithm.
+//
+// # Safety
+// `curve` must be a live handle; `out` must point to `out_len` writable doubles.
+enum kw_status kw_bezier_curve_evaluate(const struct kw_bezier_curve *curve,
+                                        double t,
+                                        double *out,
+                                        size_t out_len);
+
+// Points at `param_count` parameters into `out` (`param_count * dimension` doubles, point
+// after point). Every parameter is checked before anything is written.
+//
+// # Safety
+// `curve` live; `params` holds `param_count` doubles; `out` points to `out_len` writable
+// doubles not overlapping `params`.
+enum kw_status kw_bezier_curve_evaluate_many(const struct kw_bezier_curve *curve,
+                                             const double *params,
+                                             size_t param_count,
+                                             double *out,
+                                             size_t out_len);
+
+// The point and its derivatives up to `order` (at most 64) at `t` into `out`:
+// `(order + 1) * dimension` doubles, derivative after derivative.
+//
+// # Safety
+// `curve` must be a live handle; `out` must point to `out_len` writable doubles.
+enum kw_status kw_bezier_curve_derivatives(const struct kw_bezier_curve *curve,
+                                           double t,
+                                           size_t order,
+                                           double *out,
+                                           size_t out_len);
+
+// The blossom (polar form) `b(t_1, …, t_n)` at the `arg_count` (= degree) finite arguments
+// `args` into `out[0..dimension]`. For a rational curve, the homogeneous blossom divided by
+// its weight (`KW_STATUS_RESULT_NOT_FINITE` where that weight vanishes).
+//
+// # Safety
+// `curve` live; `args` holds `arg_count` doubles (may be NULL when `arg_count == 0`); `out`
+// points to `out_len` writable doubles.
+enum kw_status kw_bezier_curve_blossom(const struct kw_bezier_curve *curve,
+                                       const double *args,
+                                       size_t arg_count,
+                                       double *out,
+                                       size_t out_len);
+
+// Splits at `t` (strictly inside `(0, 1)`) by de Casteljau subdivision into the pieces over
+// `[0, t]` (`*left`) and `[t, 1]` (`*right`), each reparameterized to `[0, 1]`. Both outputs
+// are written, or neither.
+//
+// # Safety
+// `curve` live; `left`, `right` writable.
+enum kw_status kw_bezier_curve_split(const struct kw_bezier_curve *curve,
+                                     double t,
+                                     struct kw_bezier_curve **left,
+                                     struct kw_bezier_curve **right);
+
+// The piece over `[a, b]` (`0 <= a < b <= 1`) reparameterized to `[0, 1]`.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_bezier_curve_segment(const struct kw_bezier_curve *curve,
+                                       double a,
+                                       double b,
+                                       struct kw_bezier_curve **out);
+
+// The same curve with its degree raised by `times` (resulting degree at most 25).
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_bezier_curve_elevate(const struct kw_bezier_curve *curve,
+                                       size_t times,
+                                       struct kw_bezier_curve **out);
+
+// Reduces the degree by `times` (resulting degree at least 1) with the least-squares
+// optimal approximation on `[0, 1]`; `*out` receives the curve and `*max_error` the largest
+// distance between the two curves over the parameters `k / 1024`, `k = 0..=1024`. Both
+// outputs are written, or neither.
+//
+// # Safety
+// `curve` live; `out`, `max_error` writable.
+enum kw_status kw_bezier_curve_reduce(const struct kw_bezier_curve *curve,
+                                      size_t times,
+                                      struct kw_bezier_curve **out,
+                                      double *max_error);
+
+// The curve as a clamped `kw_nurbs_curve` with knots `[0, …, 0, 1, …, 1]` (degree 0 has no
+// B-spline form: `KW_STATUS_INVALID_DEGREE`).
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_bezier_curve_to_nurbs(const struct kw_bezier_curve *curve,
+                                        struct kw_nurbs_curve **out);
+
+// The Bezier form of a single-span NURBS curve (`degree + 1` control points, clamped or
+// not), its domain mapped onto `[0, 1]`. More control points: `KW_STATUS_COUNT_MISMATCH`.
+//
+// # Safety
+// `curve` a live `kw_nurbs_curve`; `out` writable.
+enum kw_status kw_nurbs_curve_to_bezier_curve(const struct kw_nurbs_curve *curve,
+                                              struct kw_bezier_curve **out);
+
+// Power coefficients `a_0, …, a_n` (`C(t) = Σ a_j t^j` on `[0, 1]`) of the polynomial Bezier
+// curve with the `point_count` (1..=26) control points `points`, into `out`
+// (`point_count * dimension` doubles).
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out` `out_len` writable doubles.
+enum kw_status kw_bezier_to_power(const double *points,
+                                  size_t point_count,
+                                  size_t dimension,
+                                  double *out,
+                                  size_t out_len);
+
+// Bezier control points of the polynomial with the `coeff_count` power coefficients
+// `coeffs` (point after point, `a_0` first), into `out` (`coeff_count * dimension` doubles).
+//
+// # Safety
+// `coeffs` holds `coeff_count * dimension` doubles; `out` `out_len` writable doubles.
+enum kw_status kw_power_to_bezier(const double *coeffs,
+                                  size_t coeff_count,
+                                  size_t dimension,
+                                  double *out,
+                                  size_t out_len);
+
+// Cubic Bezier points from the Hermite data `C(0), C(1), C'(0), C'(1)` (`point_count` must
+// be 4), into `out` (`4 * dimension` doubles).
+//
+// # Safety
+// `data` holds `point_count * dimension` doubles; `out` `out_len` writable doubles.
+enum kw_status kw_hermite_to_bezier(const double *data,
+                                    size_t point_count,
+                                    size_t dimension,
+                                    double *out,
+                                    size_t out_len);
+
+// The Hermite data `C(0), C(1), C'(0), C'(1)` of the cubic Bezier curve with the
+// `point_count` (= 4) control points `points`, into `out` (`4 * dimension` doubles).
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out` `out_len` writable doubles.
+enum kw_status kw_bezier_to_hermite(const double *points,
+                                    size_t point_count,
+                                    size_t dimension,
+                                    double *out,
+                                    size_t out_len);
+
+// The `(degree+1)²` Bernstein → power matrix, row-major: `M_ij = C(n,j) C(j,i) (-1)^(j-i)`,
+// so `B_i^n(t) = Σ_j M_ij t^j` and power coefficients are `a_j = Σ_i M_ij P_i`.
+//
+// # Safety
+// `out` points to `out_len` writable doubles.
+enum kw_status kw_bezier_power_matrix(size_t degree, double *out, size_t out_len);
+
+// The inverse of `kw_bezier_power_matrix`: `N_ij = C(j,i) / C(n,i)` (`t^i = Σ_j N_ij B_j^n`).
+//
+// # Safety
+// `out` points to `out_len` writable doubles.
+enum kw_status kw_power_bezier_matrix(size_t degree, double *out, size_t out_len);
+
+// The 4×4 cubic Hermite → Bezier matrix, row-major; row `k` is the Hermite function of
+// datum `k` (`C(0), C(1), C'(0), C'(1)`) in the cubic Bernstein basis.
+//
+// # Safety
+// `out` points to `out_len` writable doubles.
+enum kw_status kw_hermite_bezier_matrix(double *out, size_t out_len);
+
+// The inverse of `kw_hermite_bezier_matrix`: row `j` is `B_j^3` in the Hermite basis.
+//
+// # Safety
+// `out` points to `out_len` writable doubles.
+enum kw_status kw_bezier_hermite_matrix(double *out, size_t out_len);
 
 // Creates a curve of `dimension` (1..=4) and `degree` (1..=25).
 //

@@ -6,6 +6,7 @@
 //! holds no geometry: it checks arguments, converts, calls the core and maps the error.
 #![allow(non_camel_case_types)]
 
+pub mod bezier;
 pub mod curve;
 pub mod curve_ops;
 pub mod fit;
@@ -15,6 +16,7 @@ pub mod subdivision;
 mod util;
 pub mod version;
 
+pub use bezier::*;
 pub use curve::*;
 pub use curve_ops::*;
 pub use fit::*;
