@@ -2074,6 +2074,303 @@ static void rule_conic_direction_scale(void) {
 }
 
 /* ---------------------------------------------------------------------------------------- */
+/* Bezier curves (kw_bezier_curve) and the Bezier / power / Hermite basis conversions.       */
+/* Fixture: a rational cubic in 3D (4 control points, weights BZ_W).                          */
+
+enum { BZ_N = 4 };
+static const double BZ_P[BZ_N * DIM] = {0, 0, 0, /**/ 1, 2, 0, /**/ 2, -1, 1, /**/ 3, 0.5, 2};
+static const double BZ_W[BZ_N] = {1, 0.5, 2, 0.75};
+
+static kw_bezier_curve *bz_sentinel(void) {
+    static char object;
+    return (kw_bezier_curve *)(void *)&object;
+}
+#define BZ_SENTINEL (bz_sentinel())
+#define EXPECT_BZ_UNTOUCHED(h) \
+    do { if ((h) != BZ_SENTINEL) KWT_FAIL("%s written by a failing call", #h); } while (0)
+
+static kw_bezier_curve *bz_make(const double *pts, size_t n, const double *w) {
+    kw_bezier_curve *c = NULL;
+    kw_status st = kw_bezier_curve_new(DIM, pts, n, w, w ? n : 0, &c);
+    if (st != KW_STATUS_OK || c == NULL) {
+        KWT_FAIL("fixture kw_bezier_curve_new failed: %s: %s", kw_status_str(st), kwt_last_error());
+        exit(1);
+    }
+    return c;
+}
+
+/* kw_bezier_curve_new that must fail with `want`, leaving *out alone. */
+#define EXPECT_BZ_NEW_FAILS(want, substr, dim, pts, np, w, nw)                         \
+    do {                                                                              \
+        kw_bezier_curve *out_ = BZ_SENTINEL;                                          \
+        EXPECT_ERROR(kw_bezier_curve_new((dim), (pts), (np), (w), (nw), &out_), (want), \
+                     (substr));                                                       \
+        EXPECT_BZ_UNTOUCHED(out_);                                                    \
+    } while (0)
+
+/* `fn(args..., &out)` returning a kw_bezier_curve must fail and leave out alone. */
+#define EXPECT_BZ_OP_FAILS(want, substr, fn, ...)                \
+    do {                                                         \
+        kw_bezier_curve *out_ = BZ_SENTINEL;                     \
+        EXPECT_ERROR(fn(__VA_ARGS__, &out_), (want), (substr));  \
+        EXPECT_BZ_UNTOUCHED(out_);                               \
+    } while (0)
+#define EXPECT_BZ_OP_OK(fn, ...)                                              \
+    do {                                                                      \
+        kw_bezier_curve *out_ = NULL;                                         \
+        EXPECT_OK(fn(__VA_ARGS__, &out_));                                    \
+        if (out_ == NULL) KWT_FAIL("%s succeeded without a handle", #fn);     \
+        kw_bezier_curve_free(out_);                                           \
+    } while (0)
+
+static void rule_bezier_new_invalid(void) {
+    double many[27 * DIM] = {0};
+    const double nan_p[BZ_N * DIM] = {0, 0, 0, 1, NAN, 0, 2, -1, 1, 3, 0.5, 2};
+    const double w0[BZ_N] = {1, 0, 2, 1}, wneg[BZ_N] = {1, 1, -2, 1}, winf[BZ_N] = {1, 1, 1, INFINITY};
+    kw_bezier_curve *c;
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_NULL_POINTER, "points", DIM, NULL, BZ_N, NULL, 0);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_NULL_POINTER, "weights", DIM, BZ_P, BZ_N, NULL, BZ_N);
+    EXPECT_ERROR(kw_bezier_curve_new(DIM, BZ_P, BZ_N, NULL, 0, NULL), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_INVALID_DIMENSION, "0", 0, BZ_P, BZ_N, NULL, 0);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_INVALID_DIMENSION, "5", 5, BZ_P, BZ_N, NULL, 0);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL, DIM, BZ_P, 0, NULL, 0);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_INVALID_DEGREE, "26", DIM, many, 27, NULL, 0);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_SIZE_OVERFLOW, NULL, DIM, BZ_P, SIZE_MAX / 2, NULL, 0);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_COUNT_MISMATCH, "weights", DIM, BZ_P, BZ_N, BZ_W, BZ_N - 1);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_NON_FINITE, "index 4", DIM, nan_p, BZ_N, NULL, 0);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_INVALID_WEIGHT, "index 1", DIM, BZ_P, BZ_N, w0, BZ_N);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_INVALID_WEIGHT, "index 2", DIM, BZ_P, BZ_N, wneg, BZ_N);
+    EXPECT_BZ_NEW_FAILS(KW_STATUS_NON_FINITE, "weight", DIM, BZ_P, BZ_N, winf, BZ_N);
+    /* valid neighbours: degree 0 (one point), degree 25 (26 points), rational and not */
+    c = bz_make(BZ_P, 1, NULL);
+    kw_bezier_curve_free(c);
+    c = bz_make(many, 26, NULL);
+    kw_bezier_curve_free(c);
+    c = bz_make(BZ_P, BZ_N, BZ_W);
+    kw_bezier_curve_free(c);
+}
+
+static void rule_bezier_null_handles(void) {
+    kw_bezier_curve *c = bz_make(BZ_P, BZ_N, BZ_W), *out = BZ_SENTINEL;
+    size_t v = KWT_SENTINEL_SIZE, needed = KWT_SENTINEL_SIZE;
+    bool b;
+    double buf[BZ_N * DIM];
+    kw_bezier_curve_free(NULL); /* no-op */
+    EXPECT_ERROR(kw_bezier_curve_clone(NULL, &out), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_BZ_UNTOUCHED(out);
+    EXPECT_ERROR(kw_bezier_curve_clone(c, NULL), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_bezier_curve_degree(NULL, &v), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_bezier_curve_dimension(NULL, &v), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_SIZE_UNTOUCHED(v);
+    EXPECT_ERROR(kw_bezier_curve_degree(c, NULL), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_bezier_curve_dimension(c, NULL), KW_STATUS_NULL_POINTER, "out");
+    fill_bool(&b);
+    EXPECT_ERROR(kw_bezier_curve_is_rational(NULL, &b), KW_STATUS_NULL_POINTER, "curve");
+    if (!bool_untouched(&b)) KWT_FAIL("is_rational wrote *out on failure");
+    EXPECT_ERROR(kw_bezier_curve_is_rational(c, NULL), KW_STATUS_NULL_POINTER, "out");
+    kwt_fill(buf, BZ_N * DIM);
+    EXPECT_ERROR(kw_bezier_curve_control_points(NULL, buf, BZ_N * DIM, &needed),
+                 KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_SIZE_UNTOUCHED(needed);
+    EXPECT_ERROR(kw_bezier_curve_control_points(c, buf, BZ_N * DIM, NULL), KW_STATUS_NULL_POINTER,
+                 "needed");
+    EXPECT_ERROR(kw_bezier_curve_control_points(c, NULL, 3, &needed), KW_STATUS_NULL_POINTER,
+                 "out");
+    EXPECT_ERROR(kw_bezier_curve_control_points(c, buf, BZ_N * DIM - 1, &needed),
+                 KW_STATUS_BUFFER_TOO_SMALL, "12");
+    KWT_UNTOUCHED(buf, BZ_N * DIM);
+    KWT_CHECK(needed == BZ_N * DIM);
+    EXPECT_ERROR(kw_bezier_curve_weights(c, buf, BZ_N - 1, &needed), KW_STATUS_BUFFER_TOO_SMALL,
+                 NULL);
+    KWT_UNTOUCHED(buf, BZ_N);
+    KWT_CHECK(needed == BZ_N);
+    EXPECT_OK(kw_bezier_curve_weights(c, buf, BZ_N, &needed));
+    KWT_CHECK(buf[1] == 0.5);
+    needed = 0; /* size query */
+    EXPECT_ERROR(kw_bezier_curve_control_points(c, NULL, 0, &needed), KW_STATUS_BUFFER_TOO_SMALL,
+                 NULL);
+    KWT_CHECK(needed == BZ_N * DIM);
+    EXPECT_OK(kw_bezier_curve_degree(c, &v));
+    KWT_CHECK(v == BZ_N - 1);
+    EXPECT_OK(kw_bezier_curve_is_rational(c, &b));
+    KWT_CHECK(b);
+    kw_bezier_curve_free(c);
+}
+
+static void rule_bezier_evaluate_invalid(void) {
+    kw_bezier_curve *c = bz_make(BZ_P, BZ_N, BZ_W);
+    const double bad[4] = {-0.1, 1.5, NAN, INFINITY};
+    const double params[3] = {0.25, 2.0, 0.75};
+    double out[6 * DIM];
+    size_t i;
+    kwt_fill(out, 6 * DIM);
+    for (i = 0; i < 4; i++) {
+        EXPECT_ERROR(kw_bezier_curve_evaluate(c, bad[i], out, DIM),
+                     KW_STATUS_PARAMETER_OUT_OF_DOMAIN, isnan(bad[i]) ? "NaN" : NULL);
+        EXPECT_ERROR(kw_bezier_curve_derivatives(c, bad[i], 1, out, 2 * DIM),
+                     KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL);
+    }
+    EXPECT_ERROR(kw_bezier_curve_evaluate(NULL, 0.5, out, DIM), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_bezier_curve_evaluate(c, 0.5, NULL, DIM), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_bezier_curve_evaluate(c, 0.5, out, DIM - 1), KW_STATUS_BUFFER_TOO_SMALL, NULL);
+    EXPECT_ERROR(kw_bezier_curve_evaluate_many(c, params, 3, out, 3 * DIM),
+                 KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "2.0");
+    EXPECT_ERROR(kw_bezier_curve_evaluate_many(c, NULL, 3, out, 3 * DIM), KW_STATUS_NULL_POINTER,
+                 "params");
+    EXPECT_ERROR(kw_bezier_curve_evaluate_many(c, params, 1, out, DIM - 1),
+                 KW_STATUS_BUFFER_TOO_SMALL, NULL);
+    EXPECT_ERROR(kw_bezier_curve_derivatives(c, 0.5, 65, out, 6 * DIM), KW_STATUS_INVALID_ARGUMENT,
+                 "64");
+    EXPECT_ERROR(kw_bezier_curve_derivatives(c, 0.5, 2, out, 3 * DIM - 1),
+                 KW_STATUS_BUFFER_TOO_SMALL, NULL);
+    KWT_UNTOUCHED(out, 6 * DIM);
+    EXPECT_OK(kw_bezier_curve_evaluate(c, 1.0, out, DIM));
+    EXPECT_OK(kw_bezier_curve_evaluate_many(c, params, 1, out, DIM));
+    EXPECT_OK(kw_bezier_curve_derivatives(c, 0.0, 5, out, 6 * DIM));
+    kw_bezier_curve_free(c);
+}
+
+static void rule_bezier_blossom_invalid(void) {
+    kw_bezier_curve *c = bz_make(BZ_P, BZ_N, BZ_W), *line;
+    /* a rational line with weights 1, 3: the blossom weight 1 + 2t vanishes at t = -0.5 */
+    const double lw[2] = {1, 3};
+    const double args[3] = {0.1, 0.5, 0.9}, nan_args[3] = {0.1, NAN, 0.9}, at[1] = {-0.5};
+    double out[DIM];
+    kwt_fill(out, DIM);
+    EXPECT_ERROR(kw_bezier_curve_blossom(c, args, 2, out, DIM), KW_STATUS_COUNT_MISMATCH,
+                 "blossom arguments");
+    EXPECT_ERROR(kw_bezier_curve_blossom(c, nan_args, 3, out, DIM), KW_STATUS_NON_FINITE,
+                 "index 1");
+    EXPECT_ERROR(kw_bezier_curve_blossom(c, NULL, 3, out, DIM), KW_STATUS_NULL_POINTER, "args");
+    EXPECT_ERROR(kw_bezier_curve_blossom(c, args, 3, NULL, DIM), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_bezier_curve_blossom(NULL, args, 3, out, DIM), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_bezier_curve_blossom(c, args, 3, out, DIM - 1), KW_STATUS_BUFFER_TOO_SMALL,
+                 NULL);
+    line = bz_make(BZ_P, 2, lw);
+    EXPECT_ERROR(kw_bezier_curve_blossom(line, at, 1, out, DIM), KW_STATUS_RESULT_NOT_FINITE, NULL);
+    KWT_UNTOUCHED(out, DIM);
+    EXPECT_OK(kw_bezier_curve_blossom(c, args, 3, out, DIM));
+    kw_bezier_curve_free(line);
+    line = bz_make(BZ_P, 1, NULL); /* degree 0: no arguments, NULL allowed */
+    EXPECT_OK(kw_bezier_curve_blossom(line, NULL, 0, out, DIM));
+    kw_bezier_curve_free(line);
+    kw_bezier_curve_free(c);
+}
+
+static void rule_bezier_split_segment_invalid(void) {
+    kw_bezier_curve *c = bz_make(BZ_P, BZ_N, BZ_W), *l = BZ_SENTINEL, *r = BZ_SENTINEL;
+    const double bad[6] = {0.0, 1.0, -0.0, 1.5, -0.5, NAN};
+    size_t i;
+    for (i = 0; i < 6; i++) {
+        EXPECT_ERROR(kw_bezier_curve_split(c, bad[i], &l, &r), KW_STATUS_PARAMETER_OUT_OF_DOMAIN,
+                     NULL);
+        EXPECT_BZ_UNTOUCHED(l);
+        EXPECT_BZ_UNTOUCHED(r);
+    }
+    EXPECT_ERROR(kw_bezier_curve_split(c, 0.5, NULL, &r), KW_STATUS_NULL_POINTER, "left");
+    EXPECT_BZ_UNTOUCHED(r);
+    EXPECT_ERROR(kw_bezier_curve_split(c, 0.5, &l, NULL), KW_STATUS_NULL_POINTER, "right");
+    EXPECT_BZ_UNTOUCHED(l);
+    EXPECT_ERROR(kw_bezier_curve_split(NULL, 0.5, &l, &r), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_BZ_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "a < b", kw_bezier_curve_segment, c, 0.5, 0.5);
+    EXPECT_BZ_OP_FAILS(KW_STATUS_INVALID_ARGUMENT, "a < b", kw_bezier_curve_segment, c, 0.7, 0.3);
+    EXPECT_BZ_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, NULL, kw_bezier_curve_segment, c, -0.1, 0.3);
+    EXPECT_BZ_OP_FAILS(KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "NaN", kw_bezier_curve_segment, c, 0.1, NAN);
+    EXPECT_ERROR(kw_bezier_curve_segment(c, 0.1, 0.3, NULL), KW_STATUS_NULL_POINTER, "out");
+    l = r = NULL;
+    EXPECT_OK(kw_bezier_curve_split(c, nextafter(0.0, 1.0), &l, &r));
+    kw_bezier_curve_free(l);
+    kw_bezier_curve_free(r);
+    EXPECT_BZ_OP_OK(kw_bezier_curve_segment, c, 0.0, 1.0);
+    kw_bezier_curve_free(c);
+}
+
+static void rule_bezier_elevate_reduce_invalid(void) {
+    kw_bezier_curve *c = bz_make(BZ_P, BZ_N, BZ_W), *out = BZ_SENTINEL;
+    double err = KWT_SENTINEL_DOUBLE;
+    EXPECT_BZ_OP_FAILS(KW_STATUS_INVALID_DEGREE, "26", kw_bezier_curve_elevate, c, 23);
+    EXPECT_BZ_OP_FAILS(KW_STATUS_INVALID_DEGREE, NULL, kw_bezier_curve_elevate, c, SIZE_MAX);
+    EXPECT_BZ_OP_FAILS(KW_STATUS_NULL_POINTER, "curve", kw_bezier_curve_elevate, NULL, 1);
+    EXPECT_BZ_OP_OK(kw_bezier_curve_elevate, c, 22);
+    /* degree 3 reduced by 3 or more would be below degree 1 */
+    EXPECT_ERROR(kw_bezier_curve_reduce(c, 3, &out, &err), KW_STATUS_INVALID_DEGREE, "degree 0");
+    EXPECT_ERROR(kw_bezier_curve_reduce(c, SIZE_MAX, &out, &err), KW_STATUS_INVALID_DEGREE, NULL);
+    EXPECT_ERROR(kw_bezier_curve_reduce(c, 1, NULL, &err), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_bezier_curve_reduce(c, 1, &out, NULL), KW_STATUS_NULL_POINTER, "max_error");
+    EXPECT_ERROR(kw_bezier_curve_reduce(NULL, 1, &out, &err), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_BZ_UNTOUCHED(out);
+    KWT_UNTOUCHED(&err, 1);
+    out = NULL;
+    EXPECT_OK(kw_bezier_curve_reduce(c, 2, &out, &err));
+    KWT_CHECK(err >= 0.0 && err < 10.0);
+    kw_bezier_curve_free(out);
+    kw_bezier_curve_free(c);
+}
+
+static void rule_bezier_nurbs_conversion_invalid(void) {
+    kw_bezier_curve *c0 = bz_make(BZ_P, 1, NULL), *c = bz_make(BZ_P, BZ_N, BZ_W);
+    kw_bezier_curve *b = BZ_SENTINEL;
+    kw_nurbs_curve *multi = make_nurbs(), *n = KWT_SENTINEL_HANDLE;
+    EXPECT_ERROR(kw_bezier_curve_to_nurbs(c0, &n), KW_STATUS_INVALID_DEGREE, "degree 0");
+    EXPECT_ERROR(kw_bezier_curve_to_nurbs(NULL, &n), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_HANDLE_UNTOUCHED(n);
+    EXPECT_ERROR(kw_bezier_curve_to_nurbs(c, NULL), KW_STATUS_NULL_POINTER, "out");
+    /* the fixture NURBS has 5 control points of degree 2: three spans */
+    EXPECT_ERROR(kw_nurbs_curve_to_bezier_curve(multi, &b), KW_STATUS_COUNT_MISMATCH, "single-span");
+    EXPECT_ERROR(kw_nurbs_curve_to_bezier_curve(NULL, &b), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_BZ_UNTOUCHED(b);
+    EXPECT_ERROR(kw_nurbs_curve_to_bezier_curve(multi, NULL), KW_STATUS_NULL_POINTER, "out");
+    n = NULL;
+    EXPECT_OK(kw_bezier_curve_to_nurbs(c, &n));
+    b = NULL;
+    EXPECT_OK(kw_nurbs_curve_to_bezier_curve(n, &b));
+    kw_bezier_curve_free(b);
+    kw_nurbs_curve_free(n);
+    kw_nurbs_curve_free(multi);
+    kw_bezier_curve_free(c);
+    kw_bezier_curve_free(c0);
+}
+
+static void rule_bezier_basis_invalid(void) {
+    double many[27] = {0};
+    double out[27 * 27];
+    const double nan_p[4] = {0, NAN, 1, 2};
+    kwt_fill(out, 27 * 27);
+    EXPECT_ERROR(kw_bezier_to_power(NULL, BZ_N, DIM, out, BZ_N * DIM), KW_STATUS_NULL_POINTER,
+                 "points");
+    EXPECT_ERROR(kw_bezier_to_power(BZ_P, BZ_N, DIM, NULL, BZ_N * DIM), KW_STATUS_NULL_POINTER,
+                 "out");
+    EXPECT_ERROR(kw_bezier_to_power(BZ_P, BZ_N, 0, out, BZ_N * DIM), KW_STATUS_INVALID_DIMENSION,
+                 NULL);
+    EXPECT_ERROR(kw_power_to_bezier(BZ_P, 0, DIM, out, BZ_N * DIM),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_power_to_bezier(many, 27, 1, out, 27), KW_STATUS_INVALID_DEGREE, "26");
+    EXPECT_ERROR(kw_bezier_to_power(nan_p, 4, 1, out, 4), KW_STATUS_NON_FINITE, "index 1");
+    EXPECT_ERROR(kw_bezier_to_power(BZ_P, BZ_N, DIM, out, BZ_N * DIM - 1),
+                 KW_STATUS_BUFFER_TOO_SMALL, NULL);
+    EXPECT_ERROR(kw_power_to_bezier(BZ_P, SIZE_MAX / 2, DIM, out, 12), KW_STATUS_SIZE_OVERFLOW,
+                 NULL);
+    EXPECT_ERROR(kw_hermite_to_bezier(BZ_P, 3, DIM, out, 3 * DIM), KW_STATUS_COUNT_MISMATCH,
+                 "Hermite");
+    EXPECT_ERROR(kw_bezier_to_hermite(BZ_P, 3, DIM, out, 3 * DIM), KW_STATUS_COUNT_MISMATCH,
+                 "cubic");
+    EXPECT_ERROR(kw_bezier_power_matrix(26, out, 27 * 27), KW_STATUS_INVALID_DEGREE, "26");
+    EXPECT_ERROR(kw_power_bezier_matrix(3, out, 15), KW_STATUS_BUFFER_TOO_SMALL, "16");
+    EXPECT_ERROR(kw_bezier_power_matrix(3, NULL, 16), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_hermite_bezier_matrix(out, 15), KW_STATUS_BUFFER_TOO_SMALL, NULL);
+    EXPECT_ERROR(kw_bezier_hermite_matrix(NULL, 16), KW_STATUS_NULL_POINTER, "out");
+    KWT_UNTOUCHED(out, 27 * 27);
+    EXPECT_OK(kw_bezier_to_power(BZ_P, BZ_N, DIM, out, BZ_N * DIM));
+    EXPECT_OK(kw_power_to_bezier(BZ_P, BZ_N, DIM, out, BZ_N * DIM));
+    EXPECT_OK(kw_hermite_to_bezier(BZ_P, 4, DIM, out, 4 * DIM));
+    EXPECT_OK(kw_bezier_to_hermite(BZ_P, 4, DIM, out, 4 * DIM));
+    EXPECT_OK(kw_bezier_power_matrix(25, out, 26 * 26));
+    EXPECT_OK(kw_power_bezier_matrix(0, out, 1));
+    EXPECT_OK(kw_hermite_bezier_matrix(out, 16));
+    EXPECT_OK(kw_bezier_hermite_matrix(out, 16));
+}
+
+/* ---------------------------------------------------------------------------------------- */
 
 #define RULE(name) {#name, rule_##name}
 static const struct {
@@ -2157,6 +2454,15 @@ static const struct {
     RULE(ellipse_arc_invalid),
     RULE(conic_arc_invalid),
     RULE(conic_direction_scale),
+    /* Bezier curves */
+    RULE(bezier_new_invalid),
+    RULE(bezier_null_handles),
+    RULE(bezier_evaluate_invalid),
+    RULE(bezier_blossom_invalid),
+    RULE(bezier_split_segment_invalid),
+    RULE(bezier_elevate_reduce_invalid),
+    RULE(bezier_nurbs_conversion_invalid),
+    RULE(bezier_basis_invalid),
 };
 enum { N_RULES = sizeof RULES / sizeof RULES[0] };
 
