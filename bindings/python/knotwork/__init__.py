@@ -93,6 +93,18 @@ from ._errors import (
 from . import _errors, _ffi
 from ._ffi import ABI_VERSION
 from ._curve import KnotRemoval, NurbsCurve
+from ._bezier import (
+    BezierCurve,
+    DegreeReduction,
+    bezier_hermite_matrix,
+    bezier_power_matrix,
+    bezier_to_hermite,
+    bezier_to_power,
+    hermite_bezier_matrix,
+    hermite_to_bezier,
+    power_bezier_matrix,
+    power_to_bezier,
+)
 from ._conic import arc, circle, conic_arc, ellipse_arc
 from ._fit import interpolate
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
@@ -127,6 +139,16 @@ __all__ = [
     "ABI_VERSION",
     "NurbsCurve",
     "KnotRemoval",
+    "BezierCurve",
+    "DegreeReduction",
+    "bezier_to_power",
+    "power_to_bezier",
+    "hermite_to_bezier",
+    "bezier_to_hermite",
+    "bezier_power_matrix",
+    "power_bezier_matrix",
+    "hermite_bezier_matrix",
+    "bezier_hermite_matrix",
     "circle",
     "interpolate",
     "chaikin",

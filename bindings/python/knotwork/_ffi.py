@@ -65,6 +65,12 @@ class kw_nurbs_curve(ctypes.Structure):
     _fields_: list = []
 
 
+class kw_bezier_curve(ctypes.Structure):
+    """Opaque ``struct kw_bezier_curve``; only pointers to it are used."""
+
+    _fields_: list = []
+
+
 class kw_nurbs_curve_list(ctypes.Structure):
     """Opaque ``struct kw_nurbs_curve_list`` (e.g. the Bezier segments of a curve); only
     pointers to it are used. Read with ``kw_nurbs_curve_list_len`` / ``_get``, release with
@@ -84,6 +90,7 @@ class kw_vec3(ctypes.Structure):
 
 CurvePtr = POINTER(kw_nurbs_curve)
 CurveListPtr = POINTER(kw_nurbs_curve_list)
+BezierPtr = POINTER(kw_bezier_curve)
 DoublePtr = POINTER(c_double)
 SizePtr = POINTER(c_size_t)
 kw_status = c_int  # a C enum is int-sized
@@ -91,6 +98,35 @@ kw_status = c_int  # a C enum is int-sized
 #: Every function of knotwork.h: name -> (restype, argtypes). Kept in header order; the tests
 #: compare this table with the header.
 SIGNATURES: dict[str, tuple[object, list]] = {
+    "kw_bezier_curve_new": (
+        kw_status,
+        [c_size_t, DoublePtr, c_size_t, DoublePtr, c_size_t, POINTER(BezierPtr)],
+    ),
+    "kw_bezier_curve_free": (None, [BezierPtr]),
+    "kw_bezier_curve_clone": (kw_status, [BezierPtr, POINTER(BezierPtr)]),
+    "kw_bezier_curve_degree": (kw_status, [BezierPtr, SizePtr]),
+    "kw_bezier_curve_dimension": (kw_status, [BezierPtr, SizePtr]),
+    "kw_bezier_curve_is_rational": (kw_status, [BezierPtr, POINTER(c_bool)]),
+    "kw_bezier_curve_control_points": (kw_status, [BezierPtr, DoublePtr, c_size_t, SizePtr]),
+    "kw_bezier_curve_weights": (kw_status, [BezierPtr, DoublePtr, c_size_t, SizePtr]),
+    "kw_bezier_curve_evaluate": (kw_status, [BezierPtr, c_double, DoublePtr, c_size_t]),
+    "kw_bezier_curve_evaluate_many": (kw_status, [BezierPtr, DoublePtr, c_size_t, DoublePtr, c_size_t]),
+    "kw_bezier_curve_derivatives": (kw_status, [BezierPtr, c_double, c_size_t, DoublePtr, c_size_t]),
+    "kw_bezier_curve_blossom": (kw_status, [BezierPtr, DoublePtr, c_size_t, DoublePtr, c_size_t]),
+    "kw_bezier_curve_split": (kw_status, [BezierPtr, c_double, POINTER(BezierPtr), POINTER(BezierPtr)]),
+    "kw_bezier_curve_segment": (kw_status, [BezierPtr, c_double, c_double, POINTER(BezierPtr)]),
+    "kw_bezier_curve_elevate": (kw_status, [BezierPtr, c_size_t, POINTER(BezierPtr)]),
+    "kw_bezier_curve_reduce": (kw_status, [BezierPtr, c_size_t, POINTER(BezierPtr), DoublePtr]),
+    "kw_bezier_curve_to_nurbs": (kw_status, [BezierPtr, POINTER(CurvePtr)]),
+    "kw_nurbs_curve_to_bezier_curve": (kw_status, [CurvePtr, POINTER(BezierPtr)]),
+    "kw_bezier_to_power": (kw_status, [DoublePtr, c_size_t, c_size_t, DoublePtr, c_size_t]),
+    "kw_power_to_bezier": (kw_status, [DoublePtr, c_size_t, c_size_t, DoublePtr, c_size_t]),
+    "kw_hermite_to_bezier": (kw_status, [DoublePtr, c_size_t, c_size_t, DoublePtr, c_size_t]),
+    "kw_bezier_to_hermite": (kw_status, [DoublePtr, c_size_t, c_size_t, DoublePtr, c_size_t]),
+    "kw_bezier_power_matrix": (kw_status, [c_size_t, DoublePtr, c_size_t]),
+    "kw_power_bezier_matrix": (kw_status, [c_size_t, DoublePtr, c_size_t]),
+    "kw_hermite_bezier_matrix": (kw_status, [DoublePtr, c_size_t]),
+    "kw_bezier_hermite_matrix": (kw_status, [DoublePtr, c_size_t]),
     "kw_nurbs_curve_new": (
         kw_status,
         [c_size_t, c_size_t, DoublePtr, c_size_t, DoublePtr, c_size_t, DoublePtr, c_size_t, POINTER(CurvePtr)],

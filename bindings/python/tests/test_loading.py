@@ -231,6 +231,7 @@ _BASE_TYPES = {
     "char": c_char,
     "enum kw_status": c_int,
     "struct kw_nurbs_curve": _ffi.kw_nurbs_curve,
+    "struct kw_bezier_curve": _ffi.kw_bezier_curve,
     "struct kw_nurbs_curve_list": _ffi.kw_nurbs_curve_list,
     "struct kw_vec3": _ffi.kw_vec3,
 }
