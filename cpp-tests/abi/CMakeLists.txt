@@ -6,6 +6,7 @@
 #   abi_lifecycle       happy path: create, clone, evaluate, every accessor, free
 #   abi_ops_lifecycle   happy path of every curve operation, the curve list and the conics:
 #                       every handle created and freed, results checked against the input
+#   abi_bezier_lifecycle happy path of every kw_bezier_curve function and basis conversion
 #   abi_threads         one curve read from several threads; thread-local messages; batch path
 #   abi_exact_math      circle / arc exactness, polynomial reproduction via the blossom
 #   abi_static_link     the happy path linked against knotwork::knotwork_static
@@ -131,6 +132,9 @@ kw_abi_test(abi_lifecycle abi_lifecycle)
 
 kw_abi_executable(abi_ops_lifecycle test_ops_lifecycle.c)
 kw_abi_test(abi_ops_lifecycle abi_ops_lifecycle)
+
+kw_abi_executable(abi_bezier_lifecycle test_bezier_lifecycle.c)
+kw_abi_test(abi_bezier_lifecycle abi_bezier_lifecycle)
 
 find_package(Threads REQUIRED)
 kw_abi_executable(abi_threads test_threads.c)
