@@ -73,3 +73,10 @@ target_compile_options(test_occt_geometry PRIVATE ${KW_WARNINGS})
 target_link_libraries(test_occt_geometry PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
 add_test(NAME occt_geometry COMMAND test_occt_geometry)
 set_tests_properties(occt_geometry PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
+# Bezier curves (kw_bezier_curve) against Geom_BezierCurve: D0..DN, Increase, Segment.
+add_executable(test_occt_bezier test_occt_bezier.cpp)
+target_compile_options(test_occt_bezier PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_bezier PRIVATE knotwork::knotwork kw_occt)
+add_test(NAME occt_bezier COMMAND test_occt_bezier)
+set_tests_properties(occt_bezier PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
