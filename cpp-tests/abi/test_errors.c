@@ -2300,6 +2300,16 @@ static void rule_bezier_elevate_reduce_invalid(void) {
     EXPECT_ERROR(kw_bezier_curve_reduce(NULL, 1, &out, &err), KW_STATUS_NULL_POINTER, "curve");
     EXPECT_BZ_UNTOUCHED(out);
     KWT_UNTOUCHED(&err, 1);
+    {
+        /* weights ~ 100 t^2: its best linear approximation is negative at t = 0 */
+        const double wq[3] = {1e-3, 1e-3, 100};
+        kw_bezier_curve *q = bz_make(BZ_P, 3, wq);
+        EXPECT_ERROR(kw_bezier_curve_reduce(q, 1, &out, &err), KW_STATUS_INVALID_ARGUMENT,
+                     "non-positive weight");
+        EXPECT_BZ_UNTOUCHED(out);
+        KWT_UNTOUCHED(&err, 1);
+        kw_bezier_curve_free(q);
+    }
     out = NULL;
     EXPECT_OK(kw_bezier_curve_reduce(c, 2, &out, &err));
     KWT_CHECK(err >= 0.0 && err < 10.0);

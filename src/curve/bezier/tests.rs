@@ -445,6 +445,33 @@ fn reduction_error_is_the_legendre_coefficient() {
     assert!(r.max_error <= r.bound.unwrap() * (1.0 + 1e-12));
 }
 
+#[test]
+fn rational_reduction_reports_its_sampled_error_or_refuses() {
+    let mut rng = Rng(14);
+    for degree in [2, 5, 9] {
+        let c = random_curve(&mut rng, 3, degree, true);
+        let red = c.reduce(1).unwrap();
+        assert!(red.curve.is_rational() && red.bound.is_none());
+        let ts = grid(reduce::ERROR_SAMPLE_INTERVALS);
+        let a = c.evaluate_many(&ts).unwrap();
+        let b = red.curve.evaluate_many(&ts).unwrap();
+        let sampled = a
+            .chunks(3)
+            .zip(b.chunks(3))
+            .map(|(x, y)| dist(x, y))
+            .fold(0.0, f64::max);
+        assert_eq!(red.max_error, sampled);
+        assert!(sampled > 0.0);
+    }
+    // The weight function 1e-3 (1-t)^2 + 2e-3 t (1-t) + 100 t^2 is close to 100 t^2, whose
+    // best linear approximation 100 (t - 1/6) is negative at t = 0: no rational reduction.
+    let c = BezierCurve::try_new(1, &[0.0, 1.0, 2.0], Some(&[1e-3, 1e-3, 100.0])).unwrap();
+    match c.reduce(1) {
+        Err(Error::InvalidArgument(m)) => assert!(m.contains("non-positive weight"), "{m}"),
+        other => panic!("expected InvalidArgument, got {other:?}"),
+    }
+}
+
 /// Nodes and weights of 20-point Gauss–Legendre quadrature on `[-1, 1]`, computed by Newton's
 /// method on the Legendre recurrence.
 fn gauss_legendre_20() -> (Vec<f64>, Vec<f64>) {
