@@ -7,8 +7,9 @@
 //! `c_G = c_Fᵀ T`). The matrices from `F` to `G` and from `G` to `F` are inverses.
 //!
 //! * Bernstein → power: `B_i^n(t) = Σ_j binom(n, j) binom(j, i) (-1)^(j-i) t^j`
-//!   (expand `(1 - t)^(n-i)` binomially; The NURBS Book §1.3), upper triangular.
-//! * power → Bernstein: `t^i = Σ_{j>=i} binom(j, i) / binom(n, i) B_j^n(t)` (Farin §5.7).
+//!   (expand `(1 - t)^(n-i)` binomially), upper triangular.
+//! * power → Bernstein: `t^i = Σ_{j>=i} binom(j, i) / binom(n, i) B_j^n(t)` (the inverse:
+//!   `t^i` elevated from degree `i` to `n`).
 //! * cubic Hermite data `(C(0), C(1), C'(0), C'(1))` ↔ Bezier points: `b_0 = C(0)`,
 //!   `b_1 = C(0) + C'(0)/3`, `b_2 = C(1) - C'(1)/3`, `b_3 = C(1)` (since `C'(0) = 3(b_1 - b_0)`).
 

@@ -303,7 +303,7 @@ impl BezierCurve {
 
     /// Derivatives `C, C', …, C^(order)` at `t` into `out` (`(order + 1) * dimension` values,
     /// derivative-major). The homogeneous `k`-th derivative is the Bezier curve of degree
-    /// `n - k` with control points `n!/(n-k)! Δ^k P_i` (forward differences, Farin §5.3),
+    /// `n - k` with control points `n!/(n-k)! Δ^k P_i` (the hodograph),
     /// evaluated by de Casteljau; rational curves then use the quotient rule
     /// `C^(k) = (A^(k) - Σ_{i=1..k} binom(k, i) w^(i) C^(k-i)) / w` (The NURBS Book A4.2).
     pub fn derivatives_into(&self, t: f64, order: usize, out: &mut [f64]) -> Result<()> {
@@ -448,7 +448,7 @@ impl BezierCurve {
 
     /// Splits at `t` (strictly inside `(0, 1)`) by de Casteljau subdivision into the pieces
     /// over `[0, t]` and `[t, 1]`, each reparameterized to `[0, 1]`: the left control points are
-    /// the first points of the de Casteljau levels, the right ones the last (Farin §4.6).
+    /// the first points of the de Casteljau levels, the right ones the last.
     pub fn split(&self, t: f64) -> Result<(BezierCurve, BezierCurve)> {
         if t.is_nan() || t <= 0.0 || t >= 1.0 {
             return Err(Error::ParameterOutOfDomain {

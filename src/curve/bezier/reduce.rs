@@ -4,10 +4,11 @@
 //! the `L2([0, 1])` norm drops the last term of its shifted-Legendre expansion:
 //! `R = C - a L_n`, where `L_n(t) = P_n(2t - 1)` has Bernstein coefficients
 //! `(-1)^(n+i) binom(n, i)` and leading power coefficient `binom(2n, n)`, so
-//! `a = Δ^n P_0 / binom(2n, n)` (the ratio of the leading coefficients; Farin, "Curves and
-//! Surfaces for CAGD", §6.3 / Lutterkort–Peters–Reif 1999). `R`, still written in degree `n`,
-//! is then de-elevated exactly, forward from `P_0` for the first half of the points and
-//! backward from `P_n` for the rest so that each step damps rounding (factors `i/(n-i) < 1`).
+//! `a = Δ^n P_0 / binom(2n, n)` (the ratio of the leading coefficients: `R` has degree
+//! `n - 1` and `C - R` is orthogonal to every polynomial of lower degree). `R`, still written
+//! in degree `n`, is then de-elevated exactly, forward from `P_0` for the first half of the
+//! points and backward from `P_n` for the rest, so that each step damps rounding (factors
+//! `i/(n-i) < 1`).
 //! Because the Legendre polynomials are orthogonal, `r` successive steps give the `L2`-optimal
 //! reduction by `r`.
 //!
