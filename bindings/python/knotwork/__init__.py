@@ -25,6 +25,16 @@ angles in radians)::
     bumped = circle.elevate_degree()          # degree 3, the same curve
     quarter = knotwork.arc([0, 0, 0], [1, 0, 0], [0, 1, 0], 2.0, 0.0, np.pi / 2)
 
+:class:`BezierCurve` is a single polynomial or rational Bezier piece on [0, 1] (degree 0..25)
+with ``split``, ``segment``, ``blossom``, ``elevate``, ``reduce`` (a :class:`DegreeReduction`
+``(curve, error)``), ``to_nurbs`` / ``from_nurbs`` and ``to_power`` / ``from_power``; the
+basis matrices are :func:`bezier_power_matrix`, :func:`power_bezier_matrix`,
+:func:`hermite_bezier_matrix` and :func:`bezier_hermite_matrix`::
+
+    q = knotwork.BezierCurve([[1, 0], [1, 1], [0, 1]], weights=[1, np.sqrt(0.5), 1])
+    q.evaluate(0.5)                           # on the unit circle
+    lower, error = q.elevate(2).reduce(2)     # error at rounding level
+
 Errors raise :class:`KnotworkError` subclasses, one per C status (e.g.
 :class:`KnotsDecreasingError`, :class:`ParameterOutOfDomainError`), whose ``str()`` is the C
 library's message and whose ``status`` / ``status_name`` give the code.
