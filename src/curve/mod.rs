@@ -4,6 +4,7 @@ pub mod blossom;
 pub mod conic;
 pub mod fit;
 pub mod geometry;
+pub mod interp;
 pub mod nurbs;
 pub mod ops;
 pub mod segments;
