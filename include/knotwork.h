@@ -32,6 +32,19 @@
 // Uniformly spaced interior knots.
 #define KW_KNOTS_UNIFORM 1
 
+// Cubic spline end condition: second derivative zero at both ends.
+#define KW_SPLINE_END_NATURAL 0
+
+// Cubic spline end condition: first derivatives given at both ends.
+#define KW_SPLINE_END_CLAMPED 1
+
+// Cubic spline end condition: third derivative continuous at the second and last-but-one
+// abscissae.
+#define KW_SPLINE_END_NOT_A_KNOT 2
+
+// Cubic spline end condition: first and second derivatives equal at the two ends.
+#define KW_SPLINE_END_PERIODIC 3
+
 // Major version of the library (also the SONAME suffix).
 #define KW_VERSION_MAJOR 0
 
@@ -109,6 +122,11 @@ typedef enum kw_status {
   // A panic was caught at the ABI boundary. Always a knotwork bug; please report it.
   KW_STATUS_PANIC = 900,
 } kw_status;
+
+// Incremental Neville tableau at a fixed parameter. Create with `kw_neville_new`, release
+// with `kw_neville_free`. Mutable: `kw_neville_push` must not run concurrently with any other
+// call on the same handle.
+typedef struct kw_neville kw_neville;
 
 // Opaque handle to an immutable B-spline or NURBS curve. Safe to read from many threads at
 // once. Create with `kw_nurbs_curve_new`, release with `kw_nurbs_curve_free`.
@@ -521,6 +539,192 @@ enum kw_status kw_nurbs_curve_osculating_circle(const struct kw_nurbs_curve *cur
                                                 double t,
                                                 struct kw_vec3 *center,
                                                 double *radius);
+
+// The Lagrange basis functions `L_j` of the `param_count` distinct `params` at each of the
+// `t_count` parameters `ts`: `out[k * param_count + j] = L_j(ts[k])` (barycentric form;
+// exactly 1 and 0 at the nodes; a partition of unity). Errors: no parameters
+// (`KW_STATUS_TOO_FEW_CONTROL_POINTS`), a repeated parameter (`KW_STATUS_REPEATED_PARAMETER`,
+// naming the later index), non-finite `params` or `ts` (`KW_STATUS_NON_FINITE`), `out_len`
+// below `t_count * param_count` (`KW_STATUS_BUFFER_TOO_SMALL`), weights out of double range
+// (`KW_STATUS_ILL_CONDITIONED`).
+//
+// # Safety
+// `params` holds `param_count` doubles, `ts` `t_count` doubles, `out` `out_len` writable
+// doubles not overlapping the inputs.
+enum kw_status kw_lagrange_basis(const double *params,
+                                 size_t param_count,
+                                 const double *ts,
+                                 size_t t_count,
+                                 double *out,
+                                 size_t out_len);
+
+// Points of the polynomial curve through the `point_count` points (`dimension` 1..=4
+// coordinates each) at the distinct `params` (`point_count` values), at each of the `t_count`
+// parameters `ts` (any finite values; outside the parameter range this extrapolates):
+// `out[k * dimension + i]`. Errors: those of `kw_lagrange_basis`, bad dimension, non-finite
+// coordinates.
+//
+// # Safety
+// `params` holds `point_count` doubles, `points` `point_count * dimension`, `ts` `t_count`;
+// `out` `out_len` writable doubles not overlapping the inputs.
+enum kw_status kw_lagrange_evaluate(const double *params,
+                                    const double *points,
+                                    size_t point_count,
+                                    size_t dimension,
+                                    const double *ts,
+                                    size_t t_count,
+                                    double *out,
+                                    size_t out_len);
+
+// The polynomial through the points at `params` (as for `kw_lagrange_evaluate`) as a Bezier
+// curve of degree `point_count - 1` on `[min params, max params]`. Exact in exact arithmetic;
+// the conversion (Newton divided differences) loses accuracy as the degree grows, so it is
+// meant for low degrees. Errors: fewer than 2 points, more than 26
+// (`KW_STATUS_INVALID_DEGREE`), and those of `kw_lagrange_evaluate`.
+//
+// # Safety
+// `params` holds `point_count` doubles, `points` `point_count * dimension`; `out` writable.
+enum kw_status kw_lagrange_to_bezier(const double *params,
+                                     const double *points,
+                                     size_t point_count,
+                                     size_t dimension,
+                                     struct kw_nurbs_curve **out);
+
+// The value at `t` of the polynomial through the `point_count >= 1` points (`dimension`
+// coordinates) at the distinct `params`, by Neville's scheme, into `out` (`dimension`
+// doubles). Errors: no points, a repeated parameter (`KW_STATUS_REPEATED_PARAMETER`),
+// non-finite input, bad dimension, `out_len < dimension`.
+//
+// # Safety
+// `params` holds `point_count` doubles, `points` `point_count * dimension`; `out` `out_len`
+// writable doubles.
+enum kw_status kw_neville_evaluate(const double *params,
+                                   const double *points,
+                                   size_t point_count,
+                                   size_t dimension,
+                                   double t,
+                                   double *out,
+                                   size_t out_len);
+
+// The same value as `kw_neville_evaluate` by Aitken's scheme (another tableau order; equal
+// to rounding). Same arguments and errors.
+//
+// # Safety
+// As for `kw_neville_evaluate`.
+enum kw_status kw_aitken_evaluate(const double *params,
+                                  const double *points,
+                                  size_t point_count,
+                                  size_t dimension,
+                                  double t,
+                                  double *out,
+                                  size_t out_len);
+
+// A new, empty Neville tableau at `t` for points of `dimension` (1..=4). Errors: bad
+// dimension, `t` not finite.
+//
+// # Safety
+// `out` writable.
+enum kw_status kw_neville_new(double t, size_t dimension, struct kw_neville **out);
+
+// Appends the point `point` (`dimension` doubles) at `param` and writes to `out`
+// (`dimension` doubles) the value at `t` of the polynomial through every point pushed so far;
+// O(n · dimension). On error the tableau is unchanged. Errors: NULL pointers, `out_len`
+// below the dimension, non-finite input, `param` equal to an earlier one
+// (`KW_STATUS_REPEATED_PARAMETER`).
+//
+// # Safety
+// `neville` a live handle not used concurrently; `point` holds `dimension` doubles; `out`
+// `out_len` writable doubles.
+enum kw_status kw_neville_push(struct kw_neville *neville,
+                               double param,
+                               const double *point,
+                               double *out,
+                               size_t out_len);
+
+// Number of points pushed into the tableau so far, into `*count`.
+//
+// # Safety
+// `neville` a live handle; `count` writable.
+enum kw_status kw_neville_len(const struct kw_neville *neville, size_t *count);
+
+// Releases a Neville tableau. `NULL` is a no-op.
+//
+// # Safety
+// `neville` NULL or a live handle, not used again afterwards.
+void kw_neville_free(struct kw_neville *neville);
+
+// The `derivative`-th derivative (0 for the values; zero above 3) with respect to `s` of the
+// cubic Hermite basis `[H0, H1, H2, H3]` at `s` into `out` (4 doubles): `H0 = 2s³ - 3s² + 1`
+// (weight of P0), `H1 = s³ - 2s² + s` (of h·M0), `H2 = -2s³ + 3s²` (of P1), `H3 = s³ - s²`
+// (of h·M1). Errors: `s` not finite, `out_len < 4`.
+//
+// # Safety
+// `out` holds `out_len` writable doubles.
+enum kw_status kw_hermite_basis(double s, size_t derivative, double *out, size_t out_len);
+
+// The C1 piecewise cubic through `point_count >= 2` points with the derivatives `tangents`
+// (same layout; with respect to the parameter) at `params` (`param_count == point_count`
+// strictly increasing values), or at `0, 1, …, n-1` when `params` is NULL and `param_count`
+// 0: a cubic B-spline with double interior knots. Errors: bad dimension, too few points,
+// `param_count` differing from `point_count` (`KW_STATUS_COUNT_MISMATCH`), non-finite values,
+// equal consecutive parameters (`KW_STATUS_REPEATED_PARAMETER`), decreasing ones
+// (`KW_STATUS_KNOTS_DECREASING`), `params` NULL with a non-zero count.
+//
+// # Safety
+// `points` and `tangents` hold `point_count * dimension` doubles, `params` NULL or
+// `param_count` doubles; `out` writable.
+enum kw_status kw_hermite_spline(const double *points,
+                                 const double *tangents,
+                                 size_t point_count,
+                                 size_t dimension,
+                                 const double *params,
+                                 size_t param_count,
+                                 struct kw_nurbs_curve **out);
+
+// The Catmull–Rom spline through the `point_count` points with tension `tension` (>= 0;
+// 0.5 classical: tangents `2s ×` the Barry–Goldman derivative, `s (P_{i+1} - P_{i-1})` per
+// segment for uniform parameters) and parameters `param` (`KW_PARAM_UNIFORM`,
+// `KW_PARAM_CENTRIPETAL`, or `KW_PARAM_CHORD_LENGTH` for chordal), open or `closed`, as a
+// C1 cubic B-spline on [0, 1] through every point. Open ends use the tangent
+// `2s (P_1 - P_0) / (t_1 - t_0)` (a reflected phantom point). Errors: unknown `param`
+// (`KW_STATUS_INVALID_ARGUMENT`), tension negative or not finite
+// (`KW_STATUS_INVALID_ARGUMENT`), fewer than 2 points (3 closed), coinciding consecutive
+// points with centripetal or chordal parameters (`KW_STATUS_COINCIDENT_POINTS`; closed curves
+// also compare the last and the first), bad dimension, non-finite coordinates.
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out` writable.
+enum kw_status kw_catmull_rom(const double *points,
+                              size_t point_count,
+                              size_t dimension,
+                              double tension,
+                              uint32_t param,
+                              bool closed,
+                              struct kw_nurbs_curve **out);
+
+// The C2 cubic spline through `values` (`point_count` points of `dimension` coordinates) at
+// the strictly increasing abscissae `x` (`point_count` values), with end condition `end`
+// (`KW_SPLINE_END_*`), as a cubic B-spline with simple interior knots at the `x_i`.
+// `start_tangent` and `end_tangent` (`dimension` doubles each) are required for
+// `KW_SPLINE_END_CLAMPED` and must be NULL otherwise. Errors: unknown `end`
+// (`KW_STATUS_INVALID_ARGUMENT`), tangents given or missing against the end condition
+// (`KW_STATUS_INVALID_ARGUMENT`, `KW_STATUS_NULL_POINTER`), equal consecutive abscissae
+// (`KW_STATUS_REPEATED_PARAMETER`), decreasing ones (`KW_STATUS_KNOTS_DECREASING`), fewer
+// than 2 points (4 for not-a-knot and periodic; `KW_STATUS_TOO_FEW_CONTROL_POINTS`),
+// periodic data whose first and last values differ (`KW_STATUS_INVALID_ARGUMENT`), bad
+// dimension, non-finite values.
+//
+// # Safety
+// `x` holds `point_count` doubles, `values` `point_count * dimension`; the tangents NULL or
+// `dimension` doubles each; `out` writable.
+enum kw_status kw_cubic_spline(const double *x,
+                               const double *values,
+                               size_t point_count,
+                               size_t dimension,
+                               uint32_t end,
+                               const double *start_tangent,
+                               const double *end_tangent,
+                               struct kw_nurbs_curve **out);
 
 // The static name of a status code (e.g. `"KW_STATUS_NULL_POINTER"`), or
 // `"KW_STATUS_UNKNOWN"` for a value that is not a status. Never NULL; do not free.

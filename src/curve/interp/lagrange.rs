@@ -107,6 +107,24 @@ impl LagrangeBasis {
         Ok(())
     }
 
+    /// The basis at every `ts[k]` into `out` (`ts.len() * n` values, `out[k * n + j] =
+    /// L_j(ts[k])`). Nothing is written unless every parameter is finite.
+    pub fn basis_many_into(&self, ts: &[f64], out: &mut [f64]) -> Result<()> {
+        let n = self.params.len();
+        let needed = ts.len().saturating_mul(n);
+        if out.len() < needed {
+            return Err(Error::BufferTooSmall {
+                needed,
+                provided: out.len(),
+            });
+        }
+        check_finite(ts, InputKind::Parameter)?;
+        for (&t, o) in ts.iter().zip(out.chunks_exact_mut(n)) {
+            self.basis_into(t, o)?;
+        }
+        Ok(())
+    }
+
     /// `L_0(t) … L_{n-1}(t)` as a new vector.
     pub fn basis(&self, t: f64) -> Result<Vec<f64>> {
         let mut out = vec![0.0; self.params.len()];
@@ -384,9 +402,24 @@ mod tests {
         let ts = [0.5, 1.0, -2.0];
         let mut out = [0.0; 6];
         c.evaluate_many_into(&ts, &mut out).unwrap();
+        let mut bl = [0.0; 9];
+        c.basis().basis_many_into(&ts, &mut bl).unwrap();
         for (k, &t) in ts.iter().enumerate() {
             assert_eq!(&out[2 * k..2 * k + 2], c.evaluate(t).unwrap().as_slice());
+            assert_eq!(
+                &bl[3 * k..3 * k + 3],
+                c.basis().basis(t).unwrap().as_slice()
+            );
         }
+        let mut sentinel = [7.0; 9];
+        assert!(c
+            .basis()
+            .basis_many_into(&[0.5, f64::NAN, 1.0], &mut sentinel)
+            .is_err());
+        assert!(c
+            .evaluate_many_into(&[0.5, f64::NAN, 1.0], &mut sentinel)
+            .is_err());
+        assert_eq!(sentinel, [7.0; 9]);
     }
 
     /// The Bezier form agrees with the barycentric evaluation over the interval.
