@@ -826,6 +826,255 @@ static void rule_subdivision(void) {
     }
 }
 
+/* ---------------------------------------------------------------------------------------- */
+/* Interpolation (kw_lagrange_*, kw_neville_*, kw_aitken_evaluate, kw_hermite_*,             */
+/* kw_catmull_rom, kw_cubic_spline).                                                        */
+
+/* Lagrange: pointers, empty and repeated parameters, NaN, short buffers; the valid call is a
+ * partition of unity and the Bezier form has degree n - 1. */
+static void rule_interp_lagrange(void) {
+    const double params[] = {0, 0.5, 2, 3};
+    const double rep[] = {0, 0.5, 2, 0.5};
+    const double pts[] = {0, 0, 1, 1, 2, -1, 3, 0};
+    const double ts[] = {0.25, 1.5};
+    const double tnan[] = {0.25, NAN};
+    double out[8];
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    kwt_fill(out, 8);
+    EXPECT_ERROR(kw_lagrange_basis(NULL, 4, ts, 2, out, 8), KW_STATUS_NULL_POINTER, "params");
+    EXPECT_ERROR(kw_lagrange_basis(params, 4, NULL, 2, out, 8), KW_STATUS_NULL_POINTER, "ts");
+    EXPECT_ERROR(kw_lagrange_basis(params, 4, ts, 2, NULL, 8), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_lagrange_basis(params, 0, ts, 2, out, 8), KW_STATUS_TOO_FEW_CONTROL_POINTS,
+                 NULL);
+    EXPECT_ERROR(kw_lagrange_basis(rep, 4, ts, 2, out, 8), KW_STATUS_REPEATED_PARAMETER,
+                 "parameter 3 repeats the value 0.5");
+    EXPECT_ERROR(kw_lagrange_basis(params, 4, tnan, 2, out, 8), KW_STATUS_NON_FINITE, "index 1");
+    EXPECT_ERROR(kw_lagrange_basis(params, 4, ts, 2, out, 7), KW_STATUS_BUFFER_TOO_SMALL, "8");
+    EXPECT_ERROR(kw_lagrange_basis(params, 4, ts, SIZE_MAX / 2, out, 8), KW_STATUS_SIZE_OVERFLOW,
+                 NULL);
+    EXPECT_ERROR(kw_lagrange_evaluate(params, NULL, 4, 2, ts, 2, out, 4), KW_STATUS_NULL_POINTER,
+                 "points");
+    EXPECT_ERROR(kw_lagrange_evaluate(params, pts, 4, 5, ts, 2, out, 8),
+                 KW_STATUS_INVALID_DIMENSION, "5");
+    EXPECT_ERROR(kw_lagrange_evaluate(rep, pts, 4, 2, ts, 2, out, 4), KW_STATUS_REPEATED_PARAMETER,
+                 "parameter 3");
+    EXPECT_ERROR(kw_lagrange_evaluate(params, pts, 4, 2, ts, 2, out, 3),
+                 KW_STATUS_BUFFER_TOO_SMALL, "4");
+    KWT_UNTOUCHED(out, 8);
+    EXPECT_ERROR(kw_lagrange_to_bezier(params, pts, 4, 2, NULL), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_lagrange_to_bezier(rep, pts, 4, 2, &c), KW_STATUS_REPEATED_PARAMETER, NULL);
+    EXPECT_ERROR(kw_lagrange_to_bezier(params, pts, 1, 2, &c), KW_STATUS_TOO_FEW_CONTROL_POINTS,
+                 NULL);
+    if (c != KWT_SENTINEL_HANDLE) KWT_FAIL("kw_lagrange_to_bezier wrote *out on failure");
+    EXPECT_OK(kw_lagrange_basis(params, 4, ts, 2, out, 8));
+    for (int k = 0; k < 2; k++) {
+        double s = out[4 * k] + out[4 * k + 1] + out[4 * k + 2] + out[4 * k + 3];
+        if (fabs(s - 1.0) > 1e-14) KWT_FAIL("basis at t=%g sums to %.17g", ts[k], s);
+    }
+    EXPECT_OK(kw_lagrange_to_bezier(params, pts, 4, 2, &c));
+    {
+        size_t deg = 0;
+        EXPECT_OK(kw_nurbs_curve_degree(c, &deg));
+        if (deg != 3) KWT_FAIL("Bezier form of 4 points has degree %zu", deg);
+    }
+    kw_nurbs_curve_free(c);
+}
+
+/* Neville and Aitken: pointers, counts, repeated parameters; the handle checks its arguments
+ * and a failed push leaves the tableau as it was. */
+static void rule_interp_neville(void) {
+    const double params[] = {0, 1, 2};
+    const double rep[] = {0, 1, 0};
+    const double vals[] = {1, 2, 5}; /* 1 + t^2 */
+    const double one = 7;
+    const double nan_pt = NAN;
+    double out[2];
+    size_t len = KWT_SENTINEL_SIZE;
+    kw_neville *nv = (kw_neville *)KWT_SENTINEL_HANDLE;
+    kwt_fill(out, 2);
+    EXPECT_ERROR(kw_neville_evaluate(NULL, vals, 3, 1, 0.5, out, 1), KW_STATUS_NULL_POINTER,
+                 "params");
+    EXPECT_ERROR(kw_aitken_evaluate(params, NULL, 3, 1, 0.5, out, 1), KW_STATUS_NULL_POINTER,
+                 "points");
+    EXPECT_ERROR(kw_neville_evaluate(params, vals, 3, 1, 0.5, NULL, 1), KW_STATUS_NULL_POINTER,
+                 "out");
+    EXPECT_ERROR(kw_neville_evaluate(rep, vals, 3, 1, 0.5, out, 1), KW_STATUS_REPEATED_PARAMETER,
+                 "parameter 2 repeats the value 0.0");
+    EXPECT_ERROR(kw_aitken_evaluate(rep, vals, 3, 1, 0.5, out, 1), KW_STATUS_REPEATED_PARAMETER,
+                 "parameter 2");
+    EXPECT_ERROR(kw_neville_evaluate(params, vals, 0, 1, 0.5, out, 1),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_aitken_evaluate(params, vals, 3, 1, NAN, out, 1), KW_STATUS_NON_FINITE, NULL);
+    EXPECT_ERROR(kw_aitken_evaluate(params, vals, 3, 1, 0.5, out, 0), KW_STATUS_BUFFER_TOO_SMALL,
+                 NULL);
+    EXPECT_ERROR(kw_neville_evaluate(params, vals, 3, 0, 0.5, out, 1), KW_STATUS_INVALID_DIMENSION,
+                 NULL);
+    KWT_UNTOUCHED(out, 2);
+    EXPECT_ERROR(kw_neville_new(0.5, 0, &nv), KW_STATUS_INVALID_DIMENSION, "0");
+    EXPECT_ERROR(kw_neville_new(INFINITY, 1, &nv), KW_STATUS_NON_FINITE, NULL);
+    EXPECT_ERROR(kw_neville_new(0.5, 1, NULL), KW_STATUS_NULL_POINTER, "out");
+    if (nv != (kw_neville *)KWT_SENTINEL_HANDLE) KWT_FAIL("kw_neville_new wrote *out on failure");
+    EXPECT_ERROR(kw_neville_push(NULL, 0, &one, out, 1), KW_STATUS_NULL_POINTER, "neville");
+    EXPECT_ERROR(kw_neville_len(NULL, &len), KW_STATUS_NULL_POINTER, "neville");
+    EXPECT_SIZE_UNTOUCHED(len);
+    kw_neville_free(NULL);
+    nv = NULL;
+    EXPECT_OK(kw_neville_new(0.5, 1, &nv));
+    EXPECT_OK(kw_neville_push(nv, 0, &vals[0], out, 1));
+    EXPECT_ERROR(kw_neville_push(nv, 0, &one, out, 1), KW_STATUS_REPEATED_PARAMETER,
+                 "parameter 1 repeats");
+    EXPECT_ERROR(kw_neville_push(nv, 1, NULL, out, 1), KW_STATUS_NULL_POINTER, "point");
+    EXPECT_ERROR(kw_neville_push(nv, 1, &nan_pt, out, 1), KW_STATUS_NON_FINITE, NULL);
+    EXPECT_ERROR(kw_neville_push(nv, 1, &vals[1], out, 0), KW_STATUS_BUFFER_TOO_SMALL, NULL);
+    EXPECT_ERROR(kw_neville_len(nv, NULL), KW_STATUS_NULL_POINTER, "count");
+    EXPECT_OK(kw_neville_len(nv, &len));
+    if (len != 1) KWT_FAIL("failed pushes changed the tableau: %zu points", len);
+    EXPECT_OK(kw_neville_push(nv, 1, &vals[1], out, 1));
+    EXPECT_OK(kw_neville_push(nv, 2, &vals[2], out, 1));
+    if (fabs(out[0] - 1.25) > 1e-15) KWT_FAIL("neville push value %.17g, want 1.25", out[0]);
+    kw_neville_free(nv);
+    EXPECT_OK(kw_aitken_evaluate(params, vals, 3, 1, 0.5, out, 1));
+    if (fabs(out[0] - 1.25) > 1e-15) KWT_FAIL("aitken value %.17g, want 1.25", out[0]);
+}
+
+/* Hermite: basis buffer and parameter, spline pointers, counts, parameter order. */
+static void rule_interp_hermite(void) {
+    const double pts[] = {0, 1, 4};
+    const double tan[] = {0, 2, 4};
+    const double params[] = {0, 1, 2};
+    const double rep[] = {0, 1, 1};
+    const double dec[] = {0, 2, 1};
+    double b[4];
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    kwt_fill(b, 4);
+    EXPECT_ERROR(kw_hermite_basis(0.5, 0, b, 3), KW_STATUS_BUFFER_TOO_SMALL, "4");
+    EXPECT_ERROR(kw_hermite_basis(0.5, 0, NULL, 4), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_hermite_basis(NAN, 0, b, 4), KW_STATUS_NON_FINITE, NULL);
+    KWT_UNTOUCHED(b, 4);
+    EXPECT_ERROR(kw_hermite_spline(NULL, tan, 3, 1, params, 3, &c), KW_STATUS_NULL_POINTER,
+                 "points");
+    EXPECT_ERROR(kw_hermite_spline(pts, NULL, 3, 1, params, 3, &c), KW_STATUS_NULL_POINTER,
+                 "tangents");
+    EXPECT_ERROR(kw_hermite_spline(pts, tan, 3, 1, NULL, 3, &c), KW_STATUS_NULL_POINTER,
+                 "params");
+    EXPECT_ERROR(kw_hermite_spline(pts, tan, 3, 1, params, 3, NULL), KW_STATUS_NULL_POINTER,
+                 "out");
+    EXPECT_ERROR(kw_hermite_spline(pts, tan, 3, 1, params, 2, &c), KW_STATUS_COUNT_MISMATCH,
+                 NULL);
+    EXPECT_ERROR(kw_hermite_spline(pts, tan, 3, 1, rep, 3, &c), KW_STATUS_REPEATED_PARAMETER,
+                 "parameter 2");
+    EXPECT_ERROR(kw_hermite_spline(pts, tan, 3, 1, dec, 3, &c), KW_STATUS_KNOTS_DECREASING,
+                 "index 2");
+    EXPECT_ERROR(kw_hermite_spline(pts, tan, 1, 1, NULL, 0, &c), KW_STATUS_TOO_FEW_CONTROL_POINTS,
+                 NULL);
+    EXPECT_ERROR(kw_hermite_spline(pts, tan, 3, 5, NULL, 0, &c), KW_STATUS_INVALID_DIMENSION,
+                 NULL);
+    if (c != KWT_SENTINEL_HANDLE) KWT_FAIL("kw_hermite_spline wrote *out on failure");
+    EXPECT_OK(kw_hermite_basis(0.5, 0, b, 4));
+    if (b[0] != 0.5 || b[2] != 0.5 || b[1] != 0.125 || b[3] != -0.125)
+        KWT_FAIL("hermite basis at 1/2: %g %g %g %g", b[0], b[1], b[2], b[3]);
+    EXPECT_OK(kw_hermite_spline(pts, tan, 3, 1, NULL, 0, &c)); /* t^2 on 0, 1, 2 */
+    {
+        double v;
+        EXPECT_OK(kw_nurbs_curve_evaluate(c, 1.5, &v, 1));
+        if (fabs(v - 2.25) > 1e-14) KWT_FAIL("hermite t^2 at 1.5 gives %.17g", v);
+    }
+    kw_nurbs_curve_free(c);
+}
+
+/* Catmull-Rom: option values, tension, coincident points (closing pair too), short input. */
+static void rule_interp_catmull_rom(void) {
+    const double pts[] = {0, 0, 1, 2, 3, 2.5, 4, 0};
+    const double dup[] = {0, 0, 1, 1, 1, 1, 2, 0};
+    const double back[] = {0, 0, 1, 1, 2, 0, 0, 0};
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    EXPECT_ERROR(kw_catmull_rom(NULL, 4, 2, 0.5, KW_PARAM_CENTRIPETAL, false, &c),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_catmull_rom(pts, 4, 2, 0.5, KW_PARAM_CENTRIPETAL, false, NULL),
+                 KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_catmull_rom(pts, 4, 2, 0.5, 3, false, &c), KW_STATUS_INVALID_ARGUMENT, "3");
+    EXPECT_ERROR(kw_catmull_rom(pts, 4, 2, -0.5, KW_PARAM_UNIFORM, false, &c),
+                 KW_STATUS_INVALID_ARGUMENT, "tension");
+    EXPECT_ERROR(kw_catmull_rom(pts, 4, 2, NAN, KW_PARAM_UNIFORM, false, &c),
+                 KW_STATUS_INVALID_ARGUMENT, "tension");
+    EXPECT_ERROR(kw_catmull_rom(dup, 4, 2, 0.5, KW_PARAM_CENTRIPETAL, false, &c),
+                 KW_STATUS_COINCIDENT_POINTS, "1 and 2");
+    EXPECT_ERROR(kw_catmull_rom(back, 4, 2, 0.5, KW_PARAM_CHORD_LENGTH, true, &c),
+                 KW_STATUS_COINCIDENT_POINTS, "3 and 0");
+    EXPECT_ERROR(kw_catmull_rom(pts, 2, 2, 0.5, KW_PARAM_UNIFORM, true, &c),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_catmull_rom(pts, 1, 2, 0.5, KW_PARAM_UNIFORM, false, &c),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_catmull_rom(pts, SIZE_MAX / 2, 2, 0.5, KW_PARAM_UNIFORM, false, &c),
+                 KW_STATUS_SIZE_OVERFLOW, NULL);
+    if (c != KWT_SENTINEL_HANDLE) KWT_FAIL("kw_catmull_rom wrote *out on failure");
+    EXPECT_OK(kw_catmull_rom(dup, 4, 2, 0.5, KW_PARAM_UNIFORM, false, &c));
+    kw_nurbs_curve_free(c);
+    EXPECT_OK(kw_catmull_rom(pts, 4, 2, 0.5, KW_PARAM_UNIFORM, false, &c));
+    for (int k = 0; k < 4; k++) {
+        double p[2];
+        EXPECT_OK(kw_nurbs_curve_evaluate(c, k / 3.0, p, 2));
+        if (fabs(p[0] - pts[2 * k]) > 1e-14 || fabs(p[1] - pts[2 * k + 1]) > 1e-14)
+            KWT_FAIL("catmull-rom misses point %d", k);
+    }
+    kw_nurbs_curve_free(c);
+}
+
+/* Cubic splines: end condition constants, tangents against the end condition, abscissae
+ * order, periodic mismatch, too few points, non-finite values. */
+static void rule_interp_cubic_spline(void) {
+    const double x[] = {0, 1, 2.5, 3, 4};
+    const double rep[] = {0, 1, 1, 3, 4};
+    const double dec[] = {0, 1, 0.5, 3, 4};
+    const double y[] = {0, 1, 0, 2, 0};
+    const double ynan[] = {0, 1, NAN, 2, 0};
+    const double yp[] = {0, 1, 0, 2, 1};
+    const double t0 = 1, t1 = -1;
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    EXPECT_ERROR(kw_cubic_spline(NULL, y, 5, 1, KW_SPLINE_END_NATURAL, NULL, NULL, &c),
+                 KW_STATUS_NULL_POINTER, "x");
+    EXPECT_ERROR(kw_cubic_spline(x, NULL, 5, 1, KW_SPLINE_END_NATURAL, NULL, NULL, &c),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_cubic_spline(x, y, 5, 1, KW_SPLINE_END_NATURAL, NULL, NULL, NULL),
+                 KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_cubic_spline(x, y, 5, 1, 4, NULL, NULL, &c), KW_STATUS_INVALID_ARGUMENT, "4");
+    EXPECT_ERROR(kw_cubic_spline(x, y, 5, 1, KW_SPLINE_END_CLAMPED, &t0, NULL, &c),
+                 KW_STATUS_NULL_POINTER, "end_tangent");
+    EXPECT_ERROR(kw_cubic_spline(x, y, 5, 1, KW_SPLINE_END_CLAMPED, NULL, &t1, &c),
+                 KW_STATUS_NULL_POINTER, "start_tangent");
+    EXPECT_ERROR(kw_cubic_spline(x, y, 5, 1, KW_SPLINE_END_NATURAL, &t0, &t1, &c),
+                 KW_STATUS_INVALID_ARGUMENT, "CLAMPED");
+    EXPECT_ERROR(kw_cubic_spline(rep, y, 5, 1, KW_SPLINE_END_NATURAL, NULL, NULL, &c),
+                 KW_STATUS_REPEATED_PARAMETER, "parameter 2");
+    EXPECT_ERROR(kw_cubic_spline(dec, y, 5, 1, KW_SPLINE_END_NATURAL, NULL, NULL, &c),
+                 KW_STATUS_KNOTS_DECREASING, "index 2");
+    EXPECT_ERROR(kw_cubic_spline(x, yp, 5, 1, KW_SPLINE_END_PERIODIC, NULL, NULL, &c),
+                 KW_STATUS_INVALID_ARGUMENT, "periodic");
+    EXPECT_ERROR(kw_cubic_spline(x, y, 3, 1, KW_SPLINE_END_NOT_A_KNOT, NULL, NULL, &c),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_cubic_spline(x, y, 1, 1, KW_SPLINE_END_NATURAL, NULL, NULL, &c),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_cubic_spline(x, ynan, 5, 1, KW_SPLINE_END_NATURAL, NULL, NULL, &c),
+                 KW_STATUS_NON_FINITE, "index 2");
+    EXPECT_ERROR(kw_cubic_spline(x, y, 5, 0, KW_SPLINE_END_NATURAL, NULL, NULL, &c),
+                 KW_STATUS_INVALID_DIMENSION, NULL);
+    if (c != KWT_SENTINEL_HANDLE) KWT_FAIL("kw_cubic_spline wrote *out on failure");
+    EXPECT_OK(kw_cubic_spline(x, y, 5, 1, KW_SPLINE_END_PERIODIC, NULL, NULL, &c));
+    kw_nurbs_curve_free(c);
+    EXPECT_OK(kw_cubic_spline(x, y, 5, 1, KW_SPLINE_END_CLAMPED, &t0, &t1, &c));
+    {
+        double d[2];
+        EXPECT_OK(kw_nurbs_curve_derivatives(c, 0.0, 1, d, 2));
+        if (fabs(d[1] - 1.0) > 1e-13) KWT_FAIL("clamped start slope %.17g, want 1", d[1]);
+        for (int k = 0; k < 5; k++) {
+            double v;
+            EXPECT_OK(kw_nurbs_curve_evaluate(c, x[k], &v, 1));
+            if (fabs(v - y[k]) > 1e-14) KWT_FAIL("cubic spline misses point %d", k);
+        }
+    }
+    kw_nurbs_curve_free(c);
+}
+
 /* Valid input at the limits of the double range: results that overflow are errors, and
  * nothing is written. A line from 0 to 1e300 over [0, 1e-100] has slope 1e400. */
 static void rule_result_not_finite(void) {
@@ -2157,6 +2406,12 @@ static const struct {
     RULE(ellipse_arc_invalid),
     RULE(conic_arc_invalid),
     RULE(conic_direction_scale),
+    /* interpolation */
+    RULE(interp_lagrange),
+    RULE(interp_neville),
+    RULE(interp_hermite),
+    RULE(interp_catmull_rom),
+    RULE(interp_cubic_spline),
 };
 enum { N_RULES = sizeof RULES / sizeof RULES[0] };
 
