@@ -95,6 +95,17 @@ from ._ffi import ABI_VERSION
 from ._curve import KnotRemoval, NurbsCurve
 from ._conic import arc, circle, conic_arc, ellipse_arc
 from ._fit import interpolate
+from ._interp import (
+    Lagrange,
+    Neville,
+    aitken,
+    catmull_rom,
+    cubic_spline,
+    hermite,
+    hermite_basis,
+    lagrange,
+    neville,
+)
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 
 
@@ -129,6 +140,15 @@ __all__ = [
     "KnotRemoval",
     "circle",
     "interpolate",
+    "Lagrange",
+    "lagrange",
+    "neville",
+    "Neville",
+    "aitken",
+    "hermite_basis",
+    "hermite",
+    "catmull_rom",
+    "cubic_spline",
     "chaikin",
     "four_point",
     "lane_riesenfeld",

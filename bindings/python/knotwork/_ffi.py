@@ -82,7 +82,15 @@ class kw_vec3(ctypes.Structure):
         return f"kw_vec3({self.x!r}, {self.y!r}, {self.z!r})"
 
 
+class kw_neville(ctypes.Structure):
+    """Opaque ``struct kw_neville`` (an incremental Neville tableau); only pointers to it are
+    used. Create with ``kw_neville_new``, release with ``kw_neville_free``."""
+
+    _fields_: list = []
+
+
 CurvePtr = POINTER(kw_nurbs_curve)
+NevillePtr = POINTER(kw_neville)
 CurveListPtr = POINTER(kw_nurbs_curve_list)
 DoublePtr = POINTER(c_double)
 SizePtr = POINTER(c_size_t)
@@ -168,6 +176,37 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         [CurvePtr, c_double, POINTER(kw_vec3), POINTER(kw_vec3), POINTER(kw_vec3)],
     ),
     "kw_nurbs_curve_osculating_circle": (kw_status, [CurvePtr, c_double, POINTER(kw_vec3), DoublePtr]),
+    "kw_lagrange_basis": (kw_status, [DoublePtr, c_size_t, DoublePtr, c_size_t, DoublePtr, c_size_t]),
+    "kw_lagrange_evaluate": (
+        kw_status,
+        [DoublePtr, DoublePtr, c_size_t, c_size_t, DoublePtr, c_size_t, DoublePtr, c_size_t],
+    ),
+    "kw_lagrange_to_bezier": (kw_status, [DoublePtr, DoublePtr, c_size_t, c_size_t, POINTER(CurvePtr)]),
+    "kw_neville_evaluate": (
+        kw_status,
+        [DoublePtr, DoublePtr, c_size_t, c_size_t, c_double, DoublePtr, c_size_t],
+    ),
+    "kw_aitken_evaluate": (
+        kw_status,
+        [DoublePtr, DoublePtr, c_size_t, c_size_t, c_double, DoublePtr, c_size_t],
+    ),
+    "kw_neville_new": (kw_status, [c_double, c_size_t, POINTER(NevillePtr)]),
+    "kw_neville_push": (kw_status, [NevillePtr, c_double, DoublePtr, DoublePtr, c_size_t]),
+    "kw_neville_len": (kw_status, [NevillePtr, SizePtr]),
+    "kw_neville_free": (None, [NevillePtr]),
+    "kw_hermite_basis": (kw_status, [c_double, c_size_t, DoublePtr, c_size_t]),
+    "kw_hermite_spline": (
+        kw_status,
+        [DoublePtr, DoublePtr, c_size_t, c_size_t, DoublePtr, c_size_t, POINTER(CurvePtr)],
+    ),
+    "kw_catmull_rom": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_double, c_uint32, c_bool, POINTER(CurvePtr)],
+    ),
+    "kw_cubic_spline": (
+        kw_status,
+        [DoublePtr, DoublePtr, c_size_t, c_size_t, c_uint32, DoublePtr, DoublePtr, POINTER(CurvePtr)],
+    ),
     "kw_status_str": (c_char_p, [c_int32]),
     "kw_last_error_message": (kw_status, [POINTER(c_char), c_size_t, SizePtr]),
     "kw_version_string": (c_char_p, []),

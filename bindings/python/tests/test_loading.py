@@ -232,6 +232,7 @@ _BASE_TYPES = {
     "enum kw_status": c_int,
     "struct kw_nurbs_curve": _ffi.kw_nurbs_curve,
     "struct kw_nurbs_curve_list": _ffi.kw_nurbs_curve_list,
+    "struct kw_neville": _ffi.kw_neville,
     "struct kw_vec3": _ffi.kw_vec3,
 }
 
