@@ -73,3 +73,11 @@ target_compile_options(test_occt_geometry PRIVATE ${KW_WARNINGS})
 target_link_libraries(test_occt_geometry PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
 add_test(NAME occt_geometry COMMAND test_occt_geometry)
 set_tests_properties(occt_geometry PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
+# kw_cubic_spline (clamped, periodic; not-a-knot as info) against GeomAPI_Interpolate, which
+# builds the C2 cubic with knots at the given parameters (TKGeomAlgo found above).
+add_executable(test_occt_cubic_spline test_occt_cubic_spline.cpp)
+target_compile_options(test_occt_cubic_spline PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_cubic_spline PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
+add_test(NAME occt_cubic_spline COMMAND test_occt_cubic_spline)
+set_tests_properties(occt_cubic_spline PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
