@@ -99,7 +99,7 @@ pub fn catmull_rom(
 
 #[cfg(test)]
 mod tests {
-    use super::super::max_diff;
+    use super::super::{max_diff, one_sided};
     use super::*;
 
     const P: [f64; 12] = [0.0, 0.0, 1.0, 2.0, 1.2, 2.1, 4.0, 0.0, 6.0, 3.0, 5.0, 5.0];
@@ -148,15 +148,11 @@ mod tests {
                     let v = c.evaluate(ti).unwrap();
                     assert!(max_diff(&v, &pts[2 * i..2 * i + 2]) <= 1e-13);
                 }
-                // Derivative limits from both sides of every interior join agree.
+                // One-sided derivatives at every interior join agree.
                 for &ti in &t[1..t.len() - 1] {
-                    let e = 1e-7;
-                    let (l, r) = (
-                        c.derivatives(ti - e, 1).unwrap(),
-                        c.derivatives(ti + e, 1).unwrap(),
-                    );
+                    let (l, r) = one_sided(&c, ti, 1);
                     let scale = l[2].abs().max(l[3].abs()).max(1.0);
-                    assert!(max_diff(&l[2..], &r[2..]) <= 1e-4 * scale, "{l:?} {r:?}");
+                    assert!(max_diff(&l[2..], &r[2..]) <= 1e-12 * scale, "{l:?} {r:?}");
                 }
             }
         }

@@ -226,7 +226,7 @@ fn cyclic(sub: &[f64], diag: &[f64], sup: &[f64], rhs: Vec<f64>) -> Vec<f64> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::max_diff;
+    use super::super::{max_diff, one_sided};
     use super::*;
 
     const X: [f64; 7] = [-1.0, -0.4, 0.1, 0.3, 1.2, 2.0, 2.2];
@@ -246,14 +246,10 @@ mod tests {
     }
 
     /// Largest jump of the second derivative across the interior knots, relative.
-    fn c2_jump(c: &NurbsCurve) -> f64 {
+    fn c2_jump(c: &NurbsCurve, x: &[f64]) -> f64 {
         let mut worst: f64 = 0.0;
-        let e = 1e-9;
-        for &xi in &X[1..X.len() - 1] {
-            let (l, r) = (
-                c.derivatives(xi - e, 2).unwrap(),
-                c.derivatives(xi + e, 2).unwrap(),
-            );
+        for &xi in &x[1..x.len() - 1] {
+            let (l, r) = one_sided(c, xi, 2);
             let scale = l[4].abs().max(l[5].abs()).max(1.0);
             worst = worst.max(max_diff(&l[4..], &r[4..]) / scale);
         }
@@ -282,7 +278,7 @@ mod tests {
             for (i, &xi) in X.iter().enumerate() {
                 assert!(max_diff(&c.evaluate(xi).unwrap(), &y[2 * i..2 * i + 2]) <= 1e-14);
             }
-            assert!(c2_jump(&c) <= 1e-6, "{end:?}: {}", c2_jump(&c));
+            assert!(c2_jump(&c, &X) <= 1e-12, "{end:?}: {}", c2_jump(&c, &X));
         }
     }
 
@@ -329,13 +325,10 @@ mod tests {
         }
         let c = cubic_spline(&X, &ys(), 2, &EndCondition::NotAKnot).unwrap();
         let jump3 = |x: f64| {
-            let (l, r) = (
-                c.derivatives(x - 1e-9, 3).unwrap(),
-                c.derivatives(x + 1e-9, 3).unwrap(),
-            );
+            let (l, r) = one_sided(&c, x, 3);
             max_diff(&l[6..], &r[6..])
         };
-        assert!(jump3(X[1]) <= 1e-8 && jump3(X[5]) <= 1e-8);
+        assert!(jump3(X[1]) <= 1e-10 && jump3(X[5]) <= 1e-10);
         assert!(jump3(X[3]) > 1e-3, "the data is not a single cubic");
         // Four points: a single cubic through them.
         let c = cubic_spline(&X[..4], &y[..8], 2, &EndCondition::NotAKnot).unwrap();
@@ -360,6 +353,7 @@ mod tests {
             c.derivatives(5.0, 2).unwrap(),
         );
         assert!(max_diff(&a, &b) <= 1e-12, "{a:?} {b:?}");
+        assert!(c2_jump(&c, &x) <= 1e-12, "{}", c2_jump(&c, &x));
         for (i, &xi) in x.iter().enumerate() {
             assert!(max_diff(&c.evaluate(xi).unwrap(), &y[2 * i..2 * i + 2]) <= 1e-14);
         }

@@ -144,7 +144,7 @@ pub fn hermite_spline(
 
 #[cfg(test)]
 mod tests {
-    use super::super::max_diff;
+    use super::super::{max_diff, one_sided};
     use super::*;
 
     /// The basis against its defining conditions: H0 and H2 interpolate values, H1 and H3
@@ -192,7 +192,13 @@ mod tests {
                 "{dv:?}"
             );
         }
-        // Left-hand derivative at an interior join, from the segment's own Hermite formula.
+        // Both one-sided derivatives at the interior joins are the given tangent (C1).
+        for i in 1..3 {
+            let (l, r) = one_sided(&c, params[i], 1);
+            assert!(max_diff(&l[2..], &tan[2 * i..2 * i + 2]) <= 1e-12, "{l:?}");
+            assert!(max_diff(&r[2..], &tan[2 * i..2 * i + 2]) <= 1e-12, "{r:?}");
+        }
+        // Each segment equals its own Hermite formula.
         for i in 0..3 {
             let h = params[i + 1] - params[i];
             for k in 0..=10 {

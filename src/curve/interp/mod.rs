@@ -95,6 +95,21 @@ pub(crate) fn check_distinct(params: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// Left- and right-hand derivatives up to `order` at an interior parameter `t`, from the two
+/// halves of a split (the left half's domain ends at `t`, so its derivatives there are one-sided).
+#[cfg(test)]
+pub(crate) fn one_sided(
+    c: &crate::curve::NurbsCurve,
+    t: f64,
+    order: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let (l, r) = c.split(t).unwrap();
+    (
+        l.derivatives(t, order).unwrap(),
+        r.derivatives(t, order).unwrap(),
+    )
+}
+
 /// The largest absolute coordinate difference, for test and validation helpers.
 #[cfg(test)]
 pub(crate) fn max_diff(a: &[f64], b: &[f64]) -> f64 {
