@@ -81,3 +81,11 @@ target_compile_options(test_occt_cubic_spline PRIVATE ${KW_WARNINGS})
 target_link_libraries(test_occt_cubic_spline PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
 add_test(NAME occt_cubic_spline COMMAND test_occt_cubic_spline)
 set_tests_properties(occt_cubic_spline PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
+# kw_lagrange_evaluate, kw_neville_*, kw_aitken_evaluate and kw_hermite_spline against
+# PLib::EvalLagrange and PLib::EvalCubicHermite (TKMath).
+add_executable(test_occt_polynomial_interp test_occt_polynomial_interp.cpp)
+target_compile_options(test_occt_polynomial_interp PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_polynomial_interp PRIVATE knotwork::knotwork kw_occt)
+add_test(NAME occt_polynomial_interp COMMAND test_occt_polynomial_interp)
+set_tests_properties(occt_polynomial_interp PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)

@@ -6,7 +6,11 @@
 //! diagonal `P_{i..n-1}`, `i = 0..n-1`, so [`Neville::push`] costs O(n·dim).
 //! Aitken: the tableau `P_{0..k-1,j}` (points `0..k-1` and `j`), each column built from the
 //! previous one by `P_{0..k,j} = ((t - t_k) P_{0..k-1,j} - (t - t_j) P_{0..k-1,k}) / (t_j - t_k)`.
-//! Both give the value of the unique interpolant, in different orders of rounding.
+//! Both give the value of the unique interpolant, in different orders of rounding. Tableau
+//! entries are combined by differences, so rounding grows with the degree (more so with nodes
+//! in no particular order): about 1e-11 relative at degree 15 in the Open CASCADE cross-check,
+//! against 1e-15 for the barycentric form of [`Lagrange`](super::Lagrange), which is the one to
+//! use for accuracy; these schemes are for a value at one `t` as points arrive.
 
 use super::{check_finite, check_points};
 use crate::error::{Error, InputKind, Result};
