@@ -117,6 +117,17 @@ from ._bezier import (
 )
 from ._conic import arc, circle, conic_arc, ellipse_arc
 from ._fit import interpolate
+from ._interp import (
+    Lagrange,
+    Neville,
+    aitken,
+    catmull_rom,
+    cubic_spline,
+    hermite,
+    hermite_basis,
+    lagrange,
+    neville,
+)
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 
 
@@ -161,6 +172,15 @@ __all__ = [
     "bezier_hermite_matrix",
     "circle",
     "interpolate",
+    "Lagrange",
+    "lagrange",
+    "neville",
+    "Neville",
+    "aitken",
+    "hermite_basis",
+    "hermite",
+    "catmull_rom",
+    "cubic_spline",
     "chaikin",
     "four_point",
     "lane_riesenfeld",
