@@ -3,6 +3,8 @@
 pub mod blossom;
 pub mod conic;
 pub mod fit;
+pub mod flow;
+pub mod frenet;
 pub mod geometry;
 pub mod nurbs;
 pub mod ops;
