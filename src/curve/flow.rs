@@ -78,10 +78,12 @@ fn edge_lengths(x: &[f64], dim: usize, h: &mut [f64]) {
     }
 }
 
-/// The first edge of zero length, as a [`Error::CoincidentPoints`].
-fn check_edges(h: &[f64]) -> Result<()> {
+/// The first edge whose length is zero to rounding (at most `4 ε max|x|`: below that the
+/// coordinates cannot resolve it), as a [`Error::CoincidentPoints`].
+fn check_edges(x: &[f64], h: &[f64]) -> Result<()> {
     let n = h.len();
-    match h.iter().position(|&v| v.is_nan() || v <= 0.0) {
+    let floor = 4.0 * f64::EPSILON * x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    match h.iter().position(|&v| v.is_nan() || v <= floor) {
         Some(i) => Err(Error::CoincidentPoints {
             first: i,
             second: (i + 1) % n,
@@ -98,7 +100,7 @@ pub fn curvature_vectors(points: &[f64], dim: usize) -> Result<Vec<f64>> {
     let n = check_polyline(points, dim)?;
     let mut h = vec![0.0; n];
     edge_lengths(points, dim, &mut h);
-    check_edges(&h)?;
+    check_edges(points, &h)?;
     let mut k = vec![0.0; points.len()];
     curvature_into(points, dim, &h, &mut k);
     Ok(k)
@@ -190,7 +192,8 @@ fn check_polyline(points: &[f64], dim: usize) -> Result<usize> {
 /// ([`Error::CountMismatch`]); fewer than 3 points ([`Error::TooFewControlPoints`]);
 /// non-finite coordinates ([`Error::NonFinite`]); `time` negative or not finite
 /// ([`Error::InvalidArgument`]); two consecutive points (or the last and the first) equal
-/// ([`Error::CoincidentPoints`], also if the flow merges two vertices); more than
+/// to rounding, `|x_{i+1} - x_i| <= 4 ε max|x|` ([`Error::CoincidentPoints`], also if the flow
+/// merges two vertices, as it does at the collapse); more than
 /// [`MAX_FLOW_STEPS`] steps requested or needed ([`Error::TooManyLevels`], the "levels" being
 /// steps); a point overflowing ([`Error::ResultNotFinite`]).
 pub fn curve_shortening_flow(
@@ -199,16 +202,27 @@ pub fn curve_shortening_flow(
     time: f64,
     options: FlowOptions,
 ) -> Result<FlowResult> {
+    flow(points, dim, time, options, MAX_FLOW_STEPS)
+}
+
+/// [`curve_shortening_flow`] with the step limit as an argument (tests use a small one).
+fn flow(
+    points: &[f64],
+    dim: usize,
+    time: f64,
+    options: FlowOptions,
+    max_steps: usize,
+) -> Result<FlowResult> {
     let n = check_polyline(points, dim)?;
     if !(time.is_finite() && time >= 0.0) {
         return Err(Error::InvalidArgument(format!(
             "flow time {time:?} is not finite and >= 0"
         )));
     }
-    if options.steps > MAX_FLOW_STEPS {
+    if options.steps > max_steps {
         return Err(Error::TooManyLevels {
             levels: options.steps,
-            max: MAX_FLOW_STEPS,
+            max: max_steps,
         });
     }
     checked_len(n, dim, "flow points")?;
@@ -216,7 +230,7 @@ pub fn curve_shortening_flow(
     let mut h = vec![0.0; n];
     let mut k = vec![0.0; x.len()];
     edge_lengths(&x, dim, &mut h);
-    check_edges(&h)?;
+    check_edges(&x, &h)?;
     let planar = dim == 2;
     let mut result = FlowResult {
         points: Vec::new(),
@@ -241,28 +255,17 @@ pub fn curve_shortening_flow(
                 if hi > RESAMPLE_RATIO * lo {
                     resample(&mut x, dim, &h);
                     edge_lengths(&x, dim, &mut h);
-                    check_edges(&h)?;
+                    check_edges(&x, &h)?;
                 }
             }
             let bound = CFL
                 * (0..n)
                     .map(|i| h[(i + n - 1) % n] * h[i])
                     .fold(f64::INFINITY, f64::min);
-            if bound.is_nan() || bound <= 0.0 {
-                // Edge products underflowing: the vertices have (numerically) merged.
-                let i = h
-                    .iter()
-                    .enumerate()
-                    .fold(0, |m, (i, &v)| if v < h[m] { i } else { m });
-                return Err(Error::CoincidentPoints {
-                    first: i,
-                    second: (i + 1) % n,
-                });
-            }
-            if result.steps == MAX_FLOW_STEPS {
+            if result.steps == max_steps {
                 return Err(Error::TooManyLevels {
-                    levels: MAX_FLOW_STEPS + 1,
-                    max: MAX_FLOW_STEPS,
+                    levels: max_steps + 1,
+                    max: max_steps,
                 });
             }
             let dt = bound.min(t_end - t);
@@ -277,7 +280,7 @@ pub fn curve_shortening_flow(
                 });
             }
             edge_lengths(&x, dim, &mut h);
-            check_edges(&h)?;
+            check_edges(&x, &h)?;
             result.times.push(t);
             result.lengths.push(h.iter().sum());
             if planar {
@@ -309,6 +312,30 @@ mod tests {
             assert!((kx + p[2 * i] / (r * r)).abs() <= 1e-14);
             assert!((ky + p[2 * i + 1] / (r * r)).abs() <= 1e-14);
         }
+    }
+
+    /// The step limit also applies to the steps the stability bound adds.
+    #[test]
+    fn step_limit_during_the_run() {
+        let p = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
+        let opts = FlowOptions::default();
+        let r = flow(&p, 2, 0.01, opts, 10);
+        assert_eq!(
+            r,
+            Err(Error::TooManyLevels {
+                levels: 11,
+                max: 10
+            })
+        );
+        assert!(flow(&p, 2, 0.01, opts, 1000).unwrap().steps > 10);
+        let few = FlowOptions {
+            steps: 11,
+            resample: false,
+        };
+        assert!(matches!(
+            flow(&p, 2, 0.01, few, 10),
+            Err(Error::TooManyLevels { levels: 11, .. })
+        ));
     }
 
     #[test]

@@ -199,7 +199,7 @@ pub fn frenet_frame_from_derivatives(derivs: &[f64], dim: usize) -> Result<Frene
         r[0] = speed;
         rank = 1;
         // e_2 … e_{n-1} by Gram–Schmidt while the derivatives stay independent.
-        for k in 1..n - 1 {
+        for (k, slot) in r.iter_mut().enumerate().take(n - 1).skip(1) {
             let mut v = d(k).to_vec();
             orthogonalize(&mut v, &e, n);
             let rk = norm(&v);
@@ -207,7 +207,7 @@ pub fn frenet_frame_from_derivatives(derivs: &[f64], dim: usize) -> Result<Frene
                 break;
             }
             e.extend(v.iter().map(|x| x / rk));
-            r[k] = rk;
+            *slot = rk;
             rank = k + 1;
         }
     }
