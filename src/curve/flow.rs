@@ -317,9 +317,15 @@ mod tests {
     /// The step limit also applies to the steps the stability bound adds.
     #[test]
     fn step_limit_during_the_run() {
-        let p = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
+        // A unit 16-gon: edges 2 sin(π/16) ≈ 0.39, stable step ≈ 0.038, shrinking with it.
+        let p: Vec<f64> = (0..16)
+            .flat_map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 16.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
         let opts = FlowOptions::default();
-        let r = flow(&p, 2, 0.01, opts, 10);
+        let r = flow(&p, 2, 0.4, opts, 10);
         assert_eq!(
             r,
             Err(Error::TooManyLevels {
@@ -327,13 +333,13 @@ mod tests {
                 max: 10
             })
         );
-        assert!(flow(&p, 2, 0.01, opts, 1000).unwrap().steps > 10);
+        assert!(flow(&p, 2, 0.4, opts, 1000).unwrap().steps > 10);
         let few = FlowOptions {
             steps: 11,
             resample: false,
         };
         assert!(matches!(
-            flow(&p, 2, 0.01, few, 10),
+            flow(&p, 2, 0.4, few, 10),
             Err(Error::TooManyLevels { levels: 11, .. })
         ));
     }
