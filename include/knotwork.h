@@ -465,6 +465,62 @@ enum kw_status kw_interpolate(const double *points,
                               uint32_t knots,
                               struct kw_nurbs_curve **out);
 
+// Evolves the closed polyline `points` (`point_count` points of `dimension` = 2 … 4
+// coordinates; the closing edge is implied, do not repeat the first point) by the
+// curve-shortening flow `x_t = κN` for `time`, with the discrete curvature vector
+// `2 (u_i - u_{i-1}) / (h_{i-1} + h_i)` and explicit Euler steps clamped to
+// `Δt ≤ ¼ min_i h_{i-1} h_i` (half the stability bound). `steps` splits the time into that
+// many equal intervals (each still clamped); 0 lets the bound choose. With `resample`, the
+// vertices are redistributed at equal arc length whenever the longest edge exceeds twice the
+// shortest; without it, output point `i` is input point `i` evolved. `out` receives the
+// `point_count * dimension` coordinates of the result (the same point count) and may be the
+// `points` buffer itself; it is written only on success.
+//
+// Errors: `KW_STATUS_NULL_POINTER`; `KW_STATUS_INVALID_DIMENSION` (outside 1..=4);
+// `KW_STATUS_INVALID_ARGUMENT` (dimension 1, `time` negative or not finite);
+// `KW_STATUS_TOO_FEW_CONTROL_POINTS` (fewer than 3 points); `KW_STATUS_NON_FINITE`;
+// `KW_STATUS_COINCIDENT_POINTS` (consecutive points, or the last and the first, equal to
+// rounding; also when the flow merges vertices at the curve's collapse, `A / 2π` in the
+// plane); `KW_STATUS_TOO_MANY_LEVELS` (`steps`, or the steps the bound needs, above 2^20);
+// `KW_STATUS_BUFFER_TOO_SMALL` (`out_len < point_count * dimension`);
+// `KW_STATUS_SIZE_OVERFLOW`; `KW_STATUS_RESULT_NOT_FINITE`.
+//
+// # Safety
+// `points` NULL or `point_count * dimension` readable doubles; `out` NULL or `out_len`
+// writable doubles (it may alias `points`).
+enum kw_status kw_curve_shortening_flow(const double *points,
+                                        size_t point_count,
+                                        size_t dimension,
+                                        double time,
+                                        size_t steps,
+                                        bool resample,
+                                        double *out,
+                                        size_t out_len);
+
+// The generalized Frenet frame of a curve of dimension `n = 2 … 4` at `t`: `out_frame`
+// receives the `n × n` frame row by row (rows `e_1 … e_n`: Gram–Schmidt on the derivatives
+// `C' … C^(n)`, the last row chosen so that the determinant is +1), `out_curvatures` the
+// `n - 1` generalized curvatures `χ_i = <e_i', e_{i+1}> / |C'|` (in 2D the signed curvature;
+// in 3D curvature and torsion, matching `kw_nurbs_curve_frame`, `_curvature`, `_torsion`).
+// Where the derivatives are linearly dependent the frame is completed by fixed coordinate
+// axes and the curvatures past the rank are 0; at zero speed the tangent follows the first
+// non-vanishing derivative and all curvatures are 0. Both outputs are written, or neither.
+//
+// Errors: `KW_STATUS_NULL_POINTER`; `KW_STATUS_PARAMETER_OUT_OF_DOMAIN` (`t` outside the
+// domain or NaN); `KW_STATUS_INVALID_ARGUMENT` (a 1-D curve, or no tangent: the curve is
+// constant near `t`); `KW_STATUS_BUFFER_TOO_SMALL` (`frame_len < n * n` or
+// `curvatures_len < n - 1`); `KW_STATUS_RESULT_NOT_FINITE` (derivatives overflow).
+//
+// # Safety
+// `curve` NULL or live; `out_frame` NULL or `frame_len` writable doubles; `out_curvatures`
+// NULL or `curvatures_len` writable doubles, not overlapping `out_frame`.
+enum kw_status kw_nurbs_curve_frenet_frame_nd(const struct kw_nurbs_curve *curve,
+                                              double t,
+                                              double *out_frame,
+                                              size_t frame_len,
+                                              double *out_curvatures,
+                                              size_t curvatures_len);
+
 // Length of the curve between the parameters `t0` and `t1` (either order, inside the
 // domain) to the absolute tolerance `tol` (adaptive Gauss–Legendre per knot interval).
 // Errors: `tol` not positive and finite, parameters outside the domain or NaN.

@@ -9,6 +9,8 @@
 pub mod curve;
 pub mod curve_ops;
 pub mod fit;
+pub mod flow;
+pub mod frenet;
 pub mod geometry;
 pub mod status;
 pub mod subdivision;
@@ -18,6 +20,8 @@ pub mod version;
 pub use curve::*;
 pub use curve_ops::*;
 pub use fit::*;
+pub use flow::*;
+pub use frenet::*;
 pub use geometry::*;
 pub use status::*;
 pub use subdivision::*;
