@@ -95,6 +95,8 @@ from ._ffi import ABI_VERSION
 from ._curve import KnotRemoval, NurbsCurve
 from ._conic import arc, circle, conic_arc, ellipse_arc
 from ._fit import interpolate
+from ._flow import curve_shortening_flow
+from ._frenet import frenet_frame
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 
 
@@ -129,6 +131,8 @@ __all__ = [
     "KnotRemoval",
     "circle",
     "interpolate",
+    "curve_shortening_flow",
+    "frenet_frame",
     "chaikin",
     "four_point",
     "lane_riesenfeld",

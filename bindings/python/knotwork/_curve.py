@@ -482,6 +482,14 @@ class NurbsCurve:
         check(lib.kw_nurbs_curve_osculating_circle(self._handle, _real(t, "t"), byref(c), byref(r)))
         return np.array([c.x, c.y, c.z]), r.value
 
+    def frenet_frame_nd(self, t):
+        """``(frame, curvatures)``: the generalized Frenet frame in the curve's own dimension
+        (rows ``e_1 … e_n``, determinant +1) and its ``n - 1`` curvatures; see
+        :func:`knotwork.frenet_frame`."""
+        from ._frenet import frenet_frame
+
+        return frenet_frame(self, t)
+
     def to_bezier(self) -> list["NurbsCurve"]:
         """The Bezier segments of the curve, one per non-empty knot interval of the
         :attr:`domain`, in order (``kw_nurbs_curve_to_bezier``). Each is a clamped curve of the

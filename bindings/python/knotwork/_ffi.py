@@ -159,6 +159,14 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         kw_status,
         [DoublePtr, c_size_t, c_size_t, c_size_t, c_uint32, c_uint32, POINTER(CurvePtr)],
     ),
+    "kw_curve_shortening_flow": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_double, c_size_t, c_bool, DoublePtr, c_size_t],
+    ),
+    "kw_nurbs_curve_frenet_frame_nd": (
+        kw_status,
+        [CurvePtr, c_double, DoublePtr, c_size_t, DoublePtr, c_size_t],
+    ),
     "kw_nurbs_curve_arc_length": (kw_status, [CurvePtr, c_double, c_double, c_double, DoublePtr]),
     "kw_nurbs_curve_param_at_length": (kw_status, [CurvePtr, c_double, c_double, DoublePtr]),
     "kw_nurbs_curve_curvature": (kw_status, [CurvePtr, c_double, DoublePtr]),
