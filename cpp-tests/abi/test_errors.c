@@ -726,6 +726,132 @@ static void rule_geometry(void) {
     kw_nurbs_curve_free(c);
 }
 
+/* ---------------------------------------------------------------------------------------- */
+/* Generalized Frenet frame and curve-shortening flow.                                       */
+
+/* kw_nurbs_curve_frenet_frame_nd: every pointer, buffer sizes, 1-D curves, parameters outside
+ * the domain, a constant curve; both outputs untouched on error; the happy path is
+ * orthonormal and agrees with kw_nurbs_curve_curvature / _torsion in 3-D. */
+static void rule_frenet_frame_nd(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    const double lk[] = {0, 0, 1, 1}, p1[] = {0, 1}, pc[] = {1, 2, 1, 2};
+    kw_nurbs_curve *one = NULL, *point = NULL;
+    double frame[16], curv[3], k = 0, tau = 0;
+    int i, j, r;
+    EXPECT_OK(kw_nurbs_curve_new(1, 1, lk, 4, p1, 2, NULL, 0, &one));
+    EXPECT_OK(kw_nurbs_curve_new(2, 1, lk, 4, pc, 2, NULL, 0, &point));
+    kwt_fill(frame, 16);
+    kwt_fill(curv, 3);
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(NULL, 0.5, frame, 9, curv, 2),
+                 KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(c, 0.5, NULL, 9, curv, 2), KW_STATUS_NULL_POINTER,
+                 "out_frame");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(c, 0.5, frame, 9, NULL, 2), KW_STATUS_NULL_POINTER,
+                 "out_curvatures");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(c, 0.5, frame, 8, curv, 2),
+                 KW_STATUS_BUFFER_TOO_SMALL, "9 elements needed, 8 provided");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(c, 0.5, frame, 9, curv, 1),
+                 KW_STATUS_BUFFER_TOO_SMALL, "2 elements needed, 1 provided");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(c, 1.5, frame, 9, curv, 2),
+                 KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "1.5");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(c, NAN, frame, 9, curv, 2),
+                 KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "NaN");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(one, 0.5, frame, 16, curv, 3),
+                 KW_STATUS_INVALID_ARGUMENT, ">= 2");
+    EXPECT_ERROR(kw_nurbs_curve_frenet_frame_nd(point, 0.5, frame, 16, curv, 3),
+                 KW_STATUS_INVALID_ARGUMENT, "no tangent");
+    KWT_UNTOUCHED(frame, 16);
+    KWT_UNTOUCHED(curv, 3);
+    /* The happy path writes exactly n*n and n-1 values. */
+    EXPECT_OK(kw_nurbs_curve_frenet_frame_nd(c, 0.5, frame, 16, curv, 3));
+    if (kwt_first_written(frame + 9, 7) != 7 || kwt_first_written(curv + 2, 1) != 1)
+        KWT_FAIL("frenet frame wrote past n*n or n-1 values");
+    for (i = 0; i < 3; i++)
+        for (j = 0; j < 3; j++) {
+            double d = 0;
+            for (r = 0; r < 3; r++) d += frame[3 * i + r] * frame[3 * j + r];
+            if (fabs(d - (i == j)) > 1e-14) KWT_FAIL("frame not orthonormal (%d, %d): %g", i, j, d);
+        }
+    EXPECT_OK(kw_nurbs_curve_curvature(c, 0.5, &k));
+    EXPECT_OK(kw_nurbs_curve_torsion(c, 0.5, &tau));
+    if (fabs(curv[0] - k) > 1e-12 * k || fabs(curv[1] - tau) > 1e-11 * fmax(k, fabs(tau)))
+        KWT_FAIL("curvatures %.17g %.17g vs %.17g %.17g", curv[0], curv[1], k, tau);
+    kw_nurbs_curve_free(point);
+    kw_nurbs_curve_free(one);
+    kw_nurbs_curve_free(c);
+}
+
+/* kw_curve_shortening_flow: pointers, counts, dimensions, non-finite input, bad time,
+ * coincident points (also across the closing edge), the step limit, a time past the collapse;
+ * out untouched on error; the happy path shrinks a square's circumcircle-sampled octagon. */
+static void rule_curve_shortening_flow(void) {
+    enum { N = 8 };
+    double p[N * 2], q[N * 2], bad[N * 2], out[N * 2 + 1];
+    double r0 = 1.0;
+    int i;
+    for (i = 0; i < N; i++) {
+        double a = 2.0 * 3.14159265358979323846 * i / N;
+        p[2 * i] = r0 * cos(a);
+        p[2 * i + 1] = r0 * sin(a);
+    }
+    kwt_fill(out, N * 2 + 1);
+    EXPECT_ERROR(kw_curve_shortening_flow(NULL, N, 2, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, 0.1, 0, false, NULL, 2 * N),
+                 KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, 0.1, 0, false, out, 2 * N - 1),
+                 KW_STATUS_BUFFER_TOO_SMALL, "16 elements needed, 15 provided");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, 2, 2, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, "at least");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, 4, 5, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_INVALID_DIMENSION, "5");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 0, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_INVALID_DIMENSION, "0");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 1, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_INVALID_ARGUMENT, ">= 2");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, -0.1, 0, false, out, 2 * N),
+                 KW_STATUS_INVALID_ARGUMENT, "time");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, NAN, 0, false, out, 2 * N),
+                 KW_STATUS_INVALID_ARGUMENT, "NaN");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, INFINITY, 0, false, out, 2 * N),
+                 KW_STATUS_INVALID_ARGUMENT, "inf");
+    memcpy(bad, p, sizeof p);
+    bad[5] = NAN;
+    EXPECT_ERROR(kw_curve_shortening_flow(bad, N, 2, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_NON_FINITE, "index 5");
+    memcpy(bad, p, sizeof p);
+    bad[6] = bad[4];
+    bad[7] = bad[5];
+    EXPECT_ERROR(kw_curve_shortening_flow(bad, N, 2, 0.1, 0, true, out, 2 * N),
+                 KW_STATUS_COINCIDENT_POINTS, "points 2 and 3");
+    memcpy(bad, p, sizeof p);
+    bad[2 * N - 2] = p[0];
+    bad[2 * N - 1] = p[1];
+    EXPECT_ERROR(kw_curve_shortening_flow(bad, N, 2, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_COINCIDENT_POINTS, "points 7 and 0");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, 0.1, ((size_t)1 << 20) + 1, false, out, 2 * N),
+                 KW_STATUS_TOO_MANY_LEVELS, "1048577");
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, 0.1, SIZE_MAX, false, out, 2 * N),
+                 KW_STATUS_TOO_MANY_LEVELS, NULL);
+    EXPECT_ERROR(kw_curve_shortening_flow(p, SIZE_MAX / 2, 2, 0.1, 0, false, out, 2 * N),
+                 KW_STATUS_SIZE_OVERFLOW, NULL);
+    /* Past the collapse (r0^2 / 2 for a circle): the vertices merge. */
+    EXPECT_ERROR(kw_curve_shortening_flow(p, N, 2, 1.0, 0, false, out, 2 * N),
+                 KW_STATUS_COINCIDENT_POINTS, "coincide");
+    KWT_UNTOUCHED(out, N * 2 + 1);
+    /* The happy path: a regular polygon stays regular, radius shrinking like sqrt(r0^2 - 2t)
+     * (to the Euler error of the coarse octagon), out written exactly, in place allowed. */
+    EXPECT_OK(kw_curve_shortening_flow(p, N, 2, 0.1, 0, false, out, 2 * N + 1));
+    if (kwt_first_written(out + 2 * N, 1) != 1) KWT_FAIL("flow wrote past n * dim values");
+    for (i = 0; i < N; i++) {
+        double r = hypot(out[2 * i], out[2 * i + 1]);
+        if (fabs(r - sqrt(r0 * r0 - 0.2)) > 0.02) KWT_FAIL("radius %.17g at %d", r, i);
+    }
+    memcpy(q, p, sizeof p);
+    EXPECT_OK(kw_curve_shortening_flow(q, N, 2, 0.1, 0, false, q, 2 * N));
+    if (memcmp(q, out, sizeof q) != 0) KWT_FAIL("in-place flow differs");
+}
+
 /* Global interpolation: pointers, option values, degenerate input; the happy path hits every
  * point at its (uniform) parameter. */
 static void rule_interpolate(void) {
@@ -2113,6 +2239,8 @@ static const struct {
     RULE(subdivision),
     RULE(interpolate),
     RULE(geometry),
+    RULE(frenet_frame_nd),
+    RULE(curve_shortening_flow),
     RULE(buffer_evaluate),
     RULE(buffer_evaluate_many),
     RULE(buffer_derivatives),
