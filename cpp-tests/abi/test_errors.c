@@ -783,7 +783,7 @@ static void rule_frenet_frame_nd(void) {
 
 /* kw_curve_shortening_flow: pointers, counts, dimensions, non-finite input, bad time,
  * coincident points (also across the closing edge), the step limit, a time past the collapse;
- * out untouched on error; the happy path shrinks a square's circumcircle-sampled octagon. */
+ * out untouched on error; the happy path shrinks a regular octagon. */
 static void rule_curve_shortening_flow(void) {
     enum { N = 8 };
     double p[N * 2], q[N * 2], bad[N * 2], out[N * 2 + 1];
