@@ -359,3 +359,46 @@ fn bad_input() {
         Err(Error::CoincidentPoints { .. } | Error::TooManyLevels { .. })
     ));
 }
+
+/// The flow commutes with rigid motions: translating and rotating the input moves the output
+/// alike (the step sizes depend only on edge lengths), to rounding.
+#[test]
+fn rigid_motion_invariance() {
+    let p = sample(60, |a| {
+        vec![
+            1.5 * a.cos(),
+            0.8 * a.sin() + 0.2 * (2.0 * a).cos(),
+            0.3 * (3.0 * a).sin(),
+        ]
+    });
+    let (c, s) = (0.6f64, 0.8f64);
+    let shift = [3.0, -2.0, 0.5];
+    let moved: Vec<f64> = p
+        .chunks_exact(3)
+        .flat_map(|q| {
+            [
+                c * q[0] - s * q[1] + shift[0],
+                s * q[0] + c * q[1] + shift[1],
+                q[2] + shift[2],
+            ]
+        })
+        .collect();
+    let a = curve_shortening_flow(&p, 3, 0.02, auto()).unwrap();
+    let b = curve_shortening_flow(&moved, 3, 0.02, auto()).unwrap();
+    assert_eq!(a.steps, b.steps);
+    let mut worst = 0.0f64;
+    for (q, r) in a.points.chunks_exact(3).zip(b.points.chunks_exact(3)) {
+        let want = [
+            c * q[0] - s * q[1] + shift[0],
+            s * q[0] + c * q[1] + shift[1],
+            q[2] + shift[2],
+        ];
+        for k in 0..3 {
+            worst = worst.max((r[k] - want[k]).abs());
+        }
+    }
+    assert!(worst <= 1e-12, "{worst:e}");
+    for (x, y) in a.lengths.iter().zip(&b.lengths) {
+        assert!((x - y).abs() <= 1e-12 * x);
+    }
+}
