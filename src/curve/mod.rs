@@ -4,6 +4,8 @@ pub mod bezier;
 pub mod blossom;
 pub mod conic;
 pub mod fit;
+pub mod flow;
+pub mod frenet;
 pub mod geometry;
 pub mod interp;
 pub mod nurbs;

@@ -128,6 +128,8 @@ from ._interp import (
     lagrange,
     neville,
 )
+from ._flow import curve_shortening_flow
+from ._frenet import frenet_frame
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 
 
@@ -181,6 +183,8 @@ __all__ = [
     "hermite",
     "catmull_rom",
     "cubic_spline",
+    "curve_shortening_flow",
+    "frenet_frame",
     "chaikin",
     "four_point",
     "lane_riesenfeld",
