@@ -8,5 +8,6 @@ pub mod nurbs;
 pub mod ops;
 pub mod segments;
 pub mod subdivision;
+pub mod subdivision_analysis;
 
 pub use nurbs::NurbsCurve;

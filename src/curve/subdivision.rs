@@ -102,13 +102,18 @@ impl Mask {
         let range: Vec<isize> = if closed {
             (first..first + 2 * n as isize).collect()
         } else {
-            let mut i = first;
-            let mut v = Vec::new();
-            while valid(i) {
-                v.push(i);
-                i += 1;
+            // The longest run of outputs with all taps on points: when the even and odd
+            // sub-masks have different supports (the 4-point mask), an isolated valid output
+            // can precede it.
+            let (mut best, mut run) = (first..first, first);
+            for i in first..=2 * (n as isize + m) {
+                if !valid(i) {
+                    run = i + 1;
+                } else if i + 1 - run > best.end - best.start {
+                    best = run..i + 1;
+                }
             }
-            v
+            best.collect()
         };
         if range.is_empty() {
             return Err(Error::TooFewControlPoints {
@@ -432,6 +437,21 @@ mod tests {
         // Interior new points (not the two end edges, which use extrapolated neighbours).
         for i in 1..6 {
             assert!((r[2 * i + 1] - f(i as f64 + 0.5)).abs() <= 1e-12);
+        }
+    }
+
+    /// On an open polygon the 4-point mask (whose even and odd sub-masks have different
+    /// supports) keeps every output with all taps on points: the stretch of the explicit
+    /// scheme's output that does not use the extrapolated end neighbours.
+    #[test]
+    fn open_four_point_mask_keeps_the_interior() {
+        let p = polygon();
+        let m = subdivide(&p, 2, &Mask::four_point(1.0 / 16.0).unwrap(), 1, false).unwrap();
+        let d = four_point(&p, 2, 1, 1.0 / 16.0, false).unwrap();
+        // Vertices 1..=4 and the edges between them: 7 points, starting at output 2.
+        assert_eq!(m.len(), 14);
+        for (x, y) in m.iter().zip(&d[4..]) {
+            assert!((x - y).abs() <= 1e-14);
         }
     }
 
