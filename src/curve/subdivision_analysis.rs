@@ -366,7 +366,7 @@ mod tests {
         // (1 + z) does not divide 1 + 2z.
         assert!(divide_by_one_plus_z(&[1.0, 2.0], 3.0).is_none());
         // The identity never contracts.
-        assert_eq!(contraction(&[1.0]).2, false);
+        assert!(!contraction(&[1.0]).2);
     }
 
     #[test]

@@ -27,7 +27,7 @@ impl Eigenvalue {
 }
 
 fn check_square(a: &[f64], n: usize) -> Result<()> {
-    if n == 0 || a.len() != n.checked_mul(n).unwrap_or(usize::MAX) {
+    if n == 0 || a.len() != n.saturating_mul(n) {
         return Err(Error::CountMismatch {
             what: "matrix entries",
             expected: n.saturating_mul(n),
