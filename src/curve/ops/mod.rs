@@ -6,6 +6,7 @@
 
 mod elevate;
 mod insert;
+mod nonuniform_lr;
 mod remove;
 mod split;
 mod transform;
