@@ -128,6 +128,28 @@ typedef struct kw_vec3 {
   double z;
 } kw_vec3;
 
+// The scalar results of `kw_subdivision_mask_analyze`.
+typedef struct kw_mask_analysis {
+  // `N`, the size of the invariant neighbourhood (and of the eigenvalue and mask arrays).
+  size_t neighbourhood_size;
+  // Highest `k` for which the difference-scheme test verified `C^k`, or -1 when not even
+  // convergence was verified.
+  int32_t smoothness;
+  // Highest `k` for which the eigenvalue conditions for `C^k` hold, or -1 when `1` is not a
+  // simple dominant eigenvalue (or the mask is not affine invariant).
+  int32_t necessary_smoothness;
+  // Convergence verified (`smoothness >= 0`).
+  bool converges;
+  // Even and odd coefficients each sum to 1.
+  bool affine_invariant;
+  // Vertex-centred (true) or edge-midpoint-centred (false, dual schemes like Chaikin).
+  bool primal;
+  // `kw_subdivision_mask_limit_mask` gives `N` weights (else 0).
+  bool has_limit_mask;
+  // `kw_subdivision_mask_tangent_mask` gives `N` weights (else 0).
+  bool has_tangent_mask;
+} kw_mask_analysis;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -614,6 +636,84 @@ enum kw_status kw_lane_riesenfeld_limit(const double *points,
                                         size_t degree,
                                         bool closed,
                                         struct kw_nurbs_curve **out);
+
+// Analyzes the binary stationary scheme with mask `mask` (`mask_len` coefficients,
+// `Q_i = Σ_j mask[i - 2j] P_j`): the local subdivision matrix of the invariant
+// neighbourhood of a vertex (primal schemes) or an edge midpoint (dual ones), the
+// eigenvalue conditions for `C^k`, and `C^k` verified by Dyn's difference schemes
+// (`||S_k^L||_∞ < 1` for some `L <= 10`). A mask that is not affine invariant or diverges is
+// analyzed too (`converges == false`, `smoothness == -1`).
+//
+// Errors: `KW_STATUS_INVALID_ARGUMENT` for an empty or all-zero mask, non-finite
+// coefficients or more than 64 of them; `KW_STATUS_NOT_CONVERGED` if the eigen-solver fails.
+//
+// # Safety
+// `mask` holds `mask_len` doubles; `out` writable.
+enum kw_status kw_subdivision_mask_analyze(const double *mask,
+                                           size_t mask_len,
+                                           struct kw_mask_analysis *out);
+
+// The `N` eigenvalues of the local subdivision matrix by decreasing modulus, as `2N` doubles
+// `re_0, im_0, re_1, im_1, …` (complex ones in conjugate pairs). Two-call convention.
+// Errors as for `kw_subdivision_mask_analyze`.
+//
+// # Safety
+// `mask` holds `mask_len` doubles; `out` `out_len` writable doubles (or NULL with
+// `out_len == 0`); `needed` writable.
+enum kw_status kw_subdivision_mask_eigenvalues(const double *mask,
+                                               size_t mask_len,
+                                               double *out,
+                                               size_t out_len,
+                                               size_t *needed);
+
+// The parameters of the `N` neighbourhood points relative to the centre, in units of the
+// level's spacing (`-1, 0, 1` for the cubic B-spline, `-0.5, 0.5` for Chaikin): the order of
+// the limit and tangent masks. Two-call convention.
+//
+// # Safety
+// As for `kw_subdivision_mask_eigenvalues`.
+enum kw_status kw_subdivision_mask_neighbourhood(const double *mask,
+                                                 size_t mask_len,
+                                                 double *out,
+                                                 size_t out_len,
+                                                 size_t *needed);
+
+// The limit-point mask of the centre (`N` weights summing to 1; the left eigenvector of the
+// eigenvalue 1), or nothing (`*needed == 0`) when `has_limit_mask` is false. Two-call
+// convention.
+//
+// # Safety
+// As for `kw_subdivision_mask_eigenvalues`.
+enum kw_status kw_subdivision_mask_limit_mask(const double *mask,
+                                              size_t mask_len,
+                                              double *out,
+                                              size_t out_len,
+                                              size_t *needed);
+
+// The limit-tangent mask of the centre (`N` weights giving the derivative with respect to
+// the parameter, old points at integers; the left eigenvector of the subdominant
+// eigenvalue), or nothing (`*needed == 0`) when `has_tangent_mask` is false. Two-call
+// convention.
+//
+// # Safety
+// As for `kw_subdivision_mask_eigenvalues`.
+enum kw_status kw_subdivision_mask_tangent_mask(const double *mask,
+                                                size_t mask_len,
+                                                double *out,
+                                                size_t out_len,
+                                                size_t *needed);
+
+// The same curve with the midpoint of every non-empty knot interval of the domain inserted,
+// `levels` times over, by doubling and knot-weighted averaging (Schaefer & Goldman 2009);
+// equal to `kw_nurbs_curve_refine` with those midpoints. Any degree, any knots, rational
+// curves. Errors: `KW_STATUS_TOO_MANY_LEVELS` above 30 levels, `KW_STATUS_SIZE_OVERFLOW`
+// when the result would exceed the control-point limit.
+//
+// # Safety
+// `curve` live; `out` writable.
+enum kw_status kw_nurbs_curve_refine_midpoints(const struct kw_nurbs_curve *curve,
+                                               size_t levels,
+                                               struct kw_nurbs_curve **out);
 
 // The library version as a static NUL-terminated string, `"MAJOR.MINOR.PATCH"`.
 const char *kw_version_string(void);

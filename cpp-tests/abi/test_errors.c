@@ -826,6 +826,98 @@ static void rule_subdivision(void) {
     }
 }
 
+/* ---------------------------------------------------------------------------------------- */
+/* Subdivision analysis (kw_subdivision_mask_*) and midpoint refinement.                     */
+
+/* Mask analysis: NULL pointers, bad masks, the two-call convention, nothing written on
+ * failure; a valid mask (the cubic B-spline) gives its known results. */
+static void rule_mask_analysis(void) {
+    const double cubic[] = {0.125, 0.5, 0.75, 0.5, 0.125};
+    const double zeros[] = {0, 0, 0};
+    const double nanmask[] = {0.5, NAN, 0.5};
+    const double divergent[] = {-1, 0, 1.5, 1, 1.5, 0, -1}; /* 4-point, w = 1 */
+    double big[65];
+    double out[16];
+    size_t needed = KWT_SENTINEL_SIZE;
+    kw_mask_analysis info, sentinel;
+    memset(&sentinel, 0xA5, sizeof sentinel);
+    info = sentinel;
+    for (size_t i = 0; i < 65; i++) big[i] = i % 2 ? 1.0 / 32 : 1.0 / 33;
+    kwt_fill(out, 16);
+    EXPECT_ERROR(kw_subdivision_mask_analyze(NULL, 5, &info), KW_STATUS_NULL_POINTER, "mask");
+    EXPECT_ERROR(kw_subdivision_mask_analyze(cubic, 5, NULL), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_subdivision_mask_analyze(cubic, 0, &info), KW_STATUS_INVALID_ARGUMENT,
+                 "length");
+    EXPECT_ERROR(kw_subdivision_mask_analyze(big, 65, &info), KW_STATUS_INVALID_ARGUMENT, "64");
+    EXPECT_ERROR(kw_subdivision_mask_analyze(zeros, 3, &info), KW_STATUS_INVALID_ARGUMENT,
+                 "zero");
+    EXPECT_ERROR(kw_subdivision_mask_analyze(nanmask, 3, &info), KW_STATUS_INVALID_ARGUMENT,
+                 "finite");
+    if (memcmp(&info, &sentinel, sizeof info) != 0) KWT_FAIL("analyze wrote *out on failure");
+    EXPECT_ERROR(kw_subdivision_mask_eigenvalues(NULL, 5, out, 16, &needed),
+                 KW_STATUS_NULL_POINTER, "mask");
+    EXPECT_ERROR(kw_subdivision_mask_eigenvalues(cubic, 5, out, 16, NULL),
+                 KW_STATUS_NULL_POINTER, "needed");
+    EXPECT_ERROR(kw_subdivision_mask_limit_mask(cubic, 5, NULL, 16, &needed),
+                 KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_subdivision_mask_tangent_mask(nanmask, 3, out, 16, &needed),
+                 KW_STATUS_INVALID_ARGUMENT, "finite");
+    EXPECT_ERROR(kw_subdivision_mask_neighbourhood(zeros, 3, out, 16, &needed),
+                 KW_STATUS_INVALID_ARGUMENT, "zero");
+    if (needed != KWT_SENTINEL_SIZE) KWT_FAIL("needed written on a failed analysis");
+    /* Size query, one short, then the call: 3 eigenvalues as 6 doubles. */
+    EXPECT_ERROR(kw_subdivision_mask_eigenvalues(cubic, 5, NULL, 0, &needed),
+                 KW_STATUS_BUFFER_TOO_SMALL, "6");
+    if (needed != 6) KWT_FAIL("eigenvalues needed %zu, want 6", needed);
+    EXPECT_ERROR(kw_subdivision_mask_eigenvalues(cubic, 5, out, 5, &needed),
+                 KW_STATUS_BUFFER_TOO_SMALL, "6");
+    KWT_UNTOUCHED(out, 16);
+    EXPECT_OK(kw_subdivision_mask_eigenvalues(cubic, 5, out, 16, &needed));
+    for (int i = 0; i < 3; i++)
+        if (fabs(out[2 * i] - ldexp(1.0, -i)) > 1e-12 || out[2 * i + 1] != 0)
+            KWT_FAIL("cubic eigenvalue %d = %g%+gi, want 2^-%d", i, out[2 * i], out[2 * i + 1], i);
+    EXPECT_OK(kw_subdivision_mask_analyze(cubic, 5, &info));
+    if (info.neighbourhood_size != 3 || info.smoothness != 2 || info.necessary_smoothness != 2 ||
+        !info.converges || !info.affine_invariant || !info.primal || !info.has_limit_mask ||
+        !info.has_tangent_mask)
+        KWT_FAIL("cubic B-spline analysis: N=%zu C^%d", info.neighbourhood_size, info.smoothness);
+    EXPECT_OK(kw_subdivision_mask_limit_mask(cubic, 5, out, 16, &needed));
+    if (needed != 3 || fabs(out[0] - 1.0 / 6) > 1e-14 || fabs(out[1] - 4.0 / 6) > 1e-14)
+        KWT_FAIL("cubic limit mask (%g, %g, %g)", out[0], out[1], out[2]);
+    /* A divergent mask is analyzed, with a negative verdict and no masks. */
+    EXPECT_OK(kw_subdivision_mask_analyze(divergent, 7, &info));
+    if (info.converges || info.smoothness != -1 || info.has_limit_mask)
+        KWT_FAIL("4-point w = 1 reported convergent");
+    needed = KWT_SENTINEL_SIZE;
+    EXPECT_OK(kw_subdivision_mask_limit_mask(divergent, 7, NULL, 0, &needed));
+    if (needed != 0) KWT_FAIL("divergent limit mask needed %zu, want 0", needed);
+}
+
+/* Midpoint refinement: NULL pointers, the level limit, the size limit, nothing written on
+ * failure; one level gives the knots with all midpoints inserted. */
+static void rule_refine_midpoints(void) {
+    kw_nurbs_curve *c = make_nurbs();
+    kw_nurbs_curve *r = KWT_SENTINEL_HANDLE;
+    EXPECT_ERROR(kw_nurbs_curve_refine_midpoints(NULL, 1, &r), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_nurbs_curve_refine_midpoints(c, 1, NULL), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_nurbs_curve_refine_midpoints(c, 31, &r), KW_STATUS_TOO_MANY_LEVELS, "31");
+    /* 5 + (2^30 - 1) * 3 control points exceed the 2^28 limit. */
+    EXPECT_ERROR(kw_nurbs_curve_refine_midpoints(c, 30, &r), KW_STATUS_SIZE_OVERFLOW, NULL);
+    if (r != KWT_SENTINEL_HANDLE) KWT_FAIL("refine_midpoints wrote *out on failure");
+    EXPECT_OK(kw_nurbs_curve_refine_midpoints(c, 1, &r));
+    {
+        double k[16];
+        const double want[] = {0, 0, 0, 0.15, 0.3, 0.45, 0.6, 0.8, 1, 1, 1};
+        size_t needed = 0;
+        EXPECT_OK(kw_nurbs_curve_knots(r, k, 16, &needed));
+        if (needed != 11) KWT_FAIL("refined knot count %zu, want 11", needed);
+        for (size_t i = 0; i < needed && i < 11; i++)
+            if (fabs(k[i] - want[i]) > 1e-15) KWT_FAIL("refined knot %zu = %g", i, k[i]);
+    }
+    kw_nurbs_curve_free(r);
+    kw_nurbs_curve_free(c);
+}
+
 /* Valid input at the limits of the double range: results that overflow are errors, and
  * nothing is written. A line from 0 to 1e300 over [0, 1e-100] has slope 1e400. */
 static void rule_result_not_finite(void) {
@@ -2111,6 +2203,9 @@ static const struct {
     RULE(derivative_order),
     RULE(result_not_finite),
     RULE(subdivision),
+    /* Subdivision analysis and midpoint refinement. */
+    RULE(mask_analysis),
+    RULE(refine_midpoints),
     RULE(interpolate),
     RULE(geometry),
     RULE(buffer_evaluate),

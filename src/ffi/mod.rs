@@ -12,6 +12,7 @@ pub mod fit;
 pub mod geometry;
 pub mod status;
 pub mod subdivision;
+pub mod subdivision_analysis;
 mod util;
 pub mod version;
 
@@ -21,4 +22,5 @@ pub use fit::*;
 pub use geometry::*;
 pub use status::*;
 pub use subdivision::*;
+pub use subdivision_analysis::*;
 pub use version::*;

@@ -96,6 +96,7 @@ from ._curve import KnotRemoval, NurbsCurve
 from ._conic import arc, circle, conic_arc, ellipse_arc
 from ._fit import interpolate
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
+from ._subdivision_analysis import MaskAnalysis, analyze_mask
 
 
 def version() -> str:
@@ -134,6 +135,8 @@ __all__ = [
     "lane_riesenfeld",
     "lane_riesenfeld_limit",
     "subdivide",
+    "analyze_mask",
+    "MaskAnalysis",
     "conic_arc",
     "arc",
     "ellipse_arc",

@@ -335,6 +335,17 @@ class NurbsCurve:
         buf = k if k.shape[0] else np.zeros(1)
         return self._derive(lib.kw_nurbs_curve_refine_oslo, as_double_ptr(buf), k.shape[0])
 
+    def refine_midpoints(self, levels=1) -> "NurbsCurve":
+        """The same curve with the midpoint of every non-empty knot interval of the
+        :attr:`domain` inserted, ``levels`` times over, by doubling the control points and
+        ``degree`` rounds of knot-weighted averaging (Schaefer & Goldman 2009;
+        ``kw_nurbs_curve_refine_midpoints``). Equal to :meth:`refine` with those midpoints.
+
+        Raises :class:`~knotwork.TooManyLevelsError` above 30 levels and
+        :class:`~knotwork.SizeOverflowError` when the result would exceed the control-point
+        limit."""
+        return self._derive(lib.kw_nurbs_curve_refine_midpoints, _count(levels, "levels"))
+
     def remove_knot(self, t, times=1, tol=1e-9) -> KnotRemoval:
         """Removes the interior knot ``t`` up to ``times`` times while the curve moves by at
         most ``tol`` (Euclidean distance, in the units of the control points; The NURBS Book

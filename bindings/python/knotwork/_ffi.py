@@ -82,6 +82,21 @@ class kw_vec3(ctypes.Structure):
         return f"kw_vec3({self.x!r}, {self.y!r}, {self.z!r})"
 
 
+class kw_mask_analysis(ctypes.Structure):
+    """``struct kw_mask_analysis``: the scalar results of ``kw_subdivision_mask_analyze``."""
+
+    _fields_ = [
+        ("neighbourhood_size", c_size_t),
+        ("smoothness", c_int32),
+        ("necessary_smoothness", c_int32),
+        ("converges", c_bool),
+        ("affine_invariant", c_bool),
+        ("primal", c_bool),
+        ("has_limit_mask", c_bool),
+        ("has_tangent_mask", c_bool),
+    ]
+
+
 CurvePtr = POINTER(kw_nurbs_curve)
 CurveListPtr = POINTER(kw_nurbs_curve_list)
 DoublePtr = POINTER(c_double)
@@ -155,6 +170,12 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         kw_status,
         [DoublePtr, c_size_t, c_size_t, c_size_t, c_bool, POINTER(CurvePtr)],
     ),
+    "kw_subdivision_mask_analyze": (kw_status, [DoublePtr, c_size_t, POINTER(kw_mask_analysis)]),
+    "kw_subdivision_mask_eigenvalues": (kw_status, [DoublePtr, c_size_t, DoublePtr, c_size_t, SizePtr]),
+    "kw_subdivision_mask_neighbourhood": (kw_status, [DoublePtr, c_size_t, DoublePtr, c_size_t, SizePtr]),
+    "kw_subdivision_mask_limit_mask": (kw_status, [DoublePtr, c_size_t, DoublePtr, c_size_t, SizePtr]),
+    "kw_subdivision_mask_tangent_mask": (kw_status, [DoublePtr, c_size_t, DoublePtr, c_size_t, SizePtr]),
+    "kw_nurbs_curve_refine_midpoints": (kw_status, [CurvePtr, c_size_t, POINTER(CurvePtr)]),
     "kw_interpolate": (
         kw_status,
         [DoublePtr, c_size_t, c_size_t, c_size_t, c_uint32, c_uint32, POINTER(CurvePtr)],

@@ -233,6 +233,7 @@ _BASE_TYPES = {
     "struct kw_nurbs_curve": _ffi.kw_nurbs_curve,
     "struct kw_nurbs_curve_list": _ffi.kw_nurbs_curve_list,
     "struct kw_vec3": _ffi.kw_vec3,
+    "struct kw_mask_analysis": _ffi.kw_mask_analysis,
 }
 
 
@@ -288,7 +289,7 @@ def test_by_value_structs_match_the_header():
     with open(HEADER) as f:
         text = f.read()
     structs = re.findall(r"typedef struct (\w+) \{(.*?)\} \1;", text, re.S)
-    assert [name for name, _ in structs] == ["kw_vec3"]
+    assert [name for name, _ in structs] == ["kw_vec3", "kw_mask_analysis"]
     for name, body in structs:
         body = re.sub(r"//[^\n]*", "", body)
         fields = [tuple(decl.split()) for decl in body.split(";") if decl.strip()]
