@@ -15,6 +15,8 @@
 //  refine        kw_nurbs_curve_refine(X) and kw_nurbs_curve_refine_oslo(X) vs InsertKnots(distinct X,
 //                multiplicities, 0, Add = true), X = 1..40 knots: new values (some repeated),
 //                existing knots, domain ends.
+//  refine_midpoints  kw_nurbs_curve_refine_midpoints(1) vs InsertKnots of the midpoint of every
+//                non-empty domain interval, once each.
 //  remove        (a) round trip: insert u r times, remove it r times with tolerance 1e-6 in both
 //                (kw_nurbs_curve_remove_knot(u, r, 1e-6) vs RemoveKnot(index, 0, 1e-6)). The exact
 //                answer is the input. Required of knotwork: the deviation stays within tol, the
@@ -345,6 +347,24 @@ void test_refine(Case& c, const Occt& base) {
   kwo::kw_check(kw_nurbs_curve_refine_oslo(c.kin, flat.data(), flat.size(), &oslo), "kw_nurbs_curve_refine_oslo");
   const KwCurve ko(oslo);
   compare(c, "refine_oslo", ko.get(), o, s.start(), s.end(), Rep::kSame, c.id + " X=" + knots_text(flat));
+}
+
+// kw_nurbs_curve_refine_midpoints (doubling and knot-weighted averaging) with one level vs
+// InsertKnots of the midpoint of every non-empty domain interval, once each.
+void test_refine_midpoints(Case& c, const Occt& base) {
+  const std::vector<double> v = c.in.domain_knots();
+  TColStd_Array1OfReal K(1, static_cast<int>(v.size()) - 1);
+  TColStd_Array1OfInteger M(1, static_cast<int>(v.size()) - 1);
+  for (size_t i = 0; i + 1 < v.size(); ++i) {
+    K(static_cast<int>(i) + 1) = 0.5 * (v[i] + v[i + 1]);
+    M(static_cast<int>(i) + 1) = 1;
+  }
+  Occt o = base.copy();
+  occt_do(o, [&](const auto& h) { h->InsertKnots(K, M, 0.0, Standard_True); });
+  kw_nurbs_curve* out = nullptr;
+  kwo::kw_check(kw_nurbs_curve_refine_midpoints(c.kin, 1, &out), "kw_nurbs_curve_refine_midpoints");
+  const KwCurve kr(out);
+  compare(c, "refine_midpoints", kr.get(), o, c.in.start(), c.in.end(), Rep::kSame, c.id);
 }
 
 // A first-order bound, relative to the size, of the rounding error of removing u `times` times
@@ -1056,6 +1076,7 @@ int main(int argc, char** argv) {
       const std::pair<const char*, std::function<void()>> tests[] = {
           {"insert_knot", [&] { test_insert(c, base, i); }},
           {"refine", [&] { test_refine(c, base); }},
+          {"refine_midpoints", [&] { test_refine_midpoints(c, base); }},
           {"remove round trip", [&] { test_remove_round_trip(c, base, i); }},
           {"remove needed", [&] { test_remove_needed(c); }},
           {"elevate_degree", [&] { test_elevate(c, base); }},
