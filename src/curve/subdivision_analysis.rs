@@ -41,7 +41,10 @@ pub const MAX_ANALYSIS_MASK_LEN: usize = 64;
 pub const MAX_CONTRACTION_POWER: usize = 10;
 /// Tolerance for comparing eigenvalues with `1, 1/2, 1/4, …` and with each other. Multiple
 /// eigenvalues in a Jordan block are only computed to about `sqrt(eps)`, so this is looser
-/// than rounding.
+/// than rounding. Being absolute, it also bounds what the eigenvalue conditions can decide:
+/// eigenvalues near or below it are not told apart, so `necessary_smoothness` of very smooth
+/// schemes stops early (18 for Lane–Riesenfeld of degree 25, whose difference schemes verify
+/// `C^24`).
 pub const EIGENVALUE_TOLERANCE: f64 = 1e-6;
 
 /// The contraction test of one difference scheme.
