@@ -198,3 +198,15 @@ fn masks_against_refined_polygons_and_limit_curves() {
         }
     }
 }
+
+/// High degrees: the difference schemes still verify C^(d-1) exactly (their norms are 1/2 and
+/// 1 by the binomial structure), while the eigenvalue conditions, limited by the accuracy of
+/// tiny eigenvalues, never claim more than that.
+#[test]
+fn high_degree_lane_riesenfeld() {
+    for d in 8..=25 {
+        let a = analyze(&Mask::lane_riesenfeld(d).unwrap());
+        assert_eq!(a.smoothness, Some(d - 1), "d={d}");
+        assert!(a.necessary_smoothness.is_some_and(|k| k <= d - 1), "d={d}");
+    }
+}
