@@ -42,7 +42,8 @@ def test_lane_riesenfeld_is_c_d_minus_1(degree):
 def test_four_point():
     # Cubic precision: eigenvalues 1, 1/2, 1/4, 1/4 (double, ~sqrt(eps)), 1/8; interpolating.
     a = knotwork.analyze_mask(four_point(1 / 16))
-    assert np.allclose(a.eigenvalues, [1, 0.5, 0.25, 0.25, 0.125], atol=1e-7, rtol=0)
+    assert np.allclose(a.eigenvalues[[0, 1, 4]], [1, 0.5, 0.125], atol=1e-12, rtol=0)
+    assert np.allclose(a.eigenvalues[2:4], [0.25, 0.25], atol=1e-7, rtol=0)
     assert a.smoothness == 1 and a.necessary_smoothness == 1
     assert np.allclose(a.limit_mask, [0, 0, 1, 0, 0], atol=1e-14, rtol=0)
 
@@ -77,7 +78,10 @@ def test_refine_midpoints_equals_refine():
         weights=[1, s, 1, s, 1, s, 1, s, 1],
     )
     r = c.refine_midpoints(2)
-    mids = lambda k: [0.5 * (a + b) for a, b in zip(k[:-1], k[1:]) if a < b]
+
+    def mids(k):
+        return [0.5 * (a + b) for a, b in zip(k[:-1], k[1:]) if a < b]
+
     want = c.refine(mids(np.unique(c.knots)))
     want = want.refine(mids(np.unique(want.knots)))
     assert np.array_equal(r.knots, want.knots)
