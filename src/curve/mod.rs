@@ -12,6 +12,7 @@ pub mod nurbs;
 pub mod ops;
 pub mod segments;
 pub mod subdivision;
+pub mod subdivision_analysis;
 
 pub use bezier::BezierCurve;
 pub use nurbs::NurbsCurve;

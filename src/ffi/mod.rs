@@ -16,6 +16,7 @@ pub mod geometry;
 pub mod interp;
 pub mod status;
 pub mod subdivision;
+pub mod subdivision_analysis;
 mod util;
 pub mod version;
 
@@ -29,4 +30,5 @@ pub use geometry::*;
 pub use interp::*;
 pub use status::*;
 pub use subdivision::*;
+pub use subdivision_analysis::*;
 pub use version::*;

@@ -131,6 +131,7 @@ from ._interp import (
 from ._flow import curve_shortening_flow
 from ._frenet import frenet_frame
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
+from ._subdivision_analysis import MaskAnalysis, analyze_mask
 
 
 def version() -> str:
@@ -190,6 +191,8 @@ __all__ = [
     "lane_riesenfeld",
     "lane_riesenfeld_limit",
     "subdivide",
+    "analyze_mask",
+    "MaskAnalysis",
     "conic_arc",
     "arc",
     "ellipse_arc",
