@@ -6,7 +6,7 @@
 //! Schoenberg–Whitney conditions) or uniformly, and the banded, totally positive collocation
 //! system `Σ_i N_{i,p}(t_k) P_i = Q_k` is solved without pivoting.
 
-use crate::basis::bspline::{basis_funs, ORDER_MAX};
+use crate::basis::bspline::{basis_funs, ders_basis_funs, ORDER_MAX};
 use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
@@ -22,6 +22,11 @@ pub enum Parameterization {
     ChordLength,
     /// Steps proportional to the square roots of those distances (Lee 1989).
     Centripetal,
+    /// Universal parameters (Lim 1999): on uniform knots for `n` control points of the
+    /// degree, `t_k` is where the basis function `N_{k,p}` peaks (computed numerically to
+    /// rounding). The parameters depend only on `n` and the degree, not on the points, and
+    /// [`interpolate`] then always uses those uniform knots (its `knots` argument is ignored).
+    Universal,
 }
 
 /// How the interior knots are placed.
@@ -38,8 +43,26 @@ pub enum KnotPlacement {
 /// Parameters in `[0, 1]` for `points` (`n * dim` coordinates).
 ///
 /// Errors: fewer than 2 points; for chord-length and centripetal parameters, two consecutive
-/// points that coincide ([`Error::CoincidentPoints`]).
+/// points that coincide ([`Error::CoincidentPoints`]); [`Parameterization::Universal`], which
+/// needs the degree ([`Error::InvalidArgument`]; use [`parameters_for_degree`]).
 pub fn parameters(points: &[f64], dim: usize, method: Parameterization) -> Result<Vec<f64>> {
+    if method == Parameterization::Universal {
+        return Err(Error::InvalidArgument(
+            "universal parameters depend on the degree; use parameters_for_degree".into(),
+        ));
+    }
+    parameters_for_degree(points, dim, 1, method)
+}
+
+/// Parameters in `[0, 1]` for `points` as [`parameters`], for a fit of `degree` (only the
+/// universal parameters depend on it; `degree` must then be at least 1 and below the point
+/// count).
+pub fn parameters_for_degree(
+    points: &[f64],
+    dim: usize,
+    degree: usize,
+    method: Parameterization,
+) -> Result<Vec<f64>> {
     let n = points.len() / dim;
     if n < 2 {
         return Err(Error::TooFewControlPoints {
@@ -51,6 +74,7 @@ pub fn parameters(points: &[f64], dim: usize, method: Parameterization) -> Resul
         Parameterization::Uniform => {
             return Ok((0..n).map(|k| k as f64 / (n - 1) as f64).collect());
         }
+        Parameterization::Universal => return universal_parameters(n, degree),
         Parameterization::ChordLength => 1.0,
         Parameterization::Centripetal => 0.5,
     };
@@ -82,20 +106,73 @@ pub fn parameters(points: &[f64], dim: usize, method: Parameterization) -> Resul
     Ok(t)
 }
 
-/// The clamped B-spline of `degree` through every point of `points` (`n * dim` coordinates,
-/// in order) at the parameters `method` assigns, with knots placed by `knots`.
+/// Clamped uniform knots in `[0, 1]` for `n` control points of `degree`.
+pub(crate) fn uniform_knots(n: usize, degree: usize) -> Vec<f64> {
+    let mut u = vec![0.0; degree + 1];
+    u.extend((1..n - degree).map(|j| j as f64 / (n - degree) as f64));
+    u.extend(std::iter::repeat_n(1.0, degree + 1));
+    u
+}
+
+/// Universal parameters (Lim 1999): the points where the `n` basis functions of `degree` on
+/// clamped uniform knots peak, `t_0 = 0`, `t_{n-1} = 1`.
 ///
-/// Errors: dimension outside 1..=4, degree outside 1..=25, fewer than `degree + 1` points,
-/// non-finite coordinates, coinciding consecutive points (chord-length and centripetal), or a
-/// singular or ill-conditioned system (uniform knots with uneven parameters; the result is
-/// checked against the points, within [`INTERPOLATION_TOLERANCE`] of the point set's size).
-pub fn interpolate(
+/// A B-spline basis function is unimodal on its support, so its derivative changes sign once
+/// there; the peak is found by bisection on that sign down to adjacent doubles (for degree 1
+/// the peak is the kink at a knot, where bisection converges just as well).
+/// Errors: `degree` outside 1..=25, `n < degree + 1`.
+pub fn universal_parameters(n: usize, degree: usize) -> Result<Vec<f64>> {
+    if degree == 0 || degree > MAX_DEGREE {
+        return Err(Error::InvalidDegree { degree });
+    }
+    if n < degree + 1 {
+        return Err(Error::TooFewControlPoints {
+            needed: degree + 1,
+            found: n,
+        });
+    }
+    let p = degree;
+    let kv = KnotVector::try_new(p, uniform_knots(n, p))?;
+    let u = kv.as_slice();
+    let mut ders = [0.0; 2 * ORDER_MAX];
+    let slope = |i: usize, t: f64, ders: &mut [f64]| {
+        let span = kv.find_span(t);
+        if i + p < span || i > span {
+            return 0.0;
+        }
+        ders_basis_funs(u, span, t, p, 1, ders);
+        ders[p + 1 + i + p - span]
+    };
+    let mut t = Vec::with_capacity(n);
+    t.push(0.0);
+    for i in 1..n - 1 {
+        let (mut lo, mut hi) = (u[i], u[i + p + 1]);
+        loop {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if slope(i, mid, &mut ders) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        t.push(0.5 * (lo + hi));
+    }
+    t.push(1.0);
+    Ok(t)
+}
+
+/// Checks the common inputs of the fits: dimension, degree, whole points, the point count
+/// (at least `min_points`, at most the control-point limit), finite coordinates. Returns the
+/// point count.
+pub(crate) fn check_points(
     points: &[f64],
     dim: usize,
     degree: usize,
-    method: Parameterization,
-    knots: KnotPlacement,
-) -> Result<NurbsCurve> {
+    min_points: usize,
+) -> Result<usize> {
     if dim == 0 || dim > MAX_DIMENSION {
         return Err(Error::InvalidDimension { dimension: dim });
     }
@@ -115,9 +192,9 @@ pub fn interpolate(
             what: "interpolation points",
         });
     }
-    if n < degree + 1 {
+    if n < min_points {
         return Err(Error::TooFewControlPoints {
-            needed: degree + 1,
+            needed: min_points,
             found: n,
         });
     }
@@ -128,8 +205,62 @@ pub fn interpolate(
             value,
         });
     }
+    Ok(n)
+}
+
+/// Fails with [`Error::IllConditioned`] unless `curve` passes within
+/// [`INTERPOLATION_TOLERANCE`] of the point set's size through every point at its parameter.
+/// A nearly singular system (Schoenberg–Whitney barely met) solves without complaint but
+/// misses the points: checked, not assumed.
+fn check_hits(curve: &NurbsCurve, points: &[f64], dim: usize, t: &[f64], hint: &str) -> Result<()> {
+    let mut at = vec![0.0; points.len()];
+    curve.evaluate_many_into(t, &mut at)?;
+    let size = diameter(points, dim);
+    let miss = at
+        .iter()
+        .zip(points)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    if miss.is_nan() || miss > INTERPOLATION_TOLERANCE * size.max(f64::MIN_POSITIVE) {
+        return Err(Error::IllConditioned {
+            what: format!("the interpolant misses a point by {miss:e}; {hint}"),
+        });
+    }
+    Ok(())
+}
+
+/// The diagonal of the bounding box of the points.
+pub(crate) fn diameter(points: &[f64], dim: usize) -> f64 {
+    let (lo, hi) = bounding_box(points, dim);
+    lo.iter()
+        .zip(&hi)
+        .map(|(a, b)| (b - a) * (b - a))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The clamped B-spline of `degree` through every point of `points` (`n * dim` coordinates,
+/// in order) at the parameters `method` assigns, with knots placed by `knots`.
+///
+/// Errors: dimension outside 1..=4, degree outside 1..=25, fewer than `degree + 1` points,
+/// non-finite coordinates, coinciding consecutive points (chord-length and centripetal), or a
+/// singular or ill-conditioned system (uniform knots with uneven parameters; the result is
+/// checked against the points, within [`INTERPOLATION_TOLERANCE`] of the point set's size).
+pub fn interpolate(
+    points: &[f64],
+    dim: usize,
+    degree: usize,
+    method: Parameterization,
+    knots: KnotPlacement,
+) -> Result<NurbsCurve> {
+    let n = check_points(points, dim, degree, degree + 1)?;
     let p = degree;
-    let t = parameters(points, dim, method)?;
+    let t = parameters_for_degree(points, dim, p, method)?;
+    let knots = if method == Parameterization::Universal {
+        KnotPlacement::Uniform
+    } else {
+        knots
+    };
     let mut u = vec![0.0; p + 1];
     for j in 1..n - p {
         u.push(match knots {
@@ -156,27 +287,123 @@ pub fn interpolate(
     })?;
     let ctrl = lu.solve(points.to_vec(), dim);
     let curve = NurbsCurve::try_bspline(dim, p, kv.as_slice(), &ctrl)?;
-    // Uniform knots with uneven parameters can leave the system nearly singular (Schoenberg–
-    // Whitney barely met): the solve then succeeds but misses the points. Checked, not assumed.
-    let mut at = vec![0.0; points.len()];
-    curve.evaluate_many_into(&t, &mut at)?;
-    let (lo, hi) = bounding_box(points, dim);
-    let size = lo
-        .iter()
-        .zip(&hi)
-        .map(|(a, b)| (b - a) * (b - a))
-        .sum::<f64>()
-        .sqrt();
-    let miss = at
-        .iter()
-        .zip(points)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    if miss.is_nan() || miss > INTERPOLATION_TOLERANCE * size.max(f64::MIN_POSITIVE) {
-        return Err(Error::IllConditioned {
-            what: format!("the interpolant misses a point by {miss:e}; use averaged knots"),
-        });
+    check_hits(&curve, points, dim, &t, "use averaged knots")?;
+    Ok(curve)
+}
+
+/// The clamped B-spline of `degree` (at least 2) through every point of `points` (`n * dim`
+/// coordinates, `n >= max(2, degree - 1)`) whose first derivatives at the ends are
+/// `start_tangent` and `end_tangent` (`dim` coordinates each; The NURBS Book §9.2.2,
+/// eqs. 9.11–9.12 and knots 9.22: two extra control points).
+///
+/// **Scaling.** The tangents are derivatives `dC/dt` with respect to the curve parameter
+/// `t ∈ [0, 1]`, not unit directions: for a curve that should leave the first point along a
+/// unit direction `d` at roughly its natural speed, pass `d` times the curve's length (the
+/// total chord length of the points is a good estimate).
+///
+/// Parameters as in [`parameters_for_degree`]; interior knots `u_{j+p+1}` are the averages of
+/// `t_j … t_{j+p-1}` (eq. 9.22), which puts every parameter strictly inside the support of
+/// its diagonal basis function. The end control points follow from the end conditions
+/// (`P_0 = Q_0`, `P_1 = Q_0 + u_{p+1}/p · D_0`, and symmetrically at the end), and the
+/// interior ones from the remaining collocation system, a totally positive banded matrix
+/// solved without pivoting.
+///
+/// Errors: as [`interpolate`]; degree 1 ([`Error::InvalidDegree`]); tangents of the wrong
+/// length ([`Error::CountMismatch`]) or not finite ([`Error::NonFinite`]).
+pub fn interpolate_tangents(
+    points: &[f64],
+    dim: usize,
+    degree: usize,
+    method: Parameterization,
+    start_tangent: &[f64],
+    end_tangent: &[f64],
+) -> Result<NurbsCurve> {
+    if degree == 1 {
+        return Err(Error::InvalidDegree { degree });
     }
+    let count = check_points(points, dim, degree, 2.max(degree.saturating_sub(1)))?;
+    for (what, d) in [
+        ("start tangent", start_tangent),
+        ("end tangent", end_tangent),
+    ] {
+        if d.len() != dim {
+            return Err(Error::CountMismatch {
+                what,
+                expected: dim,
+                found: d.len(),
+            });
+        }
+        if let Some((index, &value)) = d.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                kind: crate::error::InputKind::Point,
+                index,
+                value,
+            });
+        }
+    }
+    let p = degree;
+    // Book notation: points Q_0 … Q_n, control points P_0 … P_{n+2}.
+    let n = count - 1;
+    let t = if method == Parameterization::Universal {
+        // Universal parameters need degree + 1 functions; below that use the uniform ones.
+        parameters_for_degree(points, dim, p.min(n), method)?
+    } else {
+        parameters_for_degree(points, dim, p, method)?
+    };
+    let mut u = vec![0.0; p + 1];
+    for j in 0..(n + 2).saturating_sub(p) {
+        u.push(t[j..j + p].iter().sum::<f64>() / p as f64);
+    }
+    u.extend(std::iter::repeat_n(1.0, p + 1));
+    let kv = KnotVector::try_new(p, u)?;
+    let u = kv.as_slice();
+    let ncp = n + 3;
+    let mut ctrl = vec![0.0; ncp * dim];
+    let (a, b) = (u[p + 1] / p as f64, (1.0 - u[ncp - 1]) / p as f64);
+    for c in 0..dim {
+        ctrl[c] = points[c];
+        ctrl[dim + c] = points[c] + a * start_tangent[c];
+        ctrl[(ncp - 1) * dim + c] = points[n * dim + c];
+        ctrl[(ncp - 2) * dim + c] = points[n * dim + c] - b * end_tangent[c];
+    }
+    // Interior unknowns P_2 … P_n from the rows Q_1 … Q_{n-1}, known columns moved right.
+    let m = n.saturating_sub(1);
+    if m > 0 {
+        let mut sys = BandedLu::zeros(m, p);
+        let mut rhs = points[dim..n * dim].to_vec();
+        let mut nb = [0.0; ORDER_MAX];
+        for k in 1..n {
+            let span = kv.find_span(t[k]);
+            basis_funs(u, span, t[k], p, &mut nb);
+            let mut row = Vec::with_capacity(p + 1);
+            let mut col0 = None;
+            for (l, &v) in nb[..=p].iter().enumerate() {
+                let j = span - p + l;
+                if (2..=n).contains(&j) {
+                    col0.get_or_insert(j - 2);
+                    row.push(v);
+                } else {
+                    for c in 0..dim {
+                        rhs[(k - 1) * dim + c] -= v * ctrl[j * dim + c];
+                    }
+                }
+            }
+            if let Some(col0) = col0 {
+                if !sys.set_row(k - 1, col0, &row) {
+                    return Err(Error::IllConditioned {
+                        what: "a parameter falls outside the band of its basis functions".into(),
+                    });
+                }
+            }
+        }
+        let lu = sys.factor().ok_or_else(|| Error::IllConditioned {
+            what: "the interpolation system is singular for these parameters".into(),
+        })?;
+        let inner = lu.solve(rhs, dim);
+        ctrl[2 * dim..(n + 1) * dim].copy_from_slice(&inner);
+    }
+    let curve = NurbsCurve::try_bspline(dim, p, u, &ctrl)?;
+    check_hits(&curve, points, dim, &t, "the parameters are too uneven")?;
     Ok(curve)
 }
 

@@ -93,6 +93,89 @@ impl BandedLu {
     }
 }
 
+/// Linear least squares `min |A x - b|` for a tall matrix whose rows each hold at most
+/// `bw + 1` consecutive nonzeros, by Givens rotations applied row by row into an upper
+/// triangular band `R` of width `bw + 1` (the sequential scheme of Dierckx's FITPACK).
+/// `O(rows · bw²)` work, `O(cols · bw)` memory, and the condition number is that of `A`, not
+/// its square as with the normal equations.
+#[derive(Debug, Clone)]
+pub struct BandedLeastSquares {
+    bw: usize,
+    n: usize,
+    s: usize,
+    /// Row j holds columns `j ..= j + bw` of `R`.
+    r: Vec<f64>,
+    /// The rotated right-hand sides, `s` per row.
+    z: Vec<f64>,
+}
+
+impl BandedLeastSquares {
+    /// An empty problem in `n` unknowns, each with `s` right-hand-side components.
+    pub fn new(n: usize, bw: usize, s: usize) -> Self {
+        BandedLeastSquares {
+            bw,
+            n,
+            s,
+            r: vec![0.0; n * (bw + 1)],
+            z: vec![0.0; n * s],
+        }
+    }
+
+    /// Adds the equation `Σ_j row[j] x[col0 + j] = rhs` (`row.len() <= bw + 1`, in range).
+    pub fn add_row(&mut self, col0: usize, row: &[f64], rhs: &[f64]) {
+        let (w, s) = (self.bw + 1, self.s);
+        debug_assert!(row.len() <= w && col0 + row.len() <= self.n && rhs.len() == s);
+        let mut h = [0.0; crate::basis::bspline::ORDER_MAX + 1];
+        let h = &mut h[..row.len()];
+        h.copy_from_slice(row);
+        let mut b = rhs.to_vec();
+        for i in 0..h.len() {
+            let piv = h[i];
+            if piv == 0.0 {
+                continue;
+            }
+            let col = col0 + i;
+            let rr = &mut self.r[col * w..(col + 1) * w];
+            let d = rr[0].hypot(piv);
+            let (c, sn) = (rr[0] / d, piv / d);
+            rr[0] = d;
+            for l in i + 1..h.len() {
+                let (a, x) = (rr[l - i], h[l]);
+                rr[l - i] = c * a + sn * x;
+                h[l] = c * x - sn * a;
+            }
+            for (zk, bk) in self.z[col * s..(col + 1) * s].iter_mut().zip(b.iter_mut()) {
+                let (a, x) = (*zk, *bk);
+                *zk = c * a + sn * x;
+                *bk = c * x - sn * a;
+            }
+        }
+    }
+
+    /// The least-squares solution (`n * s` values, row-major), or `None` if `A` is rank
+    /// deficient (a zero diagonal in `R`: some unknown appears in no equation) or the
+    /// solution is not finite.
+    pub fn solve(&self) -> Option<Vec<f64>> {
+        let (w, s, n) = (self.bw + 1, self.s, self.n);
+        let mut x = self.z.clone();
+        for j in (0..n).rev() {
+            let rr = &self.r[j * w..(j + 1) * w];
+            if rr[0] == 0.0 {
+                return None;
+            }
+            for l in 1..w.min(n - j) {
+                for c in 0..s {
+                    x[j * s + c] -= rr[l] * x[(j + l) * s + c];
+                }
+            }
+            for c in 0..s {
+                x[j * s + c] /= rr[0];
+            }
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,5 +207,56 @@ mod tests {
         for (s, e) in sol.iter().zip(&x) {
             assert!((s - e).abs() <= 1e-14);
         }
+    }
+
+    /// A banded over-determined system whose exact solution is known: the least-squares
+    /// solution is it; with a perturbed right-hand side, the residual is orthogonal to the
+    /// columns (the normal equations hold).
+    #[test]
+    fn banded_least_squares_solves_and_is_orthogonal() {
+        let (n, bw) = (7, 2);
+        let rows: Vec<(usize, Vec<f64>)> = (0..20)
+            .map(|k| {
+                let c0 = (k * (n - bw)) / 20;
+                let v = (0..=bw)
+                    .map(|j| 1.0 + ((k * 7 + j * 3) % 5) as f64)
+                    .collect();
+                (c0, v)
+            })
+            .collect();
+        let x: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 2.0).collect();
+        let rhs: Vec<f64> = rows
+            .iter()
+            .enumerate()
+            .map(|(k, (c0, v))| {
+                let e: f64 = v.iter().enumerate().map(|(j, a)| a * x[c0 + j]).sum();
+                e + if k % 2 == 0 { 0.25 } else { -0.5 }
+            })
+            .collect();
+        for perturbed in [false, true] {
+            let mut ls = BandedLeastSquares::new(n, bw, 1);
+            for (k, (c0, v)) in rows.iter().enumerate() {
+                let exact: f64 = v.iter().enumerate().map(|(j, a)| a * x[c0 + j]).sum();
+                ls.add_row(*c0, v, &[if perturbed { rhs[k] } else { exact }]);
+            }
+            let sol = ls.solve().unwrap();
+            if !perturbed {
+                for (s, e) in sol.iter().zip(&x) {
+                    assert!((s - e).abs() <= 1e-13);
+                }
+                continue;
+            }
+            let mut atr = vec![0.0; n];
+            for (k, (c0, v)) in rows.iter().enumerate() {
+                let fit: f64 = v.iter().enumerate().map(|(j, a)| a * sol[c0 + j]).sum();
+                for (j, a) in v.iter().enumerate() {
+                    atr[c0 + j] += a * (rhs[k] - fit);
+                }
+            }
+            assert!(atr.iter().all(|r| r.abs() <= 1e-12), "{atr:?}");
+        }
+        let mut empty = BandedLeastSquares::new(3, 1, 1);
+        empty.add_row(0, &[1.0, 1.0], &[1.0]);
+        assert!(empty.solve().is_none());
     }
 }
