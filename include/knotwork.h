@@ -26,6 +26,10 @@
 // Parameter steps proportional to the square roots of those distances.
 #define KW_PARAM_CENTRIPETAL 2
 
+// Universal parameters (Lim 1999): where the basis functions on uniform knots peak; the
+// interpolation knots are then those uniform knots.
+#define KW_PARAM_UNIVERSAL 3
+
 // Interior knots by averaging the parameters (de Boor).
 #define KW_KNOTS_AVERAGE 0
 
@@ -447,7 +451,8 @@ enum kw_status kw_nurbs_curve_conic_arc(struct kw_vec3 p0,
 
 // The clamped B-spline of `degree` through the `point_count` points (`dimension` coordinates
 // each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
-// (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
+// (`KW_KNOTS_*`; ignored for `KW_PARAM_UNIVERSAL`, which uses uniform knots); the domain is
+// [0, 1] and the curve passes through point k at its parameter.
 // Errors: an unknown `param` or `knots` value (`KW_STATUS_INVALID_ARGUMENT`), coinciding
 // consecutive points for chord-length and centripetal parameters
 // (`KW_STATUS_COINCIDENT_POINTS`), a singular or ill-conditioned system (uniform knots with
@@ -464,6 +469,68 @@ enum kw_status kw_interpolate(const double *points,
                               uint32_t param,
                               uint32_t knots,
                               struct kw_nurbs_curve **out);
+
+// The clamped B-spline of `degree` (at least 2) through the `point_count` points (at least 2
+// and at least `degree - 1`) whose first derivatives at the start and end are
+// `start_tangent` and `end_tangent` (`dimension` doubles each), with parameters chosen by
+// `param` (`KW_PARAM_*`) and knots averaged as in The NURBS Book eq. 9.22; `point_count + 2`
+// control points, domain [0, 1]. The tangents are derivatives with respect to that [0, 1]
+// parameter: for a unit direction, scale it by about the curve's length.
+// Errors: degree 1 (`KW_STATUS_INVALID_DEGREE`), non-finite tangents, and as
+// [`kw_interpolate`].
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles, `start_tangent` and `end_tangent`
+// `dimension` each; `out` writable.
+enum kw_status kw_interpolate_tangents(const double *points,
+                                       size_t point_count,
+                                       size_t dimension,
+                                       size_t degree,
+                                       uint32_t param,
+                                       const double *start_tangent,
+                                       const double *end_tangent,
+                                       struct kw_nurbs_curve **out);
+
+// The least-squares B-spline of `degree` with `control_count` control points
+// (`degree + 1 <= control_count <= point_count`) to the `point_count` points, at the
+// parameters `param` (`KW_PARAM_*`) assigns, domain [0, 1]: the first and last points are
+// interpolated and the interior control points minimize the sum of squared distances at the
+// parameters (The NURBS Book §9.4.1; knots spread so that the problem is well posed; with
+// `control_count == point_count` the curve interpolates). `*out_max_error` receives the
+// largest distance from a point to the curve at its parameter.
+// Errors: `control_count` below `degree + 1` (`KW_STATUS_TOO_FEW_CONTROL_POINTS`) or above
+// `point_count` (`KW_STATUS_INVALID_ARGUMENT`), an unknown `param`, coinciding consecutive
+// points (chord-length and centripetal), a rank-deficient fit (`KW_STATUS_ILL_CONDITIONED`),
+// bad dimension or degree, non-finite coordinates.
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out_curve`, `out_max_error` writable.
+enum kw_status kw_approximate(const double *points,
+                              size_t point_count,
+                              size_t dimension,
+                              size_t degree,
+                              size_t control_count,
+                              uint32_t param,
+                              struct kw_nurbs_curve **out_curve,
+                              double *out_max_error);
+
+// The least-squares B-spline of `degree` (as [`kw_approximate`]) whose largest distance to
+// the points at their parameters is at most `tol`, with a control-point count `c` such that
+// `c - 1` control points miss `tol` (or `c = degree + 1`): found by doubling and bisection,
+// `O(log n)` fits. `*out_max_error` receives the achieved largest distance.
+// Errors: `tol` not positive and finite (`KW_STATUS_INVALID_TOLERANCE`), not even
+// interpolation meets `tol` (`KW_STATUS_NOT_CONVERGED`), and as [`kw_approximate`].
+//
+// # Safety
+// `points` holds `point_count * dimension` doubles; `out_curve`, `out_max_error` writable.
+enum kw_status kw_approximate_tolerance(const double *points,
+                                        size_t point_count,
+                                        size_t dimension,
+                                        size_t degree,
+                                        double tol,
+                                        uint32_t param,
+                                        struct kw_nurbs_curve **out_curve,
+                                        double *out_max_error);
 
 // Length of the curve between the parameters `t0` and `t1` (either order, inside the
 // domain) to the absolute tolerance `tol` (adaptive Gauss–Legendre per knot interval).
@@ -521,6 +588,37 @@ enum kw_status kw_nurbs_curve_osculating_circle(const struct kw_nurbs_curve *cur
                                                 double t,
                                                 struct kw_vec3 *center,
                                                 double *radius);
+
+// The parameters at the `count` arc lengths `s` (each in [0, length], measured from the
+// domain start) into `out_t`, each to `tol` in length. The length table is built once per
+// call, so one call with many lengths is much cheaper than as many
+// `kw_nurbs_curve_param_at_length` calls. `out_t` is written only if every length is valid.
+// Errors: `tol` not positive and finite (`KW_STATUS_INVALID_TOLERANCE`), a length NaN or
+// outside [0, length] (`KW_STATUS_INVALID_ARGUMENT`).
+//
+// # Safety
+// `curve` live; `s` holds `count` doubles; `out_t` has room for `count` doubles.
+enum kw_status kw_nurbs_curve_arc_length_params(const struct kw_nurbs_curve *curve,
+                                                const double *s,
+                                                size_t count,
+                                                double tol,
+                                                double *out_t);
+
+// A cubic B-spline on [0, L] (L the curve's length) approximating the curve parameterized
+// by arc length, so its speed is close to 1, with largest distance `*out_error` (at most
+// `tol`) from the arc-length-parameterized curve over a dense check (10 points per knot
+// interval; the arc-length parameters there are accurate to `tol / 64`). Knots include the
+// lengths at the curve's breakpoints, so corners stay corners.
+// Errors: `tol` not positive and finite (`KW_STATUS_INVALID_TOLERANCE`), a curve of zero
+// length (`KW_STATUS_INVALID_ARGUMENT`), `tol` not reached with 65536 knot intervals
+// (`KW_STATUS_NOT_CONVERGED`).
+//
+// # Safety
+// `curve` live; `out_curve`, `out_error` writable.
+enum kw_status kw_nurbs_curve_arc_length_reparameterize(const struct kw_nurbs_curve *curve,
+                                                        double tol,
+                                                        struct kw_nurbs_curve **out_curve,
+                                                        double *out_error);
 
 // The static name of a status code (e.g. `"KW_STATUS_NULL_POINTER"`), or
 // `"KW_STATUS_UNKNOWN"` for a value that is not a status. Never NULL; do not free.

@@ -4,9 +4,11 @@ use std::sync::Arc;
 
 use super::curve::{into_handle, kw_nurbs_curve};
 use super::status::{guard, kw_status};
-use super::util::{non_null, polygon};
+use super::util::{non_null, polygon, slice};
+use crate::curve::approx;
 use crate::curve::fit::{self, KnotPlacement, Parameterization};
 use crate::error::Error;
+use crate::limits::MAX_DIMENSION;
 
 /// Parameters `t_k = k / (n - 1)` for `n` points.
 pub const KW_PARAM_UNIFORM: u32 = 0;
@@ -14,6 +16,9 @@ pub const KW_PARAM_UNIFORM: u32 = 0;
 pub const KW_PARAM_CHORD_LENGTH: u32 = 1;
 /// Parameter steps proportional to the square roots of those distances.
 pub const KW_PARAM_CENTRIPETAL: u32 = 2;
+/// Universal parameters (Lim 1999): where the basis functions on uniform knots peak; the
+/// interpolation knots are then those uniform knots.
+pub const KW_PARAM_UNIVERSAL: u32 = 3;
 /// Interior knots by averaging the parameters (de Boor).
 pub const KW_KNOTS_AVERAGE: u32 = 0;
 /// Uniformly spaced interior knots.
@@ -24,8 +29,9 @@ fn parameterization(code: u32) -> Result<Parameterization, Error> {
         KW_PARAM_UNIFORM => Ok(Parameterization::Uniform),
         KW_PARAM_CHORD_LENGTH => Ok(Parameterization::ChordLength),
         KW_PARAM_CENTRIPETAL => Ok(Parameterization::Centripetal),
+        KW_PARAM_UNIVERSAL => Ok(Parameterization::Universal),
         other => Err(Error::InvalidArgument(format!(
-            "parameterization {other} is not KW_PARAM_UNIFORM (0), _CHORD_LENGTH (1) or _CENTRIPETAL (2)"
+            "parameterization {other} is not a KW_PARAM_* value (0 to 3)"
         ))),
     }
 }
@@ -42,7 +48,8 @@ fn knot_placement(code: u32) -> Result<KnotPlacement, Error> {
 
 /// The clamped B-spline of `degree` through the `point_count` points (`dimension` coordinates
 /// each, in order), with parameters chosen by `param` (`KW_PARAM_*`) and knots by `knots`
-/// (`KW_KNOTS_*`); the domain is [0, 1] and the curve passes through point k at its parameter.
+/// (`KW_KNOTS_*`; ignored for `KW_PARAM_UNIVERSAL`, which uses uniform knots); the domain is
+/// [0, 1] and the curve passes through point k at its parameter.
 /// Errors: an unknown `param` or `knots` value (`KW_STATUS_INVALID_ARGUMENT`), coinciding
 /// consecutive points for chord-length and centripetal parameters
 /// (`KW_STATUS_COINCIDENT_POINTS`), a singular or ill-conditioned system (uniform knots with
@@ -71,6 +78,135 @@ pub unsafe extern "C" fn kw_interpolate(
         let c = fit::interpolate(p, dimension, degree, method, placement)?;
         // SAFETY: checked non-NULL.
         unsafe { out.write(into_handle(Arc::new(c))) };
+        Ok(())
+    })
+}
+
+/// The clamped B-spline of `degree` (at least 2) through the `point_count` points (at least 2
+/// and at least `degree - 1`) whose first derivatives at the start and end are
+/// `start_tangent` and `end_tangent` (`dimension` doubles each), with parameters chosen by
+/// `param` (`KW_PARAM_*`) and knots averaged as in The NURBS Book eq. 9.22; `point_count + 2`
+/// control points, domain [0, 1]. The tangents are derivatives with respect to that [0, 1]
+/// parameter: for a unit direction, scale it by about the curve's length.
+/// Errors: degree 1 (`KW_STATUS_INVALID_DEGREE`), non-finite tangents, and as
+/// [`kw_interpolate`].
+///
+/// # Safety
+/// `points` holds `point_count * dimension` doubles, `start_tangent` and `end_tangent`
+/// `dimension` each; `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn kw_interpolate_tangents(
+    points: *const f64,
+    point_count: usize,
+    dimension: usize,
+    degree: usize,
+    param: u32,
+    start_tangent: *const f64,
+    end_tangent: *const f64,
+    out: *mut *mut kw_nurbs_curve,
+) -> kw_status {
+    guard(|| {
+        non_null(out, "out")?;
+        let method = parameterization(param)?;
+        // SAFETY: caller contract.
+        let p = unsafe { polygon(points, point_count, dimension)? };
+        if dimension == 0 || dimension > MAX_DIMENSION {
+            return Err(Error::InvalidDimension { dimension });
+        }
+        // SAFETY: caller contract; the dimension is small and checked.
+        let d0 = unsafe { slice(start_tangent, dimension, "start_tangent")? };
+        // SAFETY: as above.
+        let d1 = unsafe { slice(end_tangent, dimension, "end_tangent")? };
+        let c = fit::interpolate_tangents(p, dimension, degree, method, d0, d1)?;
+        // SAFETY: checked non-NULL.
+        unsafe { out.write(into_handle(Arc::new(c))) };
+        Ok(())
+    })
+}
+
+/// Writes a fit's curve and largest error (both or neither).
+///
+/// # Safety
+/// `out_curve` and `out_max_error` checked non-NULL and writable.
+unsafe fn write_fit(
+    a: approx::Approximation,
+    out_curve: *mut *mut kw_nurbs_curve,
+    out_max_error: *mut f64,
+) {
+    // SAFETY: caller contract.
+    unsafe {
+        out_max_error.write(a.max_error);
+        out_curve.write(into_handle(Arc::new(a.curve)));
+    }
+}
+
+/// The least-squares B-spline of `degree` with `control_count` control points
+/// (`degree + 1 <= control_count <= point_count`) to the `point_count` points, at the
+/// parameters `param` (`KW_PARAM_*`) assigns, domain [0, 1]: the first and last points are
+/// interpolated and the interior control points minimize the sum of squared distances at the
+/// parameters (The NURBS Book §9.4.1; knots spread so that the problem is well posed; with
+/// `control_count == point_count` the curve interpolates). `*out_max_error` receives the
+/// largest distance from a point to the curve at its parameter.
+/// Errors: `control_count` below `degree + 1` (`KW_STATUS_TOO_FEW_CONTROL_POINTS`) or above
+/// `point_count` (`KW_STATUS_INVALID_ARGUMENT`), an unknown `param`, coinciding consecutive
+/// points (chord-length and centripetal), a rank-deficient fit (`KW_STATUS_ILL_CONDITIONED`),
+/// bad dimension or degree, non-finite coordinates.
+///
+/// # Safety
+/// `points` holds `point_count * dimension` doubles; `out_curve`, `out_max_error` writable.
+#[no_mangle]
+pub unsafe extern "C" fn kw_approximate(
+    points: *const f64,
+    point_count: usize,
+    dimension: usize,
+    degree: usize,
+    control_count: usize,
+    param: u32,
+    out_curve: *mut *mut kw_nurbs_curve,
+    out_max_error: *mut f64,
+) -> kw_status {
+    guard(|| {
+        non_null(out_curve, "out_curve")?;
+        non_null(out_max_error, "out_max_error")?;
+        let method = parameterization(param)?;
+        // SAFETY: caller contract.
+        let p = unsafe { polygon(points, point_count, dimension)? };
+        let a = approx::approximate(p, dimension, degree, control_count, method)?;
+        // SAFETY: checked non-NULL.
+        unsafe { write_fit(a, out_curve, out_max_error) };
+        Ok(())
+    })
+}
+
+/// The least-squares B-spline of `degree` (as [`kw_approximate`]) whose largest distance to
+/// the points at their parameters is at most `tol`, with a control-point count `c` such that
+/// `c - 1` control points miss `tol` (or `c = degree + 1`): found by doubling and bisection,
+/// `O(log n)` fits. `*out_max_error` receives the achieved largest distance.
+/// Errors: `tol` not positive and finite (`KW_STATUS_INVALID_TOLERANCE`), not even
+/// interpolation meets `tol` (`KW_STATUS_NOT_CONVERGED`), and as [`kw_approximate`].
+///
+/// # Safety
+/// `points` holds `point_count * dimension` doubles; `out_curve`, `out_max_error` writable.
+#[no_mangle]
+pub unsafe extern "C" fn kw_approximate_tolerance(
+    points: *const f64,
+    point_count: usize,
+    dimension: usize,
+    degree: usize,
+    tol: f64,
+    param: u32,
+    out_curve: *mut *mut kw_nurbs_curve,
+    out_max_error: *mut f64,
+) -> kw_status {
+    guard(|| {
+        non_null(out_curve, "out_curve")?;
+        non_null(out_max_error, "out_max_error")?;
+        let method = parameterization(param)?;
+        // SAFETY: caller contract.
+        let p = unsafe { polygon(points, point_count, dimension)? };
+        let a = approx::approximate_tolerance(p, dimension, degree, tol, method)?;
+        // SAFETY: checked non-NULL.
+        unsafe { write_fit(a, out_curve, out_max_error) };
         Ok(())
     })
 }
