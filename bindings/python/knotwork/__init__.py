@@ -94,7 +94,7 @@ from . import _errors, _ffi
 from ._ffi import ABI_VERSION
 from ._curve import KnotRemoval, NurbsCurve
 from ._conic import arc, circle, conic_arc, ellipse_arc
-from ._fit import interpolate
+from ._fit import approximate, arc_length_params, interpolate, reparameterize_by_arc_length
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 
 
@@ -129,6 +129,9 @@ __all__ = [
     "KnotRemoval",
     "circle",
     "interpolate",
+    "approximate",
+    "arc_length_params",
+    "reparameterize_by_arc_length",
     "chaikin",
     "four_point",
     "lane_riesenfeld",

@@ -459,6 +459,18 @@ class NurbsCurve:
         (``kw_nurbs_curve_param_at_length``)."""
         return self._scalar(lib.kw_nurbs_curve_param_at_length, _real(s, "s"), _real(tol, "tol"))
 
+    def arc_length_params(self, s, tol=1e-10):
+        """The parameters at the arc lengths ``s`` (see :func:`knotwork.arc_length_params`)."""
+        from ._fit import arc_length_params
+
+        return arc_length_params(self, s, tol)
+
+    def reparameterize_by_arc_length(self, tol=1e-6):
+        """``(curve, error)``: see :func:`knotwork.reparameterize_by_arc_length`."""
+        from ._fit import reparameterize_by_arc_length
+
+        return reparameterize_by_arc_length(self, tol)
+
     def curvature(self, t) -> float:
         """Curvature at ``t`` (curves of dimension 1 to 3; 0 on straight pieces)."""
         return self._scalar(lib.kw_nurbs_curve_curvature, _real(t, "t"))

@@ -159,6 +159,20 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         kw_status,
         [DoublePtr, c_size_t, c_size_t, c_size_t, c_uint32, c_uint32, POINTER(CurvePtr)],
     ),
+    "kw_interpolate_tangents": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_uint32, DoublePtr, DoublePtr, POINTER(CurvePtr)],
+    ),
+    "kw_approximate": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_size_t, c_uint32, POINTER(CurvePtr), DoublePtr],
+    ),
+    "kw_approximate_tolerance": (
+        kw_status,
+        [DoublePtr, c_size_t, c_size_t, c_size_t, c_double, c_uint32, POINTER(CurvePtr), DoublePtr],
+    ),
+    "kw_nurbs_curve_arc_length_params": (kw_status, [CurvePtr, DoublePtr, c_size_t, c_double, DoublePtr]),
+    "kw_nurbs_curve_arc_length_reparameterize": (kw_status, [CurvePtr, c_double, POINTER(CurvePtr), DoublePtr]),
     "kw_nurbs_curve_arc_length": (kw_status, [CurvePtr, c_double, c_double, c_double, DoublePtr]),
     "kw_nurbs_curve_param_at_length": (kw_status, [CurvePtr, c_double, c_double, DoublePtr]),
     "kw_nurbs_curve_curvature": (kw_status, [CurvePtr, c_double, DoublePtr]),

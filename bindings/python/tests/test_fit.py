@@ -40,6 +40,6 @@ def test_bad_interpolation_input():
     with pytest.raises(knotwork.CoincidentPointsError, match="1 and 2 coincide"):
         knotwork.interpolate([[0, 0], [1, 1], [1, 1], [2, 0]], 2, param="chord")
     with pytest.raises(ValueError):
-        knotwork.interpolate(PTS, 3, param="universal")
+        knotwork.interpolate(PTS, 3, param="bogus")
     with pytest.raises(knotwork.NonFiniteError):
         knotwork.interpolate([[0, 0], [1, np.nan], [2, 0]], 2)
