@@ -2073,6 +2073,172 @@ static void rule_conic_direction_scale(void) {
     kw_nurbs_curve_free(e_ref);
 }
 
+/* ---- fitting and arc-length reparameterization (fit helper) --------------------------- */
+
+static const double FIT_PTS[] = {0, 0, 1, 2, 3, 2.5, 4, 0, 6, 1, 7, 3, 7.5, 5, 9, 4};
+enum { FIT_N = 8 };
+
+/* Both fit outputs must be untouched by a failing call. */
+#define EXPECT_FIT_UNTOUCHED(c, e)                                                  \
+    do {                                                                            \
+        if ((c) != KWT_SENTINEL_HANDLE) KWT_FAIL("a failing fit wrote *out_curve"); \
+        KWT_UNTOUCHED(&(e), 1);                                                     \
+    } while (0)
+
+/* Interpolation with end tangents: pointers, degree 1, bad tangents; the happy path hits
+ * the points and the end derivatives. */
+static void rule_interpolate_tangents(void) {
+    const double d0[2] = {1, -2}, d1[2] = {0.5, 3}, bad[2] = {NAN, 0};
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    EXPECT_ERROR(kw_interpolate_tangents(NULL, FIT_N, 2, 3, KW_PARAM_UNIFORM, d0, d1, &c),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, FIT_N, 2, 3, KW_PARAM_UNIFORM, NULL, d1, &c),
+                 KW_STATUS_NULL_POINTER, "start_tangent");
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, FIT_N, 2, 3, KW_PARAM_UNIFORM, d0, NULL, &c),
+                 KW_STATUS_NULL_POINTER, "end_tangent");
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, FIT_N, 2, 3, KW_PARAM_UNIFORM, d0, d1, NULL),
+                 KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, FIT_N, 2, 1, KW_PARAM_UNIFORM, d0, d1, &c),
+                 KW_STATUS_INVALID_DEGREE, NULL);
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, FIT_N, 2, 3, 4, d0, d1, &c),
+                 KW_STATUS_INVALID_ARGUMENT, "4");
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, FIT_N, 2, 3, KW_PARAM_UNIFORM, bad, d1, &c),
+                 KW_STATUS_NON_FINITE, NULL);
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, 4, 5, 3, KW_PARAM_UNIFORM, d0, d1, &c),
+                 KW_STATUS_INVALID_DIMENSION, NULL);
+    EXPECT_ERROR(kw_interpolate_tangents(FIT_PTS, 1, 2, 3, KW_PARAM_UNIFORM, d0, d1, &c),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    if (c != KWT_SENTINEL_HANDLE) KWT_FAIL("kw_interpolate_tangents wrote *out on failure");
+    EXPECT_OK(kw_interpolate_tangents(FIT_PTS, FIT_N, 2, 3, KW_PARAM_UNIFORM, d0, d1, &c));
+    if (c == KWT_SENTINEL_HANDLE) return;
+    for (int k = 0; k < FIT_N; k++) {
+        double p[2];
+        EXPECT_OK(kw_nurbs_curve_evaluate(c, k / 7.0, p, 2));
+        if (fabs(p[0] - FIT_PTS[2 * k]) > 1e-12 || fabs(p[1] - FIT_PTS[2 * k + 1]) > 1e-12)
+            KWT_FAIL("tangent interpolant misses point %d", k);
+    }
+    double d[4];
+    EXPECT_OK(kw_nurbs_curve_derivatives(c, 0.0, 1, d, 4));
+    if (fabs(d[2] - d0[0]) > 1e-12 || fabs(d[3] - d0[1]) > 1e-12) KWT_FAIL("start tangent off");
+    EXPECT_OK(kw_nurbs_curve_derivatives(c, 1.0, 1, d, 4));
+    if (fabs(d[2] - d1[0]) > 1e-12 || fabs(d[3] - d1[1]) > 1e-12) KWT_FAIL("end tangent off");
+    kw_nurbs_curve_free(c);
+}
+
+/* Least squares with a given count: pointers, counts, options, sizes; outputs untouched. */
+static void rule_approximate(void) {
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    double e;
+    kwt_fill(&e, 1);
+    EXPECT_ERROR(kw_approximate(NULL, FIT_N, 2, 3, 5, KW_PARAM_CENTRIPETAL, &c, &e),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_approximate(FIT_PTS, FIT_N, 2, 3, 5, KW_PARAM_CENTRIPETAL, NULL, &e),
+                 KW_STATUS_NULL_POINTER, "out_curve");
+    EXPECT_ERROR(kw_approximate(FIT_PTS, FIT_N, 2, 3, 5, KW_PARAM_CENTRIPETAL, &c, NULL),
+                 KW_STATUS_NULL_POINTER, "out_max_error");
+    EXPECT_ERROR(kw_approximate(FIT_PTS, FIT_N, 2, 3, 3, KW_PARAM_CENTRIPETAL, &c, &e),
+                 KW_STATUS_TOO_FEW_CONTROL_POINTS, NULL);
+    EXPECT_ERROR(kw_approximate(FIT_PTS, FIT_N, 2, 3, 9, KW_PARAM_CENTRIPETAL, &c, &e),
+                 KW_STATUS_INVALID_ARGUMENT, "9 control points for 8 points");
+    EXPECT_ERROR(kw_approximate(FIT_PTS, FIT_N, 2, 3, 5, 17, &c, &e), KW_STATUS_INVALID_ARGUMENT,
+                 "17");
+    EXPECT_ERROR(kw_approximate(FIT_PTS, SIZE_MAX / 2, 2, 3, 5, KW_PARAM_UNIFORM, &c, &e),
+                 KW_STATUS_SIZE_OVERFLOW, NULL);
+    EXPECT_ERROR(kw_approximate(FIT_PTS, FIT_N, 2, 0, 5, KW_PARAM_UNIFORM, &c, &e),
+                 KW_STATUS_INVALID_DEGREE, NULL);
+    EXPECT_FIT_UNTOUCHED(c, e);
+    EXPECT_OK(kw_approximate(FIT_PTS, FIT_N, 2, 3, FIT_N, KW_PARAM_UNIFORM, &c, &e));
+    if (c == KWT_SENTINEL_HANDLE) return;
+    if (!(e >= 0.0 && e <= 1e-12)) KWT_FAIL("a fit with as many control points misses by %g", e);
+    kw_nurbs_curve_free(c);
+}
+
+/* Least squares to a tolerance: bad tolerances, unreachable tolerance; the happy path meets
+ * it. */
+static void rule_approximate_tolerance(void) {
+    kw_nurbs_curve *c = KWT_SENTINEL_HANDLE;
+    double e;
+    kwt_fill(&e, 1);
+    EXPECT_ERROR(kw_approximate_tolerance(FIT_PTS, FIT_N, 2, 3, 0.0, 0, &c, &e),
+                 KW_STATUS_INVALID_TOLERANCE, NULL);
+    EXPECT_ERROR(kw_approximate_tolerance(FIT_PTS, FIT_N, 2, 3, NAN, 0, &c, &e),
+                 KW_STATUS_INVALID_TOLERANCE, NULL);
+    EXPECT_ERROR(kw_approximate_tolerance(FIT_PTS, FIT_N, 2, 3, 1e-300, 0, &c, &e),
+                 KW_STATUS_NOT_CONVERGED, "control points miss");
+    EXPECT_ERROR(kw_approximate_tolerance(NULL, FIT_N, 2, 3, 0.1, 0, &c, &e),
+                 KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_approximate_tolerance(FIT_PTS, FIT_N, 2, 3, 0.1, 0, NULL, &e),
+                 KW_STATUS_NULL_POINTER, "out_curve");
+    EXPECT_ERROR(kw_approximate_tolerance(FIT_PTS, FIT_N, 2, 3, 0.1, 0, &c, NULL),
+                 KW_STATUS_NULL_POINTER, "out_max_error");
+    EXPECT_FIT_UNTOUCHED(c, e);
+    EXPECT_OK(kw_approximate_tolerance(FIT_PTS, FIT_N, 2, 3, 0.5, KW_PARAM_CHORD_LENGTH, &c, &e));
+    if (c == KWT_SENTINEL_HANDLE) return;
+    if (!(e >= 0.0 && e <= 0.5)) KWT_FAIL("tolerance fit error %g above 0.5", e);
+    kw_nurbs_curve_free(c);
+}
+
+/* Parameters at many arc lengths: pointers, sizes, tolerance, lengths outside [0, L]; the
+ * output buffer is untouched on failure. */
+static void rule_arc_length_params(void) {
+    kw_nurbs_curve *circ = NULL;
+    EXPECT_OK(kw_nurbs_curve_circle(V_CENTER, V_Z, 2.0, &circ));
+    if (circ == NULL) return;
+    const double s[3] = {0.0, 1.0, 4.0 * M_PI}, far[2] = {1.0, 20.0}, neg[1] = {-1e-3};
+    double t[3];
+    kwt_fill(t, 3);
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_params(NULL, s, 3, 1e-10, t), KW_STATUS_NULL_POINTER,
+                 "curve");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_params(circ, NULL, 3, 1e-10, t),
+                 KW_STATUS_NULL_POINTER, "s");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_params(circ, s, 3, 1e-10, NULL),
+                 KW_STATUS_NULL_POINTER, "out_t");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_params(circ, s, 3, 0.0, t),
+                 KW_STATUS_INVALID_TOLERANCE, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_params(circ, far, 2, 1e-10, t),
+                 KW_STATUS_INVALID_ARGUMENT, "outside");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_params(circ, neg, 1, 1e-10, t),
+                 KW_STATUS_INVALID_ARGUMENT, "outside");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_params(circ, s, SIZE_MAX / 4, 1e-10, t),
+                 KW_STATUS_SIZE_OVERFLOW, NULL);
+    KWT_UNTOUCHED(t, 3);
+    EXPECT_OK(kw_nurbs_curve_arc_length_params(circ, s, 3, 1e-10, t));
+    if (t[0] != 0.0 || fabs(t[2] - 1.0) > 1e-9) KWT_FAIL("ends at %g and %g", t[0], t[2]);
+    double len;
+    EXPECT_OK(kw_nurbs_curve_arc_length(circ, 0.0, t[1], 1e-13, &len));
+    if (fabs(len - 1.0) > 1e-10 + 1e-13) KWT_FAIL("length at t(1) is %.17g", len);
+    kw_nurbs_curve_free(circ);
+}
+
+/* Arc-length reparameterization: pointers, tolerance, zero length; outputs untouched. */
+static void rule_arc_length_reparameterize(void) {
+    kw_nurbs_curve *circ = NULL, *dot = NULL, *c = KWT_SENTINEL_HANDLE;
+    const double k[4] = {0, 0, 1, 1}, same[4] = {1, 1, 1, 1};
+    double e;
+    kwt_fill(&e, 1);
+    EXPECT_OK(kw_nurbs_curve_circle(V_CENTER, V_Z, 2.0, &circ));
+    EXPECT_OK(kw_nurbs_curve_new(2, 1, k, 4, same, 2, NULL, 0, &dot));
+    if (circ == NULL || dot == NULL) return;
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(NULL, 1e-6, &c, &e),
+                 KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(circ, 1e-6, NULL, &e),
+                 KW_STATUS_NULL_POINTER, "out_curve");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(circ, 1e-6, &c, NULL),
+                 KW_STATUS_NULL_POINTER, "out_error");
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(circ, -1.0, &c, &e),
+                 KW_STATUS_INVALID_TOLERANCE, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(dot, 1e-6, &c, &e),
+                 KW_STATUS_INVALID_ARGUMENT, "zero length");
+    EXPECT_FIT_UNTOUCHED(c, e);
+    EXPECT_OK(kw_nurbs_curve_arc_length_reparameterize(circ, 1e-6, &c, &e));
+    if (c != KWT_SENTINEL_HANDLE) {
+        if (!(e >= 0.0 && e <= 1e-6)) KWT_FAIL("reparameterization error %g", e);
+        kw_nurbs_curve_free(c);
+    }
+    kw_nurbs_curve_free(circ);
+    kw_nurbs_curve_free(dot);
+}
+
 /* ---------------------------------------------------------------------------------------- */
 
 #define RULE(name) {#name, rule_##name}
@@ -2157,6 +2323,12 @@ static const struct {
     RULE(ellipse_arc_invalid),
     RULE(conic_arc_invalid),
     RULE(conic_direction_scale),
+    /* fitting and arc-length reparameterization */
+    RULE(interpolate_tangents),
+    RULE(approximate),
+    RULE(approximate_tolerance),
+    RULE(arc_length_params),
+    RULE(arc_length_reparameterize),
 };
 enum { N_RULES = sizeof RULES / sizeof RULES[0] };
 
