@@ -65,6 +65,14 @@ target_link_libraries(test_occt_interpolate PRIVATE knotwork::knotwork kw_occt "
 add_test(NAME occt_interpolate COMMAND test_occt_interpolate)
 set_tests_properties(occt_interpolate PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
 
+# kw_approximate against GeomAPI_PointsToBSpline / Geom2dAPI_PointsToBSpline (same parameters and
+# pole count) and against an independent long-double least-squares solve (TKGeomAlgo above).
+add_executable(test_occt_approximate test_occt_approximate.cpp)
+target_compile_options(test_occt_approximate PRIVATE ${KW_WARNINGS})
+target_link_libraries(test_occt_approximate PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
+add_test(NAME occt_approximate COMMAND test_occt_approximate)
+set_tests_properties(occt_approximate PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
 # Arc length, parameter at length, curvature and centre of curvature of random 3D curves against
 # GCPnts_AbscissaPoint and GeomLProp_CLProps (TKGeomAlgo found above; GeomAdaptor/GCPnts in
 # TKG3d/TKGeomBase, GeomLProp in TKGeomBase).
