@@ -609,9 +609,10 @@ enum kw_status kw_nurbs_curve_arc_length_params(const struct kw_nurbs_curve *cur
 // `tol`) from the arc-length-parameterized curve over a dense check (10 points per knot
 // interval; the arc-length parameters there are accurate to `tol / 64`). Knots include the
 // lengths at the curve's breakpoints, so corners stay corners.
-// Errors: `tol` not positive and finite (`KW_STATUS_INVALID_TOLERANCE`), a curve of zero
-// length (`KW_STATUS_INVALID_ARGUMENT`), `tol` not reached with 65536 knot intervals
-// (`KW_STATUS_NOT_CONVERGED`).
+// Errors: `tol` not positive and finite or below 1e-12 times the length
+// (`KW_STATUS_INVALID_TOLERANCE`), a curve of zero length (`KW_STATUS_INVALID_ARGUMENT`),
+// `tol` not reached with 65536 knot intervals or
+// refinement no longer reducing the error (the rounding floor; `KW_STATUS_NOT_CONVERGED`).
 //
 // # Safety
 // `curve` live; `out_curve`, `out_error` writable.

@@ -1,7 +1,9 @@
 //! Arc-length sampler and arc-length reparameterization, checked on exact circles (whose
 //! arc-length parameterization is known in closed form) and polylines.
 
-use knotwork::curve::reparam::{reparameterize_by_arc_length, ArcLengthSampler, REPARAM_DEGREE};
+use knotwork::curve::reparam::{
+    reparameterize_by_arc_length, ArcLengthSampler, MIN_RELATIVE_TOLERANCE, REPARAM_DEGREE,
+};
 use knotwork::math::DVec3;
 use knotwork::{Error, NurbsCurve};
 
@@ -160,6 +162,12 @@ fn bad_input() {
     assert!(matches!(
         s.points_at_equal_length(1),
         Err(Error::TooFewControlPoints { .. })
+    ));
+    // Below the rounding floor of the lengths (length 5π).
+    let floor = MIN_RELATIVE_TOLERANCE * 5.0 * std::f64::consts::PI;
+    assert!(matches!(
+        reparameterize_by_arc_length(&c, 0.99 * floor),
+        Err(Error::InvalidTolerance { .. })
     ));
     let point = NurbsCurve::try_bspline(2, 1, &[0., 0., 1., 1.], &[1., 1., 1., 1.]).unwrap();
     assert!(matches!(

@@ -2227,6 +2227,9 @@ static void rule_arc_length_reparameterize(void) {
                  KW_STATUS_NULL_POINTER, "out_error");
     EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(circ, -1.0, &c, &e),
                  KW_STATUS_INVALID_TOLERANCE, NULL);
+    /* Below 1e-12 of the length (4 pi): the rounding floor. */
+    EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(circ, 1e-12, &c, &e),
+                 KW_STATUS_INVALID_TOLERANCE, NULL);
     EXPECT_ERROR(kw_nurbs_curve_arc_length_reparameterize(dot, 1e-6, &c, &e),
                  KW_STATUS_INVALID_ARGUMENT, "zero length");
     EXPECT_FIT_UNTOUCHED(c, e);

@@ -37,7 +37,8 @@ fn speed(curve: &NurbsCurve, t: f64) -> Result<f64> {
 
 impl<'a> ArcLengthSampler<'a> {
     /// Builds the table for `curve`; queries are then accurate to `tol` in length (the
-    /// returned `t` satisfies `|length(start, t) - s| <= tol`).
+    /// returned `t` satisfies `|length(start, t) - s| <= tol`, as far as the quadrature's
+    /// error estimates hold and down to the rounding floor of `16 ε` times the length).
     ///
     /// Errors: `tol` not positive and finite ([`Error::InvalidTolerance`]).
     pub fn new(curve: &'a NurbsCurve, tol: f64) -> Result<Self> {
@@ -101,10 +102,13 @@ impl<'a> ArcLengthSampler<'a> {
         // Each step integrates with tol / 64, so 16 steps stay within tol / 4; stopping at
         // tol / 2 keeps table + steps + residual within tol.
         let step_tol = self.tol / 64.0;
+        // Lengths carry rounding errors of a few ulps of the total: asking for less than that
+        // would only spin.
+        let accept = (0.5 * self.tol).max(16.0 * f64::EPSILON * total);
         let mut len = s0 + self.curve.arc_length_between(t0, t, step_tol)?;
         for _ in 0..16 {
             let f = len - s;
-            if f.abs() <= 0.5 * self.tol {
+            if f.abs() <= accept {
                 return Ok(t);
             }
             if f > 0.0 {
@@ -134,7 +138,7 @@ impl<'a> ArcLengthSampler<'a> {
                 break;
             }
             let f = s0 + self.curve.arc_length_between(t0, mid, 0.25 * self.tol)? - s;
-            if f.abs() <= 0.5 * self.tol {
+            if f.abs() <= accept {
                 return Ok(mid);
             }
             if f > 0.0 {
@@ -201,6 +205,11 @@ impl<'a> ArcLengthSampler<'a> {
 /// Degree of the arc-length approximation.
 pub const REPARAM_DEGREE: usize = 3;
 
+/// Smallest tolerance, relative to the curve's length, [`reparameterize_by_arc_length`]
+/// accepts: its arc-length parameters are computed to `tol / 64`, and the lengths themselves
+/// carry rounding errors of some `16 ε` of the length.
+pub const MIN_RELATIVE_TOLERANCE: f64 = 1e-12;
+
 /// Most knot intervals the arc-length approximation may use before giving up.
 const MAX_REPARAM_INTERVALS: usize = 1 << 16;
 
@@ -216,8 +225,10 @@ const MAX_REPARAM_INTERVALS: usize = 1 << 16;
 /// from an [`ArcLengthSampler`] with tolerance `tol / 64`, so the reported error is within
 /// that of the exact one.
 ///
-/// Errors: `tol` not positive and finite; a curve of zero length ([`Error::InvalidArgument`]);
-/// `tol` not reached with 65536 intervals ([`Error::NotConverged`]).
+/// Errors: `tol` not positive and finite, or below [`MIN_RELATIVE_TOLERANCE`] times the
+/// length ([`Error::InvalidTolerance`]); a curve of zero length ([`Error::InvalidArgument`]);
+/// `tol` not reached with 65536 intervals, or the error no longer halving when the intervals
+/// are halved, twice in a row (the rounding floor; [`Error::NotConverged`]).
 pub fn reparameterize_by_arc_length(curve: &NurbsCurve, tol: f64) -> Result<(NurbsCurve, f64)> {
     if tol.is_nan() || tol <= 0.0 || tol.is_infinite() {
         return Err(Error::InvalidTolerance { value: tol });
@@ -228,6 +239,9 @@ pub fn reparameterize_by_arc_length(curve: &NurbsCurve, tol: f64) -> Result<(Nur
         return Err(Error::InvalidArgument(
             "the curve has zero length; it has no arc-length parameterization".into(),
         ));
+    }
+    if tol < MIN_RELATIVE_TOLERANCE * total {
+        return Err(Error::InvalidTolerance { value: tol });
     }
     let q = REPARAM_DEGREE;
     let p = curve.degree();
@@ -250,6 +264,7 @@ pub fn reparameterize_by_arc_length(curve: &NurbsCurve, tol: f64) -> Result<(Nur
     pieces.push((total, q + 1));
     pieces[0].1 = q + 1;
     let mut sub = 1usize;
+    let (mut prev, mut stalls) = (f64::INFINITY, 0);
     loop {
         let mut knots = Vec::new();
         for w in pieces.windows(2) {
@@ -279,7 +294,11 @@ pub fn reparameterize_by_arc_length(curve: &NurbsCurve, tol: f64) -> Result<(Nur
         if err <= tol {
             return Ok((fit.curve, err));
         }
-        if (br_out.len() - 1) * 2 > MAX_REPARAM_INTERVALS {
+        // Halving the intervals divides a cubic's error by about 16; twice in a row less than
+        // 2 means the rounding floor (or the sampler's tolerance) has been reached.
+        stalls = if err > 0.5 * prev { stalls + 1 } else { 0 };
+        prev = err;
+        if stalls >= 2 || (br_out.len() - 1) * 2 > MAX_REPARAM_INTERVALS {
             return Err(Error::NotConverged {
                 what: format!("the arc-length approximation is still {err:e} off"),
             });
