@@ -301,7 +301,8 @@ pub fn interpolate(
 /// unit direction `d` at roughly its natural speed, pass `d` times the curve's length (the
 /// total chord length of the points is a good estimate).
 ///
-/// Parameters as in [`parameters_for_degree`]; interior knots `u_{j+p+1}` are the averages of
+/// Parameters as in [`parameters_for_degree`] (universal ones for `min(degree, n - 1)`, so
+/// that fewer points than `degree + 1` still have them); interior knots `u_{j+p+1}` are the averages of
 /// `t_j … t_{j+p-1}` (eq. 9.22), which puts every parameter strictly inside the support of
 /// its diagonal basis function. The end control points follow from the end conditions
 /// (`P_0 = Q_0`, `P_1 = Q_0 + u_{p+1}/p · D_0`, and symmetrically at the end), and the
