@@ -1,5 +1,6 @@
 //! Curves: B-spline and NURBS curves ([`NurbsCurve`]) and Bezier curves ([`BezierCurve`]).
 
+pub mod approx;
 pub mod bezier;
 pub mod blossom;
 pub mod conic;
@@ -10,6 +11,7 @@ pub mod geometry;
 pub mod interp;
 pub mod nurbs;
 pub mod ops;
+pub mod reparam;
 pub mod segments;
 pub mod subdivision;
 pub mod subdivision_analysis;

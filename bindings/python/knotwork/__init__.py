@@ -116,7 +116,6 @@ from ._bezier import (
     power_to_bezier,
 )
 from ._conic import arc, circle, conic_arc, ellipse_arc
-from ._fit import interpolate
 from ._interp import (
     Lagrange,
     Neville,
@@ -130,6 +129,7 @@ from ._interp import (
 )
 from ._flow import curve_shortening_flow
 from ._frenet import frenet_frame
+from ._fit import approximate, arc_length_params, interpolate, reparameterize_by_arc_length
 from ._subdivision import chaikin, four_point, lane_riesenfeld, lane_riesenfeld_limit, subdivide
 from ._subdivision_analysis import MaskAnalysis, analyze_mask
 
@@ -186,6 +186,9 @@ __all__ = [
     "cubic_spline",
     "curve_shortening_flow",
     "frenet_frame",
+    "approximate",
+    "arc_length_params",
+    "reparameterize_by_arc_length",
     "chaikin",
     "four_point",
     "lane_riesenfeld",
