@@ -1198,6 +1198,10 @@ static void rule_interp_cubic_spline(void) {
             if (fabs(v - y[k]) > 1e-14) KWT_FAIL("cubic spline misses point %d", k);
         }
     }
+    kw_nurbs_curve_free(c);
+}
+
+/* ---------------------------------------------------------------------------------------- */
 /* Subdivision analysis (kw_subdivision_mask_*) and midpoint refinement.                     */
 
 /* Mask analysis: NULL pointers, bad masks, the two-call convention, nothing written on
