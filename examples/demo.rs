@@ -1,6 +1,7 @@
 //! The knotwork demo: builds an exact NURBS circle, a random cubic B-spline and the bundled
-//! curve in `examples/data/wing_section.curve`, evaluates points and derivatives, prints a
-//! summary and writes the sampled curves as CSV files.
+//! curve in `examples/data/wing_section.curve`, evaluates points and derivatives, runs curve
+//! operations, Chaikin subdivision, a least-squares fit and an arc-length reparameterization,
+//! prints a summary and writes the sampled curves as CSV files.
 //!
 //! Run: `cargo run --release --example demo -- [OUTPUT_DIR] [CURVE_FILE]`
 //! (defaults: `demo-output`, `examples/data/wing_section.curve`).
@@ -211,6 +212,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "Chaikin, 4 levels on the circle's closed 8-point control polygon: {} points\n  wrote {}",
         cut.len() / 2,
         out.join("chaikin.csv").display()
+    );
+
+    // Fitting: 400 samples of the bundled curve, approximated to 1e-4 (least squares, the
+    // control-point count chosen) and re-parameterized by arc length.
+    let samples = 400;
+    let ts: Vec<f64> = (0..samples)
+        .map(|i| a + (b - a) * i as f64 / (samples - 1) as f64)
+        .collect();
+    let mut data = vec![0.0; samples * bundled.dimension()];
+    bundled.evaluate_many_into(&ts, &mut data)?;
+    let fit = knotwork::curve::approx::approximate_tolerance(
+        &data,
+        bundled.dimension(),
+        3,
+        1e-4,
+        knotwork::curve::fit::Parameterization::Centripetal,
+    )?;
+    let (by_length, reparam_err) =
+        knotwork::curve::reparam::reparameterize_by_arc_length(&fit.curve, 1e-6)?;
+    let length = fit.curve.arc_length(1e-10)?;
+    println!(
+        "least squares to 1e-4 through {samples} samples: {} control points, max error {:.2e}; \
+         length {length:.10}, arc-length reparameterization error {reparam_err:.1e}",
+        fit.curve.control_point_count(),
+        fit.max_error,
+    );
+    println!(
+        "  wrote {}",
+        sample(&by_length, 500, &out.join("arc_length.csv"))?
     );
     Ok(())
 }
