@@ -70,13 +70,13 @@ pub fn parameters_for_degree(
             found: n,
         });
     }
-    let exponent = match method {
+    let centripetal = match method {
         Parameterization::Uniform => {
             return Ok((0..n).map(|k| k as f64 / (n - 1) as f64).collect());
         }
         Parameterization::Universal => return universal_parameters(n, degree),
-        Parameterization::ChordLength => 1.0,
-        Parameterization::Centripetal => 0.5,
+        Parameterization::ChordLength => false,
+        Parameterization::Centripetal => true,
     };
     let mut steps = Vec::with_capacity(n - 1);
     for k in 1..n {
@@ -92,7 +92,8 @@ pub fn parameters_for_degree(
                 second: k,
             });
         }
-        steps.push(d.powf(exponent));
+        // `powf` is the slowest step of the whole fit; both exponents have exact shortcuts.
+        steps.push(if centripetal { d.sqrt() } else { d });
     }
     let total: f64 = steps.iter().sum();
     let mut t = Vec::with_capacity(n);
@@ -215,12 +216,19 @@ pub(crate) fn check_points(
 fn check_hits(curve: &NurbsCurve, points: &[f64], dim: usize, t: &[f64], hint: &str) -> Result<()> {
     let mut at = vec![0.0; points.len()];
     curve.evaluate_many_into(t, &mut at)?;
-    let size = diameter(points, dim);
     let miss = at
         .iter()
         .zip(points)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
+    check_miss(miss, points, dim, hint)
+}
+
+/// Fails with [`Error::IllConditioned`] if `miss` (the largest coordinate distance between a
+/// point and the curve at its parameter) exceeds [`INTERPOLATION_TOLERANCE`] of the point
+/// set's size.
+fn check_miss(miss: f64, points: &[f64], dim: usize, hint: &str) -> Result<()> {
+    let size = diameter(points, dim);
     if miss.is_nan() || miss > INTERPOLATION_TOLERANCE * size.max(f64::MIN_POSITIVE) {
         return Err(Error::IllConditioned {
             what: format!("the interpolant misses a point by {miss:e}; {hint}"),
@@ -271,6 +279,10 @@ pub fn interpolate(
     u.extend(std::iter::repeat_n(1.0, p + 1));
     let kv = KnotVector::try_new(p, u)?;
     let mut a = BandedLu::zeros(n, p);
+    // The collocation rows are kept: the residual of the solved system is the miss of the
+    // curve at the parameters, so checking it needs no curve evaluation.
+    let mut rows = vec![0.0; n * (p + 1)];
+    let mut first = vec![0usize; n];
     let mut nb = [0.0; ORDER_MAX];
     for (k, &tk) in t.iter().enumerate() {
         let span = kv.find_span(tk);
@@ -281,14 +293,30 @@ pub fn interpolate(
                     .into(),
             });
         }
+        rows[k * (p + 1)..(k + 1) * (p + 1)].copy_from_slice(&nb[..=p]);
+        first[k] = span - p;
     }
     let lu = a.factor().ok_or_else(|| Error::IllConditioned {
         what: "the interpolation system is singular for these knots and parameters".into(),
     })?;
     let ctrl = lu.solve(points.to_vec(), dim);
-    let curve = NurbsCurve::try_bspline(dim, p, kv.as_slice(), &ctrl)?;
-    check_hits(&curve, points, dim, &t, "use averaged knots")?;
-    Ok(curve)
+    let mut miss = 0.0f64;
+    for (k, row) in rows.chunks_exact(p + 1).enumerate() {
+        for c in 0..dim {
+            let at: f64 = row
+                .iter()
+                .enumerate()
+                .map(|(j, b)| b * ctrl[(first[k] + j) * dim + c])
+                .sum();
+            miss = miss.max((at - points[k * dim + c]).abs());
+        }
+    }
+    check_miss(miss, points, dim, "use averaged knots")?;
+    let hpoints = ctrl
+        .chunks_exact(dim)
+        .flat_map(|q| q.iter().copied().chain([1.0]))
+        .collect();
+    NurbsCurve::from_parts(dim, kv, hpoints, false)
 }
 
 /// The clamped B-spline of `degree` (at least 2) through every point of `points` (`n * dim`
