@@ -493,6 +493,19 @@ enum kw_status kw_nurbs_curve_param_at_length(const struct kw_nurbs_curve *curve
 // `curve` live; `out` writable.
 enum kw_status kw_nurbs_curve_curvature(const struct kw_nurbs_curve *curve, double t, double *out);
 
+// Curvature at `param_count` parameters into `out` (`out_len >= param_count` doubles), the
+// same values as `kw_nurbs_curve_curvature` at each. Every parameter is checked first, and
+// `out` is written only on success. Work is split across threads above 16384 parameters.
+//
+// # Safety
+// `curve` live; `params` holds `param_count` doubles; `out` points to `out_len` writable
+// doubles not overlapping `params`.
+enum kw_status kw_nurbs_curve_curvature_many(const struct kw_nurbs_curve *curve,
+                                             const double *params,
+                                             size_t param_count,
+                                             double *out,
+                                             size_t out_len);
+
 // Torsion at `t` (0 where `C' × C''` vanishes and for planar curves).
 //
 // # Safety

@@ -73,3 +73,9 @@ target_compile_options(test_occt_geometry PRIVATE ${KW_WARNINGS})
 target_link_libraries(test_occt_geometry PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")
 add_test(NAME occt_geometry COMMAND test_occt_geometry)
 set_tests_properties(occt_geometry PROPERTIES LABELS "occt;crosscheck" TIMEOUT 120)
+
+# Benchmark of arc length, interpolation and curvature against OCCT (not a test; run by hand, see
+# the header of bench_occt_geometry.cpp). -O2 like the other benchmarks.
+add_executable(bench_occt_geometry bench_occt_geometry.cpp)
+target_compile_options(bench_occt_geometry PRIVATE ${KW_WARNINGS} -O2)
+target_link_libraries(bench_occt_geometry PRIVATE knotwork::knotwork kw_occt "${KW_OCCT_TKGeomAlgo_LIBRARY}")

@@ -7,6 +7,8 @@
 //! normal is the unit vector along `T × e × T` for the coordinate axis `e` least aligned with
 //! `T` (in 2D: `T` turned by +90°), so the frame stays orthonormal and deterministic.
 
+#[cfg(feature = "parallel")]
+use crate::curve::nurbs::PARALLEL_THRESHOLD;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
 use crate::math::{least_aligned_axis, DVec3};
@@ -28,9 +30,26 @@ const GL8_W: [f64; 4] = [
 /// Deepest bisection of a span in the adaptive quadrature (2^-40 of the span).
 const MAX_DEPTH: u32 = 40;
 
+/// `|d1 × d2| / |d1|³`, 0 where the cross product vanishes to rounding (straight pieces,
+/// inflections) or the speed is 0.
+#[inline]
+fn curvature_of(d1: DVec3, d2: DVec3) -> f64 {
+    // Squared lengths: one square root and one division per curvature.
+    let ss = d1.length_squared();
+    let cc = d1.cross(d2).length_squared();
+    if ss == 0.0 || cc <= 1e-28 * ss * d2.length_squared() {
+        return 0.0;
+    }
+    (cc / (ss * ss * ss)).sqrt()
+}
+
 impl NurbsCurve {
-    /// Speed `|C'(t)|`.
-    fn speed(&self, t: f64) -> Result<f64> {
+    /// Speed `|C'(t)|` (`j`: the interval of `t`, if known). Through the Bezier table where
+    /// there is one (no allocation), else the basis-function derivatives.
+    fn speed(&self, j: Option<usize>, t: f64) -> Result<f64> {
+        if let Some([_, d1]) = self.ders_fast::<2>(j, t) {
+            return Ok(d1.length());
+        }
         let d = self.derivatives(t, 1)?;
         Ok(d[self.dimension()..]
             .iter()
@@ -39,28 +58,62 @@ impl NurbsCurve {
             .sqrt())
     }
 
-    fn gl8(&self, a: f64, b: f64) -> Result<f64> {
+    /// The 8-point Gauss–Legendre rule on `[a, b]` inside interval `j`.
+    fn gl8(&self, j: Option<usize>, a: f64, b: f64) -> Result<f64> {
         let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
         let mut s = 0.0;
         for (x, w) in GL8_X.iter().zip(GL8_W) {
-            s += w * (self.speed((m - h * x).max(a))? + self.speed((m + h * x).min(b))?);
+            s += w * (self.speed(j, (m - h * x).max(a))? + self.speed(j, (m + h * x).min(b))?);
         }
         Ok(s * h)
     }
 
     /// Adaptive Gauss–Legendre on `[a, b]`: accept when the 8-point rule on the halves agrees
     /// with the rule on the whole to `tol` (the halves' sum, the more accurate, is returned).
-    fn length_adaptive(&self, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> Result<f64> {
+    /// `speed` is the mean speed over the whole knot interval (the scale of the rounding errors
+    /// of the speed values), `parent` the relative disagreement one level up (infinite at the
+    /// top).
+    #[allow(clippy::too_many_arguments)]
+    fn length_adaptive(
+        &self,
+        j: Option<usize>,
+        a: f64,
+        b: f64,
+        whole: f64,
+        tol: f64,
+        speed: f64,
+        parent: f64,
+        depth: u32,
+    ) -> Result<f64> {
         let m = 0.5 * (a + b);
-        let (l, r) = (self.gl8(a, m)?, self.gl8(m, b)?);
-        // Below the rounding floor of the sums no subdivision can help; without the floor a
-        // tolerance finer than double precision would bisect down to MAX_DEPTH everywhere.
-        let floor = 16.0 * f64::EPSILON * (l + r).abs();
-        if (l + r - whole).abs() <= tol.max(floor) || depth >= MAX_DEPTH {
-            return Ok(l + r);
+        let (l, r) = (self.gl8(j, a, m)?, self.gl8(j, m, b)?);
+        let sum = l + r;
+        let diff = (sum - whole).abs();
+        // Below the rounding floor no subdivision can help; without the floor a tolerance
+        // finer than double precision would bisect down to MAX_DEPTH everywhere. The speed
+        // values carry absolute errors of a few ulps of the interval's typical speed, also
+        // where the speed itself is near 0 (a near-cusp), so the floor scales with the mean
+        // speed over the knot interval, not with this piece's sum.
+        let floor = 64.0 * f64::EPSILON * (sum.abs() + speed * (b - a));
+        if diff <= tol.max(floor) || depth >= MAX_DEPTH {
+            return Ok(sum);
         }
-        Ok(self.length_adaptive(a, m, l, 0.5 * tol, depth + 1)?
-            + self.length_adaptive(m, b, r, 0.5 * tol, depth + 1)?)
+        // Rounding noise. The speed itself carries rounding errors larger than the floor
+        // above where the control points nearly cancel in C'; the disagreement then stays at
+        // the same relative size however far the interval is bisected, while on an analytic
+        // integrand it shrinks by about 2^16 per level (error of the 8-point rule ~ h^16). A
+        // relative disagreement below 1e-12 that did not at least halve since the parent
+        // level is taken as that noise: bisecting further would only multiply the work (every
+        // level doubles it) without improving the sum. A genuine kink (zero speed) keeps
+        // relative disagreements far above 1e-12 and is still bisected.
+        let rel = diff / sum.abs();
+        if rel <= 1e-12 && rel > 0.5 * parent {
+            return Ok(sum);
+        }
+        Ok(
+            self.length_adaptive(j, a, m, l, 0.5 * tol, speed, rel, depth + 1)?
+                + self.length_adaptive(j, m, b, r, 0.5 * tol, speed, rel, depth + 1)?,
+        )
     }
 
     /// Length of the curve over `[t0, t1]` (inside the domain) to the absolute tolerance `tol`:
@@ -78,11 +131,19 @@ impl NurbsCurve {
         }
         let br = self.knots().breakpoints();
         let mut total = 0.0;
-        for w in br.windows(2) {
+        // Only the intervals that meet [lo, hi] (breakpoints are sorted).
+        let first = br.partition_point(|&x| x <= lo).saturating_sub(1);
+        for (j, w) in br.windows(2).enumerate().skip(first) {
+            if w[0] >= hi {
+                break;
+            }
             let (a, b) = (w[0].max(lo), w[1].min(hi));
             if a < b {
                 let share = tol * (b - a) / (hi - lo);
-                total += self.length_adaptive(a, b, self.gl8(a, b)?, share, 0)?;
+                let j = Some(j);
+                let whole = self.gl8(j, a, b)?;
+                let speed = whole.abs() / (b - a);
+                total += self.length_adaptive(j, a, b, whole, share, speed, f64::INFINITY, 0)?;
             }
         }
         Ok(total)
@@ -122,7 +183,7 @@ impl NurbsCurve {
             } else {
                 lo = t;
             }
-            let v = self.speed(t)?;
+            let v = self.speed(None, t)?;
             let newton = t - f / v;
             let next = if v > 0.0 && newton > lo && newton < hi {
                 newton
@@ -160,13 +221,76 @@ impl NurbsCurve {
     /// Curvature `κ = |C' × C''| / |C'|³` at `t` (curves in 1 to 3 dimensions; 0 where
     /// `C' × C''` vanishes, including points of zero speed).
     pub fn curvature(&self, t: f64) -> Result<f64> {
-        let [_, d1, d2, _] = self.derivs3(t)?;
-        let s = d1.length();
-        let c = d1.cross(d2).length();
-        if s == 0.0 || c <= 1e-14 * s * d2.length() {
-            return Ok(0.0);
+        if self.dimension() > 3 {
+            return Err(Error::InvalidDimension {
+                dimension: self.dimension(),
+            });
         }
-        Ok(c / (s * s * s))
+        self.knots().check_parameter(t)?;
+        self.curvature_in_domain(t)
+    }
+
+    /// [`NurbsCurve::curvature`] for a parameter known to be in the domain of a curve of
+    /// dimension at most 3.
+    #[inline]
+    fn curvature_in_domain(&self, t: f64) -> Result<f64> {
+        if let Some([(a, w), (a1, w1), (a2, w2)]) = self.hders_fast::<3>(None, t) {
+            // Homogeneous form: with X = w A' - w' A and Y = w A'' - w'' A, C' = X / w² and
+            // C' × C'' = X × Y / w⁴ (the term of C'' along C' drops out of the cross product),
+            // so κ = w² |X × Y| / |X|³. No quotient-rule C'' whose rounding the cross product
+            // would then amplify near inflections.
+            let x = a1 * w - a * w1;
+            let y = a2 * w - a * w2;
+            let (xx, cc) = (x.length_squared(), x.cross(y).length_squared());
+            let k = if xx == 0.0 || cc <= 1e-28 * xx * y.length_squared() {
+                0.0
+            } else {
+                w * w * (cc / (xx * xx * xx)).sqrt()
+            };
+            if k.is_finite() {
+                return Ok(k);
+            }
+        }
+        let [_, d1, d2, _] = self.derivs3(t)?;
+        Ok(curvature_of(d1, d2))
+    }
+
+    /// Curvature at every parameter of `ts` into `out[..ts.len()]`. All parameters are checked
+    /// before anything is computed; on error `out` may be partly written (the C ABI computes
+    /// into scratch). Runs in parallel above
+    /// [`PARALLEL_THRESHOLD`](crate::curve::nurbs::PARALLEL_THRESHOLD) parameters with the
+    /// `parallel` feature.
+    pub fn curvature_many_into(&self, ts: &[f64], out: &mut [f64]) -> Result<()> {
+        if self.dimension() > 3 {
+            return Err(Error::InvalidDimension {
+                dimension: self.dimension(),
+            });
+        }
+        if out.len() < ts.len() {
+            return Err(Error::BufferTooSmall {
+                needed: ts.len(),
+                provided: out.len(),
+            });
+        }
+        if let Some(&t) = ts.iter().find(|&&t| !self.knots().contains(t)) {
+            self.knots().check_parameter(t)?;
+        }
+        let run = |tc: &[f64], oc: &mut [f64]| -> Result<()> {
+            for (t, o) in tc.iter().zip(oc) {
+                *o = self.curvature_in_domain(*t)?;
+            }
+            Ok(())
+        };
+        #[cfg(feature = "parallel")]
+        if ts.len() >= PARALLEL_THRESHOLD {
+            use rayon::prelude::*;
+            const CHUNK: usize = 4096;
+            return ts
+                .par_chunks(CHUNK)
+                .zip(out.par_chunks_mut(CHUNK))
+                .try_for_each(|(tc, oc)| run(tc, oc));
+        }
+        run(ts, &mut out[..ts.len()])
     }
 
     /// Torsion `τ = (C' × C'') · C''' / |C' × C''|²` at `t` (0 where `C' × C''` vanishes, and

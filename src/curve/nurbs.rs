@@ -15,7 +15,7 @@
 //! [`KnotVector::find_span`]). Parameters outside the domain, and NaN, are errors, never clamped.
 
 use super::blossom::de_boor;
-use super::segments::{BezierSegments, SEGMENT_MAX_DEGREE};
+use super::segments::{BezierSegments, DerivativeSegments, SEGMENT_MAX_DEGREE};
 use crate::basis::bspline::ders_basis_funs;
 use std::sync::OnceLock;
 
@@ -39,6 +39,9 @@ pub struct NurbsCurve {
     /// Cached Bezier form of every span for degrees up to [`SEGMENT_MAX_DEGREE`], built on
     /// the first evaluation (so chains of operations do not pay for tables they never use).
     segments: OnceLock<Option<BezierSegments>>,
+    /// Cached Bezier form of the first two derivatives, built on the first derivative query
+    /// that uses it (speed, curvature), same degrees as `segments`.
+    dsegments: OnceLock<Option<DerivativeSegments>>,
     /// Whether every point is provably finite (see [`points_provably_finite`]); if not,
     /// evaluation checks its results before writing them.
     finite_points: bool,
@@ -210,6 +213,7 @@ impl NurbsCurve {
             hpoints,
             rational,
             segments: OnceLock::new(),
+            dsegments: OnceLock::new(),
             finite_points,
         })
     }
@@ -234,6 +238,20 @@ impl NurbsCurve {
                     .then(|| BezierSegments::build(&self.knots, &self.hpoints, self.dim + 1).ok())
                     .flatten()
                     .filter(BezierSegments::is_finite)
+            })
+            .as_ref()
+    }
+
+    /// The derivative table, built on first use; `None` as for [`NurbsCurve::segments`].
+    fn dsegments(&self) -> Option<&DerivativeSegments> {
+        self.dsegments
+            .get_or_init(|| {
+                (self.degree() <= SEGMENT_MAX_DEGREE)
+                    .then(|| {
+                        DerivativeSegments::build(&self.knots, &self.hpoints, self.dim + 1).ok()
+                    })
+                    .flatten()
+                    .filter(DerivativeSegments::is_finite)
             })
             .as_ref()
     }
@@ -430,6 +448,95 @@ impl NurbsCurve {
         } else {
             out.copy_from_slice(&h[..S - 1]);
         }
+    }
+
+    /// `C` and its first `D - 1` derivatives (`D` = 2 or 3) at `t` as 3D vectors (padded
+    /// with zeros), through the cached Bezier table: no allocation, no basis functions. `j` is
+    /// the interval of `t` if the caller knows it. `None` where the table is absent (degree
+    /// above 5, dimension 4) or a value is not finite; callers then use
+    /// [`NurbsCurve::derivatives_into`], which scales huge weights and reports overflow.
+    /// `t` must lie in the domain.
+    pub(crate) fn ders_fast<const D: usize>(&self, j: Option<usize>, t: f64) -> Option<[DVec3; D]> {
+        let h = self.hders_fast::<D>(j, t)?;
+        let mut out = [DVec3::ZERO; D];
+        if !self.rational {
+            for (o, (a, _)) in out.iter_mut().zip(&h) {
+                *o = *a;
+            }
+            return Some(out);
+        }
+        // Quotient rule (The NURBS Book eq. 4.8): C^(k) = (A^(k) - Σ binom(k, i) w^(i) C^(k-i)) / w.
+        let inv = 1.0 / h[0].1;
+        out[0] = h[0].0 * inv;
+        if D > 1 {
+            out[1] = (h[1].0 - out[0] * h[1].1) * inv;
+        }
+        if D > 2 {
+            out[2] = (h[2].0 - out[1] * (2.0 * h[1].1) - out[0] * h[2].1) * inv;
+        }
+        out.iter().all(|v| v.is_finite()).then_some(out)
+    }
+
+    /// The homogeneous derivatives `(A^(k), w^(k))`, `k < D`, at `t` through the Bezier table
+    /// (3D parts padded with zeros; `w = 1`, `w' = w'' = 0` for polynomial curves). `None` as
+    /// for [`NurbsCurve::ders_fast`].
+    pub(crate) fn hders_fast<const D: usize>(
+        &self,
+        j: Option<usize>,
+        t: f64,
+    ) -> Option<[(DVec3, f64); D]> {
+        debug_assert!(self.knots.contains(t));
+        let seg = self.segments()?;
+        let dseg = self.dsegments()?;
+        let j = j.unwrap_or_else(|| self.knots.find_interval(t));
+        let out = match self.dim {
+            1 => self.hders_fast_s::<2, D>(seg, dseg, j, t),
+            2 => self.hders_fast_s::<3, D>(seg, dseg, j, t),
+            3 => self.hders_fast_s::<4, D>(seg, dseg, j, t),
+            _ => return None,
+        };
+        out.iter()
+            .all(|(a, w)| a.is_finite() && w.is_finite())
+            .then_some(out)
+    }
+
+    #[inline(always)]
+    fn hders_fast_s<const S: usize, const D: usize>(
+        &self,
+        seg: &BezierSegments,
+        dseg: &DerivativeSegments,
+        j: usize,
+        t: f64,
+    ) -> [(DVec3, f64); D] {
+        macro_rules! rows {
+            ($p1:literal) => {{
+                let mut h = dseg.eval::<S, $p1, D>(j, t);
+                h[0] = seg.eval::<S, $p1>(j, t);
+                h
+            }};
+        }
+        let h: [[f64; S]; D] = match self.degree() {
+            1 => rows!(2),
+            2 => rows!(3),
+            3 => rows!(4),
+            4 => rows!(5),
+            _ => rows!(6),
+        };
+        let mut out = [(DVec3::ZERO, 0.0); D];
+        for (o, row) in out.iter_mut().zip(&h) {
+            let mut a = [0.0; 3];
+            a[..S - 1].copy_from_slice(&row[..S - 1]);
+            // Polynomial curves store weight 1; its derivatives are 0 up to rounding of the
+            // table, and exactly 0 here.
+            *o = (DVec3::from_array(a), row[S - 1]);
+        }
+        if !self.rational {
+            out[0].1 = 1.0;
+            for o in out.iter_mut().skip(1) {
+                o.1 = 0.0;
+            }
+        }
+        out
     }
 
     /// Derivatives `C, C', …, C^(order)` at `t` into `out` (`(order + 1) * dimension` values,

@@ -17,6 +17,33 @@ use crate::math::binomial;
 /// Highest degree for which the Bezier table is built.
 pub const SEGMENT_MAX_DEGREE: usize = 5;
 
+/// Pascal's triangle up to row [`SEGMENT_MAX_DEGREE`] as a constant, so that the unrolled
+/// kernels see literal coefficients.
+const BINOM: [[f64; SEGMENT_MAX_DEGREE + 1]; SEGMENT_MAX_DEGREE + 1] = [
+    [1., 0., 0., 0., 0., 0.],
+    [1., 1., 0., 0., 0., 0.],
+    [1., 2., 1., 0., 0., 0.],
+    [1., 3., 3., 1., 0., 0.],
+    [1., 4., 6., 4., 1., 0.],
+    [1., 5., 10., 10., 5., 1.],
+];
+
+/// `1 / BINOM[n][k]` (0 outside the triangle), so the kernels multiply instead of divide.
+#[allow(dead_code)]
+const INV_BINOM: [[f64; SEGMENT_MAX_DEGREE + 1]; SEGMENT_MAX_DEGREE + 1] = {
+    let mut t = [[0.0; SEGMENT_MAX_DEGREE + 1]; SEGMENT_MAX_DEGREE + 1];
+    let mut n = 0;
+    while n <= SEGMENT_MAX_DEGREE {
+        let mut k = 0;
+        while k <= n {
+            t[n][k] = 1.0 / BINOM[n][k];
+            k += 1;
+        }
+        n += 1;
+    }
+    t
+};
+
 /// Bezier control points of every non-empty span.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BezierSegments {
@@ -89,5 +116,116 @@ impl BezierSegments {
             }
         }
         acc
+    }
+}
+
+/// Bezier form of the first two derivatives (hodographs) of every non-empty span, for
+/// derivative queries (curvature, speed). Built from differences of the original control
+/// points, `Q_j = p (P_j - P_{j-1}) / (u_{j+p} - u_j)` and likewise `R_j` from the `Q_j`
+/// (The NURBS Book eq. 3.8), then converted per span like [`BezierSegments`]. Differencing the
+/// control points first keeps the rounding of the derivatives proportional to the spread of
+/// the points, which matters where `C' × C''` nearly vanishes (inflections); differencing
+/// blossomed Bezier points instead costs a factor of a few there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DerivativeSegments {
+    /// Per segment: `[u_i, u_{i+1}, 1 / (u_{i+1} - u_i), q_0 … q_{p-1}, r_0 … r_{p-2}]`
+    /// (plain Bezier points of `C'` and `C''`, each of `stride` values).
+    blocks: Vec<f64>,
+    block: usize,
+}
+
+impl DerivativeSegments {
+    /// Converts every non-empty span of a curve of degree `1..=SEGMENT_MAX_DEGREE` with
+    /// homogeneous `points` (stride `stride`).
+    pub fn build(knots: &KnotVector, points: &[f64], stride: usize) -> Result<Self> {
+        let p = knots.degree();
+        debug_assert!((1..=SEGMENT_MAX_DEGREE).contains(&p));
+        let u = knots.as_slice();
+        let s = stride;
+        let block = 3 + (2 * p - 1) * s;
+        let segments = knots.breakpoints().len() - 1;
+        let mut blocks = try_zeroed(checked_len(segments, block, "derivative segments")?)?;
+        // Local hodograph control points of one span: Q_j (p of them), R_j (p - 1).
+        let mut q = [0.0f64; SEGMENT_MAX_DEGREE * 5];
+        let mut r = [0.0f64; SEGMENT_MAX_DEGREE * 5];
+        for seg in 0..segments {
+            let i = knots.interval_span(seg);
+            let b = &mut blocks[seg * block..(seg + 1) * block];
+            b[0] = u[i];
+            b[1] = u[i + 1];
+            b[2] = 1.0 / (u[i + 1] - u[i]);
+            // Q_j for j = i-p+1..=i at local index j - (i-p+1). A vanishing knot difference
+            // belongs to a basis function that is 0 on the span, so its Q_j is never used.
+            let j0 = i + 1 - p;
+            for l in 0..p {
+                let j = j0 + l;
+                let den = u[j + p] - u[j];
+                let f = if den > 0.0 { p as f64 / den } else { 0.0 };
+                for c in 0..s {
+                    q[l * s + c] = f * (points[j * s + c] - points[(j - 1) * s + c]);
+                }
+            }
+            // Degree p - 1 on the knots shifted so that local index 0 is Q_{j0}.
+            let (qb, rb) = b[3..].split_at_mut(p * s);
+            bezier_points(&u[j0..], &q[..p * s], s, p - 1, p - 1, qb);
+            if p >= 2 {
+                let k0 = j0 + 1;
+                for l in 0..p - 1 {
+                    let j = k0 + l;
+                    let den = u[j + p - 1] - u[j];
+                    let f = if den > 0.0 { (p - 1) as f64 / den } else { 0.0 };
+                    for c in 0..s {
+                        r[l * s + c] = f * (q[(l + 1) * s + c] - q[l * s + c]);
+                    }
+                }
+                bezier_points(&u[k0..], &r[..(p - 1) * s], s, p - 2, p - 2, rb);
+            }
+        }
+        Ok(DerivativeSegments { blocks, block })
+    }
+
+    /// Whether every stored value is finite.
+    pub fn is_finite(&self) -> bool {
+        self.blocks.iter().all(|v| v.is_finite())
+    }
+
+    /// The homogeneous first and (for `D` = 3) second derivative at `t` in interval `seg`
+    /// (`P1 = p + 1`, `S` = stride), as rows `1..D` of the result (row 0 is left zero for
+    /// the caller to fill from [`BezierSegments::eval`]).
+    #[inline(always)]
+    pub fn eval<const S: usize, const P1: usize, const D: usize>(
+        &self,
+        seg: usize,
+        t: f64,
+    ) -> [[f64; S]; D] {
+        let p = P1 - 1;
+        let b = &self.blocks[seg * self.block..(seg + 1) * self.block];
+        let s = (t - b[0]) * b[2];
+        let s1 = (b[1] - t) * b[2];
+        let mut ps = [1.0f64; P1];
+        let mut ps1 = [1.0f64; P1];
+        for k in 1..P1 {
+            ps[k] = ps[k - 1] * s;
+            ps1[k] = ps1[k - 1] * s1;
+        }
+        let mut out = [[0.0f64; S]; D];
+        if D >= 2 {
+            for k in 0..p {
+                let w = BINOM[p - 1][k] * ps[k] * ps1[p - 1 - k];
+                for c in 0..S {
+                    out[1][c] += w * b[3 + k * S + c];
+                }
+            }
+        }
+        if D >= 3 && p >= 2 {
+            let base = 3 + p * S;
+            for k in 0..p - 1 {
+                let w = BINOM[p - 2][k] * ps[k] * ps1[p - 2 - k];
+                for c in 0..S {
+                    out[2][c] += w * b[base + k * S + c];
+                }
+            }
+        }
+        out
     }
 }

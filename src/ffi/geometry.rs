@@ -3,7 +3,8 @@
 use super::curve::{curve_ref, kw_nurbs_curve};
 use super::curve_ops::kw_vec3;
 use super::status::{guard, kw_status};
-use super::util::non_null;
+use super::util::{non_null, slice, slice_mut};
+use crate::error::Error;
 use crate::math::DVec3;
 
 impl From<DVec3> for kw_vec3 {
@@ -82,6 +83,43 @@ pub unsafe extern "C" fn kw_nurbs_curve_curvature(
 ) -> kw_status {
     // SAFETY: forwarded caller contract.
     unsafe { scalar(curve, out, |c| c.curvature(t)) }
+}
+
+/// Curvature at `param_count` parameters into `out` (`out_len >= param_count` doubles), the
+/// same values as `kw_nurbs_curve_curvature` at each. Every parameter is checked first, and
+/// `out` is written only on success. Work is split across threads above 16384 parameters.
+///
+/// # Safety
+/// `curve` live; `params` holds `param_count` doubles; `out` points to `out_len` writable
+/// doubles not overlapping `params`.
+#[no_mangle]
+pub unsafe extern "C" fn kw_nurbs_curve_curvature_many(
+    curve: *const kw_nurbs_curve,
+    params: *const f64,
+    param_count: usize,
+    out: *mut f64,
+    out_len: usize,
+) -> kw_status {
+    guard(|| {
+        // SAFETY: caller contract.
+        let c = unsafe { curve_ref(curve)? };
+        // SAFETY: caller contract.
+        let ts = unsafe { slice(params, param_count, "params")? };
+        // SAFETY: caller contract.
+        let out = unsafe { slice_mut(out, out_len, "out")? };
+        if out.len() < ts.len() {
+            return Err(Error::BufferTooSmall {
+                needed: ts.len(),
+                provided: out.len(),
+            });
+        }
+        // Computed into scratch so that an error (a derivative beyond the double range at some
+        // parameter) leaves `out` untouched.
+        let mut scratch = crate::limits::try_zeroed(ts.len())?;
+        c.curvature_many_into(ts, &mut scratch)?;
+        out[..ts.len()].copy_from_slice(&scratch);
+        Ok(())
+    })
 }
 
 /// Torsion at `t` (0 where `C' × C''` vanishes and for planar curves).
