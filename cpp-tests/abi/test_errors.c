@@ -2074,6 +2074,46 @@ static void rule_conic_direction_scale(void) {
 }
 
 /* ---------------------------------------------------------------------------------------- */
+/* Batch curvature (kw_nurbs_curve_curvature_many)                                            */
+
+/* NULL arguments, a parameter outside the domain (anywhere in the batch), a short output, a
+ * 4D curve, an overflowing count and a derivative beyond the double range: each an error with
+ * the output untouched; the happy path equals one kw_nurbs_curve_curvature call each. */
+static void rule_curvature_many_invalid(void) {
+    kw_nurbs_curve *c = make_nurbs(), *c4 = NULL, *steep = NULL;
+    const double lk[] = {0, 0, 1, 1};
+    const double p4[] = {0, 0, 0, 0, 1, 1, 1, 1};
+    const double sk[] = {0, 0, 1e-100, 1e-100};
+    const double sp[] = {0, 1e300};
+    const double params[3] = {0.0, 0.5, 1.0};
+    const double outside[3] = {0.0, 0.5, 1.5};
+    const double tiny[2] = {5e-101, 2e-101};
+    double out[3], one = 0;
+    size_t i;
+    EXPECT_OK(kw_nurbs_curve_new(4, 1, lk, 4, p4, 2, NULL, 0, &c4));
+    EXPECT_OK(kw_nurbs_curve_new(1, 1, sk, 4, sp, 2, NULL, 0, &steep));
+    kwt_fill(out, 3);
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(NULL, params, 3, out, 3), KW_STATUS_NULL_POINTER, "curve");
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(c, NULL, 3, out, 3), KW_STATUS_NULL_POINTER, "params");
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(c, params, 3, NULL, 3), KW_STATUS_NULL_POINTER, "out");
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(c, outside, 3, out, 3), KW_STATUS_PARAMETER_OUT_OF_DOMAIN,
+                 "1.5");
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(c, params, 3, out, 2), KW_STATUS_BUFFER_TOO_SMALL, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(c4, params, 1, out, 3), KW_STATUS_INVALID_DIMENSION, "4");
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(c, params, SIZE_MAX, out, 3), KW_STATUS_SIZE_OVERFLOW, NULL);
+    EXPECT_ERROR(kw_nurbs_curve_curvature_many(steep, tiny, 2, out, 3), KW_STATUS_RESULT_NOT_FINITE, NULL);
+    KWT_UNTOUCHED(out, 3);
+    EXPECT_OK(kw_nurbs_curve_curvature_many(c, params, 3, out, 3));
+    for (i = 0; i < 3; i++) {
+        EXPECT_OK(kw_nurbs_curve_curvature(c, params[i], &one));
+        if (one != out[i]) KWT_FAIL("batch curvature %zu: %.17g vs %.17g", i, out[i], one);
+    }
+    kw_nurbs_curve_free(steep);
+    kw_nurbs_curve_free(c4);
+    kw_nurbs_curve_free(c);
+}
+
+/* ---------------------------------------------------------------------------------------- */
 
 #define RULE(name) {#name, rule_##name}
 static const struct {
@@ -2157,6 +2197,8 @@ static const struct {
     RULE(ellipse_arc_invalid),
     RULE(conic_arc_invalid),
     RULE(conic_direction_scale),
+    /* batch curvature */
+    RULE(curvature_many_invalid),
 };
 enum { N_RULES = sizeof RULES / sizeof RULES[0] };
 

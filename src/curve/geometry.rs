@@ -374,6 +374,126 @@ mod tests {
         assert!((t - 0.25).abs() <= 1e-11, "{t}");
     }
 
+    /// A random curve: clamped, `n` control points in [-1, 1]^dim, knots with gaps varying
+    /// by up to 20x (some repeated), weights in 0.3..3 when rational.
+    fn random_curve(seed: u64, dim: usize, p: usize, n: usize, rational: bool) -> NurbsCurve {
+        let mut x = seed;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut knots = vec![0.0; p + 1];
+        let mut acc = 0.0;
+        while knots.len() < n {
+            acc += 0.05 + next();
+            knots.push(acc);
+            if next() < 0.15 && knots.len() < n && p > 1 {
+                knots.push(acc);
+            }
+        }
+        knots.extend(vec![acc + 1.0; p + 1]);
+        let pts: Vec<f64> = (0..n * dim).map(|_| 2.0 * next() - 1.0).collect();
+        let w: Vec<f64> = (0..n).map(|_| 0.3 + 2.7 * next()).collect();
+        NurbsCurve::try_new(dim, p, &knots, &pts, rational.then_some(&w[..])).unwrap()
+    }
+
+    /// The Bezier-table path of speed and curvature (degrees 1 to 5, dimensions 1 to 3)
+    /// agrees with the basis-function derivatives (The NURBS Book A2.3 / A4.2) and the
+    /// textbook formula, to rounding: curvature relative to its natural scale |C''| / |C'|²
+    /// (which stays meaningful at inflections), speed relative to the largest speed. Degree 6 has no
+    /// table and must give exactly the basis-function result.
+    #[test]
+    fn fast_derivatives_match_basis_functions() {
+        for p in 1..=6 {
+            for dim in 1..=3 {
+                for rational in [false, true] {
+                    let c =
+                        random_curve(17 + p as u64 * 31 + dim as u64, dim, p, 3 * p + 8, rational);
+                    let (a, b) = c.domain();
+                    let (mut worst, mut vmax) = ((0.0f64, 0.0f64), 0.0f64);
+                    for i in 0..=400 {
+                        let t = (a + (b - a) * i as f64 / 400.0).min(b);
+                        let [_, d1, d2, _] = c.derivs3(t).unwrap();
+                        let reference = curvature_of(d1, d2);
+                        let k = c.curvature(t).unwrap();
+                        let scale = d2.length() / d1.length_squared();
+                        if p == 6 {
+                            assert_eq!(k, reference);
+                        } else if scale.is_finite() && scale > 0.0 {
+                            worst.0 = worst.0.max((k - reference).abs() / scale);
+                        }
+                        let v = c.speed(None, t).unwrap();
+                        worst.1 = worst.1.max((v - d1.length()).abs());
+                        vmax = vmax.max(d1.length());
+                    }
+                    worst.1 /= vmax;
+                    assert!(
+                        worst.0 <= 1e-12 && worst.1 <= 1e-12,
+                        "p {p} dim {dim} {rational}: {worst:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The batch equals one call per parameter bit for bit (also above the parallel threshold),
+    /// checks every parameter first, and refuses 4D curves and short buffers.
+    #[test]
+    fn curvature_many_matches_single_calls() {
+        let c = random_curve(5, 3, 3, 40, true);
+        let (a, b) = c.domain();
+        let n = crate::curve::nurbs::PARALLEL_THRESHOLD + 123;
+        let ts: Vec<f64> = (0..n)
+            .map(|i| a + (b - a) * ((i * 7919) % n) as f64 / (n - 1) as f64)
+            .collect();
+        let mut out = vec![0.0; n];
+        c.curvature_many_into(&ts, &mut out).unwrap();
+        for (i, &t) in ts.iter().enumerate().step_by(37) {
+            assert_eq!(out[i], c.curvature(t).unwrap());
+        }
+        assert!(matches!(
+            c.curvature_many_into(&[a, b + 1.0], &mut out),
+            Err(Error::ParameterOutOfDomain { .. })
+        ));
+        assert!(matches!(
+            c.curvature_many_into(&[a, b], &mut [0.0; 1]),
+            Err(Error::BufferTooSmall {
+                needed: 2,
+                provided: 1
+            })
+        ));
+        let c4 = NurbsCurve::try_bspline(4, 1, &[0., 0., 1., 1.], &[0.; 8]).unwrap();
+        assert!(matches!(
+            c4.curvature_many_into(&[0.5], &mut [0.0; 1]),
+            Err(Error::InvalidDimension { dimension: 4 })
+        ));
+    }
+
+    /// Arc length of a random curve at the tolerances the floor allows: the result moves by
+    /// less than the tolerance when the tolerance is tightened, and agrees with a fixed,
+    /// heavily subdivided 8-point rule (64 pieces per knot interval).
+    #[test]
+    fn arc_length_converges() {
+        for rational in [false, true] {
+            let c = random_curve(99, 3, 3, 30, rational);
+            let br = c.knots().breakpoints().to_vec();
+            let mut fixed = 0.0;
+            for (j, w) in br.windows(2).enumerate() {
+                for k in 0..64 {
+                    let lo = w[0] + (w[1] - w[0]) * k as f64 / 64.0;
+                    let hi = w[0] + (w[1] - w[0]) * (k + 1) as f64 / 64.0;
+                    fixed += c.gl8(Some(j), lo, hi).unwrap();
+                }
+            }
+            let l6 = c.arc_length(1e-6).unwrap();
+            let l12 = c.arc_length(1e-12).unwrap();
+            assert!((l6 - l12).abs() <= 1e-6, "{l6} {l12}");
+            assert!((l12 - fixed).abs() <= 1e-11 * fixed, "{l12} {fixed}");
+        }
+    }
+
     /// A helix interpolated by a quintic B-spline: curvature r/(r²+b²) and torsion b/(r²+b²)
     /// to the accuracy of the approximation.
     #[test]

@@ -459,9 +459,24 @@ class NurbsCurve:
         (``kw_nurbs_curve_param_at_length``)."""
         return self._scalar(lib.kw_nurbs_curve_param_at_length, _real(s, "s"), _real(tol, "tol"))
 
-    def curvature(self, t) -> float:
-        """Curvature at ``t`` (curves of dimension 1 to 3; 0 on straight pieces)."""
-        return self._scalar(lib.kw_nurbs_curve_curvature, _real(t, "t"))
+    def curvature(self, t):
+        """Curvature at ``t`` (curves of dimension 1 to 3; 0 on straight pieces).
+
+        A scalar ``t`` gives a float (``kw_nurbs_curve_curvature``); an array of parameters
+        gives an array of the same shape (``kw_nurbs_curve_curvature_many``, multi-threaded
+        for large batches, the same values as one call per parameter).
+        """
+        if np.ndim(t) == 0:
+            return self._scalar(lib.kw_nurbs_curve_curvature, _real(t, "t"))
+        ts = _float_array(t, "parameters")
+        flat = ts.reshape(-1)
+        out = np.empty(flat.shape[0], dtype=np.float64)
+        check(
+            lib.kw_nurbs_curve_curvature_many(
+                self._handle, as_double_ptr(flat), flat.shape[0], as_double_ptr(out), out.size
+            )
+        )
+        return out.reshape(ts.shape)
 
     def torsion(self, t) -> float:
         """Torsion at ``t`` (0 for planar curves and where the curvature vanishes)."""

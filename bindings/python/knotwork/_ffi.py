@@ -162,6 +162,7 @@ SIGNATURES: dict[str, tuple[object, list]] = {
     "kw_nurbs_curve_arc_length": (kw_status, [CurvePtr, c_double, c_double, c_double, DoublePtr]),
     "kw_nurbs_curve_param_at_length": (kw_status, [CurvePtr, c_double, c_double, DoublePtr]),
     "kw_nurbs_curve_curvature": (kw_status, [CurvePtr, c_double, DoublePtr]),
+    "kw_nurbs_curve_curvature_many": (kw_status, [CurvePtr, DoublePtr, c_size_t, DoublePtr, c_size_t]),
     "kw_nurbs_curve_torsion": (kw_status, [CurvePtr, c_double, DoublePtr]),
     "kw_nurbs_curve_frame": (
         kw_status,

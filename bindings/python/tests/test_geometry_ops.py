@@ -41,3 +41,28 @@ def test_helix_torsion_and_line_degeneracies():
         line.curvature(2.0)
     with pytest.raises(knotwork.InvalidDimensionError):
         knotwork.NurbsCurve(1, [0, 0, 1, 1], np.zeros((2, 4))).curvature(0.5)
+
+
+def test_curvature_of_many_parameters():
+    """The batch (kw_nurbs_curve_curvature_many) equals one call per parameter, in any shape,
+    for the circle (1 / r everywhere) and a random rational cubic; above the 16384-parameter
+    threshold it runs in parallel and still agrees bit for bit."""
+    r = 2.5
+    c = knotwork.circle([1.0, -1.0, 0.5], [0.3, 0.4, 1.0], r)
+    ts = np.linspace(0.0, 1.0, 101).reshape(1, 101)
+    k = c.curvature(ts)
+    assert k.shape == (1, 101)
+    assert np.max(np.abs(k - 1 / r)) <= 1e-12
+    rng = np.random.default_rng(7)
+    knots = np.concatenate([[0.0] * 4, np.sort(rng.uniform(0, 1, 30)), [1.0] * 4])
+    pts = rng.uniform(-1, 1, (34, 3))
+    w = rng.uniform(0.5, 2.0, 34)
+    cu = knotwork.NurbsCurve(3, knots, pts, w)
+    many = rng.uniform(0, 1, 20000)
+    batch = cu.curvature(many)
+    single = np.array([cu.curvature(t) for t in many[::97]])
+    assert np.array_equal(batch[::97], single)
+    with pytest.raises(knotwork.ParameterOutOfDomainError, match="outside"):
+        cu.curvature(np.array([0.5, 1.5]))
+    with pytest.raises(knotwork.InvalidDimensionError):
+        knotwork.NurbsCurve(1, [0, 0, 1, 1], np.zeros((2, 4))).curvature(np.array([0.5]))
