@@ -36,6 +36,63 @@ fn boehm_insert(
     (kn, q)
 }
 
+/// The NURBS Book A5.4 on points of a compile-time stride `S` (so the blends unroll and the
+/// points move as whole arrays), with its `n` = count - 1 and `r` = new knots - 1; `a`, `b` its
+/// spans and `m` the last knot index. Fills `ubar` and returns the refined points, flat.
+#[allow(clippy::too_many_arguments)]
+fn refine_s<const S: usize>(
+    p: usize,
+    u: &[f64],
+    pw: &[f64],
+    x: &[f64],
+    a: usize,
+    b: usize,
+    m: usize,
+    ubar: &mut [f64],
+) -> Result<Vec<f64>> {
+    let r = x.len();
+    let n = pw.len() / S;
+    let pts: Vec<[f64; S]> = pw
+        .chunks_exact(S)
+        .map(|c| std::array::from_fn(|i| c[i]))
+        .collect();
+    let mut qw: Vec<[f64; S]> = Vec::new();
+    qw.try_reserve_exact(n + r)
+        .map_err(|_| Error::AllocationFailed {
+            bytes: (n + r).saturating_mul(S * 8),
+        })?;
+    qw.resize(n + r, [0.0; S]);
+    qw[..=a - p].copy_from_slice(&pts[..=a - p]);
+    qw[b - 1 + r..].copy_from_slice(&pts[b - 1..]);
+    ubar[..=a].copy_from_slice(&u[..=a]);
+    ubar[b + p + r..].copy_from_slice(&u[b + p..=m]);
+    let mut i = b + p - 1;
+    let mut k = b + p + r - 1;
+    for j in (0..r).rev() {
+        while x[j] <= u[i] && i > a {
+            qw[k - p - 1] = pts[i - p - 1];
+            ubar[k] = u[i];
+            k -= 1;
+            i -= 1;
+        }
+        qw[k - p - 1] = qw[k - p];
+        for l in 1..=p {
+            let ind = k - p + l;
+            let alfa = ubar[k + l] - x[j];
+            if alfa == 0.0 {
+                qw[ind - 1] = qw[ind];
+            } else {
+                let alfa = alfa / (ubar[k + l] - u[i - p + l]);
+                let (lo, hi) = (qw[ind - 1], qw[ind]);
+                qw[ind - 1] = std::array::from_fn(|c| alfa * lo[c] + (1.0 - alfa) * hi[c]);
+            }
+        }
+        ubar[k] = x[j];
+        k = k.wrapping_sub(1);
+    }
+    Ok(qw.into_flattened())
+}
+
 impl NurbsCurve {
     /// Inserts the knot `u` `times` times (Boehm's algorithm, The NURBS Book A5.1 in its
     /// one-knot-at-a-time form; the span is the right-hand one inside the domain and the last
@@ -89,38 +146,15 @@ impl NurbsCurve {
         let m = nb + p + 1;
         let a = self.knots().find_span(x[0]);
         let b = self.knots().find_span(x[r - 1]) + 1;
+        let total = checked_len(n + r, s, "refined control points")?;
         let mut ubar = vec![0.0; u.len() + r];
-        let mut qw = crate::limits::try_zeroed(checked_len(n + r, s, "refined control points")?)?;
-        qw[..(a + 1 - p) * s].copy_from_slice(&pw[..(a + 1 - p) * s]);
-        qw[(b - 1 + r) * s..].copy_from_slice(&pw[(b - 1) * s..]);
-        ubar[..=a].copy_from_slice(&u[..=a]);
-        ubar[b + p + r..].copy_from_slice(&u[b + p..=m]);
-        let mut i = b + p - 1;
-        let mut k = b + p + r - 1;
-        for j in (0..r).rev() {
-            while x[j] <= u[i] && i > a {
-                qw[(k - p - 1) * s..(k - p) * s].copy_from_slice(point(pw, s, i - p - 1));
-                ubar[k] = u[i];
-                k -= 1;
-                i -= 1;
-            }
-            qw.copy_within((k - p) * s..(k - p + 1) * s, (k - p - 1) * s);
-            for l in 1..=p {
-                let ind = k - p + l;
-                let alfa = ubar[k + l] - x[j];
-                if alfa == 0.0 {
-                    qw.copy_within(ind * s..(ind + 1) * s, (ind - 1) * s);
-                } else {
-                    let alfa = alfa / (ubar[k + l] - u[i - p + l]);
-                    for c in 0..s {
-                        qw[(ind - 1) * s + c] =
-                            alfa * qw[(ind - 1) * s + c] + (1.0 - alfa) * qw[ind * s + c];
-                    }
-                }
-            }
-            ubar[k] = x[j];
-            k = k.wrapping_sub(1);
-        }
+        let qw = match s {
+            2 => refine_s::<2>(p, u, pw, x, a, b, m, &mut ubar),
+            3 => refine_s::<3>(p, u, pw, x, a, b, m, &mut ubar),
+            4 => refine_s::<4>(p, u, pw, x, a, b, m, &mut ubar),
+            _ => refine_s::<5>(p, u, pw, x, a, b, m, &mut ubar),
+        }?;
+        debug_assert_eq!(qw.len(), total);
         let kv = KnotVector::try_new(p, ubar)?;
         NurbsCurve::from_parts(self.dimension(), kv, qw, self.is_rational())
     }
