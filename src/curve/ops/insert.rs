@@ -1,6 +1,7 @@
 //! Knot insertion (Boehm) and knot refinement.
 
 use super::point;
+use crate::basis::bspline::ORDER_MAX;
 use crate::basis::knots::span_by_search;
 use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
@@ -191,7 +192,9 @@ impl NurbsCurve {
         let n = self.control_point_count();
         let r = new_knots.len();
         let mut q = crate::limits::try_zeroed(checked_len(m, s, "refined control points")?)?;
-        let mut alpha = vec![0.0; p + 1];
+        // Two rows of the triangle on the stack: no allocation per point.
+        let mut alpha = [0.0; ORDER_MAX];
+        let mut next = [0.0; ORDER_MAX];
         for (j, qj) in q.chunks_exact_mut(s).enumerate() {
             if tau[j] >= u[n] {
                 // Support entirely after the domain (unclamped end): shifted by the r knots.
@@ -206,8 +209,7 @@ impl NurbsCurve {
                 // New row: α_{i,k} = ω_{i,k}(x) α_{i,k-1} + (1 - ω_{i+1,k}(x)) α_{i+1,k-1}, with
                 // ω_{i,k}(x) = (x - u_i) / (u_{i+k} - u_i) (0 where the difference is 0). Every
                 // factor is non-negative, so the result is a convex combination.
-                let mut next = vec![0.0; k + 1];
-                for (slot, nx) in next.iter_mut().enumerate() {
+                for (slot, nx) in next[..=k].iter_mut().enumerate() {
                     // slot 0 is i = μ - k, slot k is i = μ.
                     let Some(i) = (mu + slot).checked_sub(k) else {
                         continue;
@@ -229,9 +231,9 @@ impl NurbsCurve {
                     }
                     *nx = v;
                 }
-                alpha[..=k].copy_from_slice(&next);
+                alpha[..=k].copy_from_slice(&next[..=k]);
             }
-            for (slot, &aij) in alpha.iter().enumerate() {
+            for (slot, &aij) in alpha[..=p].iter().enumerate() {
                 if let Some(i) = (mu + slot).checked_sub(p) {
                     if aij != 0.0 {
                         for (o, v) in qj.iter_mut().zip(&pts[i * s..(i + 1) * s]) {
