@@ -23,9 +23,28 @@ pub fn blossom(
     args: &[f64],
     out: &mut [f64],
 ) {
+    // The triangle lives on the stack, sized for the degree class: zeroing room for degree 25
+    // (1 KB) on every call dominated building the Bezier tables of low-degree curves.
+    if args.len() < 6 {
+        blossom_in::<6>(knots, points, stride, span, args, out);
+    } else {
+        blossom_in::<{ MAX_DEGREE + 1 }>(knots, points, stride, span, args, out);
+    }
+}
+
+/// [`blossom`] with room for degrees below `N`.
+#[inline(always)]
+fn blossom_in<const N: usize>(
+    knots: &[f64],
+    points: &[f64],
+    stride: usize,
+    span: usize,
+    args: &[f64],
+    out: &mut [f64],
+) {
     let p = args.len();
-    debug_assert!(p <= MAX_DEGREE && stride <= MAX_STRIDE && span >= p);
-    let mut d = [[0.0f64; MAX_STRIDE]; MAX_DEGREE + 1];
+    debug_assert!(p < N && p <= MAX_DEGREE && stride <= MAX_STRIDE && span >= p);
+    let mut d = [[0.0f64; MAX_STRIDE]; N];
     for (q, dq) in d.iter_mut().enumerate().take(p + 1) {
         let j = span - p + q;
         dq[..stride].copy_from_slice(&points[j * stride..(j + 1) * stride]);
@@ -66,6 +85,9 @@ pub fn de_boor(
 
 /// The `p + 1` Bezier control points of the piece on `span` over `[u_span, u_{span+1}]`:
 /// `b_k = blossom(u_span^(p-k), u_{span+1}^k)` (homogeneous, stride `stride`, into `out`).
+/// The triangle's reciprocal knot differences depend only on the span, so they are computed
+/// once for all `p + 1` blossoms (the same values [`blossom`] computes, hence the same
+/// results, with `p (p + 1) / 2` divisions instead of `p (p + 1)²/ 2`).
 pub fn bezier_points(
     knots: &[f64],
     points: &[f64],
@@ -74,22 +96,61 @@ pub fn bezier_points(
     p: usize,
     out: &mut [f64],
 ) {
-    let mut args = [0.0; MAX_DEGREE];
+    if p >= 6 {
+        let mut args = [0.0; MAX_DEGREE];
+        for k in 0..=p {
+            for (m, a) in args[..p].iter_mut().enumerate() {
+                *a = if m < p - k {
+                    knots[span]
+                } else {
+                    knots[span + 1]
+                };
+            }
+            blossom(
+                knots,
+                points,
+                stride,
+                span,
+                &args[..p],
+                &mut out[k * stride..(k + 1) * stride],
+            );
+        }
+        return;
+    }
+    debug_assert!(stride <= MAX_STRIDE && span >= p);
+    // inv[r][q]: 1 / (u_{j+p-r+1} - u_j) with j = span - p + q, level r = 1..=p, q = r..=p.
+    let mut inv = [[0.0f64; 6]; 6];
+    for (r, row) in inv.iter_mut().enumerate().take(p + 1).skip(1) {
+        for (q, v) in row.iter_mut().enumerate().take(p + 1).skip(r) {
+            let j = span - p + q;
+            *v = 1.0 / (knots[j + p - r + 1] - knots[j]);
+        }
+    }
     for k in 0..=p {
-        for (m, a) in args[..p].iter_mut().enumerate() {
-            *a = if m < p - k {
+        let mut d = [[0.0f64; MAX_STRIDE]; 6];
+        for (q, dq) in d.iter_mut().enumerate().take(p + 1) {
+            let j = span - p + q;
+            dq[..stride].copy_from_slice(&points[j * stride..(j + 1) * stride]);
+        }
+        for r in 1..=p {
+            // Argument r (1-based) of blossom(u_span^(p-k), u_{span+1}^k).
+            let tr = if r <= p - k {
                 knots[span]
             } else {
                 knots[span + 1]
             };
+            for q in (r..=p).rev() {
+                let j = span - p + q;
+                let (lo_knot, hi_knot) = (knots[j], knots[j + p - r + 1]);
+                let a = (tr - lo_knot) * inv[r][q];
+                let a1 = (hi_knot - tr) * inv[r][q];
+                let (lo, hi) = d.split_at_mut(q);
+                let prev = &lo[q - 1];
+                for c in 0..stride {
+                    hi[0][c] = a1 * prev[c] + a * hi[0][c];
+                }
+            }
         }
-        blossom(
-            knots,
-            points,
-            stride,
-            span,
-            &args[..p],
-            &mut out[k * stride..(k + 1) * stride],
-        );
+        out[k * stride..(k + 1) * stride].copy_from_slice(&d[p][..stride]);
     }
 }

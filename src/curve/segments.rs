@@ -12,7 +12,6 @@ use super::blossom::bezier_points;
 use crate::basis::KnotVector;
 use crate::error::Result;
 use crate::limits::{checked_len, try_zeroed};
-use crate::math::binomial;
 
 /// Highest degree for which the Bezier table is built.
 pub const SEGMENT_MAX_DEGREE: usize = 5;
@@ -71,7 +70,7 @@ impl BezierSegments {
             // Stored pre-multiplied by binomial(p, k), so evaluation needs only the
             // monomials s^k (1 - s)^(p - k).
             for k in 0..=p {
-                let binom = binomial(p, k);
+                let binom = BINOM[p][k];
                 for x in b[3 + k * stride..3 + (k + 1) * stride].iter_mut() {
                     *x *= binom;
                 }
