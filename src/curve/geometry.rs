@@ -118,7 +118,10 @@ impl NurbsCurve {
 
     /// Length of the curve over `[t0, t1]` (inside the domain) to the absolute tolerance `tol`:
     /// adaptive 8-point Gauss–Legendre on every knot interval (the speed is smooth inside an
-    /// interval), the tolerance shared in proportion to the interval lengths.
+    /// interval), the tolerance shared in proportion to the interval lengths. A tolerance
+    /// below the rounding of the speed values (about 1e-14 of the length) is met only down to
+    /// that floor: pieces whose estimates agree to 64 ulps, or to 1e-12 without improving
+    /// under bisection, are accepted.
     pub fn arc_length_between(&self, t0: f64, t1: f64, tol: f64) -> Result<f64> {
         if !(tol > 0.0 && tol.is_finite()) {
             return Err(Error::InvalidTolerance { value: tol });
