@@ -116,7 +116,7 @@ fn three_d_equals_frame_curvature_torsion() {
 fn two_d_signed_curvature() {
     let mut rng = Rng(5);
     let mut signs = [0, 0];
-    let mut worst = 0.0f64;
+    let (mut worst, mut worst_table) = (0.0f64, 0.0f64);
     for case in 0..40 {
         let Some(c) = random_curve(&mut rng, 2, 2 + case % 4, case % 2 == 1) else {
             continue;
@@ -136,7 +136,9 @@ fn two_d_signed_curvature() {
             // natural scale of their rounding is |C''| / |C'|².
             let scale = (x2 * x2 + y2 * y2).sqrt() / (s * s);
             worst = worst.max((chi - k).abs() / scale);
-            worst = worst.max((chi.abs() - c.curvature(t).unwrap()).abs() / scale);
+            // `curvature` takes its derivatives from the cached hodograph table, a different
+            // rounding path from `derivatives`: allowed 4x the bound of the same-path pair.
+            worst_table = worst_table.max((chi.abs() - c.curvature(t).unwrap()).abs() / scale);
             signs[usize::from(chi > 0.0)] += 1;
         }
     }
@@ -144,8 +146,9 @@ fn two_d_signed_curvature() {
         signs[0] > 50 && signs[1] > 50,
         "both turning senses: {signs:?}"
     );
-    println!("signed curvature: {worst:e} of |C''|/|C'|²");
+    println!("signed curvature: {worst:e}, against `curvature` {worst_table:e} of |C''|/|C'|²");
     assert!(worst <= 4e-15, "{worst:e}");
+    assert!(worst_table <= 1.6e-14, "{worst_table:e}");
 }
 
 /// The exact rational quartic "helix" c(t) = (a cos t, a sin t, b cos 2t, b sin 2t) for

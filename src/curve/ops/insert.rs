@@ -1,6 +1,7 @@
 //! Knot insertion (Boehm) and knot refinement.
 
 use super::point;
+use crate::basis::bspline::ORDER_MAX;
 use crate::basis::knots::span_by_search;
 use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
@@ -34,6 +35,63 @@ fn boehm_insert(
     kn.push(u);
     kn.extend_from_slice(&knots[k + 1..]);
     (kn, q)
+}
+
+/// The NURBS Book A5.4 on points of a compile-time stride `S` (so the blends unroll and the
+/// points move as whole arrays), with its `n` = count - 1 and `r` = new knots - 1; `a`, `b` its
+/// spans and `m` the last knot index. Fills `ubar` and returns the refined points, flat.
+#[allow(clippy::too_many_arguments)]
+fn refine_s<const S: usize>(
+    p: usize,
+    u: &[f64],
+    pw: &[f64],
+    x: &[f64],
+    a: usize,
+    b: usize,
+    m: usize,
+    ubar: &mut [f64],
+) -> Result<Vec<f64>> {
+    let r = x.len();
+    let n = pw.len() / S;
+    let pts: Vec<[f64; S]> = pw
+        .chunks_exact(S)
+        .map(|c| std::array::from_fn(|i| c[i]))
+        .collect();
+    let mut qw: Vec<[f64; S]> = Vec::new();
+    qw.try_reserve_exact(n + r)
+        .map_err(|_| Error::AllocationFailed {
+            bytes: (n + r).saturating_mul(S * 8),
+        })?;
+    qw.resize(n + r, [0.0; S]);
+    qw[..=a - p].copy_from_slice(&pts[..=a - p]);
+    qw[b - 1 + r..].copy_from_slice(&pts[b - 1..]);
+    ubar[..=a].copy_from_slice(&u[..=a]);
+    ubar[b + p + r..].copy_from_slice(&u[b + p..=m]);
+    let mut i = b + p - 1;
+    let mut k = b + p + r - 1;
+    for j in (0..r).rev() {
+        while x[j] <= u[i] && i > a {
+            qw[k - p - 1] = pts[i - p - 1];
+            ubar[k] = u[i];
+            k -= 1;
+            i -= 1;
+        }
+        qw[k - p - 1] = qw[k - p];
+        for l in 1..=p {
+            let ind = k - p + l;
+            let alfa = ubar[k + l] - x[j];
+            if alfa == 0.0 {
+                qw[ind - 1] = qw[ind];
+            } else {
+                let alfa = alfa / (ubar[k + l] - u[i - p + l]);
+                let (lo, hi) = (qw[ind - 1], qw[ind]);
+                qw[ind - 1] = std::array::from_fn(|c| alfa * lo[c] + (1.0 - alfa) * hi[c]);
+            }
+        }
+        ubar[k] = x[j];
+        k = k.wrapping_sub(1);
+    }
+    Ok(qw.into_flattened())
 }
 
 impl NurbsCurve {
@@ -89,38 +147,15 @@ impl NurbsCurve {
         let m = nb + p + 1;
         let a = self.knots().find_span(x[0]);
         let b = self.knots().find_span(x[r - 1]) + 1;
+        let total = checked_len(n + r, s, "refined control points")?;
         let mut ubar = vec![0.0; u.len() + r];
-        let mut qw = crate::limits::try_zeroed(checked_len(n + r, s, "refined control points")?)?;
-        qw[..(a + 1 - p) * s].copy_from_slice(&pw[..(a + 1 - p) * s]);
-        qw[(b - 1 + r) * s..].copy_from_slice(&pw[(b - 1) * s..]);
-        ubar[..=a].copy_from_slice(&u[..=a]);
-        ubar[b + p + r..].copy_from_slice(&u[b + p..=m]);
-        let mut i = b + p - 1;
-        let mut k = b + p + r - 1;
-        for j in (0..r).rev() {
-            while x[j] <= u[i] && i > a {
-                qw[(k - p - 1) * s..(k - p) * s].copy_from_slice(point(pw, s, i - p - 1));
-                ubar[k] = u[i];
-                k -= 1;
-                i -= 1;
-            }
-            qw.copy_within((k - p) * s..(k - p + 1) * s, (k - p - 1) * s);
-            for l in 1..=p {
-                let ind = k - p + l;
-                let alfa = ubar[k + l] - x[j];
-                if alfa == 0.0 {
-                    qw.copy_within(ind * s..(ind + 1) * s, (ind - 1) * s);
-                } else {
-                    let alfa = alfa / (ubar[k + l] - u[i - p + l]);
-                    for c in 0..s {
-                        qw[(ind - 1) * s + c] =
-                            alfa * qw[(ind - 1) * s + c] + (1.0 - alfa) * qw[ind * s + c];
-                    }
-                }
-            }
-            ubar[k] = x[j];
-            k = k.wrapping_sub(1);
-        }
+        let qw = match s {
+            2 => refine_s::<2>(p, u, pw, x, a, b, m, &mut ubar),
+            3 => refine_s::<3>(p, u, pw, x, a, b, m, &mut ubar),
+            4 => refine_s::<4>(p, u, pw, x, a, b, m, &mut ubar),
+            _ => refine_s::<5>(p, u, pw, x, a, b, m, &mut ubar),
+        }?;
+        debug_assert_eq!(qw.len(), total);
         let kv = KnotVector::try_new(p, ubar)?;
         NurbsCurve::from_parts(self.dimension(), kv, qw, self.is_rational())
     }
@@ -157,7 +192,9 @@ impl NurbsCurve {
         let n = self.control_point_count();
         let r = new_knots.len();
         let mut q = crate::limits::try_zeroed(checked_len(m, s, "refined control points")?)?;
-        let mut alpha = vec![0.0; p + 1];
+        // Two rows of the triangle on the stack: no allocation per point.
+        let mut alpha = [0.0; ORDER_MAX];
+        let mut next = [0.0; ORDER_MAX];
         for (j, qj) in q.chunks_exact_mut(s).enumerate() {
             if tau[j] >= u[n] {
                 // Support entirely after the domain (unclamped end): shifted by the r knots.
@@ -172,8 +209,7 @@ impl NurbsCurve {
                 // New row: α_{i,k} = ω_{i,k}(x) α_{i,k-1} + (1 - ω_{i+1,k}(x)) α_{i+1,k-1}, with
                 // ω_{i,k}(x) = (x - u_i) / (u_{i+k} - u_i) (0 where the difference is 0). Every
                 // factor is non-negative, so the result is a convex combination.
-                let mut next = vec![0.0; k + 1];
-                for (slot, nx) in next.iter_mut().enumerate() {
+                for (slot, nx) in next[..=k].iter_mut().enumerate() {
                     // slot 0 is i = μ - k, slot k is i = μ.
                     let Some(i) = (mu + slot).checked_sub(k) else {
                         continue;
@@ -195,9 +231,9 @@ impl NurbsCurve {
                     }
                     *nx = v;
                 }
-                alpha[..=k].copy_from_slice(&next);
+                alpha[..=k].copy_from_slice(&next[..=k]);
             }
-            for (slot, &aij) in alpha.iter().enumerate() {
+            for (slot, &aij) in alpha[..=p].iter().enumerate() {
                 if let Some(i) = (mu + slot).checked_sub(p) {
                     if aij != 0.0 {
                         for (o, v) in qj.iter_mut().zip(&pts[i * s..(i + 1) * s]) {
