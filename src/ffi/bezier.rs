@@ -3,13 +3,18 @@
 
 use std::sync::Arc;
 
-use super::curve::{copy_out, curve_ref, into_handle as into_nurbs_handle, kw_nurbs_curve};
+use super::curve::kw_nurbs_curve;
+use super::handle::{
+    clone_into, construct, construct_measured, construct_pair, free, shared, unary, Opaque,
+};
 use super::status::{guard, kw_status};
-use super::util::{non_null, polygon, slice, slice_mut};
+use super::util::{
+    control_coords, copy_out, non_null, optional_weights, polygon, slice, slice_mut, write_fixed,
+    write_out,
+};
 use crate::curve::bezier::basis_change;
 use crate::curve::BezierCurve;
-use crate::error::{Error, Result};
-use crate::limits::{checked_len, MAX_DIMENSION};
+use crate::error::Result;
 
 /// Opaque handle to an immutable Bezier curve. Safe to read from many threads at once. Create
 /// with `kw_bezier_curve_new`, release with `kw_bezier_curve_free`.
@@ -17,77 +22,18 @@ pub struct kw_bezier_curve {
     _private: [u8; 0],
 }
 
-/// What a handle points to (a box around a shared curve, as for `kw_nurbs_curve`).
-type Handle = Arc<BezierCurve>;
+// SAFETY: never constructed in Rust; its handles come from `handle::into_raw`.
+unsafe impl Opaque for kw_bezier_curve {
+    /// A box around a shared curve, as for `kw_nurbs_curve`.
+    type Inner = Arc<BezierCurve>;
+    const ARGUMENT: &'static str = "curve";
+}
 
 /// # Safety
 /// `ptr` must be NULL or a live handle from this module.
 unsafe fn bezier_ref<'a>(ptr: *const kw_bezier_curve) -> Result<&'a BezierCurve> {
-    non_null(ptr, "curve")?;
-    // SAFETY: non-NULL handles are `Box<Handle>` pointers made by `into_handle`.
-    Ok(unsafe { &*(ptr as *const Handle) })
-}
-
-fn into_handle(curve: Handle) -> *mut kw_bezier_curve {
-    Box::into_raw(Box::new(curve)) as *mut kw_bezier_curve
-}
-
-/// Writes a new handle for `c` to the (checked) out-pointer.
-///
-/// # Safety
-/// `out` must be non-NULL and writable.
-unsafe fn emit(out: *mut *mut kw_bezier_curve, c: BezierCurve) {
-    // SAFETY: caller checked `out`.
-    unsafe { out.write(into_handle(Arc::new(c))) };
-}
-
-/// Runs `op` on the curve behind `curve` and writes the resulting handle to `*out`.
-///
-/// # Safety
-/// `curve` must be NULL or live; `out` NULL or writable.
-unsafe fn unary(
-    curve: *const kw_bezier_curve,
-    out: *mut *mut kw_bezier_curve,
-    op: impl FnOnce(&BezierCurve) -> Result<BezierCurve>,
-) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let c = unsafe { bezier_ref(curve)? };
-        let r = op(c)?;
-        // SAFETY: checked above.
-        unsafe { emit(out, r) };
-        Ok(())
-    })
-}
-
-/// Writes `value` to a non-NULL out-pointer.
-///
-/// # Safety
-/// `out` must be NULL or point to writable memory for a `T`.
-unsafe fn write_out<T>(out: *mut T, value: T) -> Result<()> {
-    non_null(out, "out")?;
-    // SAFETY: non-NULL and writable by the caller's contract.
-    unsafe { out.write(value) };
-    Ok(())
-}
-
-/// Copies `values` to `out` (`out_len` doubles) if it is large enough; `out` untouched
-/// otherwise.
-///
-/// # Safety
-/// `out` must be NULL or point to `out_len` writable doubles.
-unsafe fn write_fixed(values: &[f64], out: *mut f64, out_len: usize) -> Result<()> {
     // SAFETY: caller contract.
-    let out = unsafe { slice_mut(out, out_len, "out")? };
-    if out.len() < values.len() {
-        return Err(Error::BufferTooSmall {
-            needed: values.len(),
-            provided: out.len(),
-        });
-    }
-    out[..values.len()].copy_from_slice(values);
-    Ok(())
+    unsafe { shared(ptr) }
 }
 
 /// Creates a Bezier curve of `dimension` (1..=4) from `point_count` (1..=26) control points;
@@ -107,30 +53,15 @@ pub unsafe extern "C" fn kw_bezier_curve_new(
     weight_count: usize,
     out: *mut *mut kw_bezier_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        if dimension == 0 || dimension > MAX_DIMENSION {
-            return Err(Error::InvalidDimension { dimension });
-        }
-        let coords = checked_len(point_count, dimension, "control points")?;
-        // SAFETY: caller contract on points.
-        let points = unsafe { slice(points, coords, "points")? };
-        let weights = if weights.is_null() {
-            if weight_count != 0 {
-                return Err(Error::NullPointer {
-                    argument: "weights",
-                });
-            }
-            None
-        } else {
-            // SAFETY: caller contract on weights.
-            Some(unsafe { slice(weights, weight_count, "weights")? })
-        };
-        let c = BezierCurve::try_new(dimension, points, weights)?;
-        // SAFETY: `out` checked non-NULL above.
-        unsafe { emit(out, c) };
-        Ok(())
-    })
+    // SAFETY: caller contract on every pointer.
+    unsafe {
+        construct(out, || {
+            let coords = control_coords(dimension, point_count)?;
+            let points = slice(points, coords, "points")?;
+            let weights = optional_weights(weights, weight_count)?;
+            BezierCurve::try_new(dimension, points, weights)
+        })
+    }
 }
 
 /// Releases a handle. `NULL` is a no-op.
@@ -139,13 +70,8 @@ pub unsafe extern "C" fn kw_bezier_curve_new(
 /// `curve` must be NULL or a live handle, not used again afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn kw_bezier_curve_free(curve: *mut kw_bezier_curve) {
-    let _ = guard(|| {
-        if !curve.is_null() {
-            // SAFETY: a live handle is a `Box<Handle>` from `into_handle`, freed once.
-            drop(unsafe { Box::from_raw(curve as *mut Handle) });
-        }
-        Ok(())
-    });
+    // SAFETY: forwarded caller contract.
+    unsafe { free(curve) }
 }
 
 /// A new handle to the same (immutable) curve; both must be freed.
@@ -157,15 +83,8 @@ pub unsafe extern "C" fn kw_bezier_curve_clone(
     curve: *const kw_bezier_curve,
     out: *mut *mut kw_bezier_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        non_null(curve, "curve")?;
-        // SAFETY: non-NULL handles are `Box<Handle>` pointers.
-        let shared = unsafe { &*(curve as *const Handle) }.clone();
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(into_handle(shared)) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { clone_into(curve, out) }
 }
 
 /// The degree into `*out`.
@@ -178,7 +97,7 @@ pub unsafe extern "C" fn kw_bezier_curve_degree(
     out: *mut usize,
 ) -> kw_status {
     // SAFETY: caller contract.
-    guard(|| unsafe { write_out(out, bezier_ref(curve)?.degree()) })
+    guard(|| unsafe { write_out(out, bezier_ref(curve)?.degree(), "out") })
 }
 
 /// The dimension of the control points into `*out`.
@@ -191,7 +110,7 @@ pub unsafe extern "C" fn kw_bezier_curve_dimension(
     out: *mut usize,
 ) -> kw_status {
     // SAFETY: caller contract.
-    guard(|| unsafe { write_out(out, bezier_ref(curve)?.dimension()) })
+    guard(|| unsafe { write_out(out, bezier_ref(curve)?.dimension(), "out") })
 }
 
 /// Whether the curve was created with weights, into `*out`.
@@ -204,7 +123,7 @@ pub unsafe extern "C" fn kw_bezier_curve_is_rational(
     out: *mut bool,
 ) -> kw_status {
     // SAFETY: caller contract.
-    guard(|| unsafe { write_out(out, bezier_ref(curve)?.is_rational()) })
+    guard(|| unsafe { write_out(out, bezier_ref(curve)?.is_rational(), "out") })
 }
 
 /// The Euclidean control points into `out` (`(degree + 1) * dimension` doubles). `*needed`
@@ -362,19 +281,8 @@ pub unsafe extern "C" fn kw_bezier_curve_split(
     left: *mut *mut kw_bezier_curve,
     right: *mut *mut kw_bezier_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(left, "left")?;
-        non_null(right, "right")?;
-        // SAFETY: caller contract.
-        let c = unsafe { bezier_ref(curve)? };
-        let (l, r) = c.split(t)?;
-        // SAFETY: both checked non-NULL.
-        unsafe {
-            emit(left, l);
-            emit(right, r);
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { construct_pair(left, right, || bezier_ref(curve)?.split(t)) }
 }
 
 /// The piece over `[a, b]` (`0 <= a < b <= 1`) reparameterized to `[0, 1]`.
@@ -420,19 +328,13 @@ pub unsafe extern "C" fn kw_bezier_curve_reduce(
     out: *mut *mut kw_bezier_curve,
     max_error: *mut f64,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        non_null(max_error, "max_error")?;
-        // SAFETY: caller contract.
-        let c = unsafe { bezier_ref(curve)? };
-        let r = c.reduce(times)?;
-        // SAFETY: both checked non-NULL.
-        unsafe {
-            max_error.write(r.max_error);
-            emit(out, r.curve);
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe {
+        construct_measured(out, max_error, ("out", "max_error"), || {
+            let r = bezier_ref(curve)?.reduce(times)?;
+            Ok((r.curve, r.max_error))
+        })
+    }
 }
 
 /// The curve as a clamped `kw_nurbs_curve` with knots `[0, …, 0, 1, …, 1]` (degree 0 has no
@@ -445,15 +347,8 @@ pub unsafe extern "C" fn kw_bezier_curve_to_nurbs(
     curve: *const kw_bezier_curve,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let c = unsafe { bezier_ref(curve)? };
-        let n = c.to_nurbs()?;
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(into_nurbs_handle(Arc::new(n))) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { unary(curve, out, BezierCurve::to_nurbs) }
 }
 
 /// The Bezier form of a single-span NURBS curve (`degree + 1` control points, clamped or
@@ -466,15 +361,8 @@ pub unsafe extern "C" fn kw_nurbs_curve_to_bezier_curve(
     curve: *const kw_nurbs_curve,
     out: *mut *mut kw_bezier_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let c = unsafe { curve_ref(curve)? };
-        let b = BezierCurve::from_nurbs(c)?;
-        // SAFETY: checked non-NULL.
-        unsafe { emit(out, b) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { unary(curve, out, BezierCurve::from_nurbs) }
 }
 
 /// Converts `point_count` coefficient points of `dimension` with `f` and writes the

@@ -2,11 +2,13 @@
 
 use std::sync::Arc;
 
+use super::handle::{clone_into, construct, free, shared, Opaque};
 use super::status::{guard, kw_status};
-use super::util::{non_null, slice, slice_mut};
+use super::util::{
+    control_coords, copy_out, non_null, optional_weights, slice, slice_mut, write_out,
+};
 use crate::curve::NurbsCurve;
-use crate::error::{Error, Result};
-use crate::limits::{checked_len, MAX_DIMENSION};
+use crate::error::Result;
 
 /// Opaque handle to an immutable B-spline or NURBS curve. Safe to read from many threads at
 /// once. Create with `kw_nurbs_curve_new`, release with `kw_nurbs_curve_free`.
@@ -14,31 +16,19 @@ pub struct kw_nurbs_curve {
     _private: [u8; 0],
 }
 
-/// What a handle points to: its own box around a shared, immutable curve, so `clone` gives a
-/// distinct pointer that is freed independently.
-type Handle = Arc<NurbsCurve>;
+// SAFETY: never constructed in Rust; its handles come from `handle::into_raw`.
+unsafe impl Opaque for kw_nurbs_curve {
+    /// A box around a shared, immutable curve, so `clone` gives a distinct pointer that is
+    /// freed independently.
+    type Inner = Arc<NurbsCurve>;
+    const ARGUMENT: &'static str = "curve";
+}
 
 /// # Safety
 /// `ptr` must be NULL or a live handle from this module.
 pub(crate) unsafe fn curve_ref<'a>(ptr: *const kw_nurbs_curve) -> Result<&'a NurbsCurve> {
-    non_null(ptr, "curve")?;
-    // SAFETY: non-NULL handles are `Box<Handle>` pointers made by `into_handle`.
-    Ok(unsafe { &*(ptr as *const Handle) })
-}
-
-pub(crate) fn into_handle(curve: Handle) -> *mut kw_nurbs_curve {
-    Box::into_raw(Box::new(curve)) as *mut kw_nurbs_curve
-}
-
-/// Writes `value` to a non-NULL out-pointer.
-///
-/// # Safety
-/// `out` must be NULL or point to writable memory for a `T`.
-unsafe fn write_out<T>(out: *mut T, value: T, argument: &'static str) -> Result<()> {
-    non_null(out, argument)?;
-    // SAFETY: non-NULL and writable by the caller's contract.
-    unsafe { out.write(value) };
-    Ok(())
+    // SAFETY: caller contract.
+    unsafe { shared(ptr) }
 }
 
 /// Creates a curve of `dimension` (1..=4) and `degree` (1..=25).
@@ -64,32 +54,16 @@ pub unsafe extern "C" fn kw_nurbs_curve_new(
     weight_count: usize,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        if dimension == 0 || dimension > MAX_DIMENSION {
-            return Err(Error::InvalidDimension { dimension });
-        }
-        let coords = checked_len(point_count, dimension, "control points")?;
-        // SAFETY: caller contract on knots/points.
-        let knots = unsafe { slice(knots, knot_count, "knots")? };
-        // SAFETY: as above.
-        let points = unsafe { slice(points, coords, "points")? };
-        let weights = if weights.is_null() {
-            if weight_count != 0 {
-                return Err(Error::NullPointer {
-                    argument: "weights",
-                });
-            }
-            None
-        } else {
-            // SAFETY: caller contract on weights.
-            Some(unsafe { slice(weights, weight_count, "weights")? })
-        };
-        let curve = NurbsCurve::try_new(dimension, degree, knots, points, weights)?;
-        // SAFETY: `out` checked non-NULL above; writable by contract.
-        unsafe { out.write(into_handle(Arc::new(curve))) };
-        Ok(())
-    })
+    // SAFETY: caller contract on every pointer.
+    unsafe {
+        construct(out, || {
+            let coords = control_coords(dimension, point_count)?;
+            let knots = slice(knots, knot_count, "knots")?;
+            let points = slice(points, coords, "points")?;
+            let weights = optional_weights(weights, weight_count)?;
+            NurbsCurve::try_new(dimension, degree, knots, points, weights)
+        })
+    }
 }
 
 /// Releases a handle. `NULL` is a no-op.
@@ -98,13 +72,8 @@ pub unsafe extern "C" fn kw_nurbs_curve_new(
 /// `curve` must be NULL or a live handle, not used again afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn kw_nurbs_curve_free(curve: *mut kw_nurbs_curve) {
-    let _ = guard(|| {
-        if !curve.is_null() {
-            // SAFETY: a live handle is a `Box<Handle>` from `into_handle`, freed once.
-            drop(unsafe { Box::from_raw(curve as *mut Handle) });
-        }
-        Ok(())
-    });
+    // SAFETY: forwarded caller contract.
+    unsafe { free(curve) }
 }
 
 /// A new handle to the same (immutable) curve; both must be freed.
@@ -116,15 +85,8 @@ pub unsafe extern "C" fn kw_nurbs_curve_clone(
     curve: *const kw_nurbs_curve,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        non_null(curve, "curve")?;
-        // SAFETY: non-NULL handles are `Box<Handle>` pointers.
-        let shared = unsafe { &*(curve as *const Handle) }.clone();
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(into_handle(shared)) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { clone_into(curve, out) }
 }
 
 /// The point at `t` into `out[0..dimension]`. `t` must lie in the domain (NaN and values
@@ -274,39 +236,6 @@ pub unsafe extern "C" fn kw_nurbs_curve_domain(
         }
         Ok(())
     })
-}
-
-/// Two-call copy of a variable-size result: `*needed` always receives the size; `out` is
-/// written only when it is large enough. `out` may be NULL when `out_len == 0`.
-///
-/// # Safety
-/// `out` must point to `out_len` writable doubles (or be NULL with `out_len == 0`); `needed`
-/// writable.
-pub(crate) unsafe fn copy_out(
-    values: &[f64],
-    out: *mut f64,
-    out_len: usize,
-    needed: *mut usize,
-) -> Result<()> {
-    non_null(needed, "needed")?;
-    if out.is_null() && out_len != 0 {
-        return Err(Error::NullPointer { argument: "out" });
-    }
-    // SAFETY: checked non-NULL.
-    unsafe { needed.write(values.len()) };
-    if out_len < values.len() {
-        return Err(Error::BufferTooSmall {
-            needed: values.len(),
-            provided: out_len,
-        });
-    }
-    if values.is_empty() {
-        return Ok(());
-    }
-    // SAFETY: caller contract; out_len >= values.len() > 0.
-    let out = unsafe { slice_mut(out, out_len, "out")? };
-    out[..values.len()].copy_from_slice(values);
-    Ok(())
 }
 
 /// The knots into `out` (`knot_count` doubles). `*needed` receives the count, also on

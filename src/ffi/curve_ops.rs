@@ -4,57 +4,14 @@
 
 use std::sync::Arc;
 
-use super::curve::{curve_ref, into_handle, kw_nurbs_curve};
+use super::curve::{curve_ref, kw_nurbs_curve};
+use super::handle::{
+    borrow, construct, construct_pair, create, emit, free, into_raw, unary, Opaque,
+};
 use super::status::{guard, kw_status};
-use super::util::{non_null, slice};
+use super::util::{non_null, slice, write_out};
 use crate::curve::NurbsCurve;
-use crate::error::{Error, Result};
-
-/// Writes a new handle for `c` to the (checked) out-pointer.
-///
-/// # Safety
-/// `out` must be non-NULL and writable.
-unsafe fn emit(out: *mut *mut kw_nurbs_curve, c: NurbsCurve) {
-    // SAFETY: caller checked `out`.
-    unsafe { out.write(into_handle(Arc::new(c))) };
-}
-
-/// Runs `op` on the curve behind `curve` and writes the resulting handle to `*out`.
-///
-/// # Safety
-/// `curve` must be NULL or live; `out` NULL or writable.
-unsafe fn unary(
-    curve: *const kw_nurbs_curve,
-    out: *mut *mut kw_nurbs_curve,
-    op: impl FnOnce(&NurbsCurve) -> Result<NurbsCurve>,
-) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let c = unsafe { curve_ref(curve)? };
-        let r = op(c)?;
-        // SAFETY: checked above.
-        unsafe { emit(out, r) };
-        Ok(())
-    })
-}
-
-/// Builds a curve with `make` and writes its handle to `*out`.
-///
-/// # Safety
-/// `out` NULL or writable.
-unsafe fn construct(
-    out: *mut *mut kw_nurbs_curve,
-    make: impl FnOnce() -> Result<NurbsCurve>,
-) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let c = make()?;
-        // SAFETY: checked above.
-        unsafe { emit(out, c) };
-        Ok(())
-    })
-}
+use crate::error::Error;
 
 /// Inserts the knot `u` `times` times (Boehm). The result describes the same curve.
 /// Errors: `u` outside the domain or NaN, a resulting multiplicity above the degree
@@ -172,19 +129,8 @@ pub unsafe extern "C" fn kw_nurbs_curve_split(
     left: *mut *mut kw_nurbs_curve,
     right: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(left, "left")?;
-        non_null(right, "right")?;
-        // SAFETY: caller contract.
-        let c = unsafe { curve_ref(curve)? };
-        let (l, r) = c.split(t)?;
-        // SAFETY: both checked non-NULL.
-        unsafe {
-            emit(left, l);
-            emit(right, r);
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { construct_pair(left, right, || curve_ref(curve)?.split(t)) }
 }
 
 /// The piece over `[t0, t1]` (inside the domain, `t0 < t1`) with the same parameterization.
@@ -263,7 +209,11 @@ pub struct kw_nurbs_curve_list {
     _private: [u8; 0],
 }
 
-type List = Vec<Arc<NurbsCurve>>;
+// SAFETY: never constructed in Rust; its handles come from `handle::into_raw`.
+unsafe impl Opaque for kw_nurbs_curve_list {
+    type Inner = Vec<Arc<NurbsCurve>>;
+    const ARGUMENT: &'static str = "list";
+}
 
 /// The Bezier segments of the curve, one per non-empty knot interval of the domain, in order.
 ///
@@ -274,23 +224,13 @@ pub unsafe extern "C" fn kw_nurbs_curve_to_bezier(
     curve: *const kw_nurbs_curve,
     out: *mut *mut kw_nurbs_curve_list,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let c = unsafe { curve_ref(curve)? };
-        let list: List = c.to_bezier()?.into_iter().map(Arc::new).collect();
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(Box::into_raw(Box::new(list)) as *mut kw_nurbs_curve_list) };
-        Ok(())
-    })
-}
-
-/// # Safety
-/// `list` must be NULL or a live list handle.
-unsafe fn list_ref<'a>(list: *const kw_nurbs_curve_list) -> Result<&'a List> {
-    non_null(list, "list")?;
-    // SAFETY: non-NULL list handles are `Box<List>` pointers from `kw_nurbs_curve_to_bezier`.
-    Ok(unsafe { &*(list as *const List) })
+    // SAFETY: forwarded caller contract.
+    unsafe {
+        create(out, || {
+            let segments = curve_ref(curve)?.to_bezier()?;
+            Ok(segments.into_iter().map(Arc::new).collect())
+        })
+    }
 }
 
 /// The number of curves in the list.
@@ -302,13 +242,10 @@ pub unsafe extern "C" fn kw_nurbs_curve_list_len(
     list: *const kw_nurbs_curve_list,
     out: *mut usize,
 ) -> kw_status {
-    guard(|| {
+    // SAFETY: caller contract.
+    guard(|| unsafe {
         non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let l = unsafe { list_ref(list)? };
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(l.len()) };
-        Ok(())
+        write_out(out, borrow(list)?.len(), "out")
     })
 }
 
@@ -326,13 +263,13 @@ pub unsafe extern "C" fn kw_nurbs_curve_list_get(
     guard(|| {
         non_null(out, "out")?;
         // SAFETY: caller contract.
-        let l = unsafe { list_ref(list)? };
+        let l = unsafe { borrow(list)? };
         let c = l.get(index).ok_or(Error::IndexOutOfRange {
             index,
             len: l.len(),
         })?;
         // SAFETY: checked non-NULL.
-        unsafe { out.write(into_handle(c.clone())) };
+        unsafe { out.write(into_raw(c.clone())) };
         Ok(())
     })
 }
@@ -343,13 +280,8 @@ pub unsafe extern "C" fn kw_nurbs_curve_list_get(
 /// `list` must be NULL or a live list handle, not used again afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn kw_nurbs_curve_list_free(list: *mut kw_nurbs_curve_list) {
-    let _ = guard(|| {
-        if !list.is_null() {
-            // SAFETY: a live list handle is a `Box<List>`, freed once.
-            drop(unsafe { Box::from_raw(list as *mut List) });
-        }
-        Ok(())
-    });
+    // SAFETY: forwarded caller contract.
+    unsafe { free(list) }
 }
 
 /// A 3D vector passed by value.

@@ -1,14 +1,12 @@
 //! Curve fitting through the C ABI.
 
-use std::sync::Arc;
-
-use super::curve::{into_handle, kw_nurbs_curve};
-use super::status::{guard, kw_status};
-use super::util::{non_null, polygon, slice};
+use super::curve::kw_nurbs_curve;
+use super::handle::{construct, construct_measured};
+use super::status::kw_status;
+use super::util::{check_dimension, polygon, slice};
 use crate::curve::approx;
 use crate::curve::fit::{self, KnotPlacement, Parameterization};
 use crate::error::Error;
-use crate::limits::MAX_DIMENSION;
 
 /// Parameters `t_k = k / (n - 1)` for `n` points.
 pub const KW_PARAM_UNIFORM: u32 = 0;
@@ -69,17 +67,15 @@ pub unsafe extern "C" fn kw_interpolate(
     knots: u32,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let method = parameterization(param)?;
-        let placement = knot_placement(knots)?;
-        // SAFETY: caller contract.
-        let p = unsafe { polygon(points, point_count, dimension)? };
-        let c = fit::interpolate(p, dimension, degree, method, placement)?;
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(into_handle(Arc::new(c))) };
-        Ok(())
-    })
+    // SAFETY: caller contract.
+    unsafe {
+        construct(out, || {
+            let method = parameterization(param)?;
+            let placement = knot_placement(knots)?;
+            let p = polygon(points, point_count, dimension)?;
+            fit::interpolate(p, dimension, degree, method, placement)
+        })
+    }
 }
 
 /// The clamped B-spline of `degree` (at least 2) through the `point_count` points (at least 2
@@ -105,38 +101,34 @@ pub unsafe extern "C" fn kw_interpolate_tangents(
     end_tangent: *const f64,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let method = parameterization(param)?;
-        // SAFETY: caller contract.
-        let p = unsafe { polygon(points, point_count, dimension)? };
-        if dimension == 0 || dimension > MAX_DIMENSION {
-            return Err(Error::InvalidDimension { dimension });
-        }
-        // SAFETY: caller contract; the dimension is small and checked.
-        let d0 = unsafe { slice(start_tangent, dimension, "start_tangent")? };
-        // SAFETY: as above.
-        let d1 = unsafe { slice(end_tangent, dimension, "end_tangent")? };
-        let c = fit::interpolate_tangents(p, dimension, degree, method, d0, d1)?;
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(into_handle(Arc::new(c))) };
-        Ok(())
-    })
+    // SAFETY: caller contract; the dimension sizing the tangents is small and checked.
+    unsafe {
+        construct(out, || {
+            let method = parameterization(param)?;
+            let p = polygon(points, point_count, dimension)?;
+            check_dimension(dimension)?;
+            let d0 = slice(start_tangent, dimension, "start_tangent")?;
+            let d1 = slice(end_tangent, dimension, "end_tangent")?;
+            fit::interpolate_tangents(p, dimension, degree, method, d0, d1)
+        })
+    }
 }
 
-/// Writes a fit's curve and largest error (both or neither).
+/// Writes a fit's curve and largest error (both or neither), the outputs checked first.
 ///
 /// # Safety
-/// `out_curve` and `out_max_error` checked non-NULL and writable.
-unsafe fn write_fit(
-    a: approx::Approximation,
+/// `out_curve` and `out_max_error` NULL or writable.
+unsafe fn fitted(
     out_curve: *mut *mut kw_nurbs_curve,
     out_max_error: *mut f64,
-) {
-    // SAFETY: caller contract.
+    fit: impl FnOnce() -> Result<approx::Approximation, Error>,
+) -> kw_status {
+    let names = ("out_curve", "out_max_error");
+    // SAFETY: forwarded caller contract.
     unsafe {
-        out_max_error.write(a.max_error);
-        out_curve.write(into_handle(Arc::new(a.curve)));
+        construct_measured(out_curve, out_max_error, names, || {
+            fit().map(|a| (a.curve, a.max_error))
+        })
     }
 }
 
@@ -165,17 +157,14 @@ pub unsafe extern "C" fn kw_approximate(
     out_curve: *mut *mut kw_nurbs_curve,
     out_max_error: *mut f64,
 ) -> kw_status {
-    guard(|| {
-        non_null(out_curve, "out_curve")?;
-        non_null(out_max_error, "out_max_error")?;
-        let method = parameterization(param)?;
-        // SAFETY: caller contract.
-        let p = unsafe { polygon(points, point_count, dimension)? };
-        let a = approx::approximate(p, dimension, degree, control_count, method)?;
-        // SAFETY: checked non-NULL.
-        unsafe { write_fit(a, out_curve, out_max_error) };
-        Ok(())
-    })
+    // SAFETY: caller contract.
+    unsafe {
+        fitted(out_curve, out_max_error, || {
+            let method = parameterization(param)?;
+            let p = polygon(points, point_count, dimension)?;
+            approx::approximate(p, dimension, degree, control_count, method)
+        })
+    }
 }
 
 /// The least-squares B-spline of `degree` (as [`kw_approximate`]) whose largest distance to
@@ -198,15 +187,12 @@ pub unsafe extern "C" fn kw_approximate_tolerance(
     out_curve: *mut *mut kw_nurbs_curve,
     out_max_error: *mut f64,
 ) -> kw_status {
-    guard(|| {
-        non_null(out_curve, "out_curve")?;
-        non_null(out_max_error, "out_max_error")?;
-        let method = parameterization(param)?;
-        // SAFETY: caller contract.
-        let p = unsafe { polygon(points, point_count, dimension)? };
-        let a = approx::approximate_tolerance(p, dimension, degree, tol, method)?;
-        // SAFETY: checked non-NULL.
-        unsafe { write_fit(a, out_curve, out_max_error) };
-        Ok(())
-    })
+    // SAFETY: caller contract.
+    unsafe {
+        fitted(out_curve, out_max_error, || {
+            let method = parameterization(param)?;
+            let p = polygon(points, point_count, dimension)?;
+            approx::approximate_tolerance(p, dimension, degree, tol, method)
+        })
+    }
 }

@@ -2,17 +2,15 @@
 //! Neville and Aitken at a fixed parameter (with an incremental `kw_neville` handle), cubic
 //! Hermite, Catmull–Rom and C2 cubic splines. Curve results are `kw_nurbs_curve` handles.
 
-use std::sync::Arc;
-
-use super::curve::{into_handle, kw_nurbs_curve};
+use super::curve::kw_nurbs_curve;
 use super::fit::{KW_PARAM_CENTRIPETAL, KW_PARAM_CHORD_LENGTH, KW_PARAM_UNIFORM};
+use super::handle::{borrow, borrow_mut, construct, create, free, Opaque};
 use super::status::{guard, kw_status};
-use super::util::{non_null, polygon, slice, slice_mut};
+use super::util::{check_dimension, copy_prefix, ensure_room, non_null, polygon, slice, slice_mut};
 use crate::curve::fit::Parameterization;
 use crate::curve::interp::{self, EndCondition, Lagrange, LagrangeBasis, Neville};
-use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
-use crate::limits::{checked_len, MAX_DIMENSION};
+use crate::limits::checked_len;
 
 /// Cubic spline end condition: second derivative zero at both ends.
 pub const KW_SPLINE_END_NATURAL: u32 = 0;
@@ -31,21 +29,11 @@ pub struct kw_neville {
     _private: [u8; 0],
 }
 
-/// Writes a new curve handle to the (checked) out-pointer.
-///
-/// # Safety
-/// `out` NULL or writable.
-unsafe fn emit(
-    out: *mut *mut kw_nurbs_curve,
-    make: impl FnOnce() -> Result<NurbsCurve>,
-) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let c = make()?;
-        // SAFETY: checked non-NULL, writable by contract.
-        unsafe { out.write(into_handle(Arc::new(c))) };
-        Ok(())
-    })
+// SAFETY: never constructed in Rust; its handles come from `handle::into_raw`.
+unsafe impl Opaque for kw_neville {
+    /// Mutable, so owned by its box rather than shared.
+    type Inner = Neville;
+    const ARGUMENT: &'static str = "neville";
 }
 
 /// The Lagrange basis functions `L_j` of the `param_count` distinct `params` at each of the
@@ -133,7 +121,7 @@ pub unsafe extern "C" fn kw_lagrange_to_bezier(
 ) -> kw_status {
     // SAFETY: caller contract.
     unsafe {
-        emit(out, || {
+        construct(out, || {
             let params = slice(params, point_count, "params")?;
             let points = polygon(points, point_count, dimension)?;
             Lagrange::new(params, points, dimension)?.to_bezier()
@@ -166,15 +154,7 @@ unsafe fn tableau(
         let points = unsafe { polygon(points, point_count, dimension)? };
         // SAFETY: caller contract.
         let out = unsafe { slice_mut(out, out_len, "out")? };
-        let v = f(params, points, dimension, t)?;
-        if out.len() < v.len() {
-            return Err(Error::BufferTooSmall {
-                needed: v.len(),
-                provided: out.len(),
-            });
-        }
-        out[..v.len()].copy_from_slice(&v);
-        Ok(())
+        copy_prefix(&f(params, points, dimension, t)?, out)
     })
 }
 
@@ -252,13 +232,8 @@ pub unsafe extern "C" fn kw_neville_new(
     dimension: usize,
     out: *mut *mut kw_neville,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        let nv = Neville::new(t, dimension)?;
-        // SAFETY: checked non-NULL, writable by contract.
-        unsafe { out.write(Box::into_raw(Box::new(nv)) as *mut kw_neville) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { create(out, || Neville::new(t, dimension)) }
 }
 
 /// Appends the point `point` (`dimension` doubles) at `param` and writes to `out`
@@ -279,21 +254,14 @@ pub unsafe extern "C" fn kw_neville_push(
     out_len: usize,
 ) -> kw_status {
     guard(|| {
-        non_null(neville, "neville")?;
-        // SAFETY: non-NULL handles are `Box<Neville>` pointers from `kw_neville_new`, and the
-        // caller guarantees exclusive use during the call.
-        let nv = unsafe { &mut *(neville as *mut Neville) };
+        // SAFETY: a live handle by contract, used by nobody else during the call.
+        let nv = unsafe { borrow_mut(neville)? };
         let d = nv.dimension();
         // SAFETY: caller contract.
         let point = unsafe { slice(point, d, "point")? };
         // SAFETY: caller contract.
         let out = unsafe { slice_mut(out, out_len, "out")? };
-        if out.len() < d {
-            return Err(Error::BufferTooSmall {
-                needed: d,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out, d)?;
         let v = nv.push(param, point)?;
         out[..d].copy_from_slice(v);
         Ok(())
@@ -312,10 +280,8 @@ pub unsafe extern "C" fn kw_neville_len(
     guard(|| {
         non_null(neville, "neville")?;
         non_null(count, "count")?;
-        // SAFETY: a live `Box<Neville>` pointer by contract.
-        let nv = unsafe { &*(neville as *const Neville) };
-        // SAFETY: checked non-NULL.
-        unsafe { count.write(nv.len()) };
+        // SAFETY: a live handle by contract; `count` checked non-NULL.
+        unsafe { count.write(borrow(neville)?.len()) };
         Ok(())
     })
 }
@@ -326,13 +292,8 @@ pub unsafe extern "C" fn kw_neville_len(
 /// `neville` NULL or a live handle, not used again afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn kw_neville_free(neville: *mut kw_neville) {
-    let _ = guard(|| {
-        if !neville.is_null() {
-            // SAFETY: a live handle is a `Box<Neville>` from `kw_neville_new`, freed once.
-            drop(unsafe { Box::from_raw(neville as *mut Neville) });
-        }
-        Ok(())
-    });
+    // SAFETY: forwarded caller contract.
+    unsafe { free(neville) }
 }
 
 /// The `derivative`-th derivative (0 for the values; zero above 3) with respect to `s` of the
@@ -352,12 +313,7 @@ pub unsafe extern "C" fn kw_hermite_basis(
     guard(|| {
         // SAFETY: caller contract.
         let out = unsafe { slice_mut(out, out_len, "out")? };
-        if out.len() < 4 {
-            return Err(Error::BufferTooSmall {
-                needed: 4,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out, 4)?;
         if !s.is_finite() {
             return Err(Error::NonFinite {
                 kind: crate::error::InputKind::Parameter,
@@ -393,7 +349,7 @@ pub unsafe extern "C" fn kw_hermite_spline(
 ) -> kw_status {
     // SAFETY: caller contract.
     unsafe {
-        emit(out, || {
+        construct(out, || {
             let p = polygon(points, point_count, dimension)?;
             let m = match polygon(tangents, point_count, dimension) {
                 Err(Error::NullPointer { .. }) => {
@@ -438,7 +394,7 @@ pub unsafe extern "C" fn kw_catmull_rom(
 ) -> kw_status {
     // SAFETY: caller contract.
     unsafe {
-        emit(out, || {
+        construct(out, || {
             let method = match param {
                 KW_PARAM_UNIFORM => Parameterization::Uniform,
                 KW_PARAM_CHORD_LENGTH => Parameterization::ChordLength,
@@ -484,12 +440,10 @@ pub unsafe extern "C" fn kw_cubic_spline(
 ) -> kw_status {
     // SAFETY: caller contract.
     unsafe {
-        emit(out, || {
+        construct(out, || {
             let x = slice(x, point_count, "x")?;
             let v = polygon(values, point_count, dimension)?;
-            if dimension == 0 || dimension > MAX_DIMENSION {
-                return Err(Error::InvalidDimension { dimension });
-            }
+            check_dimension(dimension)?;
             let given = !start_tangent.is_null() || !end_tangent.is_null();
             let cond = match end {
                 KW_SPLINE_END_CLAMPED => EndCondition::Clamped {

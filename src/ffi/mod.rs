@@ -13,6 +13,7 @@ pub mod fit;
 pub mod flow;
 pub mod frenet;
 pub mod geometry;
+mod handle;
 pub mod interp;
 pub mod reparam;
 pub mod status;

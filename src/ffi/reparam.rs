@@ -1,8 +1,7 @@
 //! Arc-length reparameterization through the C ABI.
 
-use std::sync::Arc;
-
-use super::curve::{curve_ref, into_handle, kw_nurbs_curve};
+use super::curve::{curve_ref, kw_nurbs_curve};
+use super::handle::construct_measured;
 use super::status::{guard, kw_status};
 use super::util::{non_null, slice, slice_mut};
 use crate::curve::reparam::{reparameterize_by_arc_length, ArcLengthSampler};
@@ -58,17 +57,10 @@ pub unsafe extern "C" fn kw_nurbs_curve_arc_length_reparameterize(
     out_curve: *mut *mut kw_nurbs_curve,
     out_error: *mut f64,
 ) -> kw_status {
-    guard(|| {
-        non_null(out_curve, "out_curve")?;
-        non_null(out_error, "out_error")?;
-        // SAFETY: caller contract.
-        let c = unsafe { curve_ref(curve)? };
-        let (b, err) = reparameterize_by_arc_length(c, tol)?;
-        // SAFETY: checked non-NULL.
-        unsafe {
-            out_error.write(err);
-            out_curve.write(into_handle(Arc::new(b)));
-        }
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe {
+        construct_measured(out_curve, out_error, ("out_curve", "out_error"), || {
+            reparameterize_by_arc_length(curve_ref(curve)?, tol)
+        })
+    }
 }

@@ -2,11 +2,10 @@
 //! receives the number of doubles of the refined polygon, and `out` is written only when
 //! `out_len` is large enough (`out = NULL, out_len = 0` queries the size).
 
-use std::sync::Arc;
-
-use super::curve::{copy_out, into_handle, kw_nurbs_curve};
+use super::curve::kw_nurbs_curve;
+use super::handle::construct;
 use super::status::{guard, kw_status};
-use super::util::{non_null, polygon, slice};
+use super::util::{polygon, slice, two_call};
 use crate::curve::subdivision::{self, Mask};
 use crate::error::Result;
 
@@ -23,16 +22,11 @@ unsafe fn run(
     needed: *mut usize,
     f: impl FnOnce(&[f64]) -> Result<Vec<f64>>,
 ) -> kw_status {
-    guard(|| {
-        non_null(needed, "needed")?;
-        if out.is_null() && out_len != 0 {
-            return Err(crate::error::Error::NullPointer { argument: "out" });
-        }
-        // SAFETY: caller contract.
-        let p = unsafe { polygon(points, point_count, dimension)? };
-        let q = f(p)?;
-        // SAFETY: caller contract on out/needed.
-        unsafe { copy_out(&q, out, out_len, needed) }
+    // SAFETY: caller contract.
+    guard(|| unsafe {
+        two_call(out, out_len, needed, || {
+            f(polygon(points, point_count, dimension)?)
+        })
     })
 }
 
@@ -161,13 +155,11 @@ pub unsafe extern "C" fn kw_lane_riesenfeld_limit(
     closed: bool,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| {
-        non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let p = unsafe { polygon(points, point_count, dimension)? };
-        let c = subdivision::lane_riesenfeld_limit(p, dimension, degree, closed)?;
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(into_handle(Arc::new(c))) };
-        Ok(())
-    })
+    // SAFETY: caller contract.
+    unsafe {
+        construct(out, || {
+            let p = polygon(points, point_count, dimension)?;
+            subdivision::lane_riesenfeld_limit(p, dimension, degree, closed)
+        })
+    }
 }

@@ -2,13 +2,11 @@
 //! ABI. Array results use the two-call convention (`*needed` receives the number of doubles;
 //! `out = NULL, out_len = 0` queries it); every call analyzes the mask afresh (it is small).
 
-use std::sync::Arc;
-
-use super::curve::{copy_out, curve_ref, into_handle, kw_nurbs_curve};
+use super::curve::kw_nurbs_curve;
+use super::handle::unary;
 use super::status::{guard, kw_status};
-use super::util::{non_null, slice};
+use super::util::{non_null, slice, two_call};
 use crate::curve::subdivision_analysis::{analyze_mask, MaskAnalysis};
-use crate::error::Result;
 
 /// The scalar results of `kw_subdivision_mask_analyze`.
 #[repr(C)]
@@ -47,16 +45,11 @@ unsafe fn array_out(
     needed: *mut usize,
     pick: impl FnOnce(MaskAnalysis) -> Vec<f64>,
 ) -> kw_status {
-    guard(|| {
-        non_null(needed, "needed")?;
-        if out.is_null() && out_len != 0 {
-            return Err(crate::error::Error::NullPointer { argument: "out" });
-        }
-        // SAFETY: caller contract on `mask`.
-        let m = unsafe { slice(mask, mask_len, "mask")? };
-        let values = pick(analyze_mask(m)?);
-        // SAFETY: caller contract on out/needed.
-        unsafe { copy_out(&values, out, out_len, needed) }
+    // SAFETY: caller contract on `mask`, `out` and `needed`.
+    guard(|| unsafe {
+        two_call(out, out_len, needed, || {
+            Ok(pick(analyze_mask(slice(mask, mask_len, "mask")?)?))
+        })
     })
 }
 
@@ -203,13 +196,6 @@ pub unsafe extern "C" fn kw_nurbs_curve_refine_midpoints(
     levels: usize,
     out: *mut *mut kw_nurbs_curve,
 ) -> kw_status {
-    guard(|| -> Result<()> {
-        non_null(out, "out")?;
-        // SAFETY: caller contract.
-        let c = unsafe { curve_ref(curve)? };
-        let r = c.refine_midpoints(levels)?;
-        // SAFETY: checked non-NULL.
-        unsafe { out.write(into_handle(Arc::new(r))) };
-        Ok(())
-    })
+    // SAFETY: forwarded caller contract.
+    unsafe { unary(curve, out, |c| c.refine_midpoints(levels)) }
 }

@@ -1,7 +1,7 @@
 //! Pointer and slice checks shared by every export.
 
 use crate::error::{Error, Result};
-use crate::limits::checked_len;
+use crate::limits::{checked_len, MAX_DIMENSION};
 
 /// A shared slice from a C pointer and an element count, after the NULL and size checks.
 ///
@@ -61,4 +61,137 @@ pub(crate) unsafe fn polygon<'a>(
     let len = checked_len(point_count, dimension.max(1), "points")?;
     // SAFETY: caller contract.
     unsafe { slice(points, len, "points") }
+}
+
+/// Writes `value` to a non-NULL out-pointer (the one check, then the write).
+///
+/// # Safety
+/// `out` must be NULL or point to writable memory for a `T`.
+pub(crate) unsafe fn write_out<T>(out: *mut T, value: T, argument: &'static str) -> Result<()> {
+    non_null(out, argument)?;
+    // SAFETY: non-NULL and writable by the caller's contract.
+    unsafe { out.write(value) };
+    Ok(())
+}
+
+/// Fails with [`Error::BufferTooSmall`] unless `out` holds at least `needed` doubles.
+pub(crate) fn ensure_room(out: &[f64], needed: usize) -> Result<()> {
+    if out.len() < needed {
+        return Err(Error::BufferTooSmall {
+            needed,
+            provided: out.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Copies `values` to the front of `out` if it is large enough; `out` untouched otherwise.
+pub(crate) fn copy_prefix(values: &[f64], out: &mut [f64]) -> Result<()> {
+    ensure_room(out, values.len())?;
+    out[..values.len()].copy_from_slice(values);
+    Ok(())
+}
+
+/// Copies `values` to `out` (`out_len` doubles) if it is large enough; `out` untouched
+/// otherwise.
+///
+/// # Safety
+/// `out` must be NULL or point to `out_len` writable doubles.
+pub(crate) unsafe fn write_fixed(values: &[f64], out: *mut f64, out_len: usize) -> Result<()> {
+    // SAFETY: caller contract.
+    let out = unsafe { slice_mut(out, out_len, "out")? };
+    copy_prefix(values, out)
+}
+
+/// Two-call copy of a variable-size result: `*needed` always receives the size; `out` is
+/// written only when it is large enough. `out` may be NULL when `out_len == 0`.
+///
+/// # Safety
+/// `out` must point to `out_len` writable doubles (or be NULL with `out_len == 0`); `needed`
+/// writable.
+pub(crate) unsafe fn copy_out(
+    values: &[f64],
+    out: *mut f64,
+    out_len: usize,
+    needed: *mut usize,
+) -> Result<()> {
+    check_two_call(out, out_len, needed)?;
+    // SAFETY: checked non-NULL.
+    unsafe { needed.write(values.len()) };
+    if out_len < values.len() {
+        return Err(Error::BufferTooSmall {
+            needed: values.len(),
+            provided: out_len,
+        });
+    }
+    if values.is_empty() {
+        return Ok(());
+    }
+    // SAFETY: caller contract; out_len >= values.len() > 0.
+    let out = unsafe { slice_mut(out, out_len, "out")? };
+    out[..values.len()].copy_from_slice(values);
+    Ok(())
+}
+
+/// The pointer checks of the two-call convention: `needed` non-NULL, `out` NULL only with
+/// `out_len == 0`.
+fn check_two_call(out: *mut f64, out_len: usize, needed: *mut usize) -> Result<()> {
+    non_null(needed, "needed")?;
+    if out.is_null() && out_len != 0 {
+        return Err(Error::NullPointer { argument: "out" });
+    }
+    Ok(())
+}
+
+/// Checks the two-call pointers, then computes the result with `make` and copies it out, so
+/// bad output pointers are reported before any work is done.
+///
+/// # Safety
+/// As for [`copy_out`].
+pub(crate) unsafe fn two_call(
+    out: *mut f64,
+    out_len: usize,
+    needed: *mut usize,
+    make: impl FnOnce() -> Result<Vec<f64>>,
+) -> Result<()> {
+    check_two_call(out, out_len, needed)?;
+    let values = make()?;
+    // SAFETY: caller contract.
+    unsafe { copy_out(&values, out, out_len, needed) }
+}
+
+/// Fails with [`Error::InvalidDimension`] outside `1..=MAX_DIMENSION` (checked here when the
+/// dimension sizes a read before the core sees it).
+pub(crate) fn check_dimension(dimension: usize) -> Result<()> {
+    if dimension == 0 || dimension > MAX_DIMENSION {
+        return Err(Error::InvalidDimension { dimension });
+    }
+    Ok(())
+}
+
+/// [`check_dimension`], then the number of coordinates of `point_count` control points
+/// (overflow-checked).
+pub(crate) fn control_coords(dimension: usize, point_count: usize) -> Result<usize> {
+    check_dimension(dimension)?;
+    checked_len(point_count, dimension, "control points")
+}
+
+/// Optional weights: NULL with `weight_count == 0` means none (a polynomial curve).
+///
+/// # Safety
+/// If non-NULL, `weights` must hold `weight_count` readable doubles valid for `'a`.
+pub(crate) unsafe fn optional_weights<'a>(
+    weights: *const f64,
+    weight_count: usize,
+) -> Result<Option<&'a [f64]>> {
+    if weights.is_null() {
+        if weight_count != 0 {
+            return Err(Error::NullPointer {
+                argument: "weights",
+            });
+        }
+        return Ok(None);
+    }
+    // SAFETY: caller contract on weights.
+    Ok(Some(unsafe { slice(weights, weight_count, "weights")? }))
 }
