@@ -3,15 +3,15 @@
 
 from __future__ import annotations
 
-import weakref
 from ctypes import byref, c_bool, c_double, c_size_t
 from typing import NamedTuple
 
 import numpy as np
 
 from . import _ffi
-from ._curve import NurbsCurve, _count, _float_array, _read_only, _real
+from ._curve import NurbsCurve, _count, _float_array, _points, _real, _weights
 from ._ffi import as_double_ptr, check, lib
+from ._handle import SharedHandle
 
 __all__ = [
     "BezierCurve",
@@ -27,16 +27,6 @@ __all__ = [
 ]
 
 
-def _points(value, what: str) -> np.ndarray:
-    """An ``(n, dim)`` float64 array (a 1-D array is ``n`` points of dimension 1)."""
-    p = _float_array(value, what)
-    if p.ndim == 1:
-        p = p.reshape(-1, 1)
-    elif p.ndim != 2:
-        raise ValueError(f"{what} must have shape (n, dim) (or (n,) for dim 1), got shape {p.shape}")
-    return p
-
-
 class DegreeReduction(NamedTuple):
     """The result of :meth:`BezierCurve.reduce`; unpacks as ``curve, error``."""
 
@@ -47,7 +37,7 @@ class DegreeReduction(NamedTuple):
     error: float
 
 
-class BezierCurve:
+class BezierCurve(SharedHandle):
     """An immutable polynomial or rational Bezier curve on ``[0, 1]`` (``kw_bezier_curve``).
 
     ``BezierCurve(points, weights=None)``:
@@ -60,55 +50,26 @@ class BezierCurve:
     library's message.
     """
 
-    __slots__ = ("_handle", "_finalizer", "_dim", "_degree", "_cache", "__weakref__")
+    __slots__ = ("_dim", "_degree")
+
+    _PTR = _ffi.BezierPtr
+    _FREE = "kw_bezier_curve_free"
+    _CLONE = "kw_bezier_curve_clone"
 
     def __init__(self, points, weights=None):
         p = _points(points, "points")
         n, dim = p.shape
-        if weights is None:
-            w_ptr, w_len = None, 0
-        else:
-            w = _float_array(weights, "weights")
-            if w.ndim != 1:
-                raise ValueError(f"weights must be a 1-D array, got shape {w.shape}")
-            w_ptr, w_len = as_double_ptr(w), w.shape[0]
+        w, w_ptr, w_len = _weights(weights)
         out = _ffi.BezierPtr()
         check(lib.kw_bezier_curve_new(dim, as_double_ptr(p), n, w_ptr, w_len, byref(out)))
         self._adopt(out)
 
-    def _adopt(self, handle) -> None:
-        if not handle:
-            raise RuntimeError("knotwork returned a NULL curve handle with status OK (a knotwork bug)")
-        self._handle = handle
-        self._finalizer = weakref.finalize(self, lib.kw_bezier_curve_free, handle)
-        self._cache = {}
+    def _describe(self, handle) -> None:
         size = c_size_t()
         check(lib.kw_bezier_curve_dimension(handle, byref(size)))
         self._dim = size.value
         check(lib.kw_bezier_curve_degree(handle, byref(size)))
         self._degree = size.value
-
-    @classmethod
-    def _from_handle(cls, handle) -> "BezierCurve":
-        self = cls.__new__(cls)
-        try:
-            self._adopt(handle)
-        except BaseException:
-            if not hasattr(self, "_finalizer"):
-                lib.kw_bezier_curve_free(handle)
-            raise
-        return self
-
-    def copy(self) -> "BezierCurve":
-        """A new handle to the same immutable curve (``kw_bezier_curve_clone``)."""
-        out = _ffi.BezierPtr()
-        check(lib.kw_bezier_curve_clone(self._handle, byref(out)))
-        return type(self)._from_handle(out)
-
-    __copy__ = copy
-
-    def __deepcopy__(self, memo) -> "BezierCurve":
-        return self.copy()
 
     def __reduce__(self):
         return (type(self), (self.control_points, self.weights))
@@ -136,23 +97,13 @@ class BezierCurve:
         check(lib.kw_bezier_curve_is_rational(self._handle, byref(flag)))
         return bool(flag.value)
 
-    def _two_call(self, fn) -> np.ndarray:
-        needed = c_size_t(0)
-        status = fn(self._handle, None, 0, byref(needed))
-        if status not in (0, 101):  # 101: KW_STATUS_BUFFER_TOO_SMALL, the size answer
-            check(status)
-        buf = np.empty(needed.value, dtype=np.float64)
-        check(fn(self._handle, as_double_ptr(buf), buf.shape[0], byref(needed)))
-        return buf
-
     @property
     def control_points(self) -> np.ndarray:
         """The Euclidean control points (read-only array of shape ``(degree + 1, dim)``)."""
-        value = self._cache.get("points")
-        if value is None:
-            raw = self._two_call(lib.kw_bezier_curve_control_points)
-            value = self._cache["points"] = _read_only(raw.reshape(self._degree + 1, self._dim))
-        return value
+        return self._cached(
+            "points",
+            lambda: self._two_call(lib.kw_bezier_curve_control_points).reshape(self._degree + 1, self._dim),
+        )
 
     points = control_points
 
@@ -161,10 +112,7 @@ class BezierCurve:
         """The weights (read-only 1-D array), or ``None`` for a polynomial curve."""
         if not self.is_rational:
             return None
-        value = self._cache.get("weights")
-        if value is None:
-            value = self._cache["weights"] = _read_only(self._two_call(lib.kw_bezier_curve_weights))
-        return value
+        return self._cached("weights", lambda: self._two_call(lib.kw_bezier_curve_weights))
 
     # --- evaluation ------------------------------------------------------------------------
 
@@ -209,24 +157,11 @@ class BezierCurve:
 
     # --- operations ------------------------------------------------------------------------
 
-    def _derive(self, fn, *args) -> "BezierCurve":
-        out = _ffi.BezierPtr()
-        check(fn(self._handle, *args, byref(out)))
-        return type(self)._from_handle(out)
-
     def split(self, t) -> tuple["BezierCurve", "BezierCurve"]:
         """The pieces over ``[0, t]`` and ``[t, 1]``, each reparameterized to ``[0, 1]``
         (de Casteljau subdivision); ``0 < t < 1`` strictly, else
         :class:`~knotwork.ParameterOutOfDomainError`."""
-        left, right = _ffi.BezierPtr(), _ffi.BezierPtr()
-        check(lib.kw_bezier_curve_split(self._handle, _real(t, "t"), byref(left), byref(right)))
-        cls = type(self)
-        try:
-            first = cls._from_handle(left)
-        except BaseException:
-            lib.kw_bezier_curve_free(right)
-            raise
-        return first, cls._from_handle(right)
+        return self._derive_pair(lib.kw_bezier_curve_split, _real(t, "t"))
 
     def segment(self, a, b) -> "BezierCurve":
         """The piece over ``[a, b]`` (``0 <= a < b <= 1``) reparameterized to ``[0, 1]``."""
@@ -250,9 +185,7 @@ class BezierCurve:
     def to_nurbs(self) -> NurbsCurve:
         """The curve as a clamped :class:`~knotwork.NurbsCurve` with knots
         ``[0]*(n+1) + [1]*(n+1)`` (degree 0: :class:`~knotwork.InvalidDegreeError`)."""
-        out = _ffi.CurvePtr()
-        check(lib.kw_bezier_curve_to_nurbs(self._handle, byref(out)))
-        return NurbsCurve._from_handle(out)
+        return NurbsCurve._create(lib.kw_bezier_curve_to_nurbs, self._handle)
 
     @classmethod
     def from_nurbs(cls, curve: NurbsCurve) -> "BezierCurve":
@@ -261,9 +194,7 @@ class BezierCurve:
         :class:`~knotwork.CountMismatchError`."""
         if not isinstance(curve, NurbsCurve):
             raise TypeError(f"expected a NurbsCurve, got {type(curve).__name__}")
-        out = _ffi.BezierPtr()
-        check(lib.kw_nurbs_curve_to_bezier_curve(curve._handle, byref(out)))
-        return cls._from_handle(out)
+        return cls._create(lib.kw_nurbs_curve_to_bezier_curve, curve._handle)
 
     def to_power(self) -> np.ndarray:
         """The power coefficients ``a_0, ..., a_n`` (``C(t) = sum a_j t^j``), shape

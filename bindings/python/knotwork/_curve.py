@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import ctypes
 import operator
-import weakref
 from ctypes import byref, c_bool, c_double, c_size_t
 from typing import NamedTuple
 
@@ -12,6 +11,7 @@ import numpy as np
 
 from . import _ffi
 from ._ffi import as_double_ptr, check, lib
+from ._handle import SharedHandle, _read_only
 
 __all__ = ["NurbsCurve", "KnotRemoval"]
 
@@ -55,9 +55,24 @@ def _real(value, what: str) -> float:
         raise TypeError(f"{what} must be a real number: {e}") from None
 
 
-def _read_only(a: np.ndarray) -> np.ndarray:
-    a.setflags(write=False)
-    return a
+def _points(value, what: str) -> np.ndarray:
+    """An ``(n, dim)`` float64 array (a 1-D array is ``n`` points of dimension 1)."""
+    p = _float_array(value, what)
+    if p.ndim == 1:
+        p = p.reshape(-1, 1)
+    elif p.ndim != 2:
+        raise ValueError(f"{what} must have shape (n, dim) (or (n,) for dim 1), got shape {p.shape}")
+    return p
+
+
+def _weights(weights):
+    """``(array, pointer, count)`` for optional weights: ``(None, None, 0)`` when absent."""
+    if weights is None:
+        return None, None, 0
+    w = _float_array(weights, "weights")
+    if w.ndim != 1:
+        raise ValueError(f"weights must be a 1-D array, got shape {w.shape}")
+    return w, as_double_ptr(w), w.shape[0]
 
 
 class KnotRemoval(NamedTuple):
@@ -72,7 +87,7 @@ class KnotRemoval(NamedTuple):
     error: float
 
 
-class NurbsCurve:
+class NurbsCurve(SharedHandle):
     """An immutable B-spline or NURBS curve (``kw_nurbs_curve``).
 
     ``NurbsCurve(degree, knots, points, weights=None)``:
@@ -93,26 +108,20 @@ class NurbsCurve:
     without the GIL). ``knots``, ``points`` and ``weights`` return read-only arrays.
     """
 
-    __slots__ = ("_handle", "_finalizer", "_dim", "_degree", "_count", "_cache", "__weakref__")
+    __slots__ = ("_dim", "_degree", "_count")
+
+    _PTR = _ffi.CurvePtr
+    _FREE = "kw_nurbs_curve_free"
+    _CLONE = "kw_nurbs_curve_clone"
 
     def __init__(self, degree, knots, points, weights=None):
         degree = _count(degree, "degree")
         k = _float_array(knots, "knots")
         if k.ndim != 1:
             raise ValueError(f"knots must be a 1-D array, got shape {k.shape}")
-        p = _float_array(points, "points")
-        if p.ndim == 1:
-            p = p.reshape(-1, 1)
-        elif p.ndim != 2:
-            raise ValueError(f"points must have shape (n, dim) (or (n,) for dim 1), got shape {p.shape}")
+        p = _points(points, "points")
         n, dim = p.shape
-        if weights is None:
-            w, w_ptr, w_len = None, None, 0
-        else:
-            w = _float_array(weights, "weights")
-            if w.ndim != 1:
-                raise ValueError(f"weights must be a 1-D array, got shape {w.shape}")
-            w_ptr, w_len = as_double_ptr(w), w.shape[0]
+        w, w_ptr, w_len = _weights(weights)
         out = _ffi.CurvePtr()
         check(
             lib.kw_nurbs_curve_new(
@@ -123,14 +132,7 @@ class NurbsCurve:
 
     # --- handle ownership ----------------------------------------------------------------
 
-    def _adopt(self, handle) -> None:
-        """Takes ownership of a new, non-NULL handle: it is freed exactly once, when this
-        object is collected or at interpreter exit, whichever comes first."""
-        if not handle:
-            raise RuntimeError("knotwork returned a NULL curve handle with status OK (a knotwork bug)")
-        self._handle = handle
-        self._finalizer = weakref.finalize(self, lib.kw_nurbs_curve_free, handle)
-        self._cache = {}
+    def _describe(self, handle) -> None:
         size = c_size_t()
         check(lib.kw_nurbs_curve_dimension(handle, byref(size)))
         self._dim = size.value
@@ -138,29 +140,6 @@ class NurbsCurve:
         self._degree = size.value
         check(lib.kw_nurbs_curve_control_point_count(handle, byref(size)))
         self._count = size.value
-
-    @classmethod
-    def _from_handle(cls, handle) -> "NurbsCurve":
-        self = cls.__new__(cls)
-        try:
-            self._adopt(handle)
-        except BaseException:
-            if not hasattr(self, "_finalizer"):
-                lib.kw_nurbs_curve_free(handle)
-            raise
-        return self
-
-    def copy(self) -> "NurbsCurve":
-        """A new handle to the same immutable curve (``kw_nurbs_curve_clone``); each is
-        freed on its own, so the copy outlives the original."""
-        out = _ffi.CurvePtr()
-        check(lib.kw_nurbs_curve_clone(self._handle, byref(out)))
-        return type(self)._from_handle(out)
-
-    __copy__ = copy
-
-    def __deepcopy__(self, memo) -> "NurbsCurve":
-        return self.copy()
 
     def __reduce__(self):
         return (type(self), (self._degree, self.knots, self.points, self.weights))
@@ -195,21 +174,6 @@ class NurbsCurve:
         a, b = c_double(), c_double()
         check(lib.kw_nurbs_curve_domain(self._handle, byref(a), byref(b)))
         return (a.value, b.value)
-
-    def _two_call(self, fn) -> np.ndarray:
-        needed = c_size_t(0)
-        status = fn(self._handle, None, 0, byref(needed))
-        if status not in (0, 101):  # 101: KW_STATUS_BUFFER_TOO_SMALL, the size answer
-            check(status)
-        buf = np.empty(needed.value, dtype=np.float64)
-        check(fn(self._handle, as_double_ptr(buf), buf.shape[0], byref(needed)))
-        return buf
-
-    def _cached(self, key, make):
-        value = self._cache.get(key)
-        if value is None:
-            value = self._cache[key] = _read_only(make())
-        return value
 
     @property
     def knots(self) -> np.ndarray:
@@ -286,12 +250,6 @@ class NurbsCurve:
         return out.reshape(ts.shape + (rows, self._dim))
 
     # --- operations: each returns new curves; the input is never modified ------------------
-
-    def _derive(self, fn, *args) -> "NurbsCurve":
-        """Calls ``fn(handle, *args, &out)`` and adopts ``out``."""
-        out = _ffi.CurvePtr()
-        check(fn(self._handle, *args, byref(out)))
-        return type(self)._from_handle(out)
 
     def insert_knot(self, t, times=1) -> "NurbsCurve":
         """The same curve with the knot ``t`` inserted ``times`` times (Boehm's algorithm;
@@ -400,15 +358,7 @@ class NurbsCurve:
 
         Raises :class:`~knotwork.ParameterOutOfDomainError` unless ``a < t < b`` strictly.
         """
-        left, right = _ffi.CurvePtr(), _ffi.CurvePtr()
-        check(lib.kw_nurbs_curve_split(self._handle, _real(t, "t"), byref(left), byref(right)))
-        cls = type(self)
-        try:
-            first = cls._from_handle(left)
-        except BaseException:
-            lib.kw_nurbs_curve_free(right)
-            raise
-        return first, cls._from_handle(right)
+        return self._derive_pair(lib.kw_nurbs_curve_split, _real(t, "t"))
 
     def segment(self, t0, t1) -> "NurbsCurve":
         """The piece over ``[t0, t1]`` with the original parameterization

@@ -7,7 +7,6 @@ are :class:`~knotwork.NurbsCurve` objects passing through the points at their pa
 
 from __future__ import annotations
 
-import weakref
 from ctypes import byref, c_size_t
 
 import numpy as np
@@ -15,6 +14,7 @@ import numpy as np
 from . import _ffi
 from ._curve import NurbsCurve, _count, _float_array, _real
 from ._ffi import as_double_ptr, check, lib
+from ._handle import Handle
 from ._subdivision import _polygon
 
 __all__ = [
@@ -136,13 +136,9 @@ class Lagrange:
         accuracy falls with the degree (divided differences), so meant for low degrees. Raises
         :class:`~knotwork.TooFewControlPointsError` for one point and
         :class:`~knotwork.InvalidDegreeError` above 26 points."""
-        out = _ffi.CurvePtr()
-        check(
-            lib.kw_lagrange_to_bezier(
-                as_double_ptr(_buf(self._t)), as_double_ptr(_buf(self._p)), self._n, self._dim, byref(out)
-            )
+        return NurbsCurve._create(
+            lib.kw_lagrange_to_bezier, as_double_ptr(_buf(self._t)), as_double_ptr(_buf(self._p)), self._n, self._dim
         )
-        return NurbsCurve._from_handle(out)
 
     def __repr__(self) -> str:
         return f"Lagrange(degree={self.degree}, dimension={self._dim})"
@@ -177,16 +173,18 @@ def aitken(params, points, t) -> np.ndarray:
     return _tableau(lib.kw_aitken_evaluate, params, points, t)
 
 
-class Neville:
+class Neville(Handle):
     """Neville's tableau at a fixed ``t`` for points of ``dim`` coordinates (``kw_neville``):
     :meth:`push` appends a point in O(n · dim) and returns the value at ``t`` of the
     interpolant through all points so far. Not safe to push from several threads at once."""
 
+    _FREE = "kw_neville_free"
+    _KIND = "Neville tableau"
+
     def __init__(self, t, dim):
         handle = _ffi.NevillePtr()
         check(lib.kw_neville_new(_real(t, "t"), _count(dim, "dim"), byref(handle)))
-        self._handle = handle
-        self._finalizer = weakref.finalize(self, lib.kw_neville_free, handle)
+        self._adopt(handle)
         self._t = float(t)
         self._dim = int(dim)
         self._value = None
@@ -252,9 +250,9 @@ def hermite(points, tangents, params=None) -> NurbsCurve:
     else:
         t = _vector(params, "params")
         t_ptr, t_len = as_double_ptr(_buf(t)), t.shape[0]
-    out = _ffi.CurvePtr()
-    check(lib.kw_hermite_spline(as_double_ptr(_buf(p)), as_double_ptr(_buf(m)), n, dim, t_ptr, t_len, byref(out)))
-    return NurbsCurve._from_handle(out)
+    return NurbsCurve._create(
+        lib.kw_hermite_spline, as_double_ptr(_buf(p)), as_double_ptr(_buf(m)), n, dim, t_ptr, t_len
+    )
 
 
 def catmull_rom(points, tension=0.5, param="centripetal", closed=False) -> NurbsCurve:
@@ -271,13 +269,9 @@ def catmull_rom(points, tension=0.5, param="centripetal", closed=False) -> Nurbs
     if param not in _PARAMS:
         raise ValueError(f"param must be one of {sorted(_PARAMS)}, got {param!r}")
     p, n, dim = _polygon(points)
-    out = _ffi.CurvePtr()
-    check(
-        lib.kw_catmull_rom(
-            as_double_ptr(_buf(p)), n, dim, _real(tension, "tension"), _PARAMS[param], bool(closed), byref(out)
-        )
+    return NurbsCurve._create(
+        lib.kw_catmull_rom, as_double_ptr(_buf(p)), n, dim, _real(tension, "tension"), _PARAMS[param], bool(closed)
     )
-    return NurbsCurve._from_handle(out)
 
 
 def cubic_spline(x, y, end="natural", start_tangent=None, end_tangent=None) -> NurbsCurve:
@@ -315,10 +309,6 @@ def cubic_spline(x, y, end="natural", start_tangent=None, end_tangent=None) -> N
             raise ValueError(f"{what} must have shape ({dim},), got {a.shape}")
         tangents.append(a)
     ptrs = [None if a is None else as_double_ptr(a) for a in tangents]
-    out = _ffi.CurvePtr()
-    check(
-        lib.kw_cubic_spline(
-            as_double_ptr(_buf(xs)), as_double_ptr(_buf(p)), n, dim, _ENDS[end], ptrs[0], ptrs[1], byref(out)
-        )
+    return NurbsCurve._create(
+        lib.kw_cubic_spline, as_double_ptr(_buf(xs)), as_double_ptr(_buf(p)), n, dim, _ENDS[end], ptrs[0], ptrs[1]
     )
-    return NurbsCurve._from_handle(out)
