@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <random>
@@ -521,6 +522,66 @@ class Report {
   long violations_ = 0, failures_ = 0;
   int printed_ = 0;
 };
+
+// ---------------------------------------------------------------------------------------------
+// Point sets and the command line shared by the fitting and interpolation cross-checks.
+
+// A point set of `dim` (2 or 3) coordinates per point, point after point.
+struct PointSet {
+  int dim = 3;
+  std::vector<double> flat;  // n * dim
+  int count() const { return static_cast<int>(flat.size()) / dim; }
+  Vec3 point(int i) const {
+    const size_t o = static_cast<size_t>(i * dim);
+    return {flat[o], flat[o + 1], dim == 3 ? flat[o + 2] : 0.0};
+  }
+  // Diagonal of the bounding box.
+  double size() const {
+    double s2 = 0;
+    for (int d = 0; d < dim; ++d) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int i = 0; i < count(); ++i) {
+        lo = std::min(lo, flat[static_cast<size_t>(i * dim + d)]);
+        hi = std::max(hi, flat[static_cast<size_t>(i * dim + d)]);
+      }
+      s2 += (hi - lo) * (hi - lo);
+    }
+    return std::sqrt(s2);
+  }
+};
+
+// The parameters KW_PARAM_UNIFORM, KW_PARAM_CHORD_LENGTH and KW_PARAM_CENTRIPETAL assign, as
+// include/knotwork.h documents them.
+inline std::vector<double> parameters(const PointSet& s, uint32_t param) {
+  const int n = s.count();
+  std::vector<double> t(static_cast<size_t>(n), 0.0);
+  if (param == KW_PARAM_UNIFORM) {
+    for (int k = 0; k < n; ++k) t[static_cast<size_t>(k)] = static_cast<double>(k) / static_cast<double>(n - 1);
+    return t;
+  }
+  std::vector<double> cum(static_cast<size_t>(n), 0.0);
+  for (int k = 1; k < n; ++k) {
+    double d = distance(s.point(k - 1), s.point(k));
+    if (param == KW_PARAM_CENTRIPETAL) d = std::sqrt(d);
+    cum[static_cast<size_t>(k)] = cum[static_cast<size_t>(k - 1)] + d;
+  }
+  const double total = cum[static_cast<size_t>(n - 1)];
+  for (int k = 1; k < n - 1; ++k) t[static_cast<size_t>(k)] = cum[static_cast<size_t>(k)] / total;
+  t[static_cast<size_t>(n - 1)] = 1.0;
+  return t;
+}
+
+// Reads the optional arguments `[sets >= 1] [seed]` over the defaults; false (after printing
+// the usage) when `sets` is not positive.
+inline bool parse_sets_seed(int argc, char** argv, long& sets, uint64_t& seed) {
+  if (argc > 1) sets = std::strtol(argv[1], nullptr, 10);
+  if (argc > 2) seed = std::strtoull(argv[2], nullptr, 10);
+  if (sets < 1) {
+    std::fprintf(stderr, "usage: %s [sets >= 1] [seed]\n", argv[0]);
+    return false;
+  }
+  return true;
+}
 
 }  // namespace kwo
 

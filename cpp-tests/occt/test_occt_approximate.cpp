@@ -51,27 +51,7 @@ using kwo::Vec3;
 
 namespace {
 
-struct Data {
-  int dim = 3;
-  std::vector<double> flat;
-  int count() const { return static_cast<int>(flat.size()) / dim; }
-  Vec3 point(int i) const {
-    const size_t o = static_cast<size_t>(i * dim);
-    return {flat[o], flat[o + 1], dim == 3 ? flat[o + 2] : 0.0};
-  }
-  double size() const {
-    double s2 = 0;
-    for (int d = 0; d < dim; ++d) {
-      double lo = INFINITY, hi = -INFINITY;
-      for (int i = 0; i < count(); ++i) {
-        lo = std::min(lo, flat[static_cast<size_t>(i * dim + d)]);
-        hi = std::max(hi, flat[static_cast<size_t>(i * dim + d)]);
-      }
-      s2 += (hi - lo) * (hi - lo);
-    }
-    return std::sqrt(s2);
-  }
-};
+using Data = kwo::PointSet;
 
 Data noisy_samples(Rng& rng, int n, int dim) {
   std::normal_distribution<double> g(0.0, 1.0);
@@ -97,19 +77,6 @@ Data noisy_samples(Rng& rng, int n, int dim) {
       s.flat.push_back(v + noise * scale * g(rng.engine()));
     }
   return s;
-}
-
-std::vector<double> parameters(const Data& s, uint32_t param) {
-  const int n = s.count();
-  std::vector<double> cum(static_cast<size_t>(n), 0.0), t(static_cast<size_t>(n), 0.0);
-  for (int k = 1; k < n; ++k) {
-    double d = kwo::distance(s.point(k - 1), s.point(k));
-    if (param == KW_PARAM_CENTRIPETAL) d = std::sqrt(d);
-    cum[static_cast<size_t>(k)] = cum[static_cast<size_t>(k - 1)] + d;
-  }
-  for (int k = 1; k < n - 1; ++k) t[static_cast<size_t>(k)] = cum[static_cast<size_t>(k)] / cum[static_cast<size_t>(n - 1)];
-  t[static_cast<size_t>(n - 1)] = 1.0;
-  return t;
 }
 
 // All basis functions N_{j,p}(t), j = 0..n-1, by the literal recursion (0/0 = 0), closed at
@@ -273,8 +240,9 @@ double quantile(std::vector<double> v, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const long sets = argc > 1 ? std::atol(argv[1]) : 240;
-  const unsigned long long seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 20241214ULL;
+  long sets = 240;
+  uint64_t seed = 20241214ULL;
+  if (!kwo::parse_sets_seed(argc, argv, sets, seed)) return 2;
   Rng rng(seed);
   kwo::Report report;
   std::vector<double> rms_ratio, max_ratio;
@@ -284,7 +252,7 @@ int main(int argc, char** argv) {
     const int n = rng.integer(20, 90);
     const Data s = noisy_samples(rng, n, dim);
     const uint32_t param = set % 4 < 2 ? KW_PARAM_CENTRIPETAL : KW_PARAM_CHORD_LENGTH;
-    const std::vector<double> t = parameters(s, param);
+    const std::vector<double> t = kwo::parameters(s, param);
     const double size = s.size(), tol = size * rng.pow10(-3.0, -1.5);
     char ctx[160];
     std::snprintf(ctx, sizeof ctx, "set %ld: %dD, %d points, %s, Tol3D %.3e, size %.3e", set, dim, n,
@@ -354,7 +322,7 @@ int main(int argc, char** argv) {
       report.fail("knotwork query", std::string(ctx) + ": " + e.what());
     }
   }
-  std::printf("\n%ld point sets (seed %llu), cubic fits, errors relative to the bounding-box diagonal of the points\n\n", sets, seed);
+  std::printf("\n%ld point sets (seed %llu), cubic fits, errors relative to the bounding-box diagonal of the points\n\n", sets, static_cast<unsigned long long>(seed));
   report.print();
   std::printf("\nOCCT failed: %ld; OCCT curves not a clamped cubic on [0, 1] through the end points: %ld\n", occt_failed,
               occt_not_comparable);

@@ -126,12 +126,7 @@ double through_error(const kw_nurbs_curve* kc, const Data& d) {
 int main(int argc, char** argv) {
   long sets = 200;
   uint64_t seed = 20261214;
-  if (argc > 1) sets = std::strtol(argv[1], nullptr, 10);
-  if (argc > 2) seed = std::strtoull(argv[2], nullptr, 10);
-  if (sets < 1) {
-    std::fprintf(stderr, "usage: %s [sets >= 1] [seed]\n", argv[0]);
-    return 2;
-  }
+  if (!kwo::parse_sets_seed(argc, argv, sets, seed)) return 2;
   Rng rng(seed);
   kwo::Report report;
   for (long c = 0; c < sets; ++c) {

@@ -45,7 +45,9 @@
 #include <exception>
 
 using kwo::Rng;
+using kwo::PointSet;
 using kwo::Vec3;
+using kwo::parameters;
 
 namespace {
 
@@ -101,28 +103,6 @@ struct Table {
 // ---------------------------------------------------------------------------------------------
 // Point sets and parameters
 
-struct PointSet {
-  int dim = 3;
-  std::vector<double> flat;  // n * dim
-  int count() const { return static_cast<int>(flat.size()) / dim; }
-  Vec3 point(int i) const {
-    const size_t o = static_cast<size_t>(i * dim);
-    return {flat[o], flat[o + 1], dim == 3 ? flat[o + 2] : 0.0};
-  }
-  double size() const {
-    double s2 = 0;
-    for (int d = 0; d < dim; ++d) {
-      double lo = INFINITY, hi = -INFINITY;
-      for (int i = 0; i < count(); ++i) {
-        lo = std::min(lo, flat[static_cast<size_t>(i * dim + d)]);
-        hi = std::max(hi, flat[static_cast<size_t>(i * dim + d)]);
-      }
-      s2 += (hi - lo) * (hi - lo);
-    }
-    return std::sqrt(s2);
-  }
-};
-
 PointSet random_points(Rng& rng, int n, int dim) {
   std::normal_distribution<double> g(0.0, 1.0);
   for (;;) {
@@ -153,26 +133,6 @@ PointSet random_points(Rng& rng, int n, int dim) {
     }
     if (ok) return s;
   }
-}
-
-// The parameters as include/knotwork.h documents them.
-std::vector<double> parameters(const PointSet& s, uint32_t param) {
-  const int n = s.count();
-  std::vector<double> t(static_cast<size_t>(n), 0.0);
-  if (param == KW_PARAM_UNIFORM) {
-    for (int k = 0; k < n; ++k) t[static_cast<size_t>(k)] = static_cast<double>(k) / static_cast<double>(n - 1);
-    return t;
-  }
-  std::vector<double> cum(static_cast<size_t>(n), 0.0);
-  for (int k = 1; k < n; ++k) {
-    double d = kwo::distance(s.point(k - 1), s.point(k));
-    if (param == KW_PARAM_CENTRIPETAL) d = std::sqrt(d);
-    cum[static_cast<size_t>(k)] = cum[static_cast<size_t>(k - 1)] + d;
-  }
-  const double total = cum[static_cast<size_t>(n - 1)];
-  for (int k = 1; k < n - 1; ++k) t[static_cast<size_t>(k)] = cum[static_cast<size_t>(k)] / total;
-  t[static_cast<size_t>(n - 1)] = 1.0;
-  return t;
 }
 
 const char* param_name(uint32_t p) {
@@ -311,12 +271,7 @@ double through_error(const std::vector<Vec3>& at, const PointSet& s, double size
 int main(int argc, char** argv) {
   long sets = 240;
   uint64_t seed = 20240607;
-  if (argc > 1) sets = std::strtol(argv[1], nullptr, 10);
-  if (argc > 2) seed = std::strtoull(argv[2], nullptr, 10);
-  if (sets < 1) {
-    std::fprintf(stderr, "usage: %s [sets >= 1] [seed]\n", argv[0]);
-    return 2;
-  }
+  if (!kwo::parse_sets_seed(argc, argv, sets, seed)) return 2;
   Rng rng(seed);
   Table table;
   const double tol = 1e-12;
