@@ -27,6 +27,29 @@ pub fn checked_len(a: usize, b: usize, what: &'static str) -> Result<usize> {
     Ok(n)
 }
 
+/// Fails with [`Error::InvalidDimension`] unless `dimension` is in `1..=MAX_DIMENSION`.
+pub fn check_dimension(dimension: usize) -> Result<()> {
+    if dimension == 0 || dimension > MAX_DIMENSION {
+        return Err(Error::InvalidDimension { dimension });
+    }
+    Ok(())
+}
+
+/// The number of points of `dimension` coordinates in the flat array `coords`, after
+/// [`check_dimension`]; [`Error::CountMismatch`] naming `what` when `coords` does not hold a
+/// whole number of points.
+pub fn point_count(coords: &[f64], dimension: usize, what: &'static str) -> Result<usize> {
+    check_dimension(dimension)?;
+    if coords.len() % dimension != 0 {
+        return Err(Error::CountMismatch {
+            what,
+            expected: coords.len().next_multiple_of(dimension),
+            found: coords.len(),
+        });
+    }
+    Ok(coords.len() / dimension)
+}
+
 /// A zeroed `Vec<f64>` of length `n`, reporting allocation failure as an error.
 pub fn try_zeroed(n: usize) -> Result<Vec<f64>> {
     let mut v = Vec::new();
@@ -41,6 +64,28 @@ pub fn try_zeroed(n: usize) -> Result<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn point_count_checks_dimension_then_whole_points() {
+        assert_eq!(point_count(&[0.0; 6], 3, "x"), Ok(2));
+        assert_eq!(point_count(&[], 4, "x"), Ok(0));
+        assert_eq!(
+            point_count(&[0.0; 6], 0, "x"),
+            Err(Error::InvalidDimension { dimension: 0 })
+        );
+        assert_eq!(
+            point_count(&[0.0; 6], MAX_DIMENSION + 1, "x"),
+            Err(Error::InvalidDimension { dimension: 5 })
+        );
+        assert_eq!(
+            point_count(&[0.0; 7], 3, "x"),
+            Err(Error::CountMismatch {
+                what: "x",
+                expected: 9,
+                found: 7
+            })
+        );
+    }
 
     #[test]
     fn checked_len_detects_overflow() {

@@ -10,7 +10,7 @@ use crate::basis::bspline::{basis_funs, ders_basis_funs, ORDER_MAX};
 use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
-use crate::limits::{MAX_CONTROL_POINTS, MAX_DEGREE, MAX_DIMENSION};
+use crate::limits::{check_dimension, point_count, MAX_CONTROL_POINTS, MAX_DEGREE};
 use crate::math::banded::BandedLu;
 
 /// How parameters are assigned to the points to interpolate.
@@ -173,20 +173,11 @@ pub(crate) fn check_points(
     degree: usize,
     min_points: usize,
 ) -> Result<usize> {
-    if dim == 0 || dim > MAX_DIMENSION {
-        return Err(Error::InvalidDimension { dimension: dim });
-    }
+    check_dimension(dim)?;
     if degree == 0 || degree > MAX_DEGREE {
         return Err(Error::InvalidDegree { degree });
     }
-    if points.len() % dim != 0 {
-        return Err(Error::CountMismatch {
-            what: "point coordinates",
-            expected: points.len().next_multiple_of(dim),
-            found: points.len(),
-        });
-    }
-    let n = points.len() / dim;
+    let n = point_count(points, dim, "point coordinates")?;
     if n > MAX_CONTROL_POINTS {
         return Err(Error::SizeOverflow {
             what: "interpolation points",

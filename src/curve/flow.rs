@@ -30,7 +30,7 @@
 //! [`Error::CoincidentPoints`] if two vertices merge first.
 
 use crate::error::{Error, InputKind, Result};
-use crate::limits::{checked_len, MAX_DIMENSION};
+use crate::limits::{check_dimension, checked_len, point_count};
 
 /// Safety factor of the explicit step: `Δt ≤ CFL · min_i h_{i-1} h_i`, half the stability
 /// bound (see the module documentation).
@@ -151,22 +151,13 @@ fn resample(x: &mut [f64], dim: usize, h: &[f64]) {
 }
 
 fn check_polyline(points: &[f64], dim: usize) -> Result<usize> {
-    if dim == 0 || dim > MAX_DIMENSION {
-        return Err(Error::InvalidDimension { dimension: dim });
-    }
+    check_dimension(dim)?;
     if dim == 1 {
         return Err(Error::InvalidArgument(
             "curve-shortening flow needs dimension >= 2, got 1".into(),
         ));
     }
-    if points.len() % dim != 0 {
-        return Err(Error::CountMismatch {
-            what: "point coordinates",
-            expected: points.len().next_multiple_of(dim),
-            found: points.len(),
-        });
-    }
-    let n = points.len() / dim;
+    let n = point_count(points, dim, "point coordinates")?;
     if n < 3 {
         return Err(Error::TooFewControlPoints {
             needed: 3,

@@ -1,7 +1,8 @@
 //! Pointer and slice checks shared by every export.
 
 use crate::error::{Error, Result};
-use crate::limits::{checked_len, MAX_DIMENSION};
+pub(crate) use crate::limits::check_dimension;
+use crate::limits::checked_len;
 
 /// A shared slice from a C pointer and an element count, after the NULL and size checks.
 ///
@@ -160,16 +161,8 @@ pub(crate) unsafe fn two_call(
     unsafe { copy_out(&values, out, out_len, needed) }
 }
 
-/// Fails with [`Error::InvalidDimension`] outside `1..=MAX_DIMENSION` (checked here when the
-/// dimension sizes a read before the core sees it).
-pub(crate) fn check_dimension(dimension: usize) -> Result<()> {
-    if dimension == 0 || dimension > MAX_DIMENSION {
-        return Err(Error::InvalidDimension { dimension });
-    }
-    Ok(())
-}
-
-/// [`check_dimension`], then the number of coordinates of `point_count` control points
+/// [`check_dimension`] (here, as the dimension sizes a read before the core sees it), then the
+/// number of coordinates of `point_count` control points
 /// (overflow-checked).
 pub(crate) fn control_coords(dimension: usize, point_count: usize) -> Result<usize> {
     check_dimension(dimension)?;

@@ -14,7 +14,7 @@
 //!   `b_1 = C(0) + C'(0)/3`, `b_2 = C(1) - C'(1)/3`, `b_3 = C(1)` (since `C'(0) = 3(b_1 - b_0)`).
 
 use crate::error::{Error, InputKind, Result};
-use crate::limits::{MAX_DEGREE, MAX_DIMENSION};
+use crate::limits::{point_count, MAX_DEGREE};
 use crate::math::binomial;
 
 /// Fails unless `degree <= MAX_DEGREE`.
@@ -80,17 +80,7 @@ pub fn bezier_to_hermite_matrix() -> [f64; 16] {
 
 /// Checks a flat coefficient array of `dimension` and returns the degree it implies.
 fn degree_of(coeffs: &[f64], dimension: usize) -> Result<usize> {
-    if dimension == 0 || dimension > MAX_DIMENSION {
-        return Err(Error::InvalidDimension { dimension });
-    }
-    if coeffs.len() % dimension != 0 {
-        return Err(Error::CountMismatch {
-            what: "coefficients",
-            expected: coeffs.len().next_multiple_of(dimension),
-            found: coeffs.len(),
-        });
-    }
-    let n = coeffs.len() / dimension;
+    let n = point_count(coeffs, dimension, "coefficients")?;
     if n == 0 {
         return Err(Error::TooFewControlPoints {
             needed: 1,

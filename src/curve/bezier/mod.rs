@@ -15,7 +15,9 @@ use crate::basis::KnotVector;
 use crate::curve::blossom::{bezier_points, MAX_STRIDE};
 use crate::curve::NurbsCurve;
 use crate::error::{Error, InputKind, Result};
-use crate::limits::{checked_len, MAX_DEGREE, MAX_DERIVATIVE_ORDER, MAX_DIMENSION};
+use crate::limits::{
+    check_dimension, checked_len, point_count, MAX_DEGREE, MAX_DERIVATIVE_ORDER, MAX_DIMENSION,
+};
 use crate::math::binomial;
 
 pub use reduce::Reduction;
@@ -72,17 +74,7 @@ impl BezierCurve {
     /// Validation order: dimension, point count (at least 1, at most 26, a multiple of the
     /// dimension), weight count, point coordinates finite, weights finite and positive.
     pub fn try_new(dimension: usize, points: &[f64], weights: Option<&[f64]>) -> Result<Self> {
-        if dimension == 0 || dimension > MAX_DIMENSION {
-            return Err(Error::InvalidDimension { dimension });
-        }
-        if points.len() % dimension != 0 {
-            return Err(Error::CountMismatch {
-                what: "point coordinates",
-                expected: points.len().next_multiple_of(dimension),
-                found: points.len(),
-            });
-        }
-        let n = points.len() / dimension;
+        let n = point_count(points, dimension, "point coordinates")?;
         if n == 0 {
             return Err(Error::TooFewControlPoints {
                 needed: 1,
@@ -543,9 +535,7 @@ impl BezierCurve {
     /// The polynomial curve `Σ a_j t^j` on `[0, 1]` from its power coefficients (point-major,
     /// `(degree + 1) * dimension` values).
     pub fn from_power(dimension: usize, coeffs: &[f64]) -> Result<BezierCurve> {
-        if dimension == 0 || dimension > MAX_DIMENSION {
-            return Err(Error::InvalidDimension { dimension });
-        }
+        check_dimension(dimension)?;
         let points = basis_change::power_to_bezier(coeffs, dimension)?;
         Self::try_new(dimension, &points, None)
     }

@@ -6,7 +6,7 @@
 //! form): O(n) per evaluation after O(n²) set-up, a partition of unity by construction, and
 //! stable for well-spread parameters. At a node `t = t_j` the basis is exactly `e_j`.
 
-use super::{check_distinct, check_finite, check_points};
+use super::{check_distinct, check_finite, check_params_points};
 use crate::curve::NurbsCurve;
 use crate::error::{Error, InputKind, Result};
 use crate::limits::MAX_DEGREE;
@@ -149,14 +149,7 @@ impl Lagrange {
     /// parameter count different from the point count ([`Error::CountMismatch`]), and those of
     /// [`LagrangeBasis::new`].
     pub fn new(params: &[f64], points: &[f64], dim: usize) -> Result<Self> {
-        let n = check_points(points, dim)?;
-        if n != params.len() {
-            return Err(Error::CountMismatch {
-                what: "parameters",
-                expected: n,
-                found: params.len(),
-            });
-        }
+        check_params_points(params, points, dim)?;
         Ok(Lagrange {
             basis: LagrangeBasis::new(params)?,
             points: points.to_vec(),

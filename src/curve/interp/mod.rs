@@ -20,21 +20,24 @@ pub use lagrange::{Lagrange, LagrangeBasis};
 pub use neville::{aitken, neville, Neville};
 
 use crate::error::{Error, InputKind, Result};
-use crate::limits::{MAX_CONTROL_POINTS, MAX_DIMENSION};
+use crate::limits::{point_count, MAX_CONTROL_POINTS};
+
+/// [`check_points`], and one parameter per point ([`Error::CountMismatch`] otherwise).
+pub(crate) fn check_params_points(params: &[f64], points: &[f64], dim: usize) -> Result<usize> {
+    let n = check_points(points, dim)?;
+    if n != params.len() {
+        return Err(Error::CountMismatch {
+            what: "parameters",
+            expected: n,
+            found: params.len(),
+        });
+    }
+    Ok(n)
+}
 
 /// Checks the dimension and that `coords` holds whole points, all finite; returns the count.
 pub(crate) fn check_points(coords: &[f64], dim: usize) -> Result<usize> {
-    if dim == 0 || dim > MAX_DIMENSION {
-        return Err(Error::InvalidDimension { dimension: dim });
-    }
-    if coords.len() % dim != 0 {
-        return Err(Error::CountMismatch {
-            what: "point coordinates",
-            expected: coords.len().next_multiple_of(dim),
-            found: coords.len(),
-        });
-    }
-    let n = coords.len() / dim;
+    let n = point_count(coords, dim, "point coordinates")?;
     if n > MAX_CONTROL_POINTS {
         return Err(Error::SizeOverflow { what: "points" });
     }

@@ -12,7 +12,7 @@
 //! against 1e-15 for the barycentric form of [`Lagrange`](super::Lagrange), which is the one to
 //! use for accuracy; these schemes are for a value at one `t` as points arrive.
 
-use super::{check_finite, check_points};
+use super::{check_finite, check_params_points};
 use crate::error::{Error, InputKind, Result};
 use crate::limits::{MAX_CONTROL_POINTS, MAX_DIMENSION};
 
@@ -149,14 +149,7 @@ pub fn aitken(params: &[f64], points: &[f64], dim: usize, t: f64) -> Result<Vec<
 }
 
 fn check_inputs(params: &[f64], points: &[f64], dim: usize) -> Result<usize> {
-    let n = check_points(points, dim)?;
-    if n != params.len() {
-        return Err(Error::CountMismatch {
-            what: "parameters",
-            expected: n,
-            found: params.len(),
-        });
-    }
+    let n = check_params_points(params, points, dim)?;
     if n == 0 {
         return Err(Error::TooFewControlPoints {
             needed: 1,
