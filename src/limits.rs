@@ -50,6 +50,15 @@ pub fn point_count(coords: &[f64], dimension: usize, what: &'static str) -> Resu
     Ok(coords.len() / dimension)
 }
 
+/// Fails with [`Error::BufferTooSmall`] when an output of `provided` values cannot hold
+/// `needed`; checked before anything is written, so a short buffer is left untouched.
+pub fn ensure_room(provided: usize, needed: usize) -> Result<()> {
+    if provided < needed {
+        return Err(Error::BufferTooSmall { needed, provided });
+    }
+    Ok(())
+}
+
 /// A zeroed `Vec<f64>` of length `n`, reporting allocation failure as an error.
 pub fn try_zeroed(n: usize) -> Result<Vec<f64>> {
     let mut v = Vec::new();
@@ -83,6 +92,18 @@ mod tests {
                 what: "x",
                 expected: 9,
                 found: 7
+            })
+        );
+    }
+
+    #[test]
+    fn ensure_room_compares_provided_with_needed() {
+        assert_eq!(ensure_room(3, 3), Ok(()));
+        assert_eq!(
+            ensure_room(2, 3),
+            Err(Error::BufferTooSmall {
+                needed: 3,
+                provided: 2
             })
         );
     }

@@ -1,9 +1,8 @@
 //! Curve-shortening flow through the C ABI.
 
 use super::status::{guard, kw_status};
-use super::util::{non_null, polygon, slice_mut};
+use super::util::{ensure_room, non_null, polygon, slice_mut};
 use crate::curve::flow::{curve_shortening_flow, FlowOptions};
-use crate::error::Error;
 
 /// Evolves the closed polyline `points` (`point_count` points of `dimension` = 2 … 4
 /// coordinates; the closing edge is implied, do not repeat the first point) by the
@@ -49,12 +48,7 @@ pub unsafe extern "C" fn kw_curve_shortening_flow(
             curve_shortening_flow(p, dimension, time, FlowOptions { steps, resample })?
         };
         let q = &result.points;
-        if out_len < q.len() {
-            return Err(Error::BufferTooSmall {
-                needed: q.len(),
-                provided: out_len,
-            });
-        }
+        ensure_room(out_len, q.len())?;
         // SAFETY: caller contract; non-NULL, length checked.
         let o = unsafe { slice_mut(out, out_len, "out")? };
         o[..q.len()].copy_from_slice(q);

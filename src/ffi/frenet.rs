@@ -2,8 +2,7 @@
 
 use super::curve::{curve_ref, kw_nurbs_curve};
 use super::status::{guard, kw_status};
-use super::util::{non_null, slice_mut};
-use crate::error::Error;
+use super::util::{ensure_room, non_null, slice_mut};
 
 /// The generalized Frenet frame of a curve of dimension `n = 2 … 4` at `t`: `out_frame`
 /// receives the `n × n` frame row by row (rows `e_1 … e_n`: Gram–Schmidt on the derivatives
@@ -38,11 +37,8 @@ pub unsafe extern "C" fn kw_nurbs_curve_frenet_frame_nd(
         let c = unsafe { curve_ref(curve)? };
         let f = c.frenet_frame_nd(t)?;
         let (v, k) = (f.vectors(), f.curvatures());
-        for (needed, provided) in [(v.len(), frame_len), (k.len(), curvatures_len)] {
-            if provided < needed {
-                return Err(Error::BufferTooSmall { needed, provided });
-            }
-        }
+        ensure_room(frame_len, v.len())?;
+        ensure_room(curvatures_len, k.len())?;
         // SAFETY: caller contract; both lengths checked above, both pointers non-NULL.
         let frame = unsafe { slice_mut(out_frame, frame_len, "out_frame")? };
         // SAFETY: as above.

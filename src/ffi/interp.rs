@@ -261,7 +261,7 @@ pub unsafe extern "C" fn kw_neville_push(
         let point = unsafe { slice(point, d, "point")? };
         // SAFETY: caller contract.
         let out = unsafe { slice_mut(out, out_len, "out")? };
-        ensure_room(out, d)?;
+        ensure_room(out.len(), d)?;
         let v = nv.push(param, point)?;
         out[..d].copy_from_slice(v);
         Ok(())
@@ -313,7 +313,7 @@ pub unsafe extern "C" fn kw_hermite_basis(
     guard(|| {
         // SAFETY: caller contract.
         let out = unsafe { slice_mut(out, out_len, "out")? };
-        ensure_room(out, 4)?;
+        ensure_room(out.len(), 4)?;
         if !s.is_finite() {
             return Err(Error::NonFinite {
                 kind: crate::error::InputKind::Parameter,

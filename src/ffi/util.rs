@@ -1,8 +1,8 @@
 //! Pointer and slice checks shared by every export.
 
 use crate::error::{Error, Result};
-pub(crate) use crate::limits::check_dimension;
 use crate::limits::checked_len;
+pub(crate) use crate::limits::{check_dimension, ensure_room};
 
 /// A shared slice from a C pointer and an element count, after the NULL and size checks.
 ///
@@ -75,20 +75,9 @@ pub(crate) unsafe fn write_out<T>(out: *mut T, value: T, argument: &'static str)
     Ok(())
 }
 
-/// Fails with [`Error::BufferTooSmall`] unless `out` holds at least `needed` doubles.
-pub(crate) fn ensure_room(out: &[f64], needed: usize) -> Result<()> {
-    if out.len() < needed {
-        return Err(Error::BufferTooSmall {
-            needed,
-            provided: out.len(),
-        });
-    }
-    Ok(())
-}
-
 /// Copies `values` to the front of `out` if it is large enough; `out` untouched otherwise.
 pub(crate) fn copy_prefix(values: &[f64], out: &mut [f64]) -> Result<()> {
-    ensure_room(out, values.len())?;
+    ensure_room(out.len(), values.len())?;
     out[..values.len()].copy_from_slice(values);
     Ok(())
 }
@@ -119,12 +108,7 @@ pub(crate) unsafe fn copy_out(
     check_two_call(out, out_len, needed)?;
     // SAFETY: checked non-NULL.
     unsafe { needed.write(values.len()) };
-    if out_len < values.len() {
-        return Err(Error::BufferTooSmall {
-            needed: values.len(),
-            provided: out_len,
-        });
-    }
+    ensure_room(out_len, values.len())?;
     if values.is_empty() {
         return Ok(());
     }

@@ -16,7 +16,8 @@ use crate::curve::blossom::{bezier_points, MAX_STRIDE};
 use crate::curve::NurbsCurve;
 use crate::error::{Error, InputKind, Result};
 use crate::limits::{
-    check_dimension, checked_len, point_count, MAX_DEGREE, MAX_DERIVATIVE_ORDER, MAX_DIMENSION,
+    check_dimension, checked_len, ensure_room, point_count, MAX_DEGREE, MAX_DERIVATIVE_ORDER,
+    MAX_DIMENSION,
 };
 use crate::math::binomial;
 
@@ -237,12 +238,7 @@ impl BezierCurve {
     /// (a sequence of convex combinations, hence stable).
     pub fn evaluate_into(&self, t: f64, out: &mut [f64]) -> Result<()> {
         check_parameter(t)?;
-        if out.len() < self.dim {
-            return Err(Error::BufferTooSmall {
-                needed: self.dim,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), self.dim)?;
         let mut h = [0.0; MAX_STRIDE];
         let args = [t; MAX_DEGREE];
         casteljau(&self.hpoints, self.dim + 1, &args[..self.degree()], &mut h);
@@ -263,12 +259,7 @@ impl BezierCurve {
     /// point-major). On error `out` is untouched.
     pub fn evaluate_many_into(&self, ts: &[f64], out: &mut [f64]) -> Result<()> {
         let needed = checked_len(ts.len(), self.dim, "evaluation output")?;
-        if out.len() < needed {
-            return Err(Error::BufferTooSmall {
-                needed,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), needed)?;
         if let Some(&t) = ts.iter().find(|t| !(0.0..=1.0).contains(*t)) {
             check_parameter(t)?;
         }
@@ -308,12 +299,7 @@ impl BezierCurve {
         let d = self.dim;
         let s = d + 1;
         let needed = (order + 1) * d;
-        if out.len() < needed {
-            return Err(Error::BufferTooSmall {
-                needed,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), needed)?;
         let n = self.degree();
         // Scaling all homogeneous points alike leaves a rational curve unchanged and keeps
         // A^(k), w^(k) from overflowing when weights are huge.
@@ -409,12 +395,7 @@ impl BezierCurve {
             });
         }
         let s = self.dim + 1;
-        if out.len() < s {
-            return Err(Error::BufferTooSmall {
-                needed: s,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), s)?;
         let mut h = [0.0; MAX_STRIDE];
         casteljau(&self.hpoints, s, args, &mut h);
         if let Some(index) = h[..s].iter().position(|v| !v.is_finite()) {

@@ -9,7 +9,7 @@
 use super::{check_distinct, check_finite, check_params_points};
 use crate::curve::NurbsCurve;
 use crate::error::{Error, InputKind, Result};
-use crate::limits::MAX_DEGREE;
+use crate::limits::{ensure_room, MAX_DEGREE};
 
 /// The Lagrange basis of a set of distinct parameters, with its barycentric weights.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,12 +83,7 @@ impl LagrangeBasis {
     /// `[min t_j, max t_j]` this extrapolates). Errors: `t` not finite, `out` too short.
     pub fn basis_into(&self, t: f64, out: &mut [f64]) -> Result<()> {
         let n = self.params.len();
-        if out.len() < n {
-            return Err(Error::BufferTooSmall {
-                needed: n,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), n)?;
         check_finite(&[t], InputKind::Parameter)?;
         let out = &mut out[..n];
         if let Some(j) = self.params.iter().position(|&tj| tj == t) {
@@ -112,12 +107,7 @@ impl LagrangeBasis {
     pub fn basis_many_into(&self, ts: &[f64], out: &mut [f64]) -> Result<()> {
         let n = self.params.len();
         let needed = ts.len().saturating_mul(n);
-        if out.len() < needed {
-            return Err(Error::BufferTooSmall {
-                needed,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), needed)?;
         check_finite(ts, InputKind::Parameter)?;
         for (&t, o) in ts.iter().zip(out.chunks_exact_mut(n)) {
             self.basis_into(t, o)?;
@@ -171,12 +161,7 @@ impl Lagrange {
     /// Errors: `t` not finite, `out` too short.
     pub fn evaluate_into(&self, t: f64, out: &mut [f64]) -> Result<()> {
         let d = self.dim;
-        if out.len() < d {
-            return Err(Error::BufferTooSmall {
-                needed: d,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), d)?;
         check_finite(&[t], InputKind::Parameter)?;
         let out = &mut out[..d];
         let b = &self.basis;
@@ -211,12 +196,7 @@ impl Lagrange {
     pub fn evaluate_many_into(&self, ts: &[f64], out: &mut [f64]) -> Result<()> {
         let d = self.dim;
         let needed = ts.len().saturating_mul(d);
-        if out.len() < needed {
-            return Err(Error::BufferTooSmall {
-                needed,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), needed)?;
         check_finite(ts, InputKind::Parameter)?;
         for (&t, o) in ts.iter().zip(out.chunks_exact_mut(d)) {
             self.evaluate_into(t, o)?;
