@@ -15,7 +15,10 @@ use crate::basis::KnotVector;
 use crate::curve::blossom::{bezier_points, MAX_STRIDE};
 use crate::curve::NurbsCurve;
 use crate::error::{Error, InputKind, Result};
-use crate::limits::{checked_len, MAX_DEGREE, MAX_DERIVATIVE_ORDER, MAX_DIMENSION};
+use crate::limits::{
+    check_dimension, checked_len, ensure_room, point_count, MAX_DEGREE, MAX_DERIVATIVE_ORDER,
+    MAX_DIMENSION,
+};
 use crate::math::binomial;
 
 pub use reduce::Reduction;
@@ -72,17 +75,7 @@ impl BezierCurve {
     /// Validation order: dimension, point count (at least 1, at most 26, a multiple of the
     /// dimension), weight count, point coordinates finite, weights finite and positive.
     pub fn try_new(dimension: usize, points: &[f64], weights: Option<&[f64]>) -> Result<Self> {
-        if dimension == 0 || dimension > MAX_DIMENSION {
-            return Err(Error::InvalidDimension { dimension });
-        }
-        if points.len() % dimension != 0 {
-            return Err(Error::CountMismatch {
-                what: "point coordinates",
-                expected: points.len().next_multiple_of(dimension),
-                found: points.len(),
-            });
-        }
-        let n = points.len() / dimension;
+        let n = point_count(points, dimension, "point coordinates")?;
         if n == 0 {
             return Err(Error::TooFewControlPoints {
                 needed: 1,
@@ -245,12 +238,7 @@ impl BezierCurve {
     /// (a sequence of convex combinations, hence stable).
     pub fn evaluate_into(&self, t: f64, out: &mut [f64]) -> Result<()> {
         check_parameter(t)?;
-        if out.len() < self.dim {
-            return Err(Error::BufferTooSmall {
-                needed: self.dim,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), self.dim)?;
         let mut h = [0.0; MAX_STRIDE];
         let args = [t; MAX_DEGREE];
         casteljau(&self.hpoints, self.dim + 1, &args[..self.degree()], &mut h);
@@ -271,12 +259,7 @@ impl BezierCurve {
     /// point-major). On error `out` is untouched.
     pub fn evaluate_many_into(&self, ts: &[f64], out: &mut [f64]) -> Result<()> {
         let needed = checked_len(ts.len(), self.dim, "evaluation output")?;
-        if out.len() < needed {
-            return Err(Error::BufferTooSmall {
-                needed,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), needed)?;
         if let Some(&t) = ts.iter().find(|t| !(0.0..=1.0).contains(*t)) {
             check_parameter(t)?;
         }
@@ -316,12 +299,7 @@ impl BezierCurve {
         let d = self.dim;
         let s = d + 1;
         let needed = (order + 1) * d;
-        if out.len() < needed {
-            return Err(Error::BufferTooSmall {
-                needed,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), needed)?;
         let n = self.degree();
         // Scaling all homogeneous points alike leaves a rational curve unchanged and keeps
         // A^(k), w^(k) from overflowing when weights are huge.
@@ -417,12 +395,7 @@ impl BezierCurve {
             });
         }
         let s = self.dim + 1;
-        if out.len() < s {
-            return Err(Error::BufferTooSmall {
-                needed: s,
-                provided: out.len(),
-            });
-        }
+        ensure_room(out.len(), s)?;
         let mut h = [0.0; MAX_STRIDE];
         casteljau(&self.hpoints, s, args, &mut h);
         if let Some(index) = h[..s].iter().position(|v| !v.is_finite()) {
@@ -543,9 +516,7 @@ impl BezierCurve {
     /// The polynomial curve `Σ a_j t^j` on `[0, 1]` from its power coefficients (point-major,
     /// `(degree + 1) * dimension` values).
     pub fn from_power(dimension: usize, coeffs: &[f64]) -> Result<BezierCurve> {
-        if dimension == 0 || dimension > MAX_DIMENSION {
-            return Err(Error::InvalidDimension { dimension });
-        }
+        check_dimension(dimension)?;
         let points = basis_change::power_to_bezier(coeffs, dimension)?;
         Self::try_new(dimension, &points, None)
     }
