@@ -628,40 +628,7 @@ impl NurbsCurve {
                 }
             }
         }
-        let d = self.dim;
-        let mut res = vec![0.0; needed];
-        if !self.rational {
-            for k in 0..=order {
-                res[k * d..(k + 1) * d].copy_from_slice(&hd[k * s..k * s + d]);
-            }
-        } else {
-            let w0 = hd[d];
-            let mut binom = vec![0.0f64; order + 1];
-            for k in 0..=order {
-                // binom holds row k of Pascal's triangle.
-                binom[k] = 1.0;
-                for i in (1..k).rev() {
-                    binom[i] += binom[i - 1];
-                }
-                for c in 0..d {
-                    let mut v = hd[k * s + c];
-                    for i in 1..=k {
-                        v -= binom[i] * hd[i * s + d] * res[(k - i) * d + c];
-                    }
-                    res[k * d + c] = v / w0;
-                }
-            }
-        }
-        // Extreme but valid input (knot spacings near 1e-300, say) can make a derivative
-        // exceed the double range; that is reported, never returned as inf or NaN.
-        if let Some(index) = res.iter().position(|v| !v.is_finite()) {
-            return Err(Error::ResultNotFinite {
-                what: "derivative",
-                index,
-            });
-        }
-        out[..needed].copy_from_slice(&res);
-        Ok(())
+        project_derivatives(&hd, self.dim, self.rational, order, &mut out[..needed])
     }
 
     /// A 3D curve from glam points (`weights`: `None` for a polynomial B-spline).
@@ -705,6 +672,52 @@ impl NurbsCurve {
         self.derivatives_into(t, order, &mut out)?;
         Ok(out)
     }
+}
+
+/// Cartesian derivatives `C, C', …, C^(order)` (derivative-major, `dim` each) from the
+/// homogeneous ones `A^(k)` (stride `dim + 1`, weight last) by the quotient rule of The NURBS
+/// Book A4.2: `C^(k) = (A^(k) − Σ_{i=1..k} binom(k, i) w^(i) C^(k−i)) / w`. Written to `out`
+/// only if every value is finite: extreme but valid input (knot spacings near 1e-300, say)
+/// can make a derivative exceed the double range, which is reported, never returned as inf.
+pub(crate) fn project_derivatives(
+    hd: &[f64],
+    dim: usize,
+    rational: bool,
+    order: usize,
+    out: &mut [f64],
+) -> Result<()> {
+    let (d, s) = (dim, dim + 1);
+    let mut res = vec![0.0; (order + 1) * d];
+    if !rational {
+        for k in 0..=order {
+            res[k * d..(k + 1) * d].copy_from_slice(&hd[k * s..k * s + d]);
+        }
+    } else {
+        let w0 = hd[d];
+        let mut binom = vec![0.0f64; order + 1];
+        for k in 0..=order {
+            // binom holds row k of Pascal's triangle.
+            binom[k] = 1.0;
+            for i in (1..k).rev() {
+                binom[i] += binom[i - 1];
+            }
+            for c in 0..d {
+                let mut v = hd[k * s + c];
+                for i in 1..=k {
+                    v -= binom[i] * hd[i * s + d] * res[(k - i) * d + c];
+                }
+                res[k * d + c] = v / w0;
+            }
+        }
+    }
+    if let Some(index) = res.iter().position(|v| !v.is_finite()) {
+        return Err(Error::ResultNotFinite {
+            what: "derivative",
+            index,
+        });
+    }
+    out[..res.len()].copy_from_slice(&res);
+    Ok(())
 }
 
 #[cfg(test)]

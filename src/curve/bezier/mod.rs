@@ -335,36 +335,7 @@ impl BezierCurve {
                 *v *= factor;
             }
         }
-        let mut res = vec![0.0; needed];
-        if !self.rational {
-            for k in 0..=order {
-                res[k * d..(k + 1) * d].copy_from_slice(&hd[k * s..k * s + d]);
-            }
-        } else {
-            let w0 = hd[d];
-            let mut binom = vec![0.0f64; order + 1];
-            for k in 0..=order {
-                binom[k] = 1.0;
-                for i in (1..k).rev() {
-                    binom[i] += binom[i - 1];
-                }
-                for c in 0..d {
-                    let mut v = hd[k * s + c];
-                    for i in 1..=k {
-                        v -= binom[i] * hd[i * s + d] * res[(k - i) * d + c];
-                    }
-                    res[k * d + c] = v / w0;
-                }
-            }
-        }
-        if let Some(index) = res.iter().position(|v| !v.is_finite()) {
-            return Err(Error::ResultNotFinite {
-                what: "derivative",
-                index,
-            });
-        }
-        out[..needed].copy_from_slice(&res);
-        Ok(())
+        crate::curve::nurbs::project_derivatives(&hd, d, self.rational, order, &mut out[..needed])
     }
 
     /// Derivatives `C, C', …, C^(order)` at `t`, derivative-major.
