@@ -174,44 +174,7 @@ impl NurbsCurve {
             })?;
         owned.extend_from_slice(knots);
         let knots = KnotVector::try_new(degree, owned)?;
-        if let Some((index, &value)) = points.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(Error::NonFinite {
-                kind: InputKind::Point,
-                index,
-                value,
-            });
-        }
-        if let Some(w) = weights {
-            if let Some((index, &value)) = w.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(Error::NonFinite {
-                    kind: InputKind::Weight,
-                    index,
-                    value,
-                });
-            }
-            if let Some((index, &value)) = w.iter().enumerate().find(|(_, &x)| x <= 0.0) {
-                return Err(Error::InvalidWeight { index, value });
-            }
-        }
-        let stride = dimension + 1;
-        let mut hpoints = crate::limits::try_zeroed(checked_len(n, stride, "control points")?)?;
-        for i in 0..n {
-            let w = weights.map_or(1.0, |w| w[i]);
-            let src = &points[i * dimension..(i + 1) * dimension];
-            let dst = &mut hpoints[i * stride..(i + 1) * stride];
-            for (d, s) in dst.iter_mut().zip(src) {
-                *d = s * w;
-            }
-            dst[dimension] = w;
-        }
-        // A homogeneous coordinate can overflow even when the inputs are finite.
-        if let Some(index) = hpoints.iter().position(|x| !x.is_finite()) {
-            return Err(Error::NonFinite {
-                kind: InputKind::Point,
-                index: (index / stride) * dimension + (index % stride).min(dimension - 1),
-                value: hpoints[index],
-            });
-        }
+        let hpoints = homogenize(points, weights, dimension)?;
         Self::from_parts(dimension, knots, hpoints, weights.is_some())
     }
 
@@ -672,6 +635,52 @@ impl NurbsCurve {
         self.derivatives_into(t, order, &mut out)?;
         Ok(out)
     }
+}
+
+/// Validated homogeneous control points `(w x_1, …, w x_dim, w)` from Cartesian `points`
+/// (`dim` each) and optional `weights` (one per point, lengths already checked): finite
+/// coordinates, finite positive weights, and no homogeneous coordinate overflowing (which can
+/// happen with finite inputs).
+pub(crate) fn homogenize(points: &[f64], weights: Option<&[f64]>, dim: usize) -> Result<Vec<f64>> {
+    if let Some((index, &value)) = points.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(Error::NonFinite {
+            kind: InputKind::Point,
+            index,
+            value,
+        });
+    }
+    if let Some(w) = weights {
+        if let Some((index, &value)) = w.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(Error::NonFinite {
+                kind: InputKind::Weight,
+                index,
+                value,
+            });
+        }
+        if let Some((index, &value)) = w.iter().enumerate().find(|(_, &x)| x <= 0.0) {
+            return Err(Error::InvalidWeight { index, value });
+        }
+    }
+    let n = points.len() / dim;
+    let stride = dim + 1;
+    let mut hpoints = crate::limits::try_zeroed(checked_len(n, stride, "control points")?)?;
+    for i in 0..n {
+        let w = weights.map_or(1.0, |w| w[i]);
+        let src = &points[i * dim..(i + 1) * dim];
+        let dst = &mut hpoints[i * stride..(i + 1) * stride];
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = s * w;
+        }
+        dst[dim] = w;
+    }
+    if let Some(index) = hpoints.iter().position(|x| !x.is_finite()) {
+        return Err(Error::NonFinite {
+            kind: InputKind::Point,
+            index: (index / stride) * dim + (index % stride).min(dim - 1),
+            value: hpoints[index],
+        });
+    }
+    Ok(hpoints)
 }
 
 /// Cartesian derivatives `C, C', …, C^(order)` (derivative-major, `dim` each) from the

@@ -94,42 +94,7 @@ impl BezierCurve {
                 });
             }
         }
-        if let Some((index, &value)) = points.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(Error::NonFinite {
-                kind: InputKind::Point,
-                index,
-                value,
-            });
-        }
-        if let Some(w) = weights {
-            if let Some((index, &value)) = w.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(Error::NonFinite {
-                    kind: InputKind::Weight,
-                    index,
-                    value,
-                });
-            }
-            if let Some((index, &value)) = w.iter().enumerate().find(|(_, &x)| x <= 0.0) {
-                return Err(Error::InvalidWeight { index, value });
-            }
-        }
-        let s = dimension + 1;
-        let mut hpoints = vec![0.0; n * s];
-        for i in 0..n {
-            let w = weights.map_or(1.0, |w| w[i]);
-            for c in 0..dimension {
-                hpoints[i * s + c] = points[i * dimension + c] * w;
-            }
-            hpoints[i * s + dimension] = w;
-        }
-        // A homogeneous coordinate can overflow even when the inputs are finite.
-        if let Some(index) = hpoints.iter().position(|x| !x.is_finite()) {
-            return Err(Error::NonFinite {
-                kind: InputKind::Point,
-                index: (index / s) * dimension + (index % s).min(dimension - 1),
-                value: hpoints[index],
-            });
-        }
+        let hpoints = crate::curve::nurbs::homogenize(points, weights, dimension)?;
         Ok(BezierCurve {
             dim: dimension,
             hpoints,
