@@ -37,18 +37,16 @@ impl IntervalIndex {
             table: vec![0; buckets + 1],
             breaks,
         };
+        // Interval j owns the buckets up to that of its right end; the last one the rest.
         let mut next = 0usize;
-        for j in 0..intervals {
-            let reach = if j + 1 == intervals {
-                buckets
-            } else {
-                index.bucket(index.breaks[j + 1])
-            };
-            while next <= reach {
-                index.table[next] = j as u32;
-                next += 1;
+        for j in 0..intervals - 1 {
+            let reach = index.bucket(index.breaks[j + 1]);
+            if reach >= next {
+                index.table[next..=reach].fill(j as u32);
+                next = reach + 1;
             }
         }
+        index.table[next..].fill((intervals - 1) as u32);
         index
     }
 

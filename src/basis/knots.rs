@@ -43,6 +43,70 @@ impl KnotVector {
                 found: knots.len().saturating_sub(degree + 1),
             });
         }
+        // One branch-free scan settles the common case (finite and non-decreasing); only a
+        // failing vector walks the ordered checks, which name the first offending knot.
+        let ordered = knots.windows(2).fold(knots[0].is_finite(), |ok, w| {
+            ok & w[1].is_finite() & (w[0] <= w[1])
+        });
+        if !ordered {
+            Self::first_invalid(degree, &knots)?;
+        }
+        Self::from_ordered(degree, knots)
+    }
+
+    /// A vector known to be finite and non-decreasing, with at least `2 (degree + 1)` knots and
+    /// a valid degree: for knots merged from a valid vector and sorted insertions inside its
+    /// domain (knot refinement), where those properties and the (unchanged) domain hold by
+    /// construction. The multiplicities are still checked, with the errors of
+    /// [`KnotVector::try_new`].
+    pub(crate) fn from_ordered(degree: usize, knots: Vec<f64>) -> Result<Self> {
+        debug_assert!((1..=MAX_DEGREE).contains(&degree) && knots.len() >= 2 * (degree + 1));
+        debug_assert!(knots.iter().all(|k| k.is_finite()));
+        debug_assert!(knots.windows(2).all(|w| w[0] <= w[1]));
+        // In a sorted vector an interior value repeats more than `degree` times exactly where
+        // `u_i = u_{i+degree}` with `u_i` not an end value, and an end value more than
+        // `degree + 1` times where `u_0 = u_{degree+1}` or `u_m = u_{m-degree-1}`: a
+        // vectorisable count, with the ordered scan only to name the offender.
+        let (first, last) = (knots[0], knots[knots.len() - 1]);
+        let interior = knots
+            .iter()
+            .zip(&knots[degree..])
+            .filter(|&(&a, &b)| (a == b) & (a != first) & (a != last))
+            .count();
+        let ends = knots[0] == knots[degree + 1] || last == knots[knots.len() - degree - 2];
+        if interior > 0 || ends {
+            Self::first_invalid(degree, &knots)?;
+        }
+        let n = knots.len() - degree - 1;
+        let (start, end) = (knots[degree], knots[n]);
+        if end <= start {
+            return Err(Error::EmptyDomain { start, end });
+        }
+        if n > u32::MAX as usize {
+            return Err(Error::SizeOverflow {
+                what: "knot vector",
+            });
+        }
+        let mut breaks = Vec::with_capacity(n - degree + 1);
+        let mut interval_span = Vec::with_capacity(n - degree);
+        for i in degree..n {
+            if knots[i] < knots[i + 1] {
+                breaks.push(knots[i]);
+                interval_span.push(i as u32);
+            }
+        }
+        breaks.push(end);
+        Ok(KnotVector {
+            knots,
+            degree,
+            intervals: IntervalIndex::new(breaks),
+            interval_span,
+        })
+    }
+
+    /// The first violated rule among finiteness, order and multiplicity, in that order, as the
+    /// error [`KnotVector::try_new`] reports.
+    fn first_invalid(degree: usize, knots: &[f64]) -> Result<()> {
         if let Some((index, &value)) = knots.iter().enumerate().find(|(_, k)| !k.is_finite()) {
             return Err(Error::NonFinite {
                 kind: InputKind::Knot,
@@ -82,31 +146,7 @@ impl KnotVector {
             }
             i = j;
         }
-        let n = knots.len() - degree - 1;
-        let (start, end) = (knots[degree], knots[n]);
-        if end <= start {
-            return Err(Error::EmptyDomain { start, end });
-        }
-        if n > u32::MAX as usize {
-            return Err(Error::SizeOverflow {
-                what: "knot vector",
-            });
-        }
-        let mut breaks = Vec::new();
-        let mut interval_span = Vec::new();
-        for i in degree..n {
-            if knots[i] < knots[i + 1] {
-                breaks.push(knots[i]);
-                interval_span.push(i as u32);
-            }
-        }
-        breaks.push(end);
-        Ok(KnotVector {
-            knots,
-            degree,
-            intervals: IntervalIndex::new(breaks),
-            interval_span,
-        })
+        Ok(())
     }
 
     /// Right-hand span by binary search (reference implementation; The NURBS Book A2.1 with the
@@ -236,6 +276,38 @@ mod tests {
 
     fn kv(p: usize, k: &[f64]) -> Result<KnotVector> {
         KnotVector::try_new(p, k.to_vec())
+    }
+
+    /// The vectorised multiplicity count of `from_ordered` against the ordered scan, on sorted
+    /// vectors drawn from few values (so runs of every length occur, at the ends and inside).
+    #[test]
+    fn from_ordered_matches_ordered_scan() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..20000 {
+            let p = 1 + (next() % 4) as usize;
+            let len = 2 * (p + 1) + (next() % 8) as usize;
+            let mut k: Vec<f64> = (0..len).map(|_| (next() % 5) as f64).collect();
+            k.sort_by(f64::total_cmp);
+            let fast = KnotVector::from_ordered(p, k.clone()).map(|_| ());
+            let reference = KnotVector::first_invalid(p, &k).and_then(|()| {
+                let n = k.len() - p - 1;
+                if k[n] <= k[p] {
+                    Err(Error::EmptyDomain {
+                        start: k[p],
+                        end: k[n],
+                    })
+                } else {
+                    Ok(())
+                }
+            });
+            assert_eq!(format!("{fast:?}"), format!("{reference:?}"), "{k:?} p={p}");
+        }
     }
 
     #[test]

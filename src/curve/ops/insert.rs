@@ -156,7 +156,9 @@ impl NurbsCurve {
             _ => refine_s::<5>(p, u, pw, x, a, b, m, &mut ubar),
         }?;
         debug_assert_eq!(qw.len(), total);
-        let kv = KnotVector::try_new(p, ubar)?;
+        // A merge of a valid vector with sorted knots in its domain: only the multiplicities
+        // can be new.
+        let kv = KnotVector::from_ordered(p, ubar)?;
         NurbsCurve::from_parts(self.dimension(), kv, qw, self.is_rational())
     }
 
@@ -185,7 +187,7 @@ impl NurbsCurve {
                 j += 1;
             }
         }
-        let kv = KnotVector::try_new(p, tau)?;
+        let kv = KnotVector::from_ordered(p, tau)?;
         let tau = kv.as_slice();
         let m = kv.control_point_count();
         let pts = self.homogeneous_points();
@@ -280,7 +282,8 @@ impl NurbsCurve {
             let k = span_by_search(&knots, p, u);
             (knots, pts) = boehm_insert(p, &knots, &pts, s, k, u);
         }
-        let kv = KnotVector::try_new(p, knots)?;
+        // Each knot went in at its sorted place inside the domain.
+        let kv = KnotVector::from_ordered(p, knots)?;
         NurbsCurve::from_parts(self.dimension(), kv, pts, self.is_rational())
     }
 }
