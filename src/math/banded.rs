@@ -93,6 +93,49 @@ impl BandedLu {
     }
 }
 
+impl BandedLu {
+    /// [`BandedLu::solve`] for right-hand sides of a compile-time width `S`, in place: the same
+    /// operations in the same order (so the same result), with the points moved as arrays.
+    pub fn solve_points<const S: usize>(&self, r: &mut [[f64; S]]) {
+        let (bw, m, w) = (self.bw, self.m, 2 * self.bw + 1);
+        debug_assert_eq!(r.len(), m);
+        for k in 1..m {
+            let row = &self.band[k * w..(k + 1) * w];
+            let lo = k.saturating_sub(bw);
+            let (done, rest) = r.split_at_mut(k);
+            let mut rk = rest[0];
+            for (col, y) in (lo..k).zip(&done[lo..k]) {
+                let f = row[col + bw - k];
+                if f != 0.0 {
+                    for c in 0..S {
+                        rk[c] -= f * y[c];
+                    }
+                }
+            }
+            rest[0] = rk;
+        }
+        for k in (0..m).rev() {
+            let row = &self.band[k * w..(k + 1) * w];
+            let (head, tail) = r.split_at_mut(k + 1);
+            let mut rk = head[k];
+            let hi = (k + bw + 1).min(m);
+            for (f, y) in row[bw + 1..bw + 1 + (hi - k - 1)]
+                .iter()
+                .zip(&tail[..hi - k - 1])
+            {
+                for c in 0..S {
+                    rk[c] -= f * y[c];
+                }
+            }
+            let piv = row[bw];
+            for x in rk.iter_mut() {
+                *x /= piv;
+            }
+            head[k] = rk;
+        }
+    }
+}
+
 /// Linear least squares `min |A x - b|` for a tall matrix whose rows each hold at most
 /// `bw + 1` consecutive nonzeros, by Givens rotations applied row by row into an upper
 /// triangular band `R` of width `bw + 1` (the sequential scheme of Dierckx's FITPACK).

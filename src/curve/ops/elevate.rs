@@ -201,113 +201,138 @@ impl NurbsCurve {
         // on the collocation system at the Greville abscissae (banded and totally positive, so
         // Gaussian elimination without pivoting is stable; de Boor 1976) restores them. Each
         // step is kept only while it lowers the (homogeneous) collocation residual.
-        let mut q = qw;
         // Convex blends lose nothing; only extrapolating ones call for the refinement (which
         // works in homogeneous space and so is the weaker of the two where weights are small).
         let needs_refinement = worst_blend > 1.0 + 1e-12;
-        if let Some(sys) = needs_refinement.then(|| Collocation::new(c, &kv)).flatten() {
-            let mut r = sys.residual(&q);
-            for _ in 0..2 {
-                let rn = sys.norm(&r);
-                if rn == 0.0 {
-                    break;
-                }
-                let next: Vec<f64> = q
-                    .iter()
-                    .zip(sys.solve(r.clone()))
-                    .map(|(a, d)| a + d)
-                    .collect();
-                let rnext = sys.residual(&next);
-                if sys.norm(&rnext) >= rn || next.iter().any(|v| !v.is_finite()) {
-                    break;
-                }
-                q = next;
-                r = rnext;
+        let q = if needs_refinement {
+            match s {
+                2 => refine_by_collocation::<2>(c, &kv, qw),
+                3 => refine_by_collocation::<3>(c, &kv, qw),
+                4 => refine_by_collocation::<4>(c, &kv, qw),
+                _ => refine_by_collocation::<5>(c, &kv, qw),
             }
-        }
+        } else {
+            qw
+        };
         NurbsCurve::from_parts(c.dimension(), kv, q, c.is_rational())
     }
 }
 
-/// The collocation system of a knot vector's B-splines at its Greville abscissae, factored,
-/// with the homogeneous points of the curve to reproduce at those abscissae.
-struct Collocation {
-    ph: usize,
-    s: usize,
-    /// Row k: the first column and the `ph + 1` basis values (for the residual).
-    rows: Vec<(usize, [f64; ORDER_MAX])>,
-    lu: BandedLu,
-    /// The homogeneous points of the target curve at the abscissae.
-    h: Vec<f64>,
+/// Up to two steps of iterative refinement of the homogeneous points `qw` (flat, stride `S`)
+/// on the collocation system of `kv` at its Greville abscissae, each kept only while it lowers
+/// the residual (and stays finite). Returns `qw` unchanged if the system cannot be factored.
+fn refine_by_collocation<const S: usize>(
+    c: &NurbsCurve,
+    kv: &KnotVector,
+    qw: Vec<f64>,
+) -> Vec<f64> {
+    let Some(sys) = Collocation::<S>::new(c, kv) else {
+        return qw;
+    };
+    let mut q: Vec<[f64; S]> = qw
+        .chunks_exact(S)
+        .map(|p| std::array::from_fn(|i| p[i]))
+        .collect();
+    let mut r = vec![[0.0; S]; q.len()];
+    let mut d = vec![[0.0; S]; q.len()];
+    let mut next = vec![[0.0; S]; q.len()];
+    let mut rnext = vec![[0.0; S]; q.len()];
+    sys.residual(&q, &mut r);
+    for _ in 0..2 {
+        let rn = norm(&r);
+        if rn == 0.0 {
+            break;
+        }
+        d.copy_from_slice(&r);
+        sys.lu.solve_points(&mut d);
+        for ((n, a), b) in next.iter_mut().zip(&q).zip(&d) {
+            *n = std::array::from_fn(|i| a[i] + b[i]);
+        }
+        sys.residual(&next, &mut rnext);
+        if norm(&rnext) >= rn || next.iter().flatten().any(|v| !v.is_finite()) {
+            break;
+        }
+        std::mem::swap(&mut q, &mut next);
+        std::mem::swap(&mut r, &mut rnext);
+    }
+    q.into_flattened()
 }
 
-impl Collocation {
+/// The size of a residual: its largest homogeneous coordinate (the errors of a
+/// homogeneous-space solve scale with the largest homogeneous values).
+fn norm<const S: usize>(r: &[[f64; S]]) -> f64 {
+    r.iter().flatten().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// The collocation system of a knot vector's B-splines at its Greville abscissae, factored,
+/// with the homogeneous points (stride `S`) of the curve to reproduce at those abscissae.
+struct Collocation<const S: usize> {
+    ph: usize,
+    /// Row k: its first column, and its `ph + 1` basis values at `vals[k (ph + 1)..]` (for
+    /// the residual).
+    col0: Vec<usize>,
+    vals: Vec<f64>,
+    lu: BandedLu,
+    /// The homogeneous points of the target curve at the abscissae.
+    h: Vec<[f64; S]>,
+}
+
+impl<const S: usize> Collocation<S> {
     /// `None` if a pivot vanishes (never for distinct Greville abscissae of a valid vector, by
     /// Schoenberg–Whitney, but checked rather than assumed).
     fn new(c: &NurbsCurve, kv: &KnotVector) -> Option<Self> {
         let ph = kv.degree();
         let tau = kv.as_slice();
         let m = kv.control_point_count();
-        let s = c.dimension() + 1;
         let (p, u, pw) = (c.degree(), c.knots().as_slice(), c.homogeneous_points());
         let (a, b) = c.domain();
         let mut lu = BandedLu::zeros(m, ph);
-        let mut h = vec![0.0; m * s];
-        let mut rows = Vec::with_capacity(m);
-        for k in 0..m {
+        let mut h = vec![[0.0; S]; m];
+        let mut col0 = Vec::with_capacity(m);
+        let mut vals = vec![0.0; m * (ph + 1)];
+        for (k, (hk, nb)) in h.iter_mut().zip(vals.chunks_exact_mut(ph + 1)).enumerate() {
             let g = (tau[k + 1..=k + ph].iter().sum::<f64>() / ph as f64).clamp(a, b);
             let span = kv.find_span(g);
-            let mut nb = [0.0; ORDER_MAX];
-            basis_funs(tau, span, g, ph, &mut nb);
-            if !lu.set_row(k, span - ph, &nb[..=ph]) {
+            basis_funs(tau, span, g, ph, nb);
+            if !lu.set_row(k, span - ph, nb) {
                 return None;
             }
-            rows.push((span - ph, nb));
+            col0.push(span - ph);
             let sp = c.knots().find_span(g);
             let mut no = [0.0; ORDER_MAX];
             basis_funs(u, sp, g, p, &mut no);
             for (i, &v) in no[..=p].iter().enumerate() {
-                let src = &pw[(sp - p + i) * s..(sp - p + i + 1) * s];
-                for (x, y) in h[k * s..(k + 1) * s].iter_mut().zip(src) {
+                let src = &pw[(sp - p + i) * S..(sp - p + i + 1) * S];
+                for (x, y) in hk.iter_mut().zip(src) {
                     *x += v * y;
                 }
             }
         }
         Some(Collocation {
             ph,
-            s,
-            rows,
+            col0,
+            vals,
             lu: lu.factor()?,
             h,
         })
     }
 
-    /// The size of a residual: its largest homogeneous coordinate (the errors of a
-    /// homogeneous-space solve scale with the largest homogeneous values).
-    fn norm(&self, r: &[f64]) -> f64 {
-        r.iter().fold(0.0, |m, x| m.max(x.abs()))
-    }
-
-    /// `h - A q`.
-    fn residual(&self, q: &[f64]) -> Vec<f64> {
-        let s = self.s;
-        let mut r = self.h.clone();
-        for (k, (col0, nb)) in self.rows.iter().enumerate() {
-            for (jj, &v) in nb[..=self.ph].iter().enumerate() {
-                let col = col0 + jj;
-                for (x, y) in r[k * s..(k + 1) * s]
-                    .iter_mut()
-                    .zip(&q[col * s..(col + 1) * s])
-                {
-                    *x -= v * y;
+    /// `out = h - A q`.
+    fn residual(&self, q: &[[f64; S]], out: &mut [[f64; S]]) {
+        let w = self.ph + 1;
+        for (((rk, hk), &c0), nb) in out
+            .iter_mut()
+            .zip(&self.h)
+            .zip(&self.col0)
+            .zip(self.vals.chunks_exact(w))
+        {
+            let mut x = *hk;
+            for (&v, y) in nb.iter().zip(&q[c0..c0 + w]) {
+                for i in 0..S {
+                    x[i] -= v * y[i];
                 }
             }
+            *rk = x;
         }
-        r
-    }
-
-    /// `A⁻¹ r`.
-    fn solve(&self, r: Vec<f64>) -> Vec<f64> {
-        self.lu.solve(r, self.s)
     }
 }
