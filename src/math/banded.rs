@@ -45,12 +45,17 @@ impl BandedLu {
             if piv == 0.0 || !piv.is_finite() {
                 return None;
             }
-            for r in k + 1..(k + bw + 1).min(m) {
-                let f = self.band[r * w + (k + bw - r)] / piv;
-                self.band[r * w + (k + bw - r)] = f;
+            // Rows below as slices: the same updates, without an index check per entry.
+            let end = (k + bw + 1).min(m);
+            let (head, tail) = self.band.split_at_mut((k + 1) * w);
+            let pivot_row = &head[k * w + bw + 1..k * w + bw + (end - k)];
+            for (r, row) in (k + 1..end).zip(tail.chunks_exact_mut(w)) {
+                let off = k + bw - r;
+                let f = row[off] / piv;
+                row[off] = f;
                 if f != 0.0 {
-                    for col in k + 1..(k + bw + 1).min(m) {
-                        self.band[r * w + (col + bw - r)] -= f * self.band[k * w + (col + bw - k)];
+                    for (x, y) in row[off + 1..off + (end - k)].iter_mut().zip(pivot_row) {
+                        *x -= f * y;
                     }
                 }
             }
@@ -222,6 +227,49 @@ impl BandedLeastSquares {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `solve_points` is `solve` on arrays: bit-identical results, here on a diagonally
+    /// dominant band of half-width 3 with three right-hand sides and a known solution.
+    #[test]
+    fn solve_points_matches_solve() {
+        let (m, bw) = (40usize, 3usize);
+        let mut a = BandedLu::zeros(m, bw);
+        let entry = |k: usize, j: usize| {
+            if k == j {
+                10.0
+            } else {
+                1.0 / (1.0 + (k * 7 + j * 3) as f64 % 5.0)
+            }
+        };
+        for k in 0..m {
+            let col0 = k.saturating_sub(bw);
+            let vals: Vec<f64> = (col0..(k + bw + 1).min(m)).map(|j| entry(k, j)).collect();
+            assert!(a.set_row(k, col0, &vals));
+        }
+        let x: Vec<[f64; 3]> = (0..m)
+            .map(|i| [i as f64, 1.0 - i as f64 * 0.5, (i % 7) as f64])
+            .collect();
+        let b: Vec<[f64; 3]> = (0..m)
+            .map(|k| {
+                let mut r = [0.0; 3];
+                let lo = k.saturating_sub(bw);
+                for (j, xj) in (lo..).zip(&x[lo..(k + bw + 1).min(m)]) {
+                    for c in 0..3 {
+                        r[c] += entry(k, j) * xj[c];
+                    }
+                }
+                r
+            })
+            .collect();
+        let lu = a.factor().unwrap();
+        let flat = lu.solve(b.concat(), 3);
+        let mut pts = b.clone();
+        lu.solve_points(&mut pts);
+        assert_eq!(pts.concat(), flat);
+        for (s, e) in pts.concat().iter().zip(x.concat()) {
+            assert!((s - e).abs() <= 1e-12 * (1.0 + e.abs()), "{s} vs {e}");
+        }
+    }
 
     /// A tridiagonal system with a known solution.
     #[test]
