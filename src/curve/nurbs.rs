@@ -80,34 +80,21 @@ fn check_finite(values: &[f64], offset: usize) -> Result<()> {
 /// overflow and the weights far from underflow: the largest of the `p + 1` Bernstein or
 /// B-spline weights is at least `1 / (p + 1)`, so `w(t) >= w_min / 26`.
 fn points_provably_finite(hpoints: &[f64], stride: usize) -> bool {
-    let max_h = f64::from_bits(max_abs_bits(hpoints));
-    // Positive weights' bit patterns order like their values; a weight that is not positive
-    // (never expected) counts as 0, which makes the answer "no".
-    let min_w = hpoints
+    // Every |coordinate| <= f64::MAX / 1024 and every weight >= 1e-300 (a weight that is not
+    // positive, never expected, or NaN fails the test). Folds with `&` rather than early exits
+    // or integer maxima: double comparisons that vectorise on the baseline x86-64 target.
+    let small = hpoints
+        .iter()
+        .fold(true, |ok, v| ok & (v.abs() <= f64::MAX / 1024.0));
+    let weights = hpoints
         .chunks_exact(stride)
-        .map(|h| {
-            let w = h[stride - 1];
-            if w > 0.0 {
-                w.to_bits()
-            } else {
-                0
-            }
-        })
-        .min()
-        .map_or(f64::INFINITY, f64::from_bits);
-    max_h <= f64::MAX / 1024.0 && min_w >= 1e-300
+        .fold(true, |ok, h| ok & (h[stride - 1] >= 1e-300));
+    small && weights
 }
 
-/// The bit pattern of the largest `|v|`: for non-negative doubles the bit patterns order like
-/// the values, with infinity above every finite value and NaN above infinity, so this is an
-/// integer maximum (associative, hence vectorised, unlike a floating-point `max` chain) that
-/// also detects non-finite values.
-fn max_abs_bits(values: &[f64]) -> u64 {
-    values
-        .iter()
-        .map(|v| v.to_bits() & !(1u64 << 63))
-        .max()
-        .unwrap_or(0)
+/// Whether every value is finite (NaN and infinities compare false), as one vectorisable scan.
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, v| ok & (v.abs() <= f64::MAX))
 }
 
 impl NurbsCurve {
@@ -226,7 +213,7 @@ impl NurbsCurve {
     ) -> Result<Self> {
         let stride = dim + 1;
         debug_assert_eq!(hpoints.len(), knots.control_point_count() * stride);
-        if max_abs_bits(&hpoints) >= f64::INFINITY.to_bits() {
+        if !all_finite(&hpoints) {
             let index = hpoints.iter().position(|x| !x.is_finite()).unwrap_or(0);
             return Err(Error::ResultNotFinite {
                 what: "homogeneous control point",
