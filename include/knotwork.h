@@ -874,7 +874,7 @@ enum kw_status kw_nurbs_curve_frenet_frame_nd(const struct kw_nurbs_curve *curve
                                               size_t curvatures_len);
 
 // Length of the curve between the parameters `t0` and `t1` (either order, inside the
-// domain) to the absolute tolerance `tol` (adaptive Gauss–Legendre per knot interval).
+// domain) to the absolute tolerance `tol` (adaptive Gauss–Kronrod per knot interval).
 // Errors: `tol` not positive and finite, parameters outside the domain or NaN.
 //
 // # Safety

@@ -92,7 +92,8 @@ fn reparameterized_circle_is_unit_speed() {
         let n = 20_000;
         let (mut indep, mut speed_dev) = (0.0f64, 0.0f64);
         for i in 0..=n {
-            let s = s1 * i as f64 / n as f64;
+            // `s1 * n / n` may round one ulp past the domain's end.
+            let s = (s1 * i as f64 / n as f64).min(s1);
             indep = indep.max(b.point3(s).unwrap().distance(exact(&c, center, r, s)));
             let d = b.derivatives(s, 1).unwrap();
             speed_dev = speed_dev.max((DVec3::new(d[3], d[4], d[5]).length() - 1.0).abs());

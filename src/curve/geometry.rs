@@ -1,4 +1,4 @@
-//! Differential geometry of curves: arc length (adaptive Gauss–Legendre per span), the
+//! Differential geometry of curves: arc length (adaptive Gauss–Kronrod per span), the
 //! parameter at a given length, unit tangent, curvature, torsion and the Frenet frame.
 //!
 //! **Where the frame is undefined.** At a point of zero speed the tangent is taken along the
@@ -14,17 +14,51 @@ use crate::error::{Error, Result};
 use crate::math::{least_aligned_axis, DVec3};
 
 /// Gauss–Legendre nodes and weights on [-1, 1], 8 points (symmetric; positive half listed).
+/// Kept as an independent rule for the tests.
+#[cfg(test)]
 const GL8_X: [f64; 4] = [
     0.183_434_642_495_649_8,
     0.525_532_409_916_329,
     0.796_666_477_413_626_7,
     0.960_289_856_497_536_3,
 ];
+#[cfg(test)]
 const GL8_W: [f64; 4] = [
     0.362_683_783_378_362,
     0.313_706_645_877_887_3,
     0.222_381_034_453_374_5,
     0.101_228_536_290_376_3,
+];
+
+/// Gauss–Kronrod 15-point nodes on [-1, 1] (positive half, descending; the last is 0) and
+/// weights; the odd-indexed nodes and 0 are the 7-point Gauss–Legendre nodes, with weights
+/// `G7_W` (Kronrod 1965; values as tabulated in QUADPACK's `qk15`).
+const K15_X: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const K15_W: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_2,
+    0.140_653_259_715_525_9,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_8,
+];
+/// 7-point Gauss–Legendre weights for the nodes `K15_X[1], K15_X[3], K15_X[5]` and 0.
+const G7_W: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
 ];
 
 /// Deepest bisection of a span in the adaptive quadrature (2^-40 of the span).
@@ -43,6 +77,30 @@ fn curvature_of(d1: DVec3, d2: DVec3) -> f64 {
     (cc / (ss * ss * ss)).sqrt()
 }
 
+/// Compensated (Neumaier) summation: the pieces of a long curve are many and of similar size,
+/// and plain summation would add an error of up to their count in ulps of the total.
+#[derive(Default)]
+struct Neumaier {
+    sum: f64,
+    comp: f64,
+}
+
+impl Neumaier {
+    fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.comp += if self.sum.abs() >= x.abs() {
+            (self.sum - t) + x
+        } else {
+            (x - t) + self.sum
+        };
+        self.sum = t;
+    }
+
+    fn value(&self) -> f64 {
+        self.sum + self.comp
+    }
+}
+
 impl NurbsCurve {
     /// Speed `|C'(t)|` (`j`: the interval of `t`, if known). Through the Bezier table where
     /// there is one (no allocation), else the basis-function derivatives.
@@ -59,6 +117,7 @@ impl NurbsCurve {
     }
 
     /// The 8-point Gauss–Legendre rule on `[a, b]` inside interval `j`.
+    #[cfg(test)]
     fn gl8(&self, j: Option<usize>, a: f64, b: f64) -> Result<f64> {
         let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
         let mut s = 0.0;
@@ -68,60 +127,102 @@ impl NurbsCurve {
         Ok(s * h)
     }
 
-    /// Adaptive Gauss–Legendre on `[a, b]`: accept when the 8-point rule on the halves agrees
-    /// with the rule on the whole to `tol` (the halves' sum, the more accurate, is returned).
-    /// `speed` is the mean speed over the whole knot interval (the scale of the rounding errors
-    /// of the speed values), `parent` the relative disagreement one level up (infinite at the
-    /// top).
-    #[allow(clippy::too_many_arguments)]
+    /// The embedded 7-point Gauss / 15-point Kronrod pair on `[a, b]` inside interval `j`:
+    /// `(K15, G7)` from the same 15 speed values.
+    fn k15(&self, j: usize, a: f64, b: f64) -> Result<(f64, f64)> {
+        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+        let mut ts = [m; 15];
+        for (k, x) in K15_X[..7].iter().enumerate() {
+            ts[2 * k] = (m - h * x).max(a);
+            ts[2 * k + 1] = (m + h * x).min(b);
+        }
+        let f = self.speeds(j, &ts)?;
+        let (mut kr, mut ga) = (K15_W[7] * f[14], G7_W[3] * f[14]);
+        for k in 0..7 {
+            let pair = f[2 * k] + f[2 * k + 1];
+            kr += K15_W[k] * pair;
+            if k % 2 == 1 {
+                ga += G7_W[k / 2] * pair;
+            }
+        }
+        Ok((kr * h, ga * h))
+    }
+
+    /// Speeds at `N` parameters of interval `j` (one dispatch to the table for all of them).
+    fn speeds<const N: usize>(&self, j: usize, ts: &[f64; N]) -> Result<[f64; N]> {
+        if let Some(v) = self.speeds_fast(j, ts) {
+            return Ok(v);
+        }
+        let mut out = [0.0; N];
+        for (o, &t) in out.iter_mut().zip(ts) {
+            *o = self.speed(Some(j), t)?;
+        }
+        Ok(out)
+    }
+
+    /// Adaptive Gauss–Kronrod on `[a, b]` (Piessens et al., QUADPACK `qag` without the global
+    /// priority queue): a piece is accepted when its 15-point Kronrod and embedded 7-point
+    /// Gauss values agree to the piece's share of `tol`, and the Kronrod value, far more
+    /// accurate than the 7-point one whose error the difference estimates, is returned.
+    /// Otherwise the piece is bisected and each half gets half the share. Explicit stack,
+    /// depth-first, so the pieces are summed left to right.
     fn length_adaptive(
         &self,
-        j: Option<usize>,
+        j: usize,
         a: f64,
         b: f64,
-        whole: f64,
         tol: f64,
-        speed: f64,
-        parent: f64,
-        depth: u32,
-    ) -> Result<f64> {
-        let m = 0.5 * (a + b);
-        let (l, r) = (self.gl8(j, a, m)?, self.gl8(j, m, b)?);
-        let sum = l + r;
-        let diff = (sum - whole).abs();
-        // Below the rounding floor no subdivision can help; without the floor a tolerance
-        // finer than double precision would bisect down to MAX_DEPTH everywhere. The speed
-        // values carry absolute errors of a few ulps of the interval's typical speed, also
-        // where the speed itself is near 0 (a near-cusp), so the floor scales with the mean
-        // speed over the knot interval, not with this piece's sum.
-        let floor = 64.0 * f64::EPSILON * (sum.abs() + speed * (b - a));
-        if diff <= tol.max(floor) || depth >= MAX_DEPTH {
-            return Ok(sum);
+        sum: &mut Neumaier,
+    ) -> Result<()> {
+        // The mean speed over the whole knot interval (the scale of the rounding errors of the
+        // speed values), from the first estimate.
+        let mut speed = f64::NAN;
+        // (a, b, tol, relative disagreement of the parent (infinite at the top), depth)
+        let mut stack: Vec<(f64, f64, f64, f64, u32)> = Vec::new();
+        let mut cur = (a, b, tol, f64::INFINITY, 0u32);
+        loop {
+            let (a, b, tol, parent, depth) = cur;
+            let (kr, ga) = self.k15(j, a, b)?;
+            let diff = (kr - ga).abs();
+            if depth == 0 {
+                speed = kr.abs() / (b - a);
+            }
+            // Below the rounding floor no subdivision can help; without the floor a tolerance
+            // finer than double precision would bisect down to MAX_DEPTH everywhere. The speed
+            // values carry absolute errors of a few ulps of the interval's typical speed, also
+            // where the speed itself is near 0 (a near-cusp), so the floor scales with the mean
+            // speed over the knot interval, not with this piece's value.
+            let floor = 64.0 * f64::EPSILON * (kr.abs() + speed * (b - a));
+            // Rounding noise. The speed itself carries rounding errors larger than the floor
+            // above where the control points nearly cancel in C'; the disagreement then stays
+            // at the same relative size however far the piece is bisected, while on an
+            // analytic integrand it shrinks by about 2^14 per level (error of the 7-point rule
+            // ~ h^14). A relative disagreement below 1e-12 that did not at least halve since
+            // the parent level is taken as that noise: bisecting further would only multiply
+            // the work without improving the value. A genuine kink (zero speed) keeps
+            // relative disagreements far above 1e-12 and is still bisected.
+            let rel = diff / kr.abs();
+            if diff <= tol.max(floor) || depth >= MAX_DEPTH || (rel <= 1e-12 && rel > 0.5 * parent)
+            {
+                sum.add(kr);
+                match stack.pop() {
+                    Some(next) => cur = next,
+                    None => return Ok(()),
+                }
+            } else {
+                let m = 0.5 * (a + b);
+                stack.push((m, b, 0.5 * tol, rel, depth + 1));
+                cur = (a, m, 0.5 * tol, rel, depth + 1);
+            }
         }
-        // Rounding noise. The speed itself carries rounding errors larger than the floor
-        // above where the control points nearly cancel in C'; the disagreement then stays at
-        // the same relative size however far the interval is bisected, while on an analytic
-        // integrand it shrinks by about 2^16 per level (error of the 8-point rule ~ h^16). A
-        // relative disagreement below 1e-12 that did not at least halve since the parent
-        // level is taken as that noise: bisecting further would only multiply the work (every
-        // level doubles it) without improving the sum. A genuine kink (zero speed) keeps
-        // relative disagreements far above 1e-12 and is still bisected.
-        let rel = diff / sum.abs();
-        if rel <= 1e-12 && rel > 0.5 * parent {
-            return Ok(sum);
-        }
-        Ok(
-            self.length_adaptive(j, a, m, l, 0.5 * tol, speed, rel, depth + 1)?
-                + self.length_adaptive(j, m, b, r, 0.5 * tol, speed, rel, depth + 1)?,
-        )
     }
 
     /// Length of the curve over `[t0, t1]` (inside the domain) to the absolute tolerance `tol`:
-    /// adaptive 8-point Gauss–Legendre on every knot interval (the speed is smooth inside an
-    /// interval), the tolerance shared in proportion to the interval lengths. A tolerance
-    /// below the rounding of the speed values (about 1e-14 of the length) is met only down to
-    /// that floor: pieces whose estimates agree to 64 ulps, or to 1e-12 without improving
-    /// under bisection, are accepted.
+    /// adaptive 7/15-point Gauss–Kronrod on every knot interval (the speed is smooth inside an
+    /// interval), the tolerance shared in proportion to the interval lengths, the pieces
+    /// summed with compensation. A tolerance below the rounding of the speed values (about
+    /// 1e-14 of the length) is met only down to that floor: pieces whose estimates agree to 64
+    /// ulps, or to 1e-12 without improving under bisection, are accepted.
     pub fn arc_length_between(&self, t0: f64, t1: f64, tol: f64) -> Result<f64> {
         if !(tol > 0.0 && tol.is_finite()) {
             return Err(Error::InvalidTolerance { value: tol });
@@ -133,7 +234,7 @@ impl NurbsCurve {
             return Ok(0.0);
         }
         let br = self.knots().breakpoints();
-        let mut total = 0.0;
+        let mut total = Neumaier::default();
         // Only the intervals that meet [lo, hi] (breakpoints are sorted).
         let first = br.partition_point(|&x| x <= lo).saturating_sub(1);
         for (j, w) in br.windows(2).enumerate().skip(first) {
@@ -143,13 +244,10 @@ impl NurbsCurve {
             let (a, b) = (w[0].max(lo), w[1].min(hi));
             if a < b {
                 let share = tol * (b - a) / (hi - lo);
-                let j = Some(j);
-                let whole = self.gl8(j, a, b)?;
-                let speed = whole.abs() / (b - a);
-                total += self.length_adaptive(j, a, b, whole, share, speed, f64::INFINITY, 0)?;
+                self.length_adaptive(j, a, b, share, &mut total)?;
             }
         }
-        Ok(total)
+        Ok(total.value())
     }
 
     /// Length of the whole curve to the absolute tolerance `tol`.

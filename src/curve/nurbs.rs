@@ -522,6 +522,64 @@ impl NurbsCurve {
         out.iter().all(|v| v.is_finite()).then_some(out)
     }
 
+    /// Speeds `|C'(t)|` at `N` parameters of interval `j` through the Bezier table, with one
+    /// dispatch on dimension and degree for all of them (the quadrature's inner loop). `None`
+    /// as for [`NurbsCurve::ders_fast`], or if a speed is not finite. Every `t` must lie in
+    /// interval `j`'s closure.
+    pub(crate) fn speeds_fast<const N: usize>(&self, j: usize, ts: &[f64; N]) -> Option<[f64; N]> {
+        let seg = self.segments()?;
+        let dseg = self.dsegments()?;
+        let out = match self.dim {
+            1 => self.speeds_fast_s::<2, N>(seg, dseg, j, ts),
+            2 => self.speeds_fast_s::<3, N>(seg, dseg, j, ts),
+            3 => self.speeds_fast_s::<4, N>(seg, dseg, j, ts),
+            _ => return None,
+        };
+        out.iter().all(|v| v.is_finite()).then_some(out)
+    }
+
+    #[inline(always)]
+    fn speeds_fast_s<const S: usize, const N: usize>(
+        &self,
+        seg: &BezierSegments,
+        dseg: &DerivativeSegments,
+        j: usize,
+        ts: &[f64; N],
+    ) -> [f64; N] {
+        macro_rules! run {
+            ($p1:literal) => {{
+                let mut out = [0.0; N];
+                for (o, &t) in out.iter_mut().zip(ts) {
+                    debug_assert!(self.knots.contains(t));
+                    let d = dseg.eval::<S, $p1, 2>(j, t)[1];
+                    let mut ss = 0.0;
+                    if self.rational {
+                        // Quotient rule as in `ders_fast`: C' = (A' - C w') / w.
+                        let h = seg.eval::<S, $p1>(j, t);
+                        let inv = 1.0 / h[S - 1];
+                        for c in 0..S - 1 {
+                            let v = (d[c] - h[c] * inv * d[S - 1]) * inv;
+                            ss += v * v;
+                        }
+                    } else {
+                        for x in &d[..S - 1] {
+                            ss += x * x;
+                        }
+                    }
+                    *o = ss.sqrt();
+                }
+                out
+            }};
+        }
+        match self.degree() {
+            1 => run!(2),
+            2 => run!(3),
+            3 => run!(4),
+            4 => run!(5),
+            _ => run!(6),
+        }
+    }
+
     /// The homogeneous derivatives `(A^(k), w^(k))`, `k < D`, at `t` through the Bezier table
     /// (3D parts padded with zeros; `w = 1`, `w' = w'' = 0` for polynomial curves). `None` as
     /// for [`NurbsCurve::ders_fast`].

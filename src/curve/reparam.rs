@@ -2,7 +2,7 @@
 //! length, and a B-spline approximation of the curve parameterized by arc length.
 //!
 //! The sampler tabulates the length at a few parameters per knot interval once (adaptive
-//! Gauss–Legendre, [`NurbsCurve::arc_length_between`]); a query then starts from the inverse
+//! Gauss–Kronrod, [`NurbsCurve::arc_length_between`]); a query then starts from the inverse
 //! cubic Hermite interpolant of that table (`dt/ds = 1/|C'|`) and corrects it by safeguarded
 //! Newton steps on `s(t) - s` that integrate only over the short step from the previous
 //! iterate, so each query costs a few short quadratures instead of a whole-curve one.

@@ -38,7 +38,7 @@ unsafe fn scalar(
 }
 
 /// Length of the curve between the parameters `t0` and `t1` (either order, inside the
-/// domain) to the absolute tolerance `tol` (adaptive Gauss–Legendre per knot interval).
+/// domain) to the absolute tolerance `tol` (adaptive Gauss–Kronrod per knot interval).
 /// Errors: `tol` not positive and finite, parameters outside the domain or NaN.
 ///
 /// # Safety

@@ -408,7 +408,7 @@ class NurbsCurve(SharedHandle):
 
     def arc_length(self, tol=1e-10, t0=None, t1=None) -> float:
         """Length over ``[t0, t1]`` (default: the whole :attr:`domain`) to the absolute
-        tolerance ``tol`` (adaptive Gauss–Legendre per knot interval;
+        tolerance ``tol`` (adaptive Gauss–Kronrod per knot interval;
         ``kw_nurbs_curve_arc_length``)."""
         a, b = self.domain
         t0 = a if t0 is None else _real(t0, "t0")
