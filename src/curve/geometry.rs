@@ -101,10 +101,25 @@ impl Neumaier {
     }
 }
 
+/// Outcome of [`NurbsCurve::newton_on_length`].
+pub(crate) enum LengthSearch {
+    /// A parameter whose length is within the accepted distance (or the bracket collapsed).
+    Found(f64),
+    /// The steps ran out: the last iterate and the bracket around the solution.
+    Bracket {
+        /// Last iterate.
+        t: f64,
+        /// Lower end of the bracket.
+        lo: f64,
+        /// Upper end of the bracket.
+        hi: f64,
+    },
+}
+
 impl NurbsCurve {
     /// Speed `|C'(t)|` (`j`: the interval of `t`, if known). Through the Bezier table where
     /// there is one (no allocation), else the basis-function derivatives.
-    fn speed(&self, j: Option<usize>, t: f64) -> Result<f64> {
+    pub(crate) fn speed(&self, j: Option<usize>, t: f64) -> Result<f64> {
         if let Some([_, d1]) = self.ders_fast::<2>(j, t) {
             return Ok(d1.length());
         }
@@ -267,17 +282,40 @@ impl NurbsCurve {
             )));
         }
         let (a, b) = self.domain();
-        let (mut lo, mut hi) = (a, b);
-        let mut t = a + (b - a) * (s / total).clamp(0.0, 1.0);
+        let t = a + (b - a) * (s / total).clamp(0.0, 1.0);
         // Length from a to t, kept up to date by integrating only over each step rather than
         // from a again; the per-step tolerance keeps 16 steps (more than Newton takes) within
         // tol / 4 in total.
         let step_tol = tol / 64.0;
-        let mut len = self.arc_length_between(a, t, step_tol)?;
-        for _ in 0..200 {
+        let len = self.arc_length_between(a, t, step_tol)?;
+        Ok(
+            match self.newton_on_length(s, t, len, (a, b), tol, step_tol, 200)? {
+                LengthSearch::Found(t) => t,
+                LengthSearch::Bracket { t, .. } => t,
+            },
+        )
+    }
+
+    /// Newton steps on `length(start, t) - s` from `t` (whose length from the start is `len`),
+    /// kept inside the bracket `lo < t < hi` that they shrink and replaced by bisection when
+    /// they leave it or the speed vanishes; each step's length is integrated over the step
+    /// only, to `step_tol`. Stops when the length is within `accept` of `s`, when the bracket
+    /// is down to rounding, or after `steps` steps (returning the bracket).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn newton_on_length(
+        &self,
+        s: f64,
+        mut t: f64,
+        mut len: f64,
+        (mut lo, mut hi): (f64, f64),
+        accept: f64,
+        step_tol: f64,
+        steps: usize,
+    ) -> Result<LengthSearch> {
+        for _ in 0..steps {
             let f = len - s;
-            if f.abs() <= tol {
-                return Ok(t);
+            if f.abs() <= accept {
+                return Ok(LengthSearch::Found(t));
             }
             if f > 0.0 {
                 hi = t;
@@ -292,13 +330,13 @@ impl NurbsCurve {
                 0.5 * (lo + hi)
             };
             if hi - lo <= f64::EPSILON * (hi.abs() + lo.abs()) {
-                return Ok(next);
+                return Ok(LengthSearch::Found(next));
             }
             let d = self.arc_length_between(t, next, step_tol)?;
             len += if next > t { d } else { -d };
             t = next;
         }
-        Ok(t)
+        Ok(LengthSearch::Bracket { t, lo, hi })
     }
 
     /// Derivatives 1..=3 at `t` as 3D vectors (2D and 1D curves padded with zeros).

@@ -9,6 +9,7 @@
 
 use crate::basis::KnotVector;
 use crate::curve::approx::approximate_with_knots;
+use crate::curve::geometry::LengthSearch;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
 
@@ -24,15 +25,6 @@ pub struct ArcLengthSampler<'a> {
     t: Vec<f64>,
     s: Vec<f64>,
     v: Vec<f64>,
-}
-
-fn speed(curve: &NurbsCurve, t: f64) -> Result<f64> {
-    let d = curve.derivatives(t, 1)?;
-    Ok(d[curve.dimension()..]
-        .iter()
-        .map(|x| x * x)
-        .sum::<f64>()
-        .sqrt())
 }
 
 impl<'a> ArcLengthSampler<'a> {
@@ -62,7 +54,10 @@ impl<'a> ArcLengthSampler<'a> {
             let d = curve.arc_length_between(w[0], w[1], piece_tol)?;
             s.push(s[s.len() - 1] + d);
         }
-        let v = t.iter().map(|&x| speed(curve, x)).collect::<Result<_>>()?;
+        let v = t
+            .iter()
+            .map(|&x| curve.speed(None, x))
+            .collect::<Result<_>>()?;
         Ok(ArcLengthSampler {
             curve,
             tol,
@@ -97,39 +92,22 @@ impl<'a> ArcLengthSampler<'a> {
         if s1 <= s0 {
             return Ok(t0);
         }
-        let mut t = self.initial_guess(i, s).clamp(t0, t1);
-        let (mut lo, mut hi) = (t0, t1);
+        let t = self.initial_guess(i, s).clamp(t0, t1);
         // Each step integrates with tol / 64, so 16 steps stay within tol / 4; stopping at
         // tol / 2 keeps table + steps + residual within tol.
         let step_tol = self.tol / 64.0;
         // Lengths carry rounding errors of a few ulps of the total: asking for less than that
         // would only spin.
         let accept = (0.5 * self.tol).max(16.0 * f64::EPSILON * total);
-        let mut len = s0 + self.curve.arc_length_between(t0, t, step_tol)?;
-        for _ in 0..16 {
-            let f = len - s;
-            if f.abs() <= accept {
-                return Ok(t);
-            }
-            if f > 0.0 {
-                hi = t;
-            } else {
-                lo = t;
-            }
-            let v = speed(self.curve, t)?;
-            let newton = t - f / v;
-            let next = if v > 0.0 && newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
+        let len = s0 + self.curve.arc_length_between(t0, t, step_tol)?;
+        let (mut lo, mut hi) =
+            match self
+                .curve
+                .newton_on_length(s, t, len, (t0, t1), accept, step_tol, 16)?
+            {
+                LengthSearch::Found(t) => return Ok(t),
+                LengthSearch::Bracket { lo, hi, .. } => (lo, hi),
             };
-            if hi - lo <= f64::EPSILON * (hi.abs() + lo.abs()) {
-                return Ok(next);
-            }
-            let d = self.curve.arc_length_between(t, next, step_tol)?;
-            len += if next > t { d } else { -d };
-            t = next;
-        }
         // Still not within tolerance (a vanishing speed slows Newton): finish from the table
         // node by bisection on freshly integrated lengths.
         for _ in 0..200 {
