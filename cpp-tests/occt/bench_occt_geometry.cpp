@@ -31,7 +31,7 @@
 // Usage: bench_occt_geometry [repetitions (7)]
 // Not registered with ctest; build with the cpp-tests project and run by hand.
 
-#include "occt_common.hpp"
+#include "bench_common.hpp"
 
 #include <GCPnts_AbscissaPoint.hxx>
 #include <GeomAPI_Interpolate.hxx>
@@ -58,15 +58,8 @@ constexpr int kPoints = 1000;
 constexpr int kInterpolated = 10000;
 constexpr int kCurvatures = 1000000;
 
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-struct Method {
-  std::string name;
-  // Runs the operation `count` times and returns the seconds spent inside the timed region.
-  std::function<double(int count)> run;
-  int batch = 1;
-  double best = INFINITY;  // seconds per operation
-};
+using kwb::Method;
+using kwb::now;
 
 // ---------------------------------------------------------------------------------------------
 // Long-double reference: value and first two derivatives of the rational curve.
@@ -186,20 +179,8 @@ struct Ref {
 int bench(int reps) {
   kwo::Rng rng(4242);
 
-  // The curve of bench_occt_ops (same generator, same seed).
-  Spline s;
-  s.dim = 3;
-  s.degree = kDegree;
-  s.rational = true;
-  std::vector<double> gaps(static_cast<size_t>(kPoints - kDegree));
-  double sum = 0;
-  for (double& g : gaps) sum += (g = rng.real(0.2, 1.2));
-  s.knots.assign(static_cast<size_t>(kDegree + 1), 0.0);
-  double acc = 0;
-  for (size_t i = 0; i + 1 < gaps.size(); ++i) s.knots.push_back((acc += gaps[i]) / sum);
-  s.knots.insert(s.knots.end(), static_cast<size_t>(kDegree + 1), 1.0);
-  for (int i = 0; i < 3 * kPoints; ++i) s.points.push_back(rng.real(-50, 50));
-  for (int i = 0; i < kPoints; ++i) s.weights.push_back(rng.real(0.5, 2.0));
+  // The curve of bench_occt_ops (bench_common.hpp, same seed).
+  const Spline s = kwb::bench_curve(rng, kDegree, kPoints);
 
   const KwCurve kc = kwo::kw_build(s);
   const Occt oc = Occt::build(s);
@@ -324,13 +305,9 @@ int bench(int reps) {
 
   std::printf("cubic rational 3D curve, %d control points; best of %d round-robin repetitions; %u hardware threads\n\n", kPoints, reps,
               std::thread::hardware_concurrency());
-  for (size_t i = 0; i < methods.size(); ++i) {
-    Method& m = methods[i];
-    const double once = m.run(1);
-    m.batch = i < 4 ? std::clamp(static_cast<int>(0.02 / std::max(once, 1e-7)), 1, 2000) : 1;
-  }
-  for (int r = 0; r < reps; ++r)
-    for (Method& m : methods) m.best = std::min(m.best, m.run(m.batch) / m.batch);
+  // The first four (arc length and interpolation) are batched; the curvature runs are one
+  // pass over 10^6 parameters each.
+  kwb::run_round_robin(methods, reps, 4);
 
   // --- Accuracy ---
   const LD ref16 = ref.length(1e-14L), ref32 = ref.length(1e-16L);
@@ -387,13 +364,4 @@ int bench(int reps) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return bench(argc > 1 ? std::max(1, std::atoi(argv[1])) : 7);
-  } catch (const Standard_Failure& e) {
-    std::fprintf(stderr, "%s\n", kwo::occt_what(e).c_str());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-  }
-  return 2;
-}
+int main(int argc, char** argv) { return kwb::bench_main(argc, argv, bench); }

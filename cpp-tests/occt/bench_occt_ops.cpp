@@ -19,7 +19,7 @@
 // Usage: bench_occt_ops [repetitions (7)]
 // Not registered with ctest; build with the cpp-tests project and run by hand.
 
-#include "occt_common.hpp"
+#include "bench_common.hpp"
 
 #include <chrono>
 #include <functional>
@@ -36,34 +36,15 @@ constexpr int kDegree = 3;
 constexpr int kPoints = 1000;
 constexpr int kNewKnots = 1000;
 
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-struct Method {
-  std::string name;
-  // Runs the operation `count` times and returns the seconds spent inside the timed region.
-  std::function<double(int count)> run;
-  int batch = 1;
-  double best = INFINITY;  // seconds per operation
-};
+using kwb::Method;
+using kwb::now;
 
 // The whole benchmark; OCCT and knotwork failures propagate as exceptions to main().
 int bench(int reps) {
   kwo::Rng rng(4242);
 
-  // The curve: clamped, knot gaps 0.2..1.2 (ratio up to 6), coordinates in [-50, 50], weights 0.5..2.
-  Spline s;
-  s.dim = 3;
-  s.degree = kDegree;
-  s.rational = true;
-  std::vector<double> gaps(static_cast<size_t>(kPoints - kDegree));
-  double sum = 0;
-  for (double& g : gaps) sum += (g = rng.real(0.2, 1.2));
-  s.knots.assign(static_cast<size_t>(kDegree + 1), 0.0);
-  double acc = 0;
-  for (size_t i = 0; i + 1 < gaps.size(); ++i) s.knots.push_back((acc += gaps[i]) / sum);
-  s.knots.insert(s.knots.end(), static_cast<size_t>(kDegree + 1), 1.0);
-  for (int i = 0; i < 3 * kPoints; ++i) s.points.push_back(rng.real(-50, 50));
-  for (int i = 0; i < kPoints; ++i) s.weights.push_back(rng.real(0.5, 2.0));
+  // The benchmark curve (bench_common.hpp), shared with bench_occt_geometry.
+  const Spline s = kwb::bench_curve(rng, kDegree, kPoints);
   const double size = s.polygon_size();
 
   // The knots to insert: distinct, inside (0, 1), none equal to an existing knot.
@@ -154,13 +135,7 @@ int bench(int reps) {
 
   std::printf("cubic rational 3D curve, %d control points, %d knots inserted; best of %d round-robin repetitions; %u hardware threads\n\n",
               kPoints, kNewKnots, reps, std::thread::hardware_concurrency());
-  // Warm-up and batch sizes: each timed sample should last >= ~20 ms.
-  for (Method& m : methods) {
-    const double once = m.run(1);
-    m.batch = std::clamp(static_cast<int>(0.02 / std::max(once, 1e-7)), 1, 2000);
-  }
-  for (int r = 0; r < reps; ++r)
-    for (Method& m : methods) m.best = std::min(m.best, m.run(m.batch) / m.batch);
+  kwb::run_round_robin(methods, reps, methods.size());
 
   // Agreement: 20000 parameters (the ends included).
   std::vector<double> ts;
@@ -200,13 +175,4 @@ int bench(int reps) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return bench(argc > 1 ? std::max(1, std::atoi(argv[1])) : 7);
-  } catch (const Standard_Failure& e) {
-    std::fprintf(stderr, "%s\n", kwo::occt_what(e).c_str());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-  }
-  return 2;
-}
+int main(int argc, char** argv) { return kwb::bench_main(argc, argv, bench); }
