@@ -3,6 +3,7 @@
 //! topology level by level, [`primvar`] the interpolation of data through it, and
 //! [`Refiner`] puts them together.
 
+pub mod bfr;
 pub mod eval;
 pub mod fvar;
 pub mod fvar_primvar;
