@@ -97,6 +97,26 @@
 // `triangle_subdivision`: OpenSubdiv's "smooth triangle" weights.
 #define KW_TRI_SUB_SMOOTH 1
 
+// `mode` of `kw_subdiv_surface_new`: the numbers of OpenSubdiv's `Bfr::Surface` with its
+// default options (regular patches exact, Gregory end caps after isolating irregular
+// features 2 levels deep when smooth, 6 when sharp). The default.
+#define KW_SUBDIV_LIMIT_COMPATIBLE 0
+
+// `mode` of `kw_subdiv_surface_new`: the true limit surface (local refinement until the
+// patch is regular), Catmull–Clark quads.
+#define KW_SUBDIV_LIMIT_EXACT 1
+
+// `kw_subdiv_surface_parameterization`: the face is the unit square.
+#define KW_SUBDIV_PARAM_QUAD 0
+
+// `kw_subdiv_surface_parameterization`: the face is the unit triangle.
+#define KW_SUBDIV_PARAM_TRIANGLE 1
+
+// `kw_subdiv_surface_parameterization`: an n-gon split into n quad sub-faces on a grid of
+// `udim` columns; sub-face k covers [k % udim, k % udim + 1/2] × [k / udim, k / udim + 1/2]
+// with its corner 0 at the face's vertex k (as `Bfr::Parameterization::QUAD_SUBFACES`).
+#define KW_SUBDIV_PARAM_QUAD_SUBFACES 2
+
 // Kobbelt's √3 subdivision (`kw_subdiv_scheme_refine`; triangles only).
 #define KW_SUBDIV_SCHEME_SQRT3 3
 
@@ -157,6 +177,8 @@ typedef enum kw_status {
   KW_STATUS_RESULT_NOT_FINITE = 108,
   // An index outside the valid range (the message gives index and length).
   KW_STATUS_INDEX_OUT_OF_RANGE = 109,
+  // The operation is not implemented for this input; the message says what is missing.
+  KW_STATUS_UNSUPPORTED = 110,
   // Dimension outside 1..=4.
   KW_STATUS_INVALID_DIMENSION = 200,
   // Degree 0 or above 25.
@@ -209,6 +231,9 @@ typedef enum kw_status {
   KW_STATUS_PARSE_ERROR = 408,
   // A file could not be read or written.
   KW_STATUS_IO_ERROR = 409,
+  // The face has no limit surface (a hole, a smooth boundary face under boundary
+  // interpolation none, or a Loop face next to a non-triangle).
+  KW_STATUS_NO_LIMIT_SURFACE = 410,
   // A panic was caught at the ABI boundary. Always a knotwork bug; please report it.
   KW_STATUS_PANIC = 900,
 } kw_status;
@@ -245,7 +270,7 @@ typedef struct kw_subdiv_refiner kw_subdiv_refiner;
 // `kw_subdiv_limit_stencil_table_new`, release with `kw_subdiv_stencil_table_free`.
 typedef struct kw_subdiv_stencil_table kw_subdiv_stencil_table;
 
-// Opaque handle to a mesh's exact limit surface (Catmull–Clark; quad faces evaluated).
+// Opaque handle to a mesh's limit surface, evaluated in the mode chosen at creation.
 // Immutable: safe to evaluate from many threads. Create with `kw_subdiv_surface_new`,
 // release with `kw_subdiv_surface_free`.
 typedef struct kw_subdiv_surface kw_subdiv_surface;
@@ -1552,14 +1577,17 @@ enum kw_status kw_subdiv_refiner_interpolate_face_uniform(const struct kw_subdiv
                                                           double *out,
                                                           size_t out_len);
 
-// The exact limit surface of a mesh with `width` doubles of vertex data per vertex
-// (`points_len` = vertex count × width). Errors as `kw_subdiv_refiner_new`, plus
-// `KW_STATUS_INVALID_ARGUMENT` for a scheme other than Catmull–Clark (not yet supported).
+// The limit surface of a mesh with `width` doubles of vertex data per vertex
+// (`points_len` = vertex count × width), evaluated in `mode` (`KW_SUBDIV_LIMIT_*`). Errors
+// as `kw_subdiv_refiner_new`, plus `KW_STATUS_INVALID_ARGUMENT` for an unknown mode and
+// `KW_STATUS_UNSUPPORTED` for a scheme the mode does not handle yet (both modes:
+// Catmull–Clark only, as yet).
 //
 // # Safety
 // `desc`, `options` NULL or valid; `points` readable for `points_len`; `out` writable.
 enum kw_status kw_subdiv_surface_new(const struct kw_subdiv_topology_desc *desc,
                                      const struct kw_subdiv_options *options,
+                                     uint32_t mode,
                                      size_t width,
                                      const double *points,
                                      size_t points_len,
@@ -1571,14 +1599,16 @@ enum kw_status kw_subdiv_surface_new(const struct kw_subdiv_topology_desc *desc,
 // `surface` NULL or live, not used afterwards.
 void kw_subdiv_surface_free(struct kw_subdiv_surface *surface);
 
-// Evaluates `count` queries `(faces[i], u[i], v[i])` on the exact limit surface. Per query
-// `out` receives the position (width values), then with `derivatives` ≥ 1 dS/du and dS/dv,
-// then with `derivatives` = 2 d²S/du², d²S/du dv and d²S/dv²: `out_len` ≥ count × width ×
-// (1, 3 or 6). At an extraordinary vertex hit exactly the derivatives are NaN (the
-// parameterization does not define them there). Errors: face out of range
-// (`KW_STATUS_INDEX_OUT_OF_RANGE`), u or v outside [0, 1] or NaN
-// (`KW_STATUS_PARAMETER_OUT_OF_DOMAIN`), a non-quad or hole face or `derivatives` > 2
-// (`KW_STATUS_INVALID_ARGUMENT`).
+// Evaluates `count` queries `(faces[i], u[i], v[i])` on the limit surface. Per query `out`
+// receives the position (width values), then with `derivatives` ≥ 1 dS/du and dS/dv, then
+// with `derivatives` = 2 d²S/du², d²S/du dv and d²S/dv²: `out_len` ≥ count × width ×
+// (1, 3 or 6). `(u, v)` follow the face's parameterization
+// (`kw_subdiv_surface_parameterization`). In the exact mode, at an extraordinary vertex hit
+// exactly the derivatives are NaN (the parameterization does not define them there).
+// Errors: face out of range (`KW_STATUS_INDEX_OUT_OF_RANGE`), (u, v) outside the face's
+// domain or NaN (`KW_STATUS_PARAMETER_OUT_OF_DOMAIN`), a face without limit surface
+// (`KW_STATUS_NO_LIMIT_SURFACE`), `derivatives` > 2 (`KW_STATUS_INVALID_ARGUMENT`), a
+// non-quad in the exact mode (`KW_STATUS_INVALID_ARGUMENT`). Nothing is written on error.
 //
 // # Safety
 // `surface` NULL or live; `faces`, `u`, `v` readable for `count`; `out` writable for
@@ -1591,6 +1621,26 @@ enum kw_status kw_subdiv_surface_evaluate(const struct kw_subdiv_surface *surfac
                                           size_t derivatives,
                                           double *out,
                                           size_t out_len);
+
+// Whether base face `face` has a limit surface (it is not a hole, and not at a smooth
+// boundary under boundary interpolation none), into `*out`.
+//
+// # Safety
+// `surface` NULL or live; `out` writable.
+enum kw_status kw_subdiv_surface_has_limit(const struct kw_subdiv_surface *surface,
+                                           uint32_t face,
+                                           bool *out);
+
+// The `(u, v)` layout of base face `face`: `*kind` receives `KW_SUBDIV_PARAM_*`, `*udim`
+// the grid's columns for `KW_SUBDIV_PARAM_QUAD_SUBFACES` (0 otherwise). Compatible mode
+// only (the exact mode takes quads, the unit square): `KW_STATUS_UNSUPPORTED` there.
+//
+// # Safety
+// `surface` NULL or live; `kind`, `udim` writable.
+enum kw_status kw_subdiv_surface_parameterization(const struct kw_subdiv_surface *surface,
+                                                  uint32_t face,
+                                                  uint32_t *kind,
+                                                  uint32_t *udim);
 
 // Refines `desc` with `points` (`width` doubles per vertex, `points_len` = vertex count ×
 // width) `levels` times (at most 10) by `scheme` (`KW_SUBDIV_SCHEME_SQRT3`, `_BUTTERFLY` or

@@ -284,6 +284,16 @@ pub enum Error {
         /// The system's message.
         message: String,
     },
+    /// The operation is not implemented for this input (the message says what is missing).
+    Unsupported(String),
+    /// A face has no limit surface: a hole, a face at a smooth boundary with boundary
+    /// interpolation `None`, or (Loop) a face next to a non-triangle.
+    NoLimitSurface {
+        /// The face.
+        face: usize,
+        /// Why.
+        reason: &'static str,
+    },
     /// An evaluation parameter lies outside the domain or is NaN. Parameters are never clamped.
     ParameterOutOfDomain {
         /// The parameter.
@@ -438,6 +448,10 @@ impl fmt::Display for Error {
                 message,
             } => write!(f, "{file}:{line}: {message}"),
             Error::Io { path, message } => write!(f, "{path}: {message}"),
+            Error::Unsupported(what) => write!(f, "not supported: {what}"),
+            Error::NoLimitSurface { face, reason } => {
+                write!(f, "face {face} has no limit surface: {reason}")
+            }
             Error::ParameterOutOfDomain { t, start, end } => {
                 if t.is_nan() {
                     write!(f, "parameter is NaN (domain [{start:?}, {end:?}])")

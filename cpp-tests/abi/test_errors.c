@@ -3188,14 +3188,16 @@ static void rule_subdiv_surface(void) {
     uint32_t face = 0, bad_face = 6;
     double u = 0.5, v = 0.5, bad = 1.5, nan_v = NAN, out[6 * 3];
     size_t i;
-    EXPECT_ERROR(kw_subdiv_surface_new(NULL, &o, 3, SD_P, SD_NV * 3, &s), KW_STATUS_NULL_POINTER, "desc");
-    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, 3, NULL, SD_NV * 3, &s), KW_STATUS_NULL_POINTER, "points");
-    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, 3, SD_P, SD_NV * 3 - 1, &untouched), KW_STATUS_COUNT_MISMATCH, "vertex data");
+    EXPECT_ERROR(kw_subdiv_surface_new(NULL, &o, KW_SUBDIV_LIMIT_EXACT, 3, SD_P, SD_NV * 3, &s), KW_STATUS_NULL_POINTER, "desc");
+    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, 3, NULL, SD_NV * 3, &s), KW_STATUS_NULL_POINTER, "points");
+    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, 3, SD_P, SD_NV * 3 - 1, &untouched), KW_STATUS_COUNT_MISMATCH, "vertex data");
     if (untouched != (kw_subdiv_surface *)SD_SENTINEL) KWT_FAIL("kw_subdiv_surface_new wrote *out on failure");
     o.scheme = KW_SUBDIV_SCHEME_LOOP;
-    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, 3, SD_P, SD_NV * 3, &s), KW_STATUS_INVALID_ARGUMENT, "catmark only");
+    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, 3, SD_P, SD_NV * 3, &s), KW_STATUS_UNSUPPORTED, "catmark only");
     o = sd_options();
-    if (kw_subdiv_surface_new(&d, &o, 3, SD_P, SD_NV * 3, &s) != KW_STATUS_OK) {
+    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, 7, 3, SD_P, SD_NV * 3, &s), KW_STATUS_INVALID_ARGUMENT, "mode 7");
+    o = sd_options();
+    if (kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, 3, SD_P, SD_NV * 3, &s) != KW_STATUS_OK) {
         KWT_FAIL("kw_subdiv_surface_new: %s", kwt_last_error());
         return;
     }

@@ -252,7 +252,7 @@ static void test_surface(void) {
     KWT_CHECK(KWT_STATUS(kw_subdiv_refiner_interpolate(r, 1, W, P, NV * W, lvl1, 26 * W), KW_STATUS_OK));
     KWT_CHECK(KWT_STATUS(kw_subdiv_refiner_limit(r, W, lvl1, 26 * W, lim, NULL, NULL, 26 * W), KW_STATUS_OK));
     kw_subdiv_refiner_free(r);
-    if (!KWT_STATUS(kw_subdiv_surface_new(&d, &o, W, P, NV * W, &s), KW_STATUS_OK)) return;
+    if (!KWT_STATUS(kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, W, P, NV * W, &s), KW_STATUS_OK)) return;
     for (f = 0; f < 6; f++) {
         faces[f] = (uint32_t)f;
         u[f] = 0.5;

@@ -37,6 +37,8 @@ pub enum kw_status {
     KW_STATUS_RESULT_NOT_FINITE = 108,
     /// An index outside the valid range (the message gives index and length).
     KW_STATUS_INDEX_OUT_OF_RANGE = 109,
+    /// The operation is not implemented for this input; the message says what is missing.
+    KW_STATUS_UNSUPPORTED = 110,
     /// Dimension outside 1..=4.
     KW_STATUS_INVALID_DIMENSION = 200,
     /// Degree 0 or above 25.
@@ -89,13 +91,16 @@ pub enum kw_status {
     KW_STATUS_PARSE_ERROR = 408,
     /// A file could not be read or written.
     KW_STATUS_IO_ERROR = 409,
+    /// The face has no limit surface (a hole, a smooth boundary face under boundary
+    /// interpolation none, or a Loop face next to a non-triangle).
+    KW_STATUS_NO_LIMIT_SURFACE = 410,
     /// A panic was caught at the ABI boundary. Always a knotwork bug; please report it.
     KW_STATUS_PANIC = 900,
 }
 
 impl kw_status {
     /// Every status, for iteration in tests and in `kw_status_str`.
-    pub const ALL: [kw_status; 38] = [
+    pub const ALL: [kw_status; 40] = [
         kw_status::KW_STATUS_OK,
         kw_status::KW_STATUS_NULL_POINTER,
         kw_status::KW_STATUS_BUFFER_TOO_SMALL,
@@ -107,6 +112,7 @@ impl kw_status {
         kw_status::KW_STATUS_PARAMETER_OUT_OF_DOMAIN,
         kw_status::KW_STATUS_RESULT_NOT_FINITE,
         kw_status::KW_STATUS_INDEX_OUT_OF_RANGE,
+        kw_status::KW_STATUS_UNSUPPORTED,
         kw_status::KW_STATUS_INVALID_DIMENSION,
         kw_status::KW_STATUS_INVALID_DEGREE,
         kw_status::KW_STATUS_KNOT_COUNT_MISMATCH,
@@ -133,6 +139,7 @@ impl kw_status {
         kw_status::KW_STATUS_FVAR_INDEX_OUT_OF_RANGE,
         kw_status::KW_STATUS_PARSE_ERROR,
         kw_status::KW_STATUS_IO_ERROR,
+        kw_status::KW_STATUS_NO_LIMIT_SURFACE,
         kw_status::KW_STATUS_PANIC,
     ];
 
@@ -151,6 +158,7 @@ impl kw_status {
             KW_STATUS_PARAMETER_OUT_OF_DOMAIN => "KW_STATUS_PARAMETER_OUT_OF_DOMAIN\0",
             KW_STATUS_RESULT_NOT_FINITE => "KW_STATUS_RESULT_NOT_FINITE\0",
             KW_STATUS_INDEX_OUT_OF_RANGE => "KW_STATUS_INDEX_OUT_OF_RANGE\0",
+            KW_STATUS_UNSUPPORTED => "KW_STATUS_UNSUPPORTED\0",
             KW_STATUS_INVALID_DIMENSION => "KW_STATUS_INVALID_DIMENSION\0",
             KW_STATUS_INVALID_DEGREE => "KW_STATUS_INVALID_DEGREE\0",
             KW_STATUS_KNOT_COUNT_MISMATCH => "KW_STATUS_KNOT_COUNT_MISMATCH\0",
@@ -177,6 +185,7 @@ impl kw_status {
             KW_STATUS_FVAR_INDEX_OUT_OF_RANGE => "KW_STATUS_FVAR_INDEX_OUT_OF_RANGE\0",
             KW_STATUS_PARSE_ERROR => "KW_STATUS_PARSE_ERROR\0",
             KW_STATUS_IO_ERROR => "KW_STATUS_IO_ERROR\0",
+            KW_STATUS_NO_LIMIT_SURFACE => "KW_STATUS_NO_LIMIT_SURFACE\0",
             KW_STATUS_PANIC => "KW_STATUS_PANIC\0",
         }
     }
@@ -222,6 +231,8 @@ impl From<&Error> for kw_status {
             Error::FVarIndexOutOfRange { .. } => KW_STATUS_FVAR_INDEX_OUT_OF_RANGE,
             Error::Parse { .. } => KW_STATUS_PARSE_ERROR,
             Error::Io { .. } => KW_STATUS_IO_ERROR,
+            Error::Unsupported(_) => KW_STATUS_UNSUPPORTED,
+            Error::NoLimitSurface { .. } => KW_STATUS_NO_LIMIT_SURFACE,
         }
     }
 }

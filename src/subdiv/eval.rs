@@ -53,7 +53,7 @@ pub struct ExactSurface {
 }
 
 /// The uniform cubic B-spline basis and its first two derivatives at `t`.
-fn basis(t: f64) -> [[f64; 4]; 3] {
+pub(crate) fn basis(t: f64) -> [[f64; 4]; 3] {
     let s = 1.0 - t;
     [
         [
@@ -74,7 +74,7 @@ fn basis(t: f64) -> [[f64; 4]; 3] {
 
 /// The other face on edge `a`-`b` than `f`, with its vertices next to `a` and to `b`
 /// (away from the edge).
-fn across(level: &Level, f: usize, a: Index, b: Index) -> Option<(usize, Index, Index)> {
+pub(crate) fn across(level: &Level, f: usize, a: Index, b: Index) -> Option<(usize, Index, Index)> {
     let e = level.find_edge(a, b)?;
     let faces = level.edge_faces.get(e);
     if faces.len() != 2 {
@@ -122,7 +122,7 @@ impl ExactSurface {
         points: &[f64],
     ) -> Result<ExactSurface> {
         if scheme != Scheme::Catmark {
-            return Err(Error::InvalidArgument(format!(
+            return Err(Error::Unsupported(format!(
                 "exact limit evaluation supports catmark only, not {}",
                 scheme.name()
             )));
@@ -135,6 +135,18 @@ impl ExactSurface {
             width,
             points: points.to_vec(),
         })
+    }
+
+    /// Whether base face `face` has a limit surface (it is not a hole).
+    pub fn has_limit(&self, face: usize) -> Result<bool> {
+        let level0 = self.base.level(0)?;
+        if face >= level0.face_count() {
+            return Err(Error::IndexOutOfRange {
+                index: face,
+                len: level0.face_count(),
+            });
+        }
+        Ok(!level0.face_holes[face])
     }
 
     /// The sample at `(u, v)` of base face `face` (a quad, not a hole).
@@ -153,7 +165,10 @@ impl ExactSurface {
             )));
         }
         if level0.face_holes[face] {
-            return Err(Error::InvalidArgument(format!("face {face} is a hole")));
+            return Err(Error::NoLimitSurface {
+                face,
+                reason: "a hole (or at a smooth boundary with boundary interpolation none)",
+            });
         }
         for t in [u, v] {
             if t.is_nan() || !(0.0..=1.0).contains(&t) {
@@ -215,10 +230,8 @@ impl ExactSurface {
                 }
             }
             // Refine the two-ring of f once and step into the quadrant holding (s, t).
-            let (sub, sub_points) = two_ring(level, pts, w, f);
+            let (r, p1) = refine_locally(level, pts, w, f, Scheme::Catmark, self.desc_options)?;
             let sub_face = 0;
-            let r = Refiner::try_new(&sub, Scheme::Catmark, self.desc_options, 1)?;
-            let p1 = r.interpolate(1, w, &sub_points)?;
             let (qu, qv) = (s >= 0.5, t >= 0.5);
             let j = match (qu, qv) {
                 (false, false) => 0,
@@ -649,10 +662,26 @@ fn two_ring(level: &Level, pts: &[f64], w: usize, f: usize) -> (TopologyDescript
     neighbourhood(level, pts, w, level.face(f), 2, Some(f))
 }
 
+/// Refines the two-ring of face `f` of `level` once: a refiner whose level 1 holds the
+/// children of `f` as its first faces (child `j` at corner `j`), with their vertex data.
+pub(crate) fn refine_locally(
+    level: &Level,
+    pts: &[f64],
+    w: usize,
+    f: usize,
+    scheme: Scheme,
+    options: Options,
+) -> Result<(Refiner, Vec<f64>)> {
+    let (sub, sub_points) = two_ring(level, pts, w, f);
+    let r = Refiner::try_new(&sub, scheme, options, 1)?;
+    let p1 = r.interpolate(1, w, &sub_points)?;
+    Ok((r, p1))
+}
+
 impl ExactSurface {
     /// Values per query of [`ExactSurface::evaluate_many`] for a derivative order.
     pub fn stride(&self, derivatives: usize) -> usize {
-        self.width * [1, 3, 6][derivatives.min(2)]
+        stride(self.width, derivatives)
     }
 
     /// Evaluates many queries `(faces[i], u[i], v[i])` at once (in parallel), writing per
@@ -665,40 +694,60 @@ impl ExactSurface {
         v: &[f64],
         derivatives: usize,
     ) -> Result<Vec<f64>> {
-        if derivatives > 2 {
-            return Err(Error::InvalidArgument(format!(
-                "derivatives {derivatives}: 0, 1 or 2 supported"
-            )));
-        }
-        if u.len() != faces.len() || v.len() != faces.len() {
-            return Err(Error::CountMismatch {
-                what: "parameters",
-                expected: faces.len(),
-                found: u.len().min(v.len()),
-            });
-        }
-        let stride = self.stride(derivatives);
-        let n = crate::limits::checked_len(faces.len(), stride, "limit samples")?;
-        let mut out = crate::limits::try_zeroed(n)?;
-        let one = |i: usize, row: &mut [f64]| -> Result<()> {
-            let s = self.evaluate(faces[i], u[i], v[i])?;
-            let parts: [&[f64]; 6] = [&s.p, &s.du, &s.dv, &s.duu, &s.duv, &s.dvv];
-            for (k, part) in parts.iter().take(stride / self.width).enumerate() {
-                row[k * self.width..(k + 1) * self.width].copy_from_slice(part);
-            }
-            Ok(())
-        };
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            out.par_chunks_mut(stride)
-                .enumerate()
-                .try_for_each(|(i, row)| one(i, row))?;
-        }
-        #[cfg(not(feature = "parallel"))]
-        for (i, row) in out.chunks_mut(stride).enumerate() {
-            one(i, row)?;
-        }
-        Ok(out)
+        evaluate_many_with(self.width, faces, u, v, derivatives, |f, s, t| {
+            self.evaluate(f, s, t)
+        })
     }
+}
+
+/// Values per query of a batch evaluation of `width`-wide data up to a derivative order.
+pub(crate) fn stride(width: usize, derivatives: usize) -> usize {
+    width * [1, 3, 6][derivatives.min(2)]
+}
+
+/// Runs `eval` on every query `(faces[i], u[i], v[i])` (in parallel) and packs the samples
+/// as [`ExactSurface::evaluate_many`] describes; the first error wins and nothing is returned.
+pub(crate) fn evaluate_many_with(
+    width: usize,
+    faces: &[usize],
+    u: &[f64],
+    v: &[f64],
+    derivatives: usize,
+    eval: impl Fn(usize, f64, f64) -> Result<LimitSample> + Sync,
+) -> Result<Vec<f64>> {
+    if derivatives > 2 {
+        return Err(Error::InvalidArgument(format!(
+            "derivatives {derivatives}: 0, 1 or 2 supported"
+        )));
+    }
+    if u.len() != faces.len() || v.len() != faces.len() {
+        return Err(Error::CountMismatch {
+            what: "parameters",
+            expected: faces.len(),
+            found: u.len().min(v.len()),
+        });
+    }
+    let stride = stride(width, derivatives);
+    let n = crate::limits::checked_len(faces.len(), stride, "limit samples")?;
+    let mut out = crate::limits::try_zeroed(n)?;
+    let one = |i: usize, row: &mut [f64]| -> Result<()> {
+        let s = eval(faces[i], u[i], v[i])?;
+        let parts: [&[f64]; 6] = [&s.p, &s.du, &s.dv, &s.duu, &s.duv, &s.dvv];
+        for (k, part) in parts.iter().take(stride / width).enumerate() {
+            row[k * width..(k + 1) * width].copy_from_slice(part);
+        }
+        Ok(())
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(stride)
+            .enumerate()
+            .try_for_each(|(i, row)| one(i, row))?;
+    }
+    #[cfg(not(feature = "parallel"))]
+    for (i, row) in out.chunks_mut(stride).enumerate() {
+        one(i, row)?;
+    }
+    Ok(out)
 }

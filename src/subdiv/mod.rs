@@ -7,6 +7,7 @@ pub mod bfr;
 pub mod eval;
 pub mod fvar;
 pub mod fvar_primvar;
+pub mod limit_surface;
 pub mod primvar;
 pub mod refine;
 pub mod refiner;
@@ -15,7 +16,9 @@ pub mod sdc;
 pub mod stencil;
 pub mod topo;
 
+pub use bfr::surface::{CompatibleSurface, Parameterization};
 pub use eval::{ExactSurface, LimitSample};
+pub use limit_surface::{LimitMode, LimitSurface};
 pub use refiner::{LimitValues, Refiner, MAX_LEVELS};
 pub use sdc::options::{
     CreasingMethod, FVarLinearInterpolation, Options, Scheme, TriangleSubdivision,

@@ -96,6 +96,8 @@ from ._errors import (
     FVarIndexOutOfRangeError,
     ParseError,
     IoError,
+    UnsupportedError,
+    NoLimitSurfaceError,
     MultiplicityExceededError,
     NotConvergedError,
     RepeatedParameterError,

@@ -55,6 +55,8 @@ __all__ = [
     "FVarIndexOutOfRangeError",
     "ParseError",
     "IoError",
+    "UnsupportedError",
+    "NoLimitSurfaceError",
     "PanicError",
     "LibraryLoadError",
     "LibraryNotFoundError",
@@ -82,6 +84,7 @@ class Status(enum.IntEnum):
     PARAMETER_OUT_OF_DOMAIN = 107
     RESULT_NOT_FINITE = 108
     INDEX_OUT_OF_RANGE = 109
+    UNSUPPORTED = 110
     INVALID_DIMENSION = 200
     INVALID_DEGREE = 201
     KNOT_COUNT_MISMATCH = 202
@@ -108,6 +111,7 @@ class Status(enum.IntEnum):
     FVAR_INDEX_OUT_OF_RANGE = 407
     PARSE_ERROR = 408
     IO_ERROR = 409
+    NO_LIMIT_SURFACE = 410
     PANIC = 900
 
     @property
@@ -384,6 +388,18 @@ class IoError(KnotworkError, OSError):
     status_code = Status.IO_ERROR
 
 
+class UnsupportedError(KnotworkError, NotImplementedError):
+    """``KW_STATUS_UNSUPPORTED``: not implemented for this input; the message says what is missing. Also a :class:`NotImplementedError`."""
+
+    status_code = Status.UNSUPPORTED
+
+
+class NoLimitSurfaceError(KnotworkError, ValueError):
+    """``KW_STATUS_NO_LIMIT_SURFACE``: the face has no limit surface (a hole, a smooth boundary face under boundary interpolation none, a Loop face next to a non-triangle). Also a :class:`ValueError`."""
+
+    status_code = Status.NO_LIMIT_SURFACE
+
+
 class PanicError(KnotworkError, RuntimeError):
     """``KW_STATUS_PANIC``: a panic was caught at the C boundary. Always a knotwork bug."""
 
@@ -429,6 +445,8 @@ _BY_STATUS: dict[int, type[KnotworkError]] = {
         FVarIndexOutOfRangeError,
         ParseError,
         IoError,
+        UnsupportedError,
+        NoLimitSurfaceError,
         PanicError,
     )
 }

@@ -298,6 +298,7 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         [
             POINTER(kw_subdiv_topology_desc),
             POINTER(kw_subdiv_options),
+            c_uint32,
             c_size_t,
             DoublePtr,
             c_size_t,
@@ -305,6 +306,8 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         ],
     ),
     "kw_subdiv_surface_free": (None, [SurfacePtr]),
+    "kw_subdiv_surface_has_limit": (kw_status, [SurfacePtr, c_uint32, POINTER(c_bool)]),
+    "kw_subdiv_surface_parameterization": (kw_status, [SurfacePtr, c_uint32, POINTER(c_uint32), POINTER(c_uint32)]),
     "kw_subdiv_surface_evaluate": (
         kw_status,
         [SurfacePtr, c_size_t, U32Ptr, DoublePtr, DoublePtr, c_size_t, DoublePtr, c_size_t],

@@ -17,7 +17,7 @@ and :meth:`RefinedMesh.limit_fvar` gives their limits.
 from __future__ import annotations
 
 import ctypes
-from ctypes import POINTER, byref, c_size_t, c_uint8, c_uint32
+from ctypes import POINTER, byref, c_bool, c_size_t, c_uint8, c_uint32
 
 import numpy as np
 
@@ -200,7 +200,7 @@ class SubdivisionMesh:
                 raise _mismatch("face-varying value indices", idx.shape[0], total)
             self._fvar = (_read_only(idx), _read_only(_values(fvar[1], "fvar values")))
         self._left_handed = bool(left_handed)
-        self._surface = None
+        self._surfaces = {}
         # Validate now: the topology (a refiner of no levels) and the points.
         RefinedMesh._new(self, 0)
 
@@ -231,13 +231,19 @@ class SubdivisionMesh:
         d.left_handed = self._left_handed
         return d, keep
 
-    def evaluate_limit(self, faces, u, v, derivatives=0):
-        """The exact limit surface (Catmull–Clark) at ``(faces[i], u[i], v[i])`` of quad base
-        faces: an ``(n, width)`` array of positions, or with ``derivatives=1`` the tuple
-        ``(p, du, dv)``, with ``derivatives=2`` ``(p, du, dv, duu, duv, dvv)``. Corner ``j`` of
-        a face is ``(0,0), (1,0), (1,1), (0,1)`` for ``j = 0..3`` in its winding. At an
-        extraordinary vertex hit exactly, the derivatives are NaN. OpenSubdiv's ``Bfr``
-        approximation of irregular faces is not available yet; this is the true limit."""
+    def evaluate_limit(self, faces, u, v, derivatives=0, mode="compatible"):
+        """The limit surface (Catmull–Clark) at ``(faces[i], u[i], v[i])`` of base faces: an
+        ``(n, width)`` array of positions, or with ``derivatives=1`` the tuple
+        ``(p, du, dv)``, with ``derivatives=2`` ``(p, du, dv, duu, duv, dvv)``.
+
+        ``mode="compatible"`` (default) gives the numbers of OpenSubdiv's ``Bfr::Surface``
+        with default options (Gregory end caps near irregular features); ``mode="exact"``
+        the true limit surface (quads only; at an extraordinary vertex hit exactly the
+        derivatives are NaN). Corner ``j`` of a quad is ``(0,0), (1,0), (1,1), (0,1)`` for
+        ``j = 0..3`` in its winding; an n-gon has n quad sub-faces on a grid of ``udim``
+        columns (:meth:`parameterization`), sub-face ``k`` covering
+        ``[k % udim, k % udim + 1/2] x [k // udim, k // udim + 1/2]``. Faces without a limit
+        surface (holes) raise :class:`~knotwork.NoLimitSurfaceError`."""
         if derivatives not in (0, 1, 2):
             raise ValueError("derivatives must be 0, 1 or 2")
         f = _indices(np.atleast_1d(faces), "faces")
@@ -245,15 +251,14 @@ class SubdivisionMesh:
         vv = np.ascontiguousarray(np.atleast_1d(np.asarray(v, dtype=float)))
         if not (f.shape == uu.shape == vv.shape) or f.ndim != 1:
             raise ValueError("faces, u and v must be 1-D and of one length")
-        if self._surface is None:
-            self._surface = _Surface._new(self)
+        surface = self._surface_for(mode)
         width = self._points.shape[1]
         parts = (1, 3, 6)[derivatives]
         n = f.shape[0]
         out = _dbuf(n * width * parts)
         check(
             lib.kw_subdiv_surface_evaluate(
-                self._surface._handle,
+                surface._handle,
                 n,
                 _u32_ptr(f if n else np.zeros(1, dtype=np.uint32)),
                 as_double_ptr(uu if n else np.zeros(1)),
@@ -267,6 +272,32 @@ class SubdivisionMesh:
         if derivatives == 0:
             return values[:, 0, :]
         return tuple(values[:, k, :] for k in range(parts))
+
+    def _surface_for(self, mode) -> "_Surface":
+        modes = {"compatible": 0, "exact": 1}
+        if mode not in modes:
+            raise ValueError(f"mode must be one of {sorted(modes)}, not {mode!r}")
+        if mode not in self._surfaces:
+            self._surfaces[mode] = _Surface._new(self, modes[mode])
+        return self._surfaces[mode]
+
+    def has_limit(self, face) -> bool:
+        """Whether base face ``face`` has a limit surface (it is not a hole, nor at a smooth
+        boundary under ``boundary="none"``)."""
+        out = c_bool()
+        check(lib.kw_subdiv_surface_has_limit(self._surface_for("compatible")._handle, int(face), byref(out)))
+        return bool(out.value)
+
+    def parameterization(self, face):
+        """The ``(u, v)`` layout of base face ``face``: ``("quad", 0)``, ``("triangle", 0)`` or
+        ``("quad_subfaces", udim)`` for an n-gon."""
+        kind, udim = c_uint32(), c_uint32()
+        check(
+            lib.kw_subdiv_surface_parameterization(
+                self._surface_for("compatible")._handle, int(face), byref(kind), byref(udim)
+            )
+        )
+        return (("quad", "triangle", "quad_subfaces")[kind.value], int(udim.value))
 
     def refine(self, levels) -> "RefinedMesh":
         """The mesh refined uniformly ``levels`` times (at most 10, else
@@ -363,19 +394,19 @@ class StencilTable(Handle):
 
 
 class _Surface(Handle):
-    """Owner of a ``kw_subdiv_surface`` (the exact limit surface of a mesh)."""
+    """Owner of a ``kw_subdiv_surface`` (a mesh's limit surface in one evaluation mode)."""
 
     _FREE = "kw_subdiv_surface_free"
     _KIND = "subdivision surface"
 
     @classmethod
-    def _new(cls, mesh: "SubdivisionMesh") -> "_Surface":
+    def _new(cls, mesh: "SubdivisionMesh", mode: int) -> "_Surface":
         desc, keep = mesh._descriptor()
         pts = mesh.points
         out = _ffi.SurfacePtr()
         check(
             lib.kw_subdiv_surface_new(
-                byref(desc), byref(mesh._options), pts.shape[1], as_double_ptr(pts if pts.size else np.zeros(1)), pts.size, byref(out)
+                byref(desc), byref(mesh._options), mode, pts.shape[1], as_double_ptr(pts if pts.size else np.zeros(1)), pts.size, byref(out)
             )
         )
         del keep
@@ -569,11 +600,11 @@ class RefinedMesh(Handle):
             return pos[:n].reshape(shape), t1[:n].reshape(shape), t2[:n].reshape(shape)
         return pos[:n].reshape(shape)
 
-    def evaluate_limit(self, faces, u, v, derivatives=0):
-        """The exact limit surface at ``(faces[i], u[i], v[i])`` of the base mesh's faces (the
+    def evaluate_limit(self, faces, u, v, derivatives=0, mode="compatible"):
+        """The limit surface at ``(faces[i], u[i], v[i])`` of the base mesh's faces (the
         limit surface does not depend on the refinement); see
         :meth:`SubdivisionMesh.evaluate_limit`."""
-        return self._mesh.evaluate_limit(faces, u, v, derivatives)
+        return self._mesh.evaluate_limit(faces, u, v, derivatives, mode)
 
     def stencils(self, level=None, limit=False):
         """The stencil table of ``level`` (default: the last) over the base vertices; with

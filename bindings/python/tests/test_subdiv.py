@@ -683,44 +683,44 @@ def test_exact_limit_evaluation():
     lim1 = r1.limit_points()
     lv1 = r1.level(1)
     for f in range(6):
-        centre = m.evaluate_limit([f], [0.5], [0.5])[0]
+        centre = m.evaluate_limit([f], [0.5], [0.5], mode="exact")[0]
         # Child faces of base face f are 4f..4f+3 (one per corner); their shared vertex is
         # the face point, corner 2 of child 0.
         child0 = lv1.all_face_indices[16 * f : 16 * f + 4]
         assert np.abs(centre - lim1[child0[2]]).max() < 1e-14
     lim0 = m.refine(0).limit_points()
-    corners = m.evaluate_limit(np.arange(6), np.zeros(6), np.zeros(6))
+    corners = m.evaluate_limit(np.arange(6), np.zeros(6), np.zeros(6), mode="exact")
     assert np.abs(corners - lim0[[f[0] for f in CUBE_F]]).max() < 1e-14
     # Derivatives against central differences.
-    p, du, dv = m.evaluate_limit([2], [0.3], [0.6], derivatives=1)
+    p, du, dv = m.evaluate_limit([2], [0.3], [0.6], derivatives=1, mode="exact")
     h = 1e-6
-    fu = (m.evaluate_limit([2], [0.3 + h], [0.6]) - m.evaluate_limit([2], [0.3 - h], [0.6])) / (2 * h)
-    fv = (m.evaluate_limit([2], [0.3], [0.6 + h]) - m.evaluate_limit([2], [0.3], [0.6 - h])) / (2 * h)
+    fu = (m.evaluate_limit([2], [0.3 + h], [0.6], mode="exact") - m.evaluate_limit([2], [0.3 - h], [0.6], mode="exact")) / (2 * h)
+    fv = (m.evaluate_limit([2], [0.3], [0.6 + h], mode="exact") - m.evaluate_limit([2], [0.3], [0.6 - h], mode="exact")) / (2 * h)
     assert np.abs(du - fu).max() < 1e-7 and np.abs(dv - fv).max() < 1e-7
-    second = m.evaluate_limit([2], [0.3], [0.6], derivatives=2)
+    second = m.evaluate_limit([2], [0.3], [0.6], derivatives=2, mode="exact")
     assert len(second) == 6 and np.array_equal(second[0], p)
     # The refined mesh evaluates the same (base-face) limit surface.
-    assert np.array_equal(m.refine(2).evaluate_limit([2], [0.3], [0.6], derivatives=1)[1], du)
+    assert np.array_equal(m.refine(2).evaluate_limit([2], [0.3], [0.6], derivatives=1, mode="exact")[1], du)
     # At an extraordinary vertex the derivatives are not defined.
-    at_ev = m.evaluate_limit([0], [0.0], [0.0], derivatives=1)
+    at_ev = m.evaluate_limit([0], [0.0], [0.0], derivatives=1, mode="exact")
     assert np.isnan(at_ev[1]).all()
 
 
 def test_exact_limit_bad_queries():
     m = cube()
     with pytest.raises(knotwork.IndexOutOfRangeError, match="index 6"):
-        m.evaluate_limit([6], [0.5], [0.5])
+        m.evaluate_limit([6], [0.5], [0.5], mode="exact")
     with pytest.raises(knotwork.ParameterOutOfDomainError):
-        m.evaluate_limit([0], [1.5], [0.5])
+        m.evaluate_limit([0], [1.5], [0.5], mode="exact")
     with pytest.raises(knotwork.ParameterOutOfDomainError):
-        m.evaluate_limit([0], [0.5], [float("nan")])
+        m.evaluate_limit([0], [0.5], [float("nan")], mode="exact")
     with pytest.raises(ValueError, match="derivatives"):
-        m.evaluate_limit([0], [0.5], [0.5], derivatives=3)
+        m.evaluate_limit([0], [0.5], [0.5], derivatives=3, mode="exact")
     with pytest.raises(ValueError, match="one length"):
-        m.evaluate_limit([0, 1], [0.5], [0.5])
+        m.evaluate_limit([0, 1], [0.5], [0.5], mode="exact")
     tet = knotwork.SubdivisionMesh([3] * 4, TET_F, TET_P, scheme="loop")
-    with pytest.raises(knotwork.InvalidArgumentError, match="catmark only"):
-        tet.evaluate_limit([0], [0.2], [0.2])
+    with pytest.raises(knotwork.UnsupportedError, match="catmark only"):
+        tet.evaluate_limit([0], [0.2], [0.2], mode="exact")
 
 
 def test_stencils_reproduce_refinement_and_limits():

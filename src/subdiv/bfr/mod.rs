@@ -5,5 +5,8 @@
 //! patches and, at the deepest level, Gregory end-cap patches built as `Far::PatchBuilder`
 //! builds them.
 
+pub mod gregory;
 pub mod source_patch;
+pub mod span;
+pub mod surface;
 pub mod tags;

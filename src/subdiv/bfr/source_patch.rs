@@ -5,6 +5,7 @@
 
 /// One corner of a source patch (`Far::SourcePatch::Corner`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[allow(dead_code)] // used by the Gregory and Loop patch builders, landing next
 pub(crate) struct SourceCorner {
     /// Faces in the corner's span (its valence within the span).
     pub num_faces: usize,
@@ -28,6 +29,7 @@ pub(crate) struct SourceCorner {
 
 /// A source patch (`Far::SourcePatch`): 3 or 4 corners and the sizes derived from them.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[allow(dead_code)] // see SourceCorner
 pub(crate) struct SourcePatch {
     /// The corners (the first `num_corners` are used).
     pub corners: [SourceCorner; 4],

@@ -119,10 +119,9 @@ pub(crate) fn far_tag(level: &Level, v: usize, reg_face_size: usize, base: bool)
                     };
                 }
             }
-            Rule::Corner => {
-                if inf_count == edges.len() && (edges.len() > 2 || t.inf_sharp) {
-                    t.inf_irregular = false;
-                }
+            // A regular set of inf-sharp corners: every edge sharp, not a smooth corner.
+            Rule::Corner if inf_count == edges.len() && (edges.len() > 2 || t.inf_sharp) => {
+                t.inf_irregular = false;
             }
             _ => {}
         }
@@ -148,16 +147,16 @@ pub(crate) fn face_tags(level: &Level, f: usize, reg_face_size: usize, base: boo
 mod tests {
     use super::*;
     use crate::subdiv::topo::build::base_level;
-    use crate::subdiv::{Options, Scheme, TopologyDescriptor};
+    use crate::subdiv::{Options, Scheme, TopologyDescriptor, VtxBoundaryInterpolation};
 
     fn grid(n: usize) -> TopologyDescriptor {
         let mut counts = Vec::new();
         let mut idx = Vec::new();
         for j in 0..n {
             for i in 0..n {
-                let v = (j * (n + 1) + i) as u32;
+                let v = j * (n + 1) + i;
                 counts.push(4);
-                idx.extend([v, v + 1, v + 1 + (n as u32 + 1), v + (n as u32 + 1)]);
+                idx.extend([v, v + 1, v + 2 + n, v + 1 + n]);
             }
         }
         TopologyDescriptor {
@@ -170,7 +169,11 @@ mod tests {
 
     #[test]
     fn grid_tags_follow_opensubdiv_definitions() {
-        let level = base_level(&grid(3), Scheme::Catmark, Options::default()).unwrap();
+        let options = Options {
+            vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
+            ..Options::default()
+        };
+        let level = base_level(&grid(3), Scheme::Catmark, options).unwrap();
         // Interior vertex (1,1): valence 4, regular; boundary edge vertex (1,0): valence 2,
         // regular boundary crease; corner (0,0): one face, sharpened by edge-and-corner.
         let interior = far_tag(&level, 5, 4, true);
@@ -184,13 +187,19 @@ mod tests {
         assert_eq!(corner.rule, Rule::Corner as u8);
         let c = FarTag::or(&[interior, edge, corner]);
         assert!(c.has_rule(Rule::Smooth) && c.has_rule(Rule::Corner) && c.boundary);
+        // With edge-only boundaries the corner is a smooth corner: a crease of valence 1,
+        // extraordinary for a boundary (regular boundary valence 2), not a sharp corner.
+        let level = base_level(&grid(3), Scheme::Catmark, Options::default()).unwrap();
+        let smooth = far_tag(&level, 0, 4, true);
+        assert!(!smooth.corner && smooth.xordinary && smooth.inf_irregular);
+        assert_eq!(smooth.rule, Rule::Crease as u8);
     }
 
     #[test]
     fn an_inf_sharp_crease_bisecting_a_regular_vertex_is_regular_and_a_bent_one_is_not() {
         let mut d = grid(2);
         // Straight crease through vertex 4 (centre): edges 3-4 and 4-5.
-        d.edge_creases = vec![
+        d.creases = vec![
             crate::subdiv::EdgeCrease {
                 v0: 3,
                 v1: 4,
@@ -206,7 +215,7 @@ mod tests {
         let t = far_tag(&level, 4, 4, true);
         assert!(t.inf_sharp_crease && !t.inf_irregular && !t.xordinary);
         // Bent crease: 1-4 and 4-5 meet at a right angle.
-        d.edge_creases[0].v0 = 1;
+        d.creases[0].v0 = 1;
         let level = base_level(&d, Scheme::Catmark, Options::default()).unwrap();
         let t = far_tag(&level, 4, 4, true);
         assert!(t.inf_sharp_crease && t.inf_irregular);

@@ -1,0 +1,556 @@
+//! The OpenSubdiv-compatible limit surface of a mesh: `Bfr::Surface` with its default options
+//! (approximation levels 2 for smooth and 6 for sharp features, Gregory end caps, double
+//! precision), evaluated at `(face, u, v)` with first and second derivatives.
+//!
+//! Bfr hands a face's neighbourhood to `Far::TopologyRefiner::RefineAdaptive` (isolation
+//! level 6, secondary level 2, inf-sharp patches on, single-crease patches off) and turns the
+//! refined faces below the base face into a quadtree of patches: a face is refined further
+//! while `selectFeatureAdaptiveComponents` selects it; a face that is not selected is a
+//! regular B-spline patch (with its boundary mask) if `PatchBuilder::IsPatchRegular` says so,
+//! else a Gregory patch. Evaluation walks the quadtree to the patch holding `(u, v)`. Here
+//! the walk refines the two-ring of the current sub-face at each step (the patch of a face
+//! depends on its one-ring only), so only the faces on the path are ever built.
+//!
+//! Parameterization (`Bfr::Parameterization`): a quad is `[0,1]²` with corner `j` at
+//! `(0,0), (1,0), (1,1), (0,1)`; an n-gon is split into n quad sub-faces laid out on a grid
+//! of `udim` columns (`udim` = 2 for n = 3, 3 for n = 5..9, 1 + ⌊√(n−1)⌋ from 10), sub-face
+//! `k` covering `[k % udim, k % udim + ½] × [k / udim, k / udim + ½]` with its corner 0 at the
+//! face's vertex `k`; derivatives are with respect to these `(u, v)`.
+
+use crate::error::{Error, Result};
+use crate::subdiv::bfr::gregory::{gregory_basis, gregory_patch};
+use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
+use crate::subdiv::bfr::tags::{face_tags, FarTag};
+use crate::subdiv::eval::{across, basis, refine_locally, LimitSample};
+use crate::subdiv::refiner::Refiner;
+use crate::subdiv::sdc::crease::Rule;
+use crate::subdiv::sdc::options::{Options, Scheme};
+use crate::subdiv::topo::descriptor::TopologyDescriptor;
+use crate::subdiv::topo::{Index, Level};
+
+/// Bfr's default approximation level for sharp features (`maxPatchDepthSharp`).
+pub const APPROX_LEVEL_SHARP: usize = 6;
+/// Bfr's default approximation level for smooth features (`maxPatchDepthSmooth`).
+pub const APPROX_LEVEL_SMOOTH: usize = 2;
+
+/// How a face's `(u, v)` domain is laid out (`Bfr::Parameterization`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parameterization {
+    /// The unit square.
+    Quad,
+    /// The unit triangle `u, v ≥ 0, u + v ≤ 1`.
+    Triangle,
+    /// An n-gon's quad sub-faces on a grid of `udim` columns (see the module notes).
+    QuadSubFaces {
+        /// Number of sub-faces (the face size).
+        faces: usize,
+        /// Columns of the grid.
+        udim: usize,
+    },
+}
+
+impl Parameterization {
+    /// The parameterization of a face of `size` vertices under `scheme`.
+    pub fn of(scheme: Scheme, size: usize) -> Parameterization {
+        let regular = if scheme == Scheme::Loop { 3 } else { 4 };
+        if size == regular {
+            if regular == 4 {
+                Parameterization::Quad
+            } else {
+                Parameterization::Triangle
+            }
+        } else {
+            let udim = if size < 10 {
+                2 + usize::from(size > 4)
+            } else {
+                1 + ((size - 1) as f32).sqrt() as usize
+            };
+            Parameterization::QuadSubFaces { faces: size, udim }
+        }
+    }
+
+    /// The sub-face holding `(u, v)` and the sub-face's own coordinates in `[0, 1]²`
+    /// (`convertCoordToSubFace`, normalized), or `None` outside every sub-face.
+    fn sub_face(&self, u: f64, v: f64) -> Option<(usize, f64, f64)> {
+        let Parameterization::QuadSubFaces { faces, udim } = *self else {
+            return Some((0, u, v));
+        };
+        // Bfr assigns a tile's last quarter to the next tile (with negative offsets), so
+        // each sub-face owns [tile - 1/4, tile + 3/4); of that only [tile, tile + 1/2] is
+        // inside the sub-face.
+        let split = |x: f64| {
+            let mut tile = x.floor();
+            let mut frac = x - tile;
+            if frac > 0.75 {
+                tile += 1.0;
+                frac -= 1.0;
+            }
+            (tile, 2.0 * frac)
+        };
+        let (tu, s) = split(u);
+        let (tv, t) = split(v);
+        if !(0.0..=1.0).contains(&s) || !(0.0..=1.0).contains(&t) || tu < 0.0 || tv < 0.0 {
+            return None;
+        }
+        let (tu, tv) = (tu as usize, tv as usize);
+        if tu >= udim {
+            return None;
+        }
+        let k = tv * udim + tu;
+        (k < faces).then_some((k, s, t))
+    }
+}
+
+/// Which features adaptive refinement isolates (`Far::internal::FeatureMask`) with Bfr's
+/// options: inf-sharp patches on, single-crease patches off, no face-varying channels.
+#[derive(Debug, Clone, Copy)]
+struct FeatureMask {
+    xordinary_interior: bool,
+    xordinary_boundary: bool,
+    inf_sharp_irregular_dart: bool,
+    inf_sharp_irregular_crease: bool,
+}
+
+impl FeatureMask {
+    /// Levels up to the secondary (smooth) level isolate everything; deeper levels only
+    /// semi-sharp, non-manifold and irregular inf-sharp corner features
+    /// (`FeatureMask::ReduceFeatures`). Regular inf-sharp creases and corners are never
+    /// selected (inf-sharp patches), semi-sharp features and irregular inf-sharp corners
+    /// always are.
+    fn for_child_level(child_level: usize) -> FeatureMask {
+        let all = child_level <= APPROX_LEVEL_SMOOTH;
+        FeatureMask {
+            xordinary_interior: all,
+            xordinary_boundary: all,
+            inf_sharp_irregular_dart: all,
+            inf_sharp_irregular_crease: all,
+        }
+    }
+
+    /// `doesInfSharpVTagHaveFeatures` for a corner's or a face's composite tag.
+    fn inf_sharp_tag(&self, t: &FarTag) -> bool {
+        if t.inf_irregular {
+            if t.has_rule(Rule::Corner) {
+                true
+            } else if t.has_rule(Rule::Crease) {
+                if t.boundary {
+                    self.xordinary_boundary
+                } else {
+                    self.inf_sharp_irregular_crease
+                }
+            } else if t.has_rule(Rule::Dart) {
+                self.inf_sharp_irregular_dart
+            } else {
+                false
+            }
+        } else {
+            // Regular inf-sharp features are patches (never selected), boundary corners
+            // sharpened by an interior edge included.
+            false
+        }
+    }
+
+    /// `doesInfSharpFaceHaveFeatures`.
+    fn inf_sharp_face(&self, comp: &FarTag, tags: &[FarTag]) -> bool {
+        let smooth_corner = comp.has_rule(Rule::Smooth);
+        if tags.len() == 4 {
+            if smooth_corner {
+                return self.inf_sharp_tag(comp);
+            }
+        } else if smooth_corner && !comp.boundary {
+            return self.inf_sharp_tag(comp);
+        }
+        tags.iter()
+            .any(|t| !t.has_rule(Rule::Smooth) && self.inf_sharp_tag(t))
+    }
+
+    /// `doesFaceHaveFeatures`: whether face `f` of a level at `depth` is refined further.
+    fn selects(&self, level: &Level, f: usize, tags: &[FarTag], reg: usize, depth: usize) -> bool {
+        if level.face_vertices.count(f) != reg {
+            return true;
+        }
+        let comp = FarTag::or(tags);
+        if comp.incid_irreg_face || comp.non_manifold {
+            return true;
+        }
+        if comp.xordinary && self.xordinary_interior {
+            if comp.rule == Rule::Smooth as u8 {
+                return true;
+            }
+            if depth < 2
+                && tags
+                    .iter()
+                    .any(|t| t.xordinary && t.rule == Rule::Smooth as u8)
+            {
+                return true;
+            }
+        }
+        if comp.rule == Rule::Smooth as u8 {
+            return false;
+        }
+        if comp.semi_sharp || comp.semi_sharp_edges {
+            return true;
+        }
+        if comp.inf_sharp || comp.inf_sharp_edges {
+            return self.inf_sharp_face(&comp, tags);
+        }
+        false
+    }
+}
+
+/// `PatchBuilder::IsPatchRegular` (inf-sharp features tested, smooth corners not made
+/// sharp) for face `f` of a level at `depth`; `irregular_faces` says whether the base
+/// face's neighbourhood holds faces of irregular size (an extra level is then needed to
+/// isolate extraordinary vertices).
+fn is_patch_regular(
+    level: &Level,
+    f: usize,
+    tags: &[FarTag],
+    depth: usize,
+    irregular_faces: bool,
+) -> bool {
+    let comp = FarTag::or(tags);
+    if !comp.inf_sharp && !comp.inf_sharp_edges {
+        return !comp.xordinary;
+    }
+    if !comp.non_manifold && !comp.xordinary && !comp.inf_irregular {
+        return true;
+    }
+    let extra_level = usize::from(comp.xordinary && irregular_faces);
+    if depth > extra_level {
+        let inspect = comp.non_manifold || (comp.inf_irregular && comp.inf_sharp_edges);
+        if !inspect {
+            return !comp.inf_irregular;
+        }
+    }
+    let boundary_faces = if tags.len() == 4 { 2 } else { 3 };
+    for (i, t) in tags.iter().enumerate() {
+        if !t.non_manifold && !t.xordinary && !t.inf_irregular {
+            continue;
+        }
+        if t.non_manifold {
+            let n = count_non_manifold_corner_span(level, f, i);
+            if (t.inf_sharp && n != 1) || (!t.inf_sharp && n != boundary_faces) {
+                return false;
+            }
+            continue;
+        }
+        if t.xordinary && !t.inf_sharp_edges {
+            return false;
+        }
+        if t.inf_irregular {
+            if !t.inf_sharp_edges || (t.inf_sharp_crease && t.boundary) {
+                return false;
+            }
+            let n = count_manifold_corner_span(level, f, i);
+            if (t.inf_sharp_crease && n != boundary_faces) || (!t.inf_sharp_crease && n != 1) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// `PatchBuilder::GetRegularPatchBoundaryMask` for a quad: bit `k` for edge `k` when it is a
+/// boundary, infinitely sharp or non-manifold.
+fn quad_boundary_mask(level: &Level, f: usize, comp: &FarTag) -> u32 {
+    if !comp.inf_sharp_edges {
+        return 0;
+    }
+    level
+        .face_edges(f)
+        .iter()
+        .enumerate()
+        .map(|(k, &e)| {
+            let t = level.edge_tags[e as usize];
+            u32::from(t.boundary || t.inf_sharp || t.non_manifold) << k
+        })
+        .sum()
+}
+
+/// The bicubic B-spline patch of quad `f` with boundary mask `mask`: edges in the mask
+/// take the cubic B-spline end condition, i.e. phantom points `2 P1 - P2` beyond them
+/// (what `boundBasisBSpline` folds into the weights).
+fn bspline_patch(
+    level: &Level,
+    pts: &[f64],
+    w: usize,
+    f: usize,
+    mask: u32,
+    s: f64,
+    t: f64,
+) -> Result<[Vec<f64>; 6]> {
+    let c = level.face(f);
+    let missing = || Error::InvalidArgument(format!("regular patch of face {f}: point missing"));
+    // grid[row][col]: rows along v, columns along u; the face is rows/cols 1..=2.
+    let mut grid = [[usize::MAX; 4]; 4];
+    grid[1][1] = c[0] as usize;
+    grid[1][2] = c[1] as usize;
+    grid[2][2] = c[2] as usize;
+    grid[2][1] = c[3] as usize;
+    // Edge k's outer cells (next to its first and second vertex).
+    let sides: [[(usize, usize); 2]; 4] = [
+        [(0, 1), (0, 2)],
+        [(1, 3), (2, 3)],
+        [(3, 2), (3, 1)],
+        [(2, 0), (1, 0)],
+    ];
+    let mut side_face = [usize::MAX; 4];
+    for k in 0..4 {
+        if mask & (1 << k) != 0 {
+            continue;
+        }
+        let (g, xa, xb) = across(level, f, c[k], c[(k + 1) % 4]).ok_or_else(missing)?;
+        side_face[k] = g;
+        grid[sides[k][0].0][sides[k][0].1] = xa as usize;
+        grid[sides[k][1].0][sides[k][1].1] = xb as usize;
+    }
+    // Corner k's diagonal cell, reached through the face across edge k (or edge k-1).
+    let diag = [(0, 0), (0, 3), (3, 3), (3, 0)];
+    for k in 0..4 {
+        let prev = (k + 3) % 4;
+        if mask & (1 << k) != 0 || mask & (1 << prev) != 0 {
+            continue;
+        }
+        // Through the face across edge k: its vertex next to corner k is the side cell.
+        let nb = grid[sides[k][0].0][sides[k][0].1] as Index;
+        let (_, _, x) = across(level, side_face[k], c[k], nb).ok_or_else(missing)?;
+        grid[diag[k].0][diag[k].1] = x as usize;
+    }
+    let at = |r: usize, col: usize| (4 * r + col) * w;
+    let mut cp = vec![0.0; 16 * w];
+    for r in 0..4 {
+        for col in 0..4 {
+            let g = grid[r][col];
+            if g != usize::MAX {
+                cp[at(r, col)..at(r, col) + w].copy_from_slice(&pts[g * w..(g + 1) * w]);
+            }
+        }
+    }
+    // Phantom rows and columns: v-boundaries (edges 0 and 2) first, then u-boundaries
+    // (edges 3 and 1) over the full height, which also fills the corners.
+    let mut phantom = |dst: [usize; 2], a: [usize; 2], b: [usize; 2]| {
+        for k in 0..w {
+            cp[at(dst[0], dst[1]) + k] = 2.0 * cp[at(a[0], a[1]) + k] - cp[at(b[0], b[1]) + k];
+        }
+    };
+    for col in 0..4 {
+        if mask & 1 != 0 {
+            phantom([0, col], [1, col], [2, col]);
+        }
+        if mask & 4 != 0 {
+            phantom([3, col], [2, col], [1, col]);
+        }
+    }
+    for r in 0..4 {
+        if mask & 8 != 0 {
+            phantom([r, 0], [r, 1], [r, 2]);
+        }
+        if mask & 2 != 0 {
+            phantom([r, 3], [r, 2], [r, 1]);
+        }
+    }
+    let (bu, bv) = (basis(s), basis(t));
+    let eval = |du: usize, dv: usize| -> Vec<f64> {
+        let mut out = vec![0.0; w];
+        for r in 0..4 {
+            for col in 0..4 {
+                let b = bu[du][col] * bv[dv][r];
+                for k in 0..w {
+                    out[k] += b * cp[at(r, col) + k];
+                }
+            }
+        }
+        out
+    };
+    Ok([
+        eval(0, 0),
+        eval(1, 0),
+        eval(0, 1),
+        eval(2, 0),
+        eval(1, 1),
+        eval(0, 2),
+    ])
+}
+
+/// A mesh with its vertex data, evaluated on the limit surface OpenSubdiv's `Bfr` builds.
+#[derive(Debug)]
+pub struct CompatibleSurface {
+    base: Refiner,
+    scheme: Scheme,
+    options: Options,
+    width: usize,
+    points: Vec<f64>,
+}
+
+impl CompatibleSurface {
+    /// The surface of `desc` under `scheme` and `options` with vertex data `points` (`width`
+    /// per vertex). Catmull–Clark, as yet.
+    pub fn try_new(
+        desc: &TopologyDescriptor,
+        scheme: Scheme,
+        options: Options,
+        width: usize,
+        points: &[f64],
+    ) -> Result<CompatibleSurface> {
+        if scheme != Scheme::Catmark {
+            return Err(Error::Unsupported(format!(
+                "OpenSubdiv-compatible limit evaluation of {} (catmark only, as yet)",
+                scheme.name()
+            )));
+        }
+        let base = Refiner::try_new(desc, scheme, options, 0)?;
+        base.check_values(0, width, points)?;
+        Ok(CompatibleSurface {
+            base,
+            scheme,
+            options,
+            width,
+            points: points.to_vec(),
+        })
+    }
+
+    /// Values per vertex.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// The `(u, v)` layout of base face `face`.
+    pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
+        let level = self.base.level(0)?;
+        if face >= level.face_count() {
+            return Err(Error::IndexOutOfRange {
+                index: face,
+                len: level.face_count(),
+            });
+        }
+        Ok(Parameterization::of(
+            self.scheme,
+            level.face_vertices.count(face),
+        ))
+    }
+
+    /// Whether base face `face` has a limit surface (`SurfaceFactory::FaceHasLimitSurface`):
+    /// not a hole (faces at a smooth boundary under boundary interpolation `None` are holes).
+    pub fn has_limit(&self, face: usize) -> Result<bool> {
+        self.parameterization(face)?;
+        Ok(!self.base.level(0)?.face_holes[face])
+    }
+
+    /// The sample at `(u, v)` of base face `face`.
+    pub fn evaluate(&self, face: usize, u: f64, v: f64) -> Result<LimitSample> {
+        let param = self.parameterization(face)?;
+        if !self.has_limit(face)? {
+            return Err(Error::NoLimitSurface {
+                face,
+                reason: "a hole (or at a smooth boundary with boundary interpolation none)",
+            });
+        }
+        let out_of_domain = |t: f64| Error::ParameterOutOfDomain {
+            t,
+            start: 0.0,
+            end: match param {
+                Parameterization::QuadSubFaces { udim, .. } => udim as f64,
+                _ => 1.0,
+            },
+        };
+        for t in [u, v] {
+            if t.is_nan() {
+                return Err(out_of_domain(t));
+            }
+        }
+        let (sub, mut s, mut t) = param.sub_face(u, v).ok_or_else(|| {
+            out_of_domain(if param.sub_face(u, 0.0).is_none() {
+                u
+            } else {
+                v
+            })
+        })?;
+        if !(0.0..=1.0).contains(&s) || !(0.0..=1.0).contains(&t) {
+            return Err(out_of_domain(if (0.0..=1.0).contains(&s) { v } else { u }));
+        }
+        let w = self.width;
+        let reg = 4;
+        let level0 = self.base.level(0)?;
+        let base_tags = face_tags(level0, face, reg, true);
+        let irregular_faces =
+            level0.face_vertices.count(face) != reg || base_tags.iter().any(|t| t.incid_irreg_face);
+        let mut owned: Option<(Refiner, Vec<f64>)> = None;
+        let mut f = face;
+        let mut scale = 1.0f64;
+        for depth in 0..=APPROX_LEVEL_SHARP {
+            let (level, pts): (&Level, &[f64]) = match &owned {
+                None => (level0, &self.points),
+                Some((r, p)) => (r.level(1)?, p),
+            };
+            let tags = if depth == 0 {
+                base_tags.clone()
+            } else {
+                face_tags(level, f, reg, false)
+            };
+            let selected = depth < APPROX_LEVEL_SHARP
+                && FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth);
+            if !selected {
+                let parts = if is_patch_regular(level, f, &tags, depth, irregular_faces) {
+                    let mask = quad_boundary_mask(level, f, &FarTag::or(&tags));
+                    bspline_patch(level, pts, w, f, mask, s, t)?
+                } else {
+                    let rows = gregory_patch(level, f, &tags);
+                    let b = gregory_basis(s, t);
+                    let mut parts: [Vec<f64>; 6] = Default::default();
+                    for (k, part) in parts.iter_mut().enumerate() {
+                        *part = vec![0.0; w];
+                        for (i, row) in rows.iter().enumerate() {
+                            for &(x, c) in row {
+                                let wt = b[k][i] * c;
+                                let src = &pts[x as usize * w..(x as usize + 1) * w];
+                                for (d, y) in part.iter_mut().zip(src) {
+                                    *d += wt * y;
+                                }
+                            }
+                        }
+                    }
+                    parts
+                };
+                let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = parts;
+                for x in du.iter_mut().chain(dv.iter_mut()) {
+                    *x *= scale;
+                }
+                for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
+                    *x *= scale * scale;
+                }
+                return Ok(LimitSample {
+                    p,
+                    du,
+                    dv,
+                    duu,
+                    duv,
+                    dvv,
+                });
+            }
+            // Into the child holding (s, t): an n-gon's sub-face at the base, else the
+            // quadrant (upper halves from 1/2 on, as Bfr's quadtree search), whose corner 0
+            // OpenSubdiv keeps at the quadrant's lower-left corner.
+            let (r, p1) = refine_locally(level, pts, w, f, self.scheme, self.options)?;
+            let j = if level.face_vertices.count(f) != reg {
+                sub
+            } else {
+                let (qu, qv) = (s >= 0.5, t >= 0.5);
+                s = 2.0 * s - f64::from(u8::from(qu));
+                t = 2.0 * t - f64::from(u8::from(qv));
+                match (qu, qv) {
+                    (false, false) => 0,
+                    (true, false) => 1,
+                    (true, true) => 2,
+                    (false, true) => 3,
+                }
+            };
+            f = j;
+            scale *= 2.0;
+            owned = Some((r, p1));
+        }
+        Err(Error::NotConverged {
+            what: format!("no patch within {APPROX_LEVEL_SHARP} levels"),
+        })
+    }
+}

@@ -1,0 +1,113 @@
+//! A mesh's limit surface in either evaluation mode: OpenSubdiv-compatible (the default, the
+//! surface `Bfr::Surface` builds) or exact (the true limit near extraordinary vertices).
+
+use crate::error::{Error, Result};
+use crate::subdiv::bfr::surface::{CompatibleSurface, Parameterization};
+use crate::subdiv::eval::{evaluate_many_with, stride, ExactSurface, LimitSample};
+use crate::subdiv::sdc::options::{Options, Scheme};
+use crate::subdiv::topo::descriptor::TopologyDescriptor;
+
+/// How the limit surface is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LimitMode {
+    /// The numbers of OpenSubdiv's `Bfr::Surface` with default options: exact on regular
+    /// patches, Gregory end caps after isolating irregular features (2 levels smooth, 6
+    /// sharp). Faces of any size (n-gons through quad sub-faces).
+    #[default]
+    Compatible,
+    /// The true limit surface (refinement until the patch is regular); quads only, as yet.
+    Exact,
+}
+
+#[derive(Debug)]
+enum Inner {
+    Compatible(CompatibleSurface),
+    Exact(ExactSurface),
+}
+
+/// A mesh with its vertex data and the mode its limit surface is evaluated in.
+#[derive(Debug)]
+pub struct LimitSurface {
+    inner: Inner,
+    width: usize,
+}
+
+impl LimitSurface {
+    /// The limit surface of `desc` with `points` (`width` values per vertex).
+    pub fn try_new(
+        desc: &TopologyDescriptor,
+        scheme: Scheme,
+        options: Options,
+        mode: LimitMode,
+        width: usize,
+        points: &[f64],
+    ) -> Result<LimitSurface> {
+        let inner = match mode {
+            LimitMode::Compatible => Inner::Compatible(CompatibleSurface::try_new(
+                desc, scheme, options, width, points,
+            )?),
+            LimitMode::Exact => {
+                Inner::Exact(ExactSurface::try_new(desc, scheme, options, width, points)?)
+            }
+        };
+        Ok(LimitSurface { inner, width })
+    }
+
+    /// The evaluation mode.
+    pub fn mode(&self) -> LimitMode {
+        match self.inner {
+            Inner::Compatible(_) => LimitMode::Compatible,
+            Inner::Exact(_) => LimitMode::Exact,
+        }
+    }
+
+    /// Values per vertex.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// The sample at `(u, v)` of base face `face`.
+    pub fn evaluate(&self, face: usize, u: f64, v: f64) -> Result<LimitSample> {
+        match &self.inner {
+            Inner::Compatible(s) => s.evaluate(face, u, v),
+            Inner::Exact(s) => s.evaluate(face, u, v),
+        }
+    }
+
+    /// The `(u, v)` layout of base face `face` (the exact mode takes quads only).
+    pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
+        match &self.inner {
+            Inner::Compatible(s) => s.parameterization(face),
+            Inner::Exact(_) => Err(Error::Unsupported(
+                "parameterization of the exact mode (quads, [0,1]²)".into(),
+            )),
+        }
+    }
+
+    /// Whether base face `face` has a limit surface (not a hole; faces at a smooth boundary
+    /// under boundary interpolation `None` are holes).
+    pub fn has_limit(&self, face: usize) -> Result<bool> {
+        match &self.inner {
+            Inner::Compatible(s) => s.has_limit(face),
+            Inner::Exact(s) => s.has_limit(face),
+        }
+    }
+
+    /// Values per query of [`LimitSurface::evaluate_many`] for a derivative order.
+    pub fn stride(&self, derivatives: usize) -> usize {
+        stride(self.width, derivatives)
+    }
+
+    /// Evaluates many queries at once (in parallel), as [`ExactSurface::evaluate_many`].
+    pub fn evaluate_many(
+        &self,
+        faces: &[usize],
+        u: &[f64],
+        v: &[f64],
+        derivatives: usize,
+    ) -> Result<Vec<f64>> {
+        evaluate_many_with(self.width, faces, u, v, derivatives, |f, s, t| {
+            self.evaluate(f, s, t)
+        })
+    }
+}
