@@ -62,6 +62,16 @@ int main() {
   (void)&kw_subdiv_refiner_limit_fvar;
   return 0;
 }]] KW_OSD_HAVE_KNOTWORK_SUBDIV_FVAR)
+unset(KW_OSD_HAVE_KNOTWORK_SURFACE CACHE)
+check_cxx_source_compiles([[
+#include <knotwork.h>
+int main() {
+  (void)&kw_subdiv_surface_new;
+  (void)&kw_subdiv_surface_evaluate;
+  (void)&kw_subdiv_surface_has_limit;
+  (void)&kw_subdiv_surface_parameterization;
+  return KW_SUBDIV_LIMIT_COMPATIBLE + KW_SUBDIV_PARAM_QUAD_SUBFACES + KW_STATUS_UNSUPPORTED > 0 ? 0 : 1;
+}]] KW_OSD_HAVE_KNOTWORK_SURFACE)
 unset(CMAKE_REQUIRED_LIBRARIES)
 unset(CMAKE_REQUIRED_QUIET)
 if(KW_OSD_HAVE_KNOTWORK_SUBDIV)
@@ -103,6 +113,23 @@ target_link_libraries(osd_matcher_selftest PRIVATE kw_osd_reference)
 add_test(NAME osd_matcher_selftest COMMAND osd_matcher_selftest)
 set_tests_properties(osd_matcher_selftest PROPERTIES LABELS "osd;conformance" TIMEOUT 60)
 
+# Limit evaluation against Bfr::Surface (osd_bfr.cpp): osd_bfr_<shape>, osd_bfr_own_<shape>.
+add_executable(osd_bfr osd_bfr.cpp osd_alloc_pad.cpp)
+target_compile_options(osd_bfr PRIVATE ${KW_WARNINGS})
+target_link_libraries(osd_bfr PRIVATE kw_osd_reference knotwork::knotwork)
+if(KW_OSD_HAVE_KNOTWORK_SUBDIV AND KW_OSD_HAVE_KNOTWORK_SURFACE)
+  target_compile_definitions(osd_bfr PRIVATE KW_OSD_HAVE_KNOTWORK_SURFACE=1)
+else()
+  message(WARNING "OpenSubdiv conformance: the installed knotwork.h has no limit-surface C ABI "
+                  "(kw_subdiv_surface_new ...): the osd_bfr_* tests report SKIPPED")
+endif()
+function(kw_osd_add_bfr_test shape_file prefix label)
+  get_filename_component(stem "${shape_file}" NAME_WE)
+  set(name "osd_bfr_${prefix}${stem}")
+  add_test(NAME ${name} COMMAND osd_bfr shape "${shape_file}")
+  set_tests_properties(${name} PROPERTIES LABELS "osd;conformance;bfr;${label}" TIMEOUT 300 SKIP_RETURN_CODE 77)
+endfunction()
+
 function(kw_osd_add_shape_tests shape_file prefix label)
   get_filename_component(stem "${shape_file}" NAME_WE)
   set(kinds refine limit)
@@ -115,6 +142,7 @@ function(kw_osd_add_shape_tests shape_file prefix label)
     add_test(NAME ${name} COMMAND osd_conformance ${kind} "${shape_file}")
     set_tests_properties(${name} PROPERTIES LABELS "osd;conformance;${label}" TIMEOUT 120 SKIP_RETURN_CODE 77)
   endforeach()
+  kw_osd_add_bfr_test("${shape_file}" "${prefix}" "${label}")
 endfunction()
 
 file(GLOB _kw_osd_corpus CONFIGURE_DEPENDS "${KNOTWORK_CONFORMANCE_DIR}/shapes/*.obj")
@@ -140,3 +168,12 @@ message(STATUS "OpenSubdiv conformance: ${_n} own shapes in ${_kw_osd_own_dir}")
 foreach(f IN LISTS _kw_osd_own)
   kw_osd_add_shape_tests("${f}" "own_" own)
 endforeach()
+
+# OpenSubdiv 3.5.0's Bfr bug at interior valence-2 corners (osd_bfr.cpp, val2_bug_faces): on a
+# built-in mesh and, with the corpus, on catmark_val2_interior.
+set(_kw_osd_val2 "")
+if(EXISTS "${KNOTWORK_CONFORMANCE_DIR}/shapes/catmark_val2_interior.obj")
+  set(_kw_osd_val2 "${KNOTWORK_CONFORMANCE_DIR}/shapes/catmark_val2_interior.obj")
+endif()
+add_test(NAME osd_bfr_350_val2_bug COMMAND osd_bfr val2bug ${_kw_osd_val2})
+set_tests_properties(osd_bfr_350_val2_bug PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)

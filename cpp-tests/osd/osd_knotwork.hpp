@@ -46,56 +46,72 @@ class KwRefiner {
 
 inline std::vector<uint32_t> to_u32(const std::vector<int>& v) { return std::vector<uint32_t>(v.begin(), v.end()); }
 
+// knotwork's topology descriptor and options for `shape` (the descriptor points into the
+// members, hence neither copyable nor movable). `fvar_linear` overrides the shape's rule when >= 0.
+struct KwTopology {
+  std::vector<uint32_t> counts, verts, creases, corners, holes, uvi;
+  kw_subdiv_fvar_channel channel{};
+  kw_subdiv_topology_desc desc{};
+  kw_subdiv_options opt{};
+
+  explicit KwTopology(const Shape& shape, int fvar_linear = -1) {
+    const bool has_channel = shape.has_fvar();
+    counts = to_u32(shape.face_counts);
+    verts = to_u32(shape.face_vertices);
+    creases = to_u32(shape.crease_pairs);
+    corners = to_u32(shape.corner_vertices);
+    holes = to_u32(shape.holes);
+    uvi = to_u32(shape.face_uvs);
+    KW_OSD_CHECK(kw_subdiv_topology_desc_default(&desc));
+    desc.vertex_count = static_cast<size_t>(shape.vertex_count());
+    desc.face_count = counts.size();
+    desc.face_counts = counts.data();
+    desc.face_vertices = verts.data();
+    desc.crease_count = shape.crease_sharpness.size();
+    desc.crease_vertices = creases.empty() ? nullptr : creases.data();
+    desc.crease_sharpness = shape.crease_sharpness.empty() ? nullptr : shape.crease_sharpness.data();
+    desc.corner_count = corners.size();
+    desc.corner_vertices = corners.empty() ? nullptr : corners.data();
+    desc.corner_sharpness = shape.corner_sharpness.empty() ? nullptr : shape.corner_sharpness.data();
+    desc.hole_count = holes.size();
+    desc.holes = holes.empty() ? nullptr : holes.data();
+    if (has_channel) {
+      channel.value_count = static_cast<size_t>(shape.uv_count());
+      channel.value_indices = uvi.data();
+      desc.fvar_channel_count = 1;
+      desc.fvar_channels = &channel;
+    }
+    desc.left_handed = false;
+
+    KW_OSD_CHECK(kw_subdiv_options_default(&opt));
+#ifdef KW_SUBDIV_SCHEME_CATMARK
+    opt.scheme = shape.scheme == Scheme::Catmark ? KW_SUBDIV_SCHEME_CATMARK
+                 : shape.scheme == Scheme::Loop  ? KW_SUBDIV_SCHEME_LOOP
+                                                  : KW_SUBDIV_SCHEME_BILINEAR;
+#else
+    opt.scheme = static_cast<uint32_t>(shape.scheme);  // the spec's numbers: catmark 0, loop 1, bilinear 2
+#endif
+    opt.vtx_boundary = static_cast<uint32_t>(shape.vtx_boundary);
+    opt.fvar_linear = static_cast<uint32_t>(fvar_linear >= 0 ? fvar_linear : shape.fvar_linear);
+    opt.creasing = static_cast<uint32_t>(shape.creasing);
+    opt.triangle_subdivision = static_cast<uint32_t>(shape.tri_sub);
+  }
+  KwTopology(const KwTopology&) = delete;
+  KwTopology& operator=(const KwTopology&) = delete;
+};
+
 // Refines `shape` `levels` times with knotwork. `fvar_linear` overrides the shape's rule when >= 0.
 inline Result run_knotwork(const Shape& shape, int levels, int fvar_linear = -1) {
   // The channel is always described (its indices are validated and it is refined); its data are
   // read back only with the face-varying ABI.
-  const bool has_channel = shape.has_fvar();
 #ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV_FVAR
-  const bool fvar = has_channel;
+  const bool fvar = shape.has_fvar();
 #else
   const bool fvar = false;
 #endif
-  std::vector<uint32_t> counts = to_u32(shape.face_counts), verts = to_u32(shape.face_vertices);
-  std::vector<uint32_t> creases = to_u32(shape.crease_pairs), corners = to_u32(shape.corner_vertices);
-  std::vector<uint32_t> holes = to_u32(shape.holes), uvi = to_u32(shape.face_uvs);
-
-  kw_subdiv_fvar_channel channel{};
-  kw_subdiv_topology_desc desc{};
-  KW_OSD_CHECK(kw_subdiv_topology_desc_default(&desc));
-  desc.vertex_count = static_cast<size_t>(shape.vertex_count());
-  desc.face_count = counts.size();
-  desc.face_counts = counts.data();
-  desc.face_vertices = verts.data();
-  desc.crease_count = shape.crease_sharpness.size();
-  desc.crease_vertices = creases.empty() ? nullptr : creases.data();
-  desc.crease_sharpness = shape.crease_sharpness.empty() ? nullptr : shape.crease_sharpness.data();
-  desc.corner_count = corners.size();
-  desc.corner_vertices = corners.empty() ? nullptr : corners.data();
-  desc.corner_sharpness = shape.corner_sharpness.empty() ? nullptr : shape.corner_sharpness.data();
-  desc.hole_count = holes.size();
-  desc.holes = holes.empty() ? nullptr : holes.data();
-  if (has_channel) {
-    channel.value_count = static_cast<size_t>(shape.uv_count());
-    channel.value_indices = uvi.data();
-    desc.fvar_channel_count = 1;
-    desc.fvar_channels = &channel;
-  }
-  desc.left_handed = false;
-
-  kw_subdiv_options opt{};
-  KW_OSD_CHECK(kw_subdiv_options_default(&opt));
-#ifdef KW_SUBDIV_SCHEME_CATMARK
-  opt.scheme = shape.scheme == Scheme::Catmark ? KW_SUBDIV_SCHEME_CATMARK
-               : shape.scheme == Scheme::Loop  ? KW_SUBDIV_SCHEME_LOOP
-                                                : KW_SUBDIV_SCHEME_BILINEAR;
-#else
-  opt.scheme = static_cast<uint32_t>(shape.scheme);  // the spec's numbers: catmark 0, loop 1, bilinear 2
-#endif
-  opt.vtx_boundary = static_cast<uint32_t>(shape.vtx_boundary);
-  opt.fvar_linear = static_cast<uint32_t>(fvar_linear >= 0 ? fvar_linear : shape.fvar_linear);
-  opt.creasing = static_cast<uint32_t>(shape.creasing);
-  opt.triangle_subdivision = static_cast<uint32_t>(shape.tri_sub);
+  KwTopology topo(shape, fvar_linear);
+  const kw_subdiv_topology_desc& desc = topo.desc;
+  const kw_subdiv_options& opt = topo.opt;
 
   KwRefiner r;
   KW_OSD_CHECK(kw_subdiv_refiner_new(&desc, &opt, static_cast<size_t>(levels), r.out()));

@@ -57,7 +57,7 @@ std::vector<double> to_flat(const std::vector<Elem<N>>& e) {
 
 }  // namespace
 
-Result run_reference(const Shape& shape, int levels, int fvar_linear) {
+std::unique_ptr<Far::TopologyRefiner> create_reference_refiner(const Shape& shape, int fvar_linear) {
   std::string bad = validate(shape);
   if (!bad.empty()) throw std::runtime_error(shape.name + ": invalid shape: " + bad);
 
@@ -108,6 +108,13 @@ Result run_reference(const Shape& shape, int levels, int fvar_linear) {
       Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(desc, fopts));
   if (!refiner || !g_far_errors.empty())
     throw std::runtime_error(shape.name + ": OpenSubdiv refused the topology: " + g_far_errors);
+  return refiner;
+}
+
+Result run_reference(const Shape& shape, int levels, int fvar_linear) {
+  const bool fvar = shape.has_fvar();
+  std::unique_ptr<Far::TopologyRefiner> refiner = create_reference_refiner(shape, fvar_linear);
+  const Sdc::SchemeType scheme = refiner->GetSchemeType();
   Far::TopologyRefiner::UniformOptions uopts(levels);
   uopts.fullTopologyInLastLevel = true;
   refiner->RefineUniform(uopts);
