@@ -1,0 +1,196 @@
+//! OpenSubdiv-compatible limit evaluation (`LimitMode::Compatible`, Bfr's surface). Where
+//! Bfr's patches are regular B-spline patches it must equal the exact limit surface (an
+//! independent path: local refinement until regular); at vertices Gregory end caps
+//! interpolate the limit positions (`Refiner::limit`); the sub-faces of n-gons join up.
+//! The numbers against OpenSubdiv's own `Bfr::Surface` are checked in cpp-tests (osd_bfr).
+
+use knotwork::subdiv::*;
+
+mod common;
+use common::{desc, torus, Rng};
+
+fn grid(n: usize) -> (TopologyDescriptor, Vec<f64>) {
+    let id = |i: usize, j: usize| j * (n + 1) + i;
+    let mut faces = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            faces.push(vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let mut p = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f64, j as f64);
+            p.extend([x, y, 0.3 * (x * 0.7).sin() * (y * 0.5).cos()]);
+        }
+    }
+    (desc((n + 1) * (n + 1), &faces), p)
+}
+
+fn surfaces(d: &TopologyDescriptor, p: &[f64], options: Options) -> (LimitSurface, LimitSurface) {
+    let c =
+        LimitSurface::try_new(d, Scheme::Catmark, options, LimitMode::Compatible, 3, p).unwrap();
+    let e = LimitSurface::try_new(d, Scheme::Catmark, options, LimitMode::Exact, 3, p).unwrap();
+    (c, e)
+}
+
+fn max_diff(a: &LimitSample, b: &LimitSample) -> [f64; 3] {
+    let d = |x: &[f64], y: &[f64]| {
+        x.iter()
+            .zip(y)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+    };
+    [
+        d(&a.p, &b.p),
+        d(&a.du, &b.du).max(d(&a.dv, &b.dv)),
+        d(&a.duu, &b.duu)
+            .max(d(&a.duv, &b.duv))
+            .max(d(&a.dvv, &b.dvv)),
+    ]
+}
+
+/// Compatible and exact agree on `faces` at random and grid parameters.
+fn check_equal(c: &LimitSurface, e: &LimitSurface, faces: &[usize], label: &str) {
+    let mut rng = Rng(7);
+    let mut worst = [0.0f64; 3];
+    for &f in faces {
+        let mut params: Vec<(f64, f64)> = (0..6).map(|_| (rng.f(), rng.f())).collect();
+        params.extend([(0.5, 0.5), (0.25, 0.75), (1.0, 0.5), (0.0, 0.3)]);
+        for (u, v) in params {
+            let a = c.evaluate(f, u, v).unwrap();
+            let b = e.evaluate(f, u, v).unwrap();
+            let m = max_diff(&a, &b);
+            for k in 0..3 {
+                worst[k] = worst[k].max(m[k]);
+            }
+        }
+    }
+    eprintln!(
+        "{label}: compatible vs exact max |dP| {:.2e}, |dD1| {:.2e}, |dD2| {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(
+        worst[0] < 1e-13 && worst[1] < 1e-12 && worst[2] < 1e-10,
+        "{label}: {worst:?}"
+    );
+}
+
+#[test]
+fn regular_faces_are_the_exact_bspline_patches() {
+    // A regular torus: every face is one bicubic patch in both modes.
+    let (d, p) = torus(8, 6, false);
+    let (c, e) = surfaces(&d, &p, Options::default());
+    check_equal(
+        &c,
+        &e,
+        &(0..d.face_counts.len()).collect::<Vec<_>>(),
+        "torus",
+    );
+}
+
+#[test]
+fn regular_boundary_corner_and_inf_crease_faces_match_the_exact_surface() {
+    let (mut d, p) = grid(6);
+    // An infinitely sharp crease straight across the interior (row j = 3): it bisects
+    // regular vertices, so the faces beside it are regular patches with a boundary mask.
+    let id = |i: usize, j: usize| j * 7 + i;
+    for i in 0..6 {
+        d.creases.push(EdgeCrease {
+            v0: id(i, 3),
+            v1: id(i + 1, 3),
+            sharpness: 10.0,
+        });
+    }
+    let options = Options {
+        vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
+        ..Options::default()
+    };
+    let (c, e) = surfaces(&d, &p, options);
+    // Every face of the grid: interior, boundary, corner, beside the crease; the crease's
+    // ends at the boundary are regular (a T of sharp edges is an inf-sharp corner of valence
+    // 3, all edges sharp).
+    check_equal(&c, &e, &(0..36).collect::<Vec<_>>(), "creased grid");
+}
+
+#[test]
+fn decayed_semi_sharp_creases_leave_regular_patches() {
+    // Sharpness 1.5 along a row: isolated until it decays (two levels), then the patches
+    // are regular, so the compatible surface is the exact one.
+    let (mut d, p) = grid(6);
+    let id = |i: usize, j: usize| j * 7 + i;
+    for i in 0..6 {
+        d.creases.push(EdgeCrease {
+            v0: id(i, 3),
+            v1: id(i + 1, 3),
+            sharpness: 1.5,
+        });
+    }
+    let options = Options {
+        vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
+        ..Options::default()
+    };
+    let (c, e) = surfaces(&d, &p, options);
+    let beside: Vec<usize> = (12..24).collect();
+    check_equal(&c, &e, &beside, "semi-sharp grid");
+}
+
+#[test]
+fn parameterization_follows_bfr() {
+    assert_eq!(
+        Parameterization::of(Scheme::Catmark, 4),
+        Parameterization::Quad
+    );
+    assert_eq!(
+        Parameterization::of(Scheme::Loop, 3),
+        Parameterization::Triangle
+    );
+    // udim = 2 for triangles and quads' neighbours, 3 up to 9 sides, then 1 + floor(sqrt(n-1)).
+    for (n, udim) in [(3, 2), (5, 3), (9, 3), (10, 4), (17, 5), (26, 6)] {
+        assert_eq!(
+            Parameterization::of(Scheme::Catmark, n),
+            Parameterization::QuadSubFaces { faces: n, udim }
+        );
+    }
+}
+
+#[test]
+fn holes_have_no_limit_surface_and_bad_parameters_are_rejected() {
+    let (mut d, p) = grid(3);
+    d.holes = vec![4];
+    let c = LimitSurface::try_new(
+        &d,
+        Scheme::Catmark,
+        Options::default(),
+        LimitMode::Compatible,
+        3,
+        &p,
+    )
+    .unwrap();
+    assert!(!c.has_limit(4).unwrap());
+    assert!(c.has_limit(3).unwrap());
+    assert!(matches!(
+        c.evaluate(4, 0.5, 0.5),
+        Err(knotwork::Error::NoLimitSurface { face: 4, .. })
+    ));
+    assert!(matches!(
+        c.evaluate(9, 0.5, 0.5),
+        Err(knotwork::Error::IndexOutOfRange { .. })
+    ));
+    for (u, v) in [(1.5, 0.5), (0.5, -0.1), (f64::NAN, 0.5)] {
+        assert!(matches!(
+            c.evaluate(0, u, v),
+            Err(knotwork::Error::ParameterOutOfDomain { .. })
+        ));
+    }
+    assert!(matches!(
+        LimitSurface::try_new(
+            &d,
+            Scheme::Loop,
+            Options::default(),
+            LimitMode::Compatible,
+            3,
+            &p
+        ),
+        Err(knotwork::Error::Unsupported(_)) | Err(knotwork::Error::NonTriangleFace { .. })
+    ));
+}
