@@ -194,3 +194,89 @@ fn holes_have_no_limit_surface_and_bad_parameters_are_rejected() {
         Err(knotwork::Error::Unsupported(_)) | Err(knotwork::Error::NonTriangleFace { .. })
     ));
 }
+
+/// A pentagonal prism (two pentagons, five quads), slightly irregular.
+fn prism() -> (TopologyDescriptor, Vec<f64>) {
+    let mut p = Vec::new();
+    for z in [0.0, 1.3] {
+        for k in 0..5 {
+            let a = std::f64::consts::TAU * k as f64 / 5.0;
+            let r = 1.0 + 0.1 * k as f64;
+            p.extend([r * a.cos(), r * a.sin(), z + 0.05 * k as f64]);
+        }
+    }
+    let mut faces = vec![vec![4, 3, 2, 1, 0], vec![5, 6, 7, 8, 9]];
+    for k in 0..5 {
+        let n = (k + 1) % 5;
+        faces.push(vec![k, n, n + 5, k + 5]);
+    }
+    (desc(10, &faces), p)
+}
+
+/// Sub-face `k`'s origin in the parameterization of an n-gon with `udim` columns.
+fn tile(k: usize, udim: usize) -> (f64, f64) {
+    ((k % udim) as f64, (k / udim) as f64)
+}
+
+fn eval_n_gon_checks(mode: LimitMode, tol: f64) {
+    let (d, p) = prism();
+    let s = LimitSurface::try_new(&d, Scheme::Catmark, Options::default(), mode, 3, &p).unwrap();
+    let r = Refiner::try_new(&d, Scheme::Catmark, Options::default(), 1).unwrap();
+    let p1 = r.interpolate(1, 3, &p).unwrap();
+    let lim1 = r.limit(3, &p1).unwrap().positions;
+    let udim = match s.parameterization(0).unwrap() {
+        Parameterization::QuadSubFaces { faces: 5, udim } => udim,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(udim, 3);
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol);
+    // The limit positions of level 1 (all quads, where the limit masks are exact; at level 0
+    // they are not next to the n-gons) at the corners of the pentagons' sub-faces.
+    let l0 = r.level(0).unwrap();
+    let l1 = r.level(1).unwrap();
+    for f in 0..2 {
+        let child = |k: usize| l1.face(l0.face_vertices.offsets[f] as usize + k);
+        let at = |x: u32| &lim1[3 * x as usize..3 * x as usize + 3];
+        for k in 0..5 {
+            let (tu, tv) = tile(k, udim);
+            let at_vertex = s.evaluate(f, tu, tv).unwrap();
+            assert_eq!(child(k)[0] as usize, d.face_vertices[5 * f + k]);
+            assert!(
+                close(&at_vertex.p, at(child(k)[0])),
+                "{mode:?} face {f} corner {k}: {:?} vs {:?}",
+                at_vertex.p,
+                at(child(k)[0])
+            );
+            let at_centre = s.evaluate(f, tu + 0.5, tv + 0.5).unwrap();
+            assert!(
+                close(&at_centre.p, at(child(k)[2])),
+                "{mode:?} face {f} centre via {k}"
+            );
+            // Sub-face k's edge towards the centre from edge k's midpoint is sub-face k+1's
+            // edge from the same midpoint: (1/2, τ/2) in k is (τ/2, 1/2) in k+1.
+            let (nu, nv) = tile((k + 1) % 5, udim);
+            for tau in [0.1, 0.37, 0.8] {
+                let a = s.evaluate(f, tu + 0.5, tv + 0.5 * tau).unwrap();
+                let b = s.evaluate(f, nu + 0.5 * tau, nv + 0.5).unwrap();
+                assert!(
+                    close(&a.p, &b.p),
+                    "{mode:?} face {f} seam {k}: {:?} vs {:?}",
+                    a.p,
+                    b.p
+                );
+            }
+        }
+        // Outside the sub-faces: between tiles, beyond the grid.
+        for (u, v) in [(0.6, 0.2), (2.2, 1.2), (-0.1, 0.0), (3.1, 0.0)] {
+            assert!(matches!(
+                s.evaluate(f, u, v),
+                Err(knotwork::Error::ParameterOutOfDomain { .. })
+            ));
+        }
+    }
+}
+
+#[test]
+fn n_gons_exact_mode_interpolates_limits_and_joins_its_sub_faces() {
+    eval_n_gon_checks(LimitMode::Exact, 1e-13);
+}

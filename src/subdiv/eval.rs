@@ -16,6 +16,7 @@
 //! define there, are NaN.
 
 use crate::error::{Error, Result};
+use crate::subdiv::bfr::surface::Parameterization;
 use crate::subdiv::primvar::{limit_terms, LimitKind, Work};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::{self, Rule};
@@ -139,18 +140,12 @@ impl ExactSurface {
 
     /// Whether base face `face` has a limit surface (it is not a hole).
     pub fn has_limit(&self, face: usize) -> Result<bool> {
-        let level0 = self.base.level(0)?;
-        if face >= level0.face_count() {
-            return Err(Error::IndexOutOfRange {
-                index: face,
-                len: level0.face_count(),
-            });
-        }
-        Ok(!level0.face_holes[face])
+        self.parameterization(face)?;
+        Ok(!self.base.level(0)?.face_holes[face])
     }
 
-    /// The sample at `(u, v)` of base face `face` (a quad, not a hole).
-    pub fn evaluate(&self, face: usize, u: f64, v: f64) -> Result<LimitSample> {
+    /// The `(u, v)` layout of base face `face` (Bfr's, as the compatible mode).
+    pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
         let level0 = self.base.level(0)?;
         if face >= level0.face_count() {
             return Err(Error::IndexOutOfRange {
@@ -158,31 +153,42 @@ impl ExactSurface {
                 len: level0.face_count(),
             });
         }
-        if level0.face_vertices.count(face) != 4 {
-            return Err(Error::InvalidArgument(format!(
-                "face {face} has {} vertices; exact evaluation needs a quad",
-                level0.face_vertices.count(face)
-            )));
-        }
-        if level0.face_holes[face] {
+        Ok(Parameterization::of(
+            Scheme::Catmark,
+            level0.face_vertices.count(face),
+        ))
+    }
+
+    /// The sample at `(u, v)` of base face `face` (not a hole), in Bfr's parameterization
+    /// ([`Parameterization`]; an n-gon through its quad sub-faces).
+    pub fn evaluate(&self, face: usize, u: f64, v: f64) -> Result<LimitSample> {
+        if !self.has_limit(face)? {
             return Err(Error::NoLimitSurface {
                 face,
                 reason: "a hole (or at a smooth boundary with boundary interpolation none)",
             });
         }
-        for t in [u, v] {
-            if t.is_nan() || !(0.0..=1.0).contains(&t) {
-                return Err(Error::ParameterOutOfDomain {
-                    t,
-                    start: 0.0,
-                    end: 1.0,
-                });
-            }
-        }
+        let level0 = self.base.level(0)?;
+        let size = level0.face_vertices.count(face);
+        let (sub, s0, t0) = self.parameterization(face)?.locate(u, v)?;
         let w = self.width;
-        // The current level is either the base level (depth 0) or a locally refined one.
+        // The current level is either the base level (depth 0) or a locally refined one; an
+        // n-gon starts at its quad sub-face (Bfr's parameterization, derivatives per unit of
+        // the face's (u, v)).
         let mut owned: Option<(Refiner, Vec<f64>)> = None;
-        let (mut f, mut s, mut t, mut scale) = (face, u, v, 1.0f64);
+        let (mut f, mut s, mut t, mut scale) = (face, s0, t0, 1.0f64);
+        if size != 4 {
+            owned = Some(refine_locally(
+                level0,
+                &self.points,
+                w,
+                face,
+                Scheme::Catmark,
+                self.desc_options,
+            )?);
+            f = sub;
+            scale = 2.0;
+        }
         let mut dart_previous: Option<Vec<f64>> = None;
         for _depth in 0..=MAX_DEPTH {
             let (level, pts): (&Level, &[f64]) = match &owned {

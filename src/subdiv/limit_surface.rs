@@ -1,7 +1,7 @@
 //! A mesh's limit surface in either evaluation mode: OpenSubdiv-compatible (the default, the
 //! surface `Bfr::Surface` builds) or exact (the true limit near extraordinary vertices).
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::subdiv::bfr::surface::{CompatibleSurface, Parameterization};
 use crate::subdiv::eval::{evaluate_many_with, stride, ExactSurface, LimitSample};
 use crate::subdiv::sdc::options::{Options, Scheme};
@@ -15,7 +15,7 @@ pub enum LimitMode {
     /// sharp). Faces of any size (n-gons through quad sub-faces).
     #[default]
     Compatible,
-    /// The true limit surface (refinement until the patch is regular); quads only, as yet.
+    /// The true limit surface (refinement until the patch is regular); Catmull–Clark.
     Exact,
 }
 
@@ -74,13 +74,11 @@ impl LimitSurface {
         }
     }
 
-    /// The `(u, v)` layout of base face `face` (the exact mode takes quads only).
+    /// The `(u, v)` layout of base face `face` (the same in both modes).
     pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
         match &self.inner {
             Inner::Compatible(s) => s.parameterization(face),
-            Inner::Exact(_) => Err(Error::Unsupported(
-                "parameterization of the exact mode (quads, [0,1]²)".into(),
-            )),
+            Inner::Exact(s) => s.parameterization(face),
         }
     }
 

@@ -69,6 +69,34 @@ impl Parameterization {
         }
     }
 
+    /// The sub-face holding `(u, v)` (0 for a quad or triangle) and the coordinates within
+    /// it (`convertCoordToSubFace`, normalized), or `ParameterOutOfDomain` for NaN or a point
+    /// outside the face's domain.
+    pub(crate) fn locate(&self, u: f64, v: f64) -> Result<(usize, f64, f64)> {
+        let end = match *self {
+            Parameterization::QuadSubFaces { udim, .. } => udim as f64,
+            _ => 1.0,
+        };
+        let bad = |t: f64| Error::ParameterOutOfDomain { t, start: 0.0, end };
+        for t in [u, v] {
+            if t.is_nan() {
+                return Err(bad(t));
+            }
+        }
+        let (k, s, t) = self
+            .sub_face(u, v)
+            .ok_or_else(|| bad(if (0.0..=end).contains(&u) { v } else { u }))?;
+        for x in [s, t] {
+            if !(0.0..=1.0).contains(&x) {
+                return Err(bad(if (0.0..=1.0).contains(&s) { v } else { u }));
+            }
+        }
+        if *self == Parameterization::Triangle && s + t > 1.0 {
+            return Err(bad(u + v));
+        }
+        Ok((k, s, t))
+    }
+
     /// The sub-face holding `(u, v)` and the sub-face's own coordinates in `[0, 1]²`
     /// (`convertCoordToSubFace`, normalized), or `None` outside every sub-face.
     fn sub_face(&self, u: f64, v: f64) -> Option<(usize, f64, f64)> {
@@ -446,29 +474,7 @@ impl CompatibleSurface {
                 reason: "a hole (or at a smooth boundary with boundary interpolation none)",
             });
         }
-        let out_of_domain = |t: f64| Error::ParameterOutOfDomain {
-            t,
-            start: 0.0,
-            end: match param {
-                Parameterization::QuadSubFaces { udim, .. } => udim as f64,
-                _ => 1.0,
-            },
-        };
-        for t in [u, v] {
-            if t.is_nan() {
-                return Err(out_of_domain(t));
-            }
-        }
-        let (sub, mut s, mut t) = param.sub_face(u, v).ok_or_else(|| {
-            out_of_domain(if param.sub_face(u, 0.0).is_none() {
-                u
-            } else {
-                v
-            })
-        })?;
-        if !(0.0..=1.0).contains(&s) || !(0.0..=1.0).contains(&t) {
-            return Err(out_of_domain(if (0.0..=1.0).contains(&s) { v } else { u }));
-        }
+        let (sub, mut s, mut t) = param.locate(u, v)?;
         let w = self.width;
         let reg = 4;
         let level0 = self.base.level(0)?;
