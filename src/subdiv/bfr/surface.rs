@@ -19,6 +19,10 @@
 
 use crate::error::{Error, Result};
 use crate::subdiv::bfr::gregory::{gregory_basis, gregory_patch};
+use crate::subdiv::bfr::loop_patch::{
+    bound_box_spline, box_spline_basis, gregory_tri_basis, gregory_tri_patch, tri_boundary_mask,
+    tri_regular_patch_points,
+};
 use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
 use crate::subdiv::eval::{across, basis, refine_locally, LimitSample};
@@ -401,6 +405,89 @@ fn bspline_patch(
     ])
 }
 
+/// The weighted sums `Σ basis[k][i] · Σ_(x, c) c · pts[x]` over the patch points `rows`
+/// (each a combination of level vertices) for the six basis kinds `k`.
+fn combine<const N: usize>(
+    pts: &[f64],
+    w: usize,
+    rows: &[Vec<(Index, f64)>],
+    basis: &[[f64; N]; 6],
+) -> [Vec<f64>; 6] {
+    let mut parts: [Vec<f64>; 6] = Default::default();
+    for (k, part) in parts.iter_mut().enumerate() {
+        *part = vec![0.0; w];
+        for (i, row) in rows.iter().enumerate() {
+            for &(x, c) in row {
+                let wt = basis[k][i] * c;
+                let src = &pts[x as usize * w..(x as usize + 1) * w];
+                for (d, y) in part.iter_mut().zip(src) {
+                    *d += wt * y;
+                }
+            }
+        }
+    }
+    parts
+}
+
+/// Bfr's quadtree search over a triangle (`transformUVToTriQuadrant`): the base face's
+/// `(u, v)` reduced level by level, the median halving, and whether the current
+/// sub-triangle is a rotated (centre) one.
+#[derive(Debug, Clone, Copy)]
+struct TriSearch {
+    u: f64,
+    v: f64,
+    median: f64,
+    rotated: bool,
+}
+
+impl TriSearch {
+    fn new(u: f64, v: f64) -> TriSearch {
+        TriSearch {
+            u,
+            v,
+            median: 0.5,
+            rotated: false,
+        }
+    }
+
+    /// The child (0-2 at the corners, 3 the centre) the search enters next.
+    fn step(&mut self) -> usize {
+        let m = self.median;
+        self.median *= 0.5;
+        if !self.rotated {
+            if self.u >= m {
+                self.u -= m;
+                return 1;
+            }
+            if self.v >= m {
+                self.v -= m;
+                return 2;
+            }
+            if self.u + self.v >= m {
+                self.rotated = true;
+                return 3;
+            }
+            0
+        } else {
+            if self.u < m {
+                self.v -= m;
+                return 1;
+            }
+            if self.v < m {
+                self.u -= m;
+                return 2;
+            }
+            self.u -= m;
+            self.v -= m;
+            if self.u + self.v < m {
+                self.rotated = false;
+                return 3;
+            }
+            0
+        }
+    }
+}
+
 /// A mesh with its vertex data, evaluated on the limit surface OpenSubdiv's `Bfr` builds.
 #[derive(Debug)]
 pub struct CompatibleSurface {
@@ -421,11 +508,11 @@ impl CompatibleSurface {
         width: usize,
         points: &[f64],
     ) -> Result<CompatibleSurface> {
-        if scheme != Scheme::Catmark {
-            return Err(Error::Unsupported(format!(
-                "OpenSubdiv-compatible limit evaluation of {} (catmark only, as yet)",
-                scheme.name()
-            )));
+        if scheme == Scheme::Bilinear {
+            return Err(Error::Unsupported(
+                "OpenSubdiv-compatible limit evaluation of bilinear (catmark and loop only, as yet)"
+                    .into(),
+            ));
         }
         let base = Refiner::try_new(desc, scheme, options, 0)?;
         base.check_values(0, width, points)?;
@@ -476,7 +563,7 @@ impl CompatibleSurface {
         }
         let (sub, mut s, mut t) = param.locate(u, v)?;
         let w = self.width;
-        let reg = 4;
+        let reg = if self.scheme == Scheme::Loop { 3 } else { 4 };
         let level0 = self.base.level(0)?;
         let base_tags = face_tags(level0, face, reg, true);
         let irregular_faces =
@@ -484,6 +571,10 @@ impl CompatibleSurface {
         let mut owned: Option<(Refiner, Vec<f64>)> = None;
         let mut f = face;
         let mut scale = 1.0f64;
+        // Triangles: Bfr's quadtree search runs in the base face's (u, v) with a median that
+        // halves per level and a flag for the rotated (centre) sub-triangles; the patch is
+        // evaluated in its face's own frame, which is (s, t) below.
+        let mut tri = TriSearch::new(u, v);
         for depth in 0..=APPROX_LEVEL_SHARP {
             let (level, pts): (&Level, &[f64]) = match &owned {
                 None => (level0, &self.points),
@@ -497,30 +588,40 @@ impl CompatibleSurface {
             let selected = depth < APPROX_LEVEL_SHARP
                 && FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth);
             if !selected {
-                let parts = if is_patch_regular(level, f, &tags, depth, irregular_faces) {
-                    let mask = quad_boundary_mask(level, f, &FarTag::or(&tags));
-                    bspline_patch(level, pts, w, f, mask, s, t)?
-                } else {
-                    let rows = gregory_patch(level, f, &tags);
-                    let b = gregory_basis(s, t);
-                    let mut parts: [Vec<f64>; 6] = Default::default();
-                    for (k, part) in parts.iter_mut().enumerate() {
-                        *part = vec![0.0; w];
-                        for (i, row) in rows.iter().enumerate() {
-                            for &(x, c) in row {
-                                let wt = b[k][i] * c;
-                                let src = &pts[x as usize * w..(x as usize + 1) * w];
-                                for (d, y) in part.iter_mut().zip(src) {
-                                    *d += wt * y;
-                                }
-                            }
-                        }
+                let regular = is_patch_regular(level, f, &tags, depth, irregular_faces);
+                let parts = match (reg, regular) {
+                    (4, true) => {
+                        let mask = quad_boundary_mask(level, f, &FarTag::or(&tags));
+                        bspline_patch(level, pts, w, f, mask, s, t)?
                     }
-                    parts
+                    (4, false) => {
+                        let rows = gregory_patch(level, f, &tags);
+                        combine(pts, w, &rows, &gregory_basis(s, t))
+                    }
+                    (_, true) => {
+                        let mask = tri_boundary_mask(level, f, &tags);
+                        let mut b = box_spline_basis(s, t);
+                        if mask != 0 {
+                            bound_box_spline(mask, &mut b);
+                        }
+                        let rows: Vec<Vec<(Index, f64)>> = tri_regular_patch_points(level, f, mask)
+                            .iter()
+                            .map(|&x| vec![(x, 1.0)])
+                            .collect();
+                        combine(pts, w, &rows, &b)
+                    }
+                    (_, false) => {
+                        let rows = gregory_tri_patch(level, f, &tags);
+                        combine(pts, w, &rows, &gregory_tri_basis(s, t))
+                    }
                 };
+                // A rotated sub-triangle runs against the base face's directions: its first
+                // derivatives change sign, its second ones do not (OpenSubdiv negates those too,
+                // see `EvaluatePatchBasis`; the chain rule keeps them).
+                let sign = if reg == 3 && tri.rotated { -1.0 } else { 1.0 };
                 let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = parts;
                 for x in du.iter_mut().chain(dv.iter_mut()) {
-                    *x *= scale;
+                    *x *= sign * scale;
                 }
                 for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
                     *x *= scale * scale;
@@ -534,12 +635,23 @@ impl CompatibleSurface {
                     dvv,
                 });
             }
-            // Into the child holding (s, t): an n-gon's sub-face at the base, else the
-            // quadrant (upper halves from 1/2 on, as Bfr's quadtree search), whose corner 0
-            // OpenSubdiv keeps at the quadrant's lower-left corner.
+            // Into the child holding (s, t): an n-gon's sub-face at the base; else the quadrant
+            // as Bfr's quadtree search picks it (upper halves from 1/2 on). OpenSubdiv keeps a
+            // quad child's corner 0 at the quadrant's lower-left corner; triangle children 0-2
+            // keep the parent's orientation at its corners, child 3 (the centre) is turned by
+            // half a turn.
             let (r, p1) = refine_locally(level, pts, w, f, self.scheme, self.options)?;
             let j = if level.face_vertices.count(f) != reg {
                 sub
+            } else if reg == 3 {
+                let j = tri.step();
+                (s, t) = match j {
+                    0 => (2.0 * s, 2.0 * t),
+                    1 => (2.0 * s - 1.0, 2.0 * t),
+                    2 => (2.0 * s, 2.0 * t - 1.0),
+                    _ => (1.0 - 2.0 * s, 1.0 - 2.0 * t),
+                };
+                j
             } else {
                 let (qu, qv) = (s >= 0.5, t >= 0.5);
                 s = 2.0 * s - f64::from(u8::from(qu));
