@@ -1642,6 +1642,24 @@ enum kw_status kw_subdiv_surface_parameterization(const struct kw_subdiv_surface
                                                   uint32_t *kind,
                                                   uint32_t *udim);
 
+// How far the OpenSubdiv-compatible limit surface of a mesh is from its exact one: for each
+// base face, into `out[face]`, the largest distance between the two modes' positions over a
+// grid of parameters (`samples` + 1 per side of a quad or of each n-gon sub-face), NaN for a
+// face without a limit surface. `out_len` ≥ the face count. Errors as
+// `kw_subdiv_surface_new` (both modes must support the scheme: Catmull–Clark).
+//
+// # Safety
+// `desc`, `options` NULL or valid; `points` readable for `points_len`; `out` writable for
+// `out_len`.
+enum kw_status kw_subdiv_limit_mode_deviation(const struct kw_subdiv_topology_desc *desc,
+                                              const struct kw_subdiv_options *options,
+                                              size_t width,
+                                              const double *points,
+                                              size_t points_len,
+                                              size_t samples,
+                                              double *out,
+                                              size_t out_len);
+
 // Refines `desc` with `points` (`width` doubles per vertex, `points_len` = vertex count ×
 // width) `levels` times (at most 10) by `scheme` (`KW_SUBDIV_SCHEME_SQRT3`, `_BUTTERFLY` or
 // `_CENTROID`). `desc` must carry a `struct_size` at least this library's (start from

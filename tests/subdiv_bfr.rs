@@ -280,3 +280,39 @@ fn eval_n_gon_checks(mode: LimitMode, tol: f64) {
 fn n_gons_exact_mode_interpolates_limits_and_joins_its_sub_faces() {
     eval_n_gon_checks(LimitMode::Exact, 1e-13);
 }
+
+#[test]
+fn parameter_grids_cover_each_domain() {
+    let q = Parameterization::Quad.grid(4);
+    assert_eq!(q.len(), 25);
+    assert!(q.contains(&(0.0, 0.0)) && q.contains(&(1.0, 1.0)) && q.contains(&(0.25, 0.75)));
+    let t = Parameterization::Triangle.grid(4);
+    assert_eq!(t.len(), 15);
+    assert!(t.iter().all(|&(u, v)| u + v <= 1.0));
+    let p = Parameterization::of(Scheme::Catmark, 5);
+    let g = p.grid(4);
+    assert_eq!(g.len(), 5 * 25);
+    // Every point lies in its sub-face: sub-face k's points come k-th.
+    for (i, &(u, v)) in g.iter().enumerate() {
+        assert!(p.locate(u, v).is_ok(), "({u}, {v})");
+        let k = i / 25;
+        let (tu, tv) = tile(k, 3);
+        assert!(u >= tu && u <= tu + 0.5 && v >= tv && v <= tv + 0.5);
+    }
+}
+
+#[test]
+fn the_modes_agree_on_regular_meshes_and_differ_near_extraordinary_vertices() {
+    let (d, p) = torus(6, 5, false);
+    let dev = mode_deviation(&d, Scheme::Catmark, Options::default(), 3, &p, 4).unwrap();
+    assert!(dev.iter().all(|&x| x < 1e-13), "{dev:?}");
+    // A cube: every face touches valence-3 vertices; the Gregory end caps Bfr uses near them
+    // are an approximation, close to the exact surface but not equal to it.
+    let (d, p) = prism();
+    let dev = mode_deviation(&d, Scheme::Catmark, Options::default(), 3, &p, 4).unwrap();
+    eprintln!("prism: compatible vs exact per face {dev:?}");
+    assert!(
+        dev.iter().all(|&x| x.is_finite() && x > 1e-9 && x < 2e-2),
+        "{dev:?}"
+    );
+}

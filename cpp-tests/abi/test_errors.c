@@ -3211,7 +3211,42 @@ static void rule_subdiv_surface(void) {
     for (i = 0; i < 18; i++)
         if (out[i] != KWT_SENTINEL_DOUBLE) KWT_FAIL("out[%zu] written by a failing call", i);
     EXPECT_OK(kw_subdiv_surface_evaluate(s, 1, &face, &u, &v, 2, out, 18));
+    {
+        bool has = false;
+        uint32_t kind = 99, udim = 99;
+        EXPECT_ERROR(kw_subdiv_surface_has_limit(NULL, 0, &has), KW_STATUS_NULL_POINTER, "surface");
+        EXPECT_ERROR(kw_subdiv_surface_has_limit(s, 0, NULL), KW_STATUS_NULL_POINTER, "out");
+        EXPECT_ERROR(kw_subdiv_surface_has_limit(s, 6, &has), KW_STATUS_INDEX_OUT_OF_RANGE, "index 6");
+        EXPECT_ERROR(kw_subdiv_surface_parameterization(s, 0, NULL, &udim), KW_STATUS_NULL_POINTER, "kind");
+        EXPECT_ERROR(kw_subdiv_surface_parameterization(s, 0, &kind, NULL), KW_STATUS_NULL_POINTER, "udim");
+        EXPECT_ERROR(kw_subdiv_surface_parameterization(s, 9, &kind, &udim), KW_STATUS_INDEX_OUT_OF_RANGE, "index 9");
+        if (kind != 99 || udim != 99) KWT_FAIL("parameterization wrote its outputs on failure");
+        EXPECT_OK(kw_subdiv_surface_parameterization(s, 0, &kind, &udim));
+        if (kind != KW_SUBDIV_PARAM_QUAD || udim != 0) KWT_FAIL("cube face: kind %u udim %u", kind, udim);
+    }
     kw_subdiv_surface_free(s);
+    /* The compatible mode: the same query rules, and a hole has no limit surface. */
+    {
+        uint32_t hole = 2;
+        bool has = true;
+        d.holes = &hole;
+        d.hole_count = 1;
+        if (kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_COMPATIBLE, 3, SD_P, SD_NV * 3, &s) != KW_STATUS_OK) {
+            KWT_FAIL("kw_subdiv_surface_new (compatible): %s", kwt_last_error());
+            return;
+        }
+        for (i = 0; i < 18; i++) out[i] = KWT_SENTINEL_DOUBLE;
+        EXPECT_ERROR(kw_subdiv_surface_evaluate(s, 1, &hole, &u, &v, 0, out, 3), KW_STATUS_NO_LIMIT_SURFACE, "face 2");
+        EXPECT_ERROR(kw_subdiv_surface_evaluate(s, 1, &face, &bad, &v, 0, out, 3), KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "1.5");
+        EXPECT_ERROR(kw_subdiv_surface_evaluate(s, 1, &face, &u, &nan_v, 0, out, 3), KW_STATUS_PARAMETER_OUT_OF_DOMAIN, "NaN");
+        for (i = 0; i < 18; i++)
+            if (out[i] != KWT_SENTINEL_DOUBLE) KWT_FAIL("out[%zu] written by a failing call", i);
+        EXPECT_OK(kw_subdiv_surface_has_limit(s, hole, &has));
+        if (has) KWT_FAIL("a hole reported with a limit surface");
+        EXPECT_OK(kw_subdiv_surface_has_limit(s, face, &has));
+        if (!has) KWT_FAIL("face 0 reported without a limit surface");
+        kw_subdiv_surface_free(s);
+    }
 }
 
 static void rule_subdiv_null_pointers(void) {

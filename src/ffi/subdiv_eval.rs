@@ -176,3 +176,38 @@ pub unsafe extern "C" fn kw_subdiv_surface_parameterization(
         Ok(())
     })
 }
+
+/// How far the OpenSubdiv-compatible limit surface of a mesh is from its exact one: for each
+/// base face, into `out[face]`, the largest distance between the two modes' positions over a
+/// grid of parameters (`samples` + 1 per side of a quad or of each n-gon sub-face), NaN for a
+/// face without a limit surface. `out_len` ≥ the face count. Errors as
+/// `kw_subdiv_surface_new` (both modes must support the scheme: Catmull–Clark).
+///
+/// # Safety
+/// `desc`, `options` NULL or valid; `points` readable for `points_len`; `out` writable for
+/// `out_len`.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn kw_subdiv_limit_mode_deviation(
+    desc: *const kw_subdiv_topology_desc,
+    options: *const kw_subdiv_options,
+    width: usize,
+    points: *const f64,
+    points_len: usize,
+    samples: usize,
+    out: *mut f64,
+    out_len: usize,
+) -> kw_status {
+    // SAFETY: caller contract.
+    guard(|| unsafe {
+        non_null(desc, "desc")?;
+        let (scheme, opts) = read_options(options)?;
+        let d = read_descriptor(desc)?;
+        let p = slice(points, points_len, "points")?;
+        let dst = slice_mut(out, out_len, "out")?;
+        ensure_room(dst.len(), d.face_counts.len())?;
+        let dev = crate::subdiv::mode_deviation(&d, scheme, opts, width, p, samples)?;
+        dst[..dev.len()].copy_from_slice(&dev);
+        Ok(())
+    })
+}

@@ -109,3 +109,36 @@ impl LimitSurface {
         })
     }
 }
+
+/// How far the OpenSubdiv-compatible surface of a mesh is from its exact limit surface: for
+/// each base face the largest distance between the two modes' positions over
+/// [`Parameterization::grid`]`(samples)`, NaN for a face without a limit surface. Zero (to
+/// rounding) where Bfr's patches are regular; the Gregory end caps near irregular features
+/// account for the rest.
+pub fn mode_deviation(
+    desc: &TopologyDescriptor,
+    scheme: Scheme,
+    options: Options,
+    width: usize,
+    points: &[f64],
+    samples: usize,
+) -> Result<Vec<f64>> {
+    let compatible =
+        LimitSurface::try_new(desc, scheme, options, LimitMode::Compatible, width, points)?;
+    let exact = LimitSurface::try_new(desc, scheme, options, LimitMode::Exact, width, points)?;
+    (0..desc.face_counts.len())
+        .map(|f| {
+            if !compatible.has_limit(f)? {
+                return Ok(f64::NAN);
+            }
+            let mut worst = 0.0f64;
+            for (u, v) in compatible.parameterization(f)?.grid(samples) {
+                let a = compatible.evaluate(f, u, v)?;
+                let b = exact.evaluate(f, u, v)?;
+                let d2: f64 = a.p.iter().zip(&b.p).map(|(x, y)| (x - y) * (x - y)).sum();
+                worst = worst.max(d2.sqrt());
+            }
+            Ok(worst)
+        })
+        .collect()
+}

@@ -18,7 +18,7 @@ pub mod topo;
 
 pub use bfr::surface::{CompatibleSurface, Parameterization};
 pub use eval::{ExactSurface, LimitSample};
-pub use limit_surface::{LimitMode, LimitSurface};
+pub use limit_surface::{mode_deviation, LimitMode, LimitSurface};
 pub use refiner::{LimitValues, Refiner, MAX_LEVELS};
 pub use sdc::options::{
     CreasingMethod, FVarLinearInterpolation, Options, Scheme, TriangleSubdivision,

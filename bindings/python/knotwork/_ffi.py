@@ -306,6 +306,19 @@ SIGNATURES: dict[str, tuple[object, list]] = {
         ],
     ),
     "kw_subdiv_surface_free": (None, [SurfacePtr]),
+    "kw_subdiv_limit_mode_deviation": (
+        kw_status,
+        [
+            POINTER(kw_subdiv_topology_desc),
+            POINTER(kw_subdiv_options),
+            c_size_t,
+            DoublePtr,
+            c_size_t,
+            c_size_t,
+            DoublePtr,
+            c_size_t,
+        ],
+    ),
     "kw_subdiv_surface_has_limit": (kw_status, [SurfacePtr, c_uint32, POINTER(c_bool)]),
     "kw_subdiv_surface_parameterization": (kw_status, [SurfacePtr, c_uint32, POINTER(c_uint32), POINTER(c_uint32)]),
     "kw_subdiv_surface_evaluate": (

@@ -281,6 +281,30 @@ class SubdivisionMesh:
             self._surfaces[mode] = _Surface._new(self, modes[mode])
         return self._surfaces[mode]
 
+    def limit_mode_deviation(self, samples=4) -> np.ndarray:
+        """How far the OpenSubdiv-compatible limit surface is from the exact one: per base
+        face the largest distance between the two modes' positions over a grid of
+        ``samples + 1`` parameters per side (per sub-face of an n-gon); NaN for faces
+        without a limit surface. Catmull–Clark."""
+        desc, keep = self._descriptor()
+        pts = self.points
+        n = len(self._face_counts)
+        out = _dbuf(max(n, 1))
+        check(
+            lib.kw_subdiv_limit_mode_deviation(
+                byref(desc),
+                byref(self._options),
+                pts.shape[1],
+                as_double_ptr(pts if pts.size else np.zeros(1)),
+                pts.size,
+                int(samples),
+                as_double_ptr(out),
+                out.shape[0],
+            )
+        )
+        del keep
+        return out[:n].copy()
+
     def has_limit(self, face) -> bool:
         """Whether base face ``face`` has a limit surface (it is not a hole, nor at a smooth
         boundary under ``boundary="none"``)."""

@@ -73,10 +73,33 @@ impl Parameterization {
         }
     }
 
+    /// A grid of `(n + 1)²` parameters over the face's domain, edges included: `(i/n, j/n)`
+    /// on a quad, those with `i + j ≤ n` on a triangle, and each sub-face's tile of an n-gon
+    /// (`tile + (i/2n, j/2n)`), sub-face after sub-face.
+    pub fn grid(&self, n: usize) -> Vec<(f64, f64)> {
+        let n = n.max(1);
+        let steps = |scale: f64| (0..=n).map(move |i| scale * i as f64 / n as f64);
+        match *self {
+            Parameterization::Quad => steps(1.0)
+                .flat_map(|v| steps(1.0).map(move |u| (u, v)))
+                .collect(),
+            Parameterization::Triangle => steps(1.0)
+                .enumerate()
+                .flat_map(|(j, v)| steps(1.0).take(n + 1 - j).map(move |u| (u, v)))
+                .collect(),
+            Parameterization::QuadSubFaces { faces, udim } => (0..faces)
+                .flat_map(|k| {
+                    let (tu, tv) = ((k % udim) as f64, (k / udim) as f64);
+                    steps(0.5).flat_map(move |v| steps(0.5).map(move |u| (tu + u, tv + v)))
+                })
+                .collect(),
+        }
+    }
+
     /// The sub-face holding `(u, v)` (0 for a quad or triangle) and the coordinates within
     /// it (`convertCoordToSubFace`, normalized), or `ParameterOutOfDomain` for NaN or a point
     /// outside the face's domain.
-    pub(crate) fn locate(&self, u: f64, v: f64) -> Result<(usize, f64, f64)> {
+    pub fn locate(&self, u: f64, v: f64) -> Result<(usize, f64, f64)> {
         let end = match *self {
             Parameterization::QuadSubFaces { udim, .. } => udim as f64,
             _ => 1.0,
