@@ -5,5 +5,7 @@
 //! patches and, at the deepest level, Gregory end-cap patches built as `Far::PatchBuilder`
 //! builds them.
 
+pub mod gregory;
 pub mod source_patch;
+pub mod span;
 pub mod tags;

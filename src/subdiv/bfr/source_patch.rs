@@ -3,6 +3,13 @@
 //! the corner is on a boundary, sharp or a dart. Irregular (Gregory) patch points are
 //! computed from the rings of source points around each corner.
 
+// Used by the patch tree built in surface.rs (not wired yet).
+#![cfg_attr(not(test), allow(dead_code))]
+
+use crate::subdiv::bfr::span::CornerSpan;
+use crate::subdiv::sdc::crease::Rule;
+use crate::subdiv::topo::{Index, Level};
+
 /// One corner of a source patch (`Far::SourcePatch::Corner`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub(crate) struct SourceCorner {
@@ -45,4 +52,374 @@ pub(crate) struct SourcePatch {
     pub local_ring_sizes: [usize; 4],
     /// Where each corner's local points start.
     pub local_ring_offsets: [usize; 4],
+}
+
+impl SourcePatch {
+    /// Derives the sharing between neighbouring corners' rings, the ring sizes and the
+    /// numbering of the source points from the corners' `num_faces`, `patch_face`,
+    /// `boundary`, `sharp` and `dart` (`Far::SourcePatch::Finalize`). The corners' own
+    /// vertices are source points 0..size; each corner then adds the points of its ring
+    /// not already contributed by its neighbours.
+    pub fn finalize(&mut self, size: usize) {
+        let quad = size == 4;
+        let q = quad as usize;
+        self.num_corners = size;
+        self.max_valence = 0;
+        self.max_ring_size = 0;
+        self.num_source_points = size;
+
+        for c in 0..size {
+            let c_prev = (c + 2 + q) % size;
+            let c_next = (c + 1) % size;
+            let val2 = |k: usize| self.corners[k].num_faces == 2 && !self.corners[k].boundary;
+            let prev_val2 = val2(c_prev);
+            let this_val2 = val2(c);
+            let next_val2 = val2(c_next);
+            let (p, n) = (self.corners[c_prev], self.corners[c_next]);
+
+            let corner = &mut self.corners[c];
+            corner.val2_interior = this_val2;
+            corner.val2_adjacent = prev_val2 || next_val2;
+
+            if corner.num_faces + corner.boundary as usize > 2 {
+                // Triangles never share with the previous corner: the local ring points
+                // of a triangle's corners cannot be ordered symmetrically.
+                if corner.boundary {
+                    corner.shares_with_prev = quad && corner.patch_face + 1 != corner.num_faces;
+                    corner.shares_with_next = corner.patch_face != 0;
+                } else if corner.dart {
+                    // A neighbour lying on the dart's inf-sharp edge keeps its own points.
+                    let prev_on_dart_edge = p.boundary && p.patch_face == 0;
+                    let next_on_dart_edge = n.boundary && n.patch_face + 1 == n.num_faces;
+                    corner.shares_with_prev = quad && !prev_on_dart_edge;
+                    corner.shares_with_next = !next_on_dart_edge;
+                } else {
+                    corner.shares_with_prev = quad;
+                    corner.shares_with_next = true;
+                }
+                let ring = corner.num_faces * (1 + q) + corner.boundary as usize;
+                let mut local = ring
+                    - (size - 1)
+                    - corner.shares_with_prev as usize
+                    - corner.shares_with_next as usize;
+                if corner.val2_adjacent {
+                    // A valence-2 interior neighbour repeats points of this ring.
+                    local -= prev_val2 as usize;
+                    local -= (next_val2 && quad) as usize;
+                }
+                self.ring_sizes[c] = ring;
+                self.local_ring_sizes[c] = local;
+            } else {
+                corner.shares_with_prev = false;
+                corner.shares_with_next = false;
+                if corner.num_faces == 1 {
+                    self.ring_sizes[c] = size - 1;
+                    self.local_ring_sizes[c] = 0;
+                } else {
+                    self.ring_sizes[c] = 2 * (1 + q);
+                    self.local_ring_sizes[c] = q;
+                }
+            }
+            let corner = self.corners[c];
+            self.local_ring_offsets[c] = self.num_source_points;
+            self.max_valence = self
+                .max_valence
+                .max(corner.num_faces + corner.boundary as usize);
+            self.max_ring_size = self.max_ring_size.max(self.ring_sizes[c]);
+            self.num_source_points += self.local_ring_sizes[c];
+        }
+    }
+
+    /// The source points of the one-ring of `corner` (`Far::SourcePatch::
+    /// GetCornerRingPoints`), counter-clockwise and in the order Vtr gathers a ring: starting
+    /// at the end of the leading edge of the first face of the span (for a boundary span,
+    /// its leading boundary edge), two points per quad and one per triangle, plus the end
+    /// of the trailing edge for a bounded span.
+    pub fn corner_ring_points(&self, corner: usize) -> Vec<usize> {
+        let n = self.num_corners;
+        let quad = n == 4;
+        let q = quad as usize;
+        let c_next = (corner + 1) % n;
+        let c_opp = (corner + 1 + q) % n;
+        let c_prev = (corner + 2 + q) % n;
+        let cs = &self.corners;
+
+        // Assembled as if the patch face were the first of the span: the other corners of
+        // the face, then points shared with the previous corner, the local points, and
+        // points shared with the next corner.
+        let mut ring = Vec::with_capacity(self.ring_sizes[corner]);
+        ring.push(c_next);
+        if quad {
+            ring.push(c_opp);
+        }
+        ring.push(c_prev);
+        if cs[c_prev].val2_interior {
+            ring.push(if quad { c_opp } else { c_next });
+        }
+        if cs[corner].shares_with_prev {
+            ring.push(self.local_ring_offsets[c_prev] + self.local_ring_sizes[c_prev] - 1);
+        }
+        let off = self.local_ring_offsets[corner];
+        ring.extend(off..off + self.local_ring_sizes[corner]);
+        if quad {
+            if cs[corner].shares_with_next {
+                ring.push(self.local_ring_offsets[c_next]);
+            }
+            if cs[c_next].val2_interior {
+                ring.push(c_opp);
+            }
+        } else if cs[corner].shares_with_next {
+            if cs[c_next].val2_interior {
+                ring.push(c_prev);
+            } else if self.local_ring_sizes[c_next] == 0 {
+                ring.push(self.local_ring_offsets[c_prev]);
+            } else {
+                ring.push(self.local_ring_offsets[c_next]);
+            }
+        }
+        debug_assert_eq!(
+            ring.len(),
+            self.ring_sizes[corner],
+            "{self:?} corner {corner}"
+        );
+
+        // Rotate so the ring starts at the first face of the span.
+        let pf = cs[corner].patch_face;
+        if pf != 0 {
+            let by = ring.len() - (1 + q) * pf;
+            ring.rotate_left(by);
+        }
+        ring
+    }
+}
+
+/// The level vertices of the ring of `v` over the faces of `span` (`Far::PatchBuilder`'s
+/// `gatherRegularPartialRingAroundVertex`): per quad the ends of the leading edge and the
+/// opposite vertex, per triangle the end of the leading edge, and the end of the last
+/// trailing edge unless the span is periodic. Non-manifold vertices are crossed face to
+/// face since their incident faces are not ordered.
+fn partial_ring(level: &Level, v: usize, span: &CornerSpan) -> Vec<Index> {
+    let manifold = !level.vertex_tags[v].non_manifold;
+    let v_faces = level.vertex_faces.get(v);
+    let v_in = level.vertex_face_locals(v);
+    let mut ring = Vec::new();
+    let mut next_face = v_faces[span.start_face];
+    let mut v_in_next = v_in[span.start_face] as usize;
+    for i in 0..span.num_faces {
+        let this_face = next_face as usize;
+        let at = v_in_next;
+        let pts = level.face(this_face);
+        let sz = pts.len();
+        ring.push(pts[(at + 1) % sz]);
+        if sz == 4 {
+            ring.push(pts[(at + 2) % sz]);
+        }
+        if i + 1 == span.num_faces {
+            if !span.periodic {
+                ring.push(pts[(at + sz - 1) % sz]);
+            }
+        } else if manifold {
+            let k = (span.start_face + i + 1) % v_faces.len();
+            next_face = v_faces[k];
+            v_in_next = v_in[k] as usize;
+        } else {
+            let e = level.face_edges(this_face)[(at + sz - 1) % sz];
+            let faces = level.edge_faces.get(e as usize);
+            next_face = if faces[0] as usize == this_face {
+                faces[1]
+            } else {
+                faces[0]
+            };
+            v_in_next = level
+                .face_edges(next_face as usize)
+                .iter()
+                .position(|&x| x == e)
+                .unwrap_or(0);
+        }
+    }
+    ring
+}
+
+/// The level vertices of the whole ring of a manifold vertex (`Vtr::Level::
+/// gatherQuadRegularRingAroundVertex` / `gatherTriRegularRingAroundVertex`).
+fn full_ring(level: &Level, v: usize) -> Vec<Index> {
+    let v_faces = level.vertex_faces.get(v);
+    let v_in = level.vertex_face_locals(v);
+    let boundary = level.vertex_edges.count(v) > v_faces.len();
+    let mut ring = Vec::new();
+    for (i, &f) in v_faces.iter().enumerate() {
+        let pts = level.face(f as usize);
+        let sz = pts.len();
+        let at = v_in[i] as usize;
+        ring.push(pts[(at + 1) % sz]);
+        if sz == 4 {
+            ring.push(pts[(at + 2) % sz]);
+        }
+        if boundary && i + 1 == v_faces.len() {
+            ring.push(pts[(at + sz - 1) % sz]);
+        }
+    }
+    ring
+}
+
+/// The source patch of an irregular patch face and the level vertex behind each of its
+/// source points (`Far::PatchBuilder::assembleIrregularSourcePatch` followed by
+/// `gatherIrregularSourcePoints`). `spans` come from
+/// [`crate::subdiv::bfr::span::irregular_corner_spans`].
+pub(crate) fn irregular_source_patch(
+    level: &Level,
+    face: usize,
+    spans: &[CornerSpan],
+) -> (SourcePatch, Vec<Index>) {
+    let f_verts = level.face(face);
+    let size = f_verts.len();
+    let mut patch = SourcePatch::default();
+    for (c, &v) in f_verts.iter().enumerate() {
+        let v = v as usize;
+        let vt = level.vertex_tags[v];
+        let pc = &mut patch.corners[c];
+        if spans[c].is_assigned() {
+            pc.num_faces = spans[c].num_faces;
+            pc.patch_face = spans[c].corner_in_span;
+            pc.boundary = !spans[c].periodic;
+        } else {
+            let v_faces = level.vertex_faces.get(v);
+            pc.num_faces = v_faces.len();
+            pc.patch_face = v_faces
+                .iter()
+                .position(|&f| f as usize == face)
+                .unwrap_or(0);
+            pc.boundary = vt.boundary;
+        }
+        pc.sharp = spans[c].sharp;
+        pc.dart = vt.rule == Rule::Dart && vt.inf_sharp_edges;
+    }
+    patch.finalize(size);
+
+    // Each corner's level ring and source-point ring correspond point for point; points
+    // shared by two rings are simply assigned twice.
+    let mut points = vec![0 as Index; patch.num_source_points];
+    for (c, &v) in f_verts.iter().enumerate() {
+        let v = v as usize;
+        let level_ring = if spans[c].is_assigned() {
+            partial_ring(level, v, &spans[c])
+        } else {
+            full_ring(level, v)
+        };
+        let patch_ring = patch.corner_ring_points(c);
+        debug_assert_eq!(level_ring.len(), patch_ring.len());
+        for (&p, &lv) in patch_ring.iter().zip(&level_ring) {
+            points[p] = lv;
+        }
+    }
+    (patch, points)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subdiv::bfr::gregory::meshes::*;
+    use crate::subdiv::bfr::span::irregular_corner_spans;
+    use crate::subdiv::bfr::tags::face_tags;
+    use crate::subdiv::{Options, TopologyDescriptor, VtxBoundaryInterpolation};
+    use std::collections::BTreeSet;
+
+    /// Checks every quad of `level`: the corners are source points 0..4, every pair of
+    /// rings sharing a source point agrees on its level vertex, the source points are the
+    /// vertices of the faces in the corners' spans, and the ring sizes are those of the
+    /// spans. With `distinct` (a level where rings of different corners cannot wrap onto
+    /// each other), each vertex is one source point, unless a valence-2 interior corner
+    /// repeats one.
+    fn check_level(level: &Level, distinct: bool) -> usize {
+        let mut checked = 0;
+        for f in 0..level.face_count() {
+            let fv = level.face(f);
+            if fv.len() != 4 {
+                continue;
+            }
+            let tags = face_tags(level, f, 4, false);
+            let spans = irregular_corner_spans(level, f, &tags);
+            let (patch, points) = irregular_source_patch(level, f, &spans);
+            assert_eq!(points.len(), patch.num_source_points);
+            let mut expected = BTreeSet::new();
+            for c in 0..4 {
+                assert_eq!(points[c], fv[c], "face {f} corner {c}");
+                let v = fv[c] as usize;
+                let level_ring = if spans[c].is_assigned() {
+                    partial_ring(level, v, &spans[c])
+                } else {
+                    full_ring(level, v)
+                };
+                let ring = patch.corner_ring_points(c);
+                assert_eq!(ring.len(), level_ring.len(), "face {f} corner {c}");
+                for (&p, &lv) in ring.iter().zip(&level_ring) {
+                    assert_eq!(points[p], lv, "face {f} corner {c} ring point {p}");
+                }
+                let faces = level.vertex_faces.get(v);
+                let (start, n) = if spans[c].is_assigned() {
+                    (spans[c].start_face, spans[c].num_faces)
+                } else {
+                    (0, faces.len())
+                };
+                for k in 0..n {
+                    let g = faces[(start + k) % faces.len()] as usize;
+                    expected.extend(level.face(g).iter().copied());
+                }
+                // The patch face is the span's `patch_face`-th face.
+                assert_eq!(
+                    faces[(start + patch.corners[c].patch_face) % faces.len()] as usize,
+                    f
+                );
+            }
+            let got: BTreeSet<Index> = points.iter().copied().collect();
+            assert_eq!(got, expected, "face {f}");
+            if distinct && !patch.corners[..4].iter().any(|c| c.val2_interior) {
+                assert_eq!(got.len(), points.len(), "face {f}: repeated source point");
+            }
+            checked += 1;
+        }
+        checked
+    }
+
+    fn run(desc: &TopologyDescriptor, pos: &[f64], options: Options) -> usize {
+        let (r, _) = refine(desc, pos, options, 2);
+        // Adjacent valence-2 interior corners (the pillow's base faces) never become
+        // patches: Far isolates them first. The pillow is too small for its rings to be
+        // disjoint even at level 2.
+        let pillow = desc.vertex_count == 4;
+        (pillow as usize..=2)
+            .map(|l| check_level(r.level(l).unwrap(), l == 2 && !pillow))
+            .sum()
+    }
+
+    #[test]
+    fn source_points_are_the_span_vertices_and_shared_rings_agree() {
+        let corners = Options {
+            vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
+            ..Options::default()
+        };
+        let mut n = 0;
+        for (d, p) in [
+            grid(3),
+            disk(5, false),
+            disk(3, false),
+            disk(3, true),
+            cube(),
+            pillow(),
+        ] {
+            n += run(&d, &p, Options::default());
+            n += run(&d, &p, corners);
+        }
+        // Inf-sharp features: a crease through vertex 0, a bent one, a dart, a corner.
+        for spokes in [&[1usize, 4][..], &[1, 2], &[2], &[1, 2, 3]] {
+            let (mut d, p) = disk(6, false);
+            sharpen_spokes(&mut d, spokes);
+            n += run(&d, &p, Options::default());
+        }
+        let (mut d, p) = disk(5, true);
+        sharpen_vertex(&mut d, 0);
+        sharpen_spokes(&mut d, &[3]);
+        n += run(&d, &p, Options::default());
+        assert!(n > 1000, "{n} faces checked");
+    }
 }
