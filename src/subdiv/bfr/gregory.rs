@@ -702,3 +702,459 @@ pub(crate) mod meshes {
         (r, p)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::meshes::*;
+    use super::*;
+    use crate::subdiv::bfr::tags::face_tags;
+    use crate::subdiv::{Options, TopologyDescriptor, VtxBoundaryInterpolation};
+
+    type V3 = [f64; 3];
+
+    fn sub(a: V3, b: V3) -> V3 {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    }
+    fn cross(a: V3, b: V3) -> V3 {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    }
+    fn norm(a: V3) -> f64 {
+        (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+    }
+    fn at(pos: &[f64], v: usize) -> V3 {
+        [pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]]
+    }
+
+    /// The 20 Gregory points of `face` of `level` from the level's points.
+    fn patch_points(level: &Level, face: usize, pos: &[f64]) -> Vec<V3> {
+        let tags = face_tags(level, face, 4, false);
+        let rows = gregory_patch(level, face, &tags);
+        assert_eq!(rows.len(), 20);
+        rows.iter()
+            .map(|row| {
+                let mut p = [0.0; 3];
+                for &(v, w) in row {
+                    let x = at(pos, v as usize);
+                    for k in 0..3 {
+                        p[k] += w * x[k];
+                    }
+                }
+                p
+            })
+            .collect()
+    }
+
+    /// Position and the five derivatives of the Gregory patch at (s, t).
+    fn eval_gregory(pts: &[V3], s: f64, t: f64) -> [V3; 6] {
+        let w = gregory_basis(s, t);
+        let mut out = [[0.0; 3]; 6];
+        for (d, wd) in w.iter().enumerate() {
+            for (p, &x) in pts.iter().zip(wd) {
+                for k in 0..3 {
+                    out[d][k] += x * p[k];
+                }
+            }
+        }
+        out
+    }
+
+    /// The uniform cubic B-spline basis at `t` and its first two derivatives.
+    fn bspline_curve(t: f64) -> [[f64; 4]; 3] {
+        let (t2, t3) = (t * t, t * t * t);
+        let u = 1.0 - t;
+        [
+            [
+                u * u * u / 6.0,
+                (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
+                (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
+                t3 / 6.0,
+            ],
+            [
+                -u * u / 2.0,
+                (9.0 * t2 - 12.0 * t) / 6.0,
+                (-9.0 * t2 + 6.0 * t + 3.0) / 6.0,
+                t2 / 2.0,
+            ],
+            [u, 3.0 * t - 2.0, -3.0 * t + 1.0, t],
+        ]
+    }
+
+    /// The bicubic B-spline patch of control points `c[j][i]` (i along s) and its
+    /// derivatives, in the order of [`gregory_basis`].
+    fn eval_bspline(c: &[[V3; 4]; 4], s: f64, t: f64) -> [V3; 6] {
+        let bs = bspline_curve(s);
+        let bt = bspline_curve(t);
+        let pairs = [(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)];
+        let mut out = [[0.0; 3]; 6];
+        for (d, &(ds, dt)) in pairs.iter().enumerate() {
+            for j in 0..4 {
+                for i in 0..4 {
+                    let w = bs[ds][i] * bt[dt][j];
+                    for k in 0..3 {
+                        out[d][k] += w * c[j][i][k];
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Grid point (x, y) of an `n` grid, extended past the boundary by the cubic B-spline
+    /// end condition (phantom point 2 P0 - P1).
+    fn grid_point(pos: &[f64], n: usize, x: isize, y: isize) -> V3 {
+        let n = n as isize;
+        let reflect = |p: V3, q: V3| [2.0 * p[0] - q[0], 2.0 * p[1] - q[1], 2.0 * p[2] - q[2]];
+        if x < 0 {
+            return reflect(
+                grid_point(pos, n as usize, 0, y),
+                grid_point(pos, n as usize, 1, y),
+            );
+        }
+        if x > n {
+            let a = grid_point(pos, n as usize, n, y);
+            return reflect(a, grid_point(pos, n as usize, n - 1, y));
+        }
+        if y < 0 {
+            return reflect(
+                grid_point(pos, n as usize, x, 0),
+                grid_point(pos, n as usize, x, 1),
+            );
+        }
+        if y > n {
+            let a = grid_point(pos, n as usize, x, n);
+            return reflect(a, grid_point(pos, n as usize, x, n - 1));
+        }
+        at(pos, (y * (n + 1) + x) as usize)
+    }
+
+    const SAMPLES: [f64; 6] = [0.0, 0.13, 0.5, 0.61, 0.9, 1.0];
+
+    /// The largest difference between the Gregory patch of each selected face of an `n`
+    /// grid and the face's B-spline patch (with phantom points past the boundary), over
+    /// position and derivatives.
+    fn grid_vs_bspline(
+        n: usize,
+        options: Options,
+        select: impl Fn(usize, usize) -> bool,
+    ) -> (f64, usize) {
+        let (desc, pos) = grid(n);
+        let r = crate::subdiv::Refiner::try_new(&desc, crate::subdiv::Scheme::Catmark, options, 1)
+            .unwrap();
+        let level = r.level(0).unwrap();
+        let (mut worst, mut faces) = (0.0f64, 0);
+        for j in 0..n {
+            for i in 0..n {
+                if !select(i, j) {
+                    continue;
+                }
+                let f = j * n + i;
+                let pts = patch_points(level, f, &pos);
+                let mut c = [[[0.0; 3]; 4]; 4];
+                for (b, row) in c.iter_mut().enumerate() {
+                    for (a, p) in row.iter_mut().enumerate() {
+                        *p = grid_point(&pos, n, (i + a) as isize - 1, (j + b) as isize - 1);
+                    }
+                }
+                for &s in &SAMPLES {
+                    for &t in &SAMPLES {
+                        let g = eval_gregory(&pts, s, t);
+                        let b = eval_bspline(&c, s, t);
+                        for d in 0..6 {
+                            worst = worst.max(norm(sub(g[d], b[d])));
+                        }
+                    }
+                }
+                faces += 1;
+            }
+        }
+        (worst, faces)
+    }
+
+    #[test]
+    fn regular_interior_faces_are_their_bspline_patches() {
+        let (worst, faces) = grid_vs_bspline(5, Options::default(), |i, j| {
+            (1..4).contains(&i) && (1..4).contains(&j)
+        });
+        eprintln!("interior: {faces} faces, max |Gregory - B-spline| {worst:.2e}");
+        assert_eq!(faces, 9);
+        assert!(worst <= 1e-13, "{worst:e}");
+    }
+
+    #[test]
+    fn regular_boundary_and_corner_faces_are_bspline_patches_with_phantom_points() {
+        // Boundary edges only: every face but the four corner faces (whose corner vertex is
+        // a smooth corner, not a B-spline end).
+        let corner = |i: usize, j: usize| (i == 0 || i == 4) && (j == 0 || j == 4);
+        let (worst, faces) = grid_vs_bspline(5, Options::default(), |i, j| !corner(i, j));
+        eprintln!("edge-only boundary: {faces} faces, max diff {worst:.2e}");
+        assert_eq!(faces, 21);
+        assert!(worst <= 1e-13, "{worst:e}");
+        // Sharp corners: the corner faces too.
+        let options = Options {
+            vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
+            ..Options::default()
+        };
+        let (worst, faces) = grid_vs_bspline(5, options, |_, _| true);
+        eprintln!("edge-and-corner: {faces} faces, max diff {worst:.2e}");
+        assert_eq!(faces, 25);
+        assert!(worst <= 1e-13, "{worst:e}");
+    }
+
+    /// Largest corner error and tangent-plane sine of [`corner_vs_limit`].
+    struct CornerCheck {
+        position: f64,
+        sine: f64,
+        faces: usize,
+    }
+
+    /// For every face at `levels` around the vertices picked by `pick`, the Gregory
+    /// patch's corner at the vertex against the vertex's limit position (`Refiner::limit`)
+    /// and the plane of the patch's (s, t) derivatives there against that of the limit
+    /// tangents (the sine between the normals). `first_face_only` restricts to the
+    /// vertex's first face, whose edges are the vertex's first two edges (those of the
+    /// corner tangents).
+    fn corner_vs_limit(
+        (desc, pos): &(TopologyDescriptor, Vec<f64>),
+        levels: usize,
+        pick: impl Fn(&Level, usize) -> bool,
+        first_face_only: bool,
+    ) -> CornerCheck {
+        let (r, pts) = refine(desc, pos, Options::default(), levels);
+        let level = r.level(levels).unwrap();
+        let lim = r.limit(3, &pts).unwrap();
+        let vs: Vec<usize> = (0..level.vertex_count)
+            .filter(|&v| pick(level, v))
+            .collect();
+        assert!(!vs.is_empty());
+        let params = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let mut out = CornerCheck {
+            position: 0.0,
+            sine: 0.0,
+            faces: 0,
+        };
+        for &v in &vs {
+            let faces = level.vertex_faces.get(v);
+            let faces = if first_face_only { &faces[..1] } else { faces };
+            let limit = at(&lim.positions, v);
+            let normal = cross(at(&lim.tangent1, v), at(&lim.tangent2, v));
+            for (&f, &k) in faces.iter().zip(level.vertex_face_locals(v)) {
+                let (s, t) = params[k as usize];
+                let g = eval_gregory(&patch_points(level, f as usize, &pts), s, t);
+                out.position = out.position.max(norm(sub(g[0], limit)));
+                let gn = cross(g[1], g[2]);
+                out.sine = out
+                    .sine
+                    .max(norm(cross(gn, normal)) / (norm(gn) * norm(normal)));
+                out.faces += 1;
+            }
+        }
+        out
+    }
+
+    fn faces_of(level: &Level, v: usize) -> usize {
+        level.vertex_faces.count(v)
+    }
+
+    fn interior(n: usize) -> impl Fn(&Level, usize) -> bool {
+        move |l: &Level, v: usize| faces_of(l, v) == n && !l.vertex_tags[v].boundary
+    }
+
+    fn on_boundary(n: usize) -> impl Fn(&Level, usize) -> bool {
+        move |l: &Level, v: usize| faces_of(l, v) == n && l.vertex_tags[v].boundary
+    }
+
+    fn inf_sharp(l: &Level, v: usize) -> bool {
+        l.vertex_sharpness[v] >= 10.0
+    }
+
+    #[test]
+    fn boundary_sharp_and_crease_corners_sit_on_the_limit_surface_in_its_tangent_plane() {
+        let mut cases = vec![
+            (
+                "boundary, 3 faces",
+                corner_vs_limit(&disk(3, true), 2, on_boundary(3), false),
+            ),
+            (
+                "boundary, 5 faces",
+                corner_vs_limit(&disk(5, true), 2, on_boundary(5), false),
+            ),
+        ];
+        let mut m = disk(5, false);
+        sharpen_vertex(&mut m.0, 0);
+        cases.push((
+            "inf-sharp interior corner, valence 5",
+            corner_vs_limit(&m, 2, inf_sharp, true),
+        ));
+        let mut m = disk(2, true);
+        sharpen_vertex(&mut m.0, 0);
+        cases.push((
+            "inf-sharp boundary corner, 2 faces",
+            corner_vs_limit(&m, 2, inf_sharp, true),
+        ));
+        for (name, c) in &cases {
+            eprintln!(
+                "{name}: {} faces, |P - limit| {:.2e}, sin(normals) {:.2e}",
+                c.faces, c.position, c.sine
+            );
+            assert!(c.position <= 1e-13, "{name}: position {:e}", c.position);
+            assert!(c.sine <= 1e-12, "{name}: tangent plane {:e}", c.sine);
+        }
+        // Inf-sharp creases, bent and straight, seen from both sides (positions only: the
+        // tangent plane differs across a crease).
+        for spokes in [&[1usize, 2][..], &[1, 4]] {
+            let mut m = disk(6, false);
+            sharpen_spokes(&mut m.0, spokes);
+            let c = corner_vs_limit(&m, 2, interior(6), false);
+            eprintln!(
+                "inf-sharp crease {spokes:?}: {} faces, |P - limit| {:.2e}",
+                c.faces, c.position
+            );
+            assert!(c.position <= 1e-13, "crease: {:e}", c.position);
+        }
+    }
+
+    #[test]
+    fn smooth_extraordinary_corners_sit_on_the_limit_surface_near_its_tangent_plane() {
+        // Far's Gregory edge points use tangents whose direction differs slightly from the
+        // limit tangents at an interior vertex of valence other than 4 (the edge and face
+        // terms are weighted 4 (1 + cos(2 pi / n)) : 1 rather than the eigenvector's
+        // 4 (4 lambda - 1) : 1), so the planes agree only in the limit of refinement; the
+        // gap shrinks by the ratio of the two eigenvalues of that frequency each level.
+        let mut dart = disk(6, false);
+        sharpen_spokes(&mut dart.0, &[1]);
+        let cases = [
+            ("interior valence 3 (cube)", cube(), 3, 3.0),
+            ("interior valence 5", disk(5, false), 5, 3.0),
+            ("interior valence 7", disk(7, false), 7, 3.0),
+            // Refinement near a dart is not that of a smooth vertex (the crease rule acts
+            // along its sharp edge), so the smooth formula's gap closes more slowly.
+            ("dart, valence 6", dart, 6, 1.5),
+        ];
+        for (name, mesh, n, shrink) in &cases {
+            let c2 = corner_vs_limit(mesh, 2, interior(*n), false);
+            let c4 = corner_vs_limit(mesh, 4, interior(*n), false);
+            eprintln!(
+                "{name}: {} faces, |P - limit| {:.2e} / {:.2e}, sin(normals) level 2 {:.2e}, level 4 {:.2e}",
+                c2.faces, c2.position, c4.position, c2.sine, c4.sine
+            );
+            assert!(c2.position <= 1e-13 && c4.position <= 1e-13, "{name}");
+            assert!(c2.sine <= 1e-3, "{name}: {:e}", c2.sine);
+            assert!(
+                c4.sine <= c2.sine / shrink,
+                "{name}: {:e} {:e}",
+                c2.sine,
+                c4.sine
+            );
+        }
+    }
+
+    #[test]
+    fn valence_two_corners_use_the_general_limit_mask_and_no_tangents() {
+        // Sdc (and so `Refiner::limit`) leaves a valence-2 interior vertex where it is;
+        // Far's Gregory patch instead uses the general interior mask n/(n+5), 4/(n(n+5)),
+        // 1/(n(n+5)) at n = 2 and, its tangent scale being 0 there, puts both edge points
+        // on the corner point.
+        let (d, p) = pillow();
+        let (r, pts) = refine(&d, &p, Options::default(), 2);
+        let level = r.level(2).unwrap();
+        let params = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let (mut pos_err, mut tan, mut n) = (0.0f64, 0.0f64, 0);
+        for v in (0..level.vertex_count).filter(|&v| interior(2)(level, v)) {
+            let mut expected = at(&pts, v).map(|x| x * 2.0 / 7.0);
+            for &e in level.vertex_edges.get(v) {
+                let x = at(&pts, level.other_end(e as usize, v as Index) as usize);
+                (0..3).for_each(|k| expected[k] += x[k] * 4.0 / 14.0);
+            }
+            let faces = level.vertex_faces.get(v);
+            let locals = level.vertex_face_locals(v);
+            for (&f, &k) in faces.iter().zip(locals) {
+                let x = at(&pts, level.face(f as usize)[(k as usize + 2) % 4] as usize);
+                (0..3).for_each(|c| expected[c] += x[c] / 14.0);
+            }
+            for (&f, &k) in faces.iter().zip(locals) {
+                let (s, t) = params[k as usize];
+                let g = eval_gregory(&patch_points(level, f as usize, &pts), s, t);
+                pos_err = pos_err.max(norm(sub(g[0], expected)));
+                tan = tan.max(norm(g[1])).max(norm(g[2]));
+                n += 1;
+            }
+        }
+        eprintln!("valence 2: {n} faces, |P - mask| {pos_err:.2e}, |derivatives| {tan:.2e}");
+        assert_eq!(n, 8);
+        assert!(pos_err <= 1e-14 && tan <= 1e-13, "{pos_err:e} {tan:e}");
+    }
+
+    #[test]
+    fn basis_sums_to_one_and_its_derivatives_match_finite_differences() {
+        // Boundary points, and interior pairs (the blend is held fixed in Far's
+        // derivatives, so only each pair's sum is the derivative of a function).
+        let pairs = [(3, 4), (8, 9), (13, 14), (18, 19)];
+        let boundary = [0usize, 1, 7, 5, 2, 6, 16, 12, 15, 17, 11, 10];
+        let sums = |w: &[f64; 20]| -> Vec<f64> {
+            boundary
+                .iter()
+                .map(|&k| w[k])
+                .chain(pairs.iter().map(|&(a, b)| w[a] + w[b]))
+                .collect()
+        };
+        let h = 1e-5;
+        let (mut unity, mut zero, mut fd1, mut fd2) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let params = [0.05, 0.2, 0.37, 0.5, 0.64, 0.8, 0.95];
+        for &s in &params {
+            for &t in &params {
+                let w = gregory_basis(s, t);
+                unity = unity.max((w[0].iter().sum::<f64>() - 1.0).abs());
+                for wd in &w[1..] {
+                    zero = zero.max(wd.iter().sum::<f64>().abs());
+                }
+                let (sp, sm) = (gregory_basis(s + h, t), gregory_basis(s - h, t));
+                let (tp, tm) = (gregory_basis(s, t + h), gregory_basis(s, t - h));
+                let d = |a: &[f64; 20], b: &[f64; 20]| -> Vec<f64> {
+                    sums(a)
+                        .iter()
+                        .zip(sums(b))
+                        .map(|(x, y)| (x - y) / (2.0 * h))
+                        .collect()
+                };
+                let cmp = |fd: Vec<f64>, exact: &[f64; 20]| -> f64 {
+                    fd.iter()
+                        .zip(sums(exact))
+                        .map(|(a, b)| (a - b).abs())
+                        .fold(0.0, f64::max)
+                };
+                fd1 = fd1.max(cmp(d(&sp[0], &sm[0]), &w[1]));
+                fd1 = fd1.max(cmp(d(&tp[0], &tm[0]), &w[2]));
+                fd2 = fd2.max(cmp(d(&sp[1], &sm[1]), &w[3]));
+                fd2 = fd2.max(cmp(d(&tp[1], &tm[1]), &w[4]));
+                fd2 = fd2.max(cmp(d(&sp[2], &sm[2]), &w[4]));
+                fd2 = fd2.max(cmp(d(&tp[2], &tm[2]), &w[5]));
+            }
+        }
+        // The corners and edges too: the blends' 0/0 limits there.
+        for &(s, t) in &[
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.0, 1.0),
+            (0.0, 1.0),
+            (0.5, 0.0),
+            (0.0, 0.3),
+        ] {
+            let w = gregory_basis(s, t);
+            unity = unity.max((w[0].iter().sum::<f64>() - 1.0).abs());
+            for wd in &w[1..] {
+                zero = zero.max(wd.iter().sum::<f64>().abs());
+            }
+            assert!(w[0].iter().all(|x| x.is_finite() && *x >= -1e-15));
+        }
+        eprintln!(
+            "basis: |sum - 1| {unity:.2e}, |sum of derivative weights| {zero:.2e}, \
+             finite differences: first {fd1:.2e}, second {fd2:.2e}"
+        );
+        assert!(unity <= 1e-14 && zero <= 1e-12, "{unity:e} {zero:e}");
+        assert!(fd1 <= 1e-8 && fd2 <= 1e-7, "{fd1:e} {fd2:e}");
+    }
+}
