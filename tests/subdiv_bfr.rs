@@ -282,6 +282,13 @@ fn n_gons_exact_mode_interpolates_limits_and_joins_its_sub_faces() {
 }
 
 #[test]
+fn n_gons_compatible_mode_interpolates_limits_and_joins_its_sub_faces() {
+    // Gregory end caps interpolate the limit positions at their corners and agree along
+    // shared edges (their boundary curves come from the shared corners' data).
+    eval_n_gon_checks(LimitMode::Compatible, 1e-13);
+}
+
+#[test]
 fn parameter_grids_cover_each_domain() {
     let q = Parameterization::Quad.grid(4);
     assert_eq!(q.len(), 25);
@@ -306,13 +313,16 @@ fn the_modes_agree_on_regular_meshes_and_differ_near_extraordinary_vertices() {
     let (d, p) = torus(6, 5, false);
     let dev = mode_deviation(&d, Scheme::Catmark, Options::default(), 3, &p, 4).unwrap();
     assert!(dev.iter().all(|&x| x < 1e-13), "{dev:?}");
-    // A cube: every face touches valence-3 vertices; the Gregory end caps Bfr uses near them
-    // are an approximation, close to the exact surface but not equal to it.
+    // The prism: every face touches valence-3 vertices (the pentagons a valence-5 face
+    // point); the Gregory end caps Bfr uses near them are an approximation, close to the
+    // exact surface but not equal to it.
     let (d, p) = prism();
-    let dev = mode_deviation(&d, Scheme::Catmark, Options::default(), 3, &p, 4).unwrap();
+    // (Samples off the dyadic points, where the end caps interpolate the limit positions.)
+    let dev = mode_deviation(&d, Scheme::Catmark, Options::default(), 3, &p, 5).unwrap();
     eprintln!("prism: compatible vs exact per face {dev:?}");
     assert!(
         dev.iter().all(|&x| x.is_finite() && x > 1e-9 && x < 2e-2),
         "{dev:?}"
     );
 }
+

@@ -213,7 +213,15 @@ impl ExactSurface {
                 let tag = level.vertex_tags[vtx];
                 // An ordinary vertex lies in a regular patch one or two levels down, which
                 // also gives the derivatives; stop here only at irregular vertices.
-                if !tag.semi_sharp && !tag.semi_sharp_edges && !is_ordinary(level, vtx) {
+                // Catmull–Clark's limit masks hold for quads only, so a vertex next to an
+                // n-gon (at the base level) is refined once first.
+                let all_quads = level
+                    .vertex_faces
+                    .get(vtx)
+                    .iter()
+                    .all(|&g| level.face_vertices.count(g as usize) == 4);
+                if all_quads && !tag.semi_sharp && !tag.semi_sharp_edges && !is_ordinary(level, vtx)
+                {
                     let sample = self.vertex_limit(level, pts, vtx, w)?;
                     if tag.rule != Rule::Dart {
                         return Ok(sample);
