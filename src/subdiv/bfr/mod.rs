@@ -5,5 +5,6 @@
 //! patches and, at the deepest level, Gregory end-cap patches built as `Far::PatchBuilder`
 //! builds them.
 
+pub mod loop_patch;
 pub mod source_patch;
 pub mod tags;

@@ -1,0 +1,852 @@
+//! Loop (triangle) patches as OpenSubdiv builds and evaluates them: the regular quartic
+//! box-spline patch of 12 points (`Far::PatchDescriptor::LOOP`, `EvalBasisBoxSplineTri`),
+//! its boundary variants (`boundBasisBoxSplineTri` with the 5-bit mask of
+//! `PatchBuilder::GetRegularPatchBoundaryMask`), its points (`getTriRegularPatchPoints`), and
+//! the 18-point quartic Gregory triangle used at irregular corners
+//! (`GREGORY_TRIANGLE`: `EvalBasisGregoryTri` and `Far`'s `GregoryTriConverter`).
+//!
+//! Parameterisation (Far's): corner 0 at (s,t) = (0,0), corner 1 at (1,0), corner 2 at
+//! (0,1); barycentric u = s, v = t, w = 1 − s − t.
+
+// The lead's feature-adaptive descent calls these; until it is wired in they are unused.
+#![allow(dead_code)]
+
+use std::f64::consts::PI;
+
+use super::tags::FarTag;
+use crate::subdiv::sdc::crease::{self, Rule};
+use crate::subdiv::sdc::mask::Mask;
+use crate::subdiv::sdc::options::{Options, Scheme};
+use crate::subdiv::sdc::scheme::{Rules, VertexHood};
+use crate::subdiv::topo::level::{Index, Level};
+
+/// The derivative orders of the six weight sets: P, Ds, Dt, Dss, Dst, Dtt.
+const ORDERS: [(u32, u32); 6] = [(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)];
+
+/// Exponents (of s, of t) of the 15 bivariate monomials up to degree 4, in the order of
+/// Far's box-spline coefficient matrix: 1, s, t, s², st, t², s³, s²t, st², t³, s⁴, s³t, s²t²,
+/// st³, t⁴.
+const MONOMIALS: [(u32, u32); 15] = [
+    (0, 0),
+    (1, 0),
+    (0, 1),
+    (2, 0),
+    (1, 1),
+    (0, 2),
+    (3, 0),
+    (2, 1),
+    (1, 2),
+    (0, 3),
+    (4, 0),
+    (3, 1),
+    (2, 2),
+    (1, 3),
+    (0, 4),
+];
+
+/// Twelve times the quartic box-spline basis functions in monomial form (Stam, "Evaluation
+/// of Loop subdivision surfaces", with w eliminated), one row per patch point in Far's order:
+///
+/// ```text
+///          10----11
+///         /  \  /  \
+///        7----8----9
+///       / \  / \  / \
+///      3---4----5----6
+///       \ / \  / \  /
+///        0----1----2
+/// ```
+///
+/// Points 4, 5 and 8 are the face's corners 0, 1 and 2.
+const BOX_SPLINE_12: [[i8; 15]; 12] = [
+    [1, -2, -4, 0, 6, 6, 2, 0, -6, -4, -1, -2, 0, 2, 1],
+    [1, 2, -2, 0, -6, 0, -4, 0, 6, 2, 2, 4, 0, -2, -1],
+    [0, 0, 0, 0, 0, 0, 2, 0, 0, 0, -1, -2, 0, 0, 0],
+    [1, -4, -2, 6, 6, 0, -4, -6, 0, 2, 1, 2, 0, -2, -1],
+    [6, 0, 0, -12, -12, -12, 8, 12, 12, 8, -1, -2, 0, -2, -1],
+    [1, 4, 2, 6, 6, 0, -4, -6, -12, -4, -1, -2, 0, 4, 2],
+    [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 2, 0, 0, 0],
+    [1, -2, 2, 0, -6, 0, 2, 6, 0, -4, -1, -2, 0, 4, 2],
+    [1, 2, 4, 0, 6, 6, -4, -12, -6, -4, 2, 4, 0, -2, -1],
+    [0, 0, 0, 0, 0, 0, 2, 6, 6, 2, -1, -2, 0, -2, -1],
+    [0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, -2, -1],
+    [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 1],
+];
+
+/// `d^(ds+dt) / ds^ds dt^dt` of `x^a y^b` at (x, y).
+fn monomial_derivative(a: u32, b: u32, ds: u32, dt: u32, x: f64, y: f64) -> f64 {
+    if ds > a || dt > b {
+        return 0.0;
+    }
+    let falling = |n: u32, k: u32| (0..k).map(|i| (n - i) as f64).product::<f64>();
+    falling(a, ds) * falling(b, dt) * x.powi((a - ds) as i32) * y.powi((b - dt) as i32)
+}
+
+/// The weights of the 12 box-spline points for the position and first and second
+/// derivatives at (s, t) (`EvalBasisBoxSplineTri`). The derivatives are those of the
+/// polynomial basis, as Far's precomputed derivative tables are.
+pub(crate) fn box_spline_basis(s: f64, t: f64) -> [[f64; 12]; 6] {
+    let mut w = [[0.0; 12]; 6];
+    for (k, &(ds, dt)) in ORDERS.iter().enumerate() {
+        let m: Vec<f64> = MONOMIALS
+            .iter()
+            .map(|&(a, b)| monomial_derivative(a, b, ds, dt, s, t))
+            .collect();
+        for (i, row) in BOX_SPLINE_12.iter().enumerate() {
+            let sum: f64 = row.iter().zip(&m).map(|(&c, &x)| c as f64 * x).sum();
+            w[k][i] = sum / 12.0;
+        }
+    }
+    w
+}
+
+/// Splits the 5-bit triangle boundary mask into its boundary-edge bits and its
+/// "boundary vertex" bits (vertices on a boundary whose edges in the face are not), as
+/// `boundBasisBoxSplineTri` reads it: upper bits 0 give edges only, 1 vertices only, 2 one
+/// edge with the opposite vertex.
+fn split_tri_mask_for_basis(mask: u32) -> (u32, u32) {
+    let upper = (mask >> 3) & 3;
+    let lower = mask & 7;
+    match upper {
+        1 => (0, lower),
+        // The vertex opposite edge i is vertex i + 2.
+        2 => (lower, ((lower & 1) << 2) | (lower >> 1)),
+        _ => (lower, 0),
+    }
+}
+
+/// Moves the weight of phantom point `p` onto `a + b − c` (its reflection) and clears it.
+fn reflect(w: &mut [f64; 12], p: usize, a: usize, b: usize, c: usize) {
+    let x = w[p];
+    w[a] += x;
+    w[b] += x;
+    w[c] -= x;
+    w[p] = 0.0;
+}
+
+/// Boundary weights of one weight set: the points missing beyond boundary edges and
+/// around boundary vertices are extrapolated linearly from the points present
+/// (`boundBasisBoxSplineTri`), in Far's order of application.
+fn bound_weights(e_bits: u32, v_bits: u32, w: &mut [f64; 12]) {
+    let e = |i: u32| e_bits & (1 << i) != 0;
+    if e(0) {
+        if e(2) {
+            reflect(w, 0, 4, 4, 8);
+        } else {
+            reflect(w, 0, 4, 3, 7);
+        }
+        reflect(w, 1, 4, 5, 8);
+        if e(1) {
+            reflect(w, 2, 5, 5, 8);
+        } else {
+            reflect(w, 2, 5, 6, 9);
+        }
+    }
+    if e(1) {
+        if e(0) {
+            reflect(w, 6, 5, 5, 4);
+        } else {
+            reflect(w, 6, 5, 2, 1);
+        }
+        reflect(w, 9, 5, 8, 4);
+        if e(2) {
+            reflect(w, 11, 8, 8, 4);
+        } else {
+            reflect(w, 11, 8, 10, 7);
+        }
+    }
+    if e(2) {
+        if e(1) {
+            reflect(w, 10, 8, 8, 5);
+        } else {
+            reflect(w, 10, 8, 11, 9);
+        }
+        reflect(w, 7, 8, 4, 5);
+        if e(0) {
+            reflect(w, 3, 4, 4, 5);
+        } else {
+            reflect(w, 3, 4, 0, 1);
+        }
+    }
+    if v_bits & 1 != 0 {
+        reflect(w, 3, 4, 7, 8);
+        reflect(w, 0, 4, 1, 5);
+    }
+    if v_bits & 2 != 0 {
+        reflect(w, 2, 5, 1, 4);
+        reflect(w, 6, 5, 9, 8);
+    }
+    if v_bits & 4 != 0 {
+        reflect(w, 11, 8, 9, 5);
+        reflect(w, 10, 8, 7, 4);
+    }
+}
+
+/// Applies the encoded boundary `mask` to all six weight sets (`boundBasisBoxSplineTri`).
+pub(crate) fn bound_box_spline(mask: u32, w: &mut [[f64; 12]; 6]) {
+    if mask == 0 {
+        return;
+    }
+    let (e_bits, v_bits) = split_tri_mask_for_basis(mask);
+    for set in w.iter_mut() {
+        bound_weights(e_bits, v_bits, set);
+    }
+}
+
+/// Packs boundary-edge and boundary-vertex bits into Far's 5-bit mask
+/// (`encodeTriBoundaryMask`): vertex bits are only kept when no edge is a boundary, or
+/// when a single boundary edge has all three vertices on boundaries.
+fn encode_tri_mask(e_bits: u32, v_bits: u32) -> u32 {
+    let (upper, lower) = if v_bits == 0 {
+        (0, e_bits)
+    } else if e_bits == 0 {
+        (1, v_bits)
+    } else if v_bits == 7 && matches!(e_bits, 1 | 2 | 4) {
+        (2, e_bits)
+    } else {
+        (0, e_bits)
+    };
+    (upper << 3) | lower
+}
+
+/// The boundary-edge and boundary-vertex bits of a 5-bit mask (`decodeTriBoundaryMask`):
+/// with edges only, the vertices at their ends are implied.
+fn decode_tri_mask(mask: u32) -> (u32, u32) {
+    const ENDS_OF_EDGES: [u32; 8] = [0, 3, 6, 7, 5, 7, 7, 7];
+    let lower = mask & 7;
+    match (mask >> 3) & 3 {
+        1 => (0, lower),
+        2 => (lower, 7),
+        _ => (lower, ENDS_OF_EDGES[lower as usize]),
+    }
+}
+
+/// The encoded boundary mask of a regular triangle (`GetRegularPatchBoundaryMask` with
+/// inf-sharp features not approximated as smooth): bit i of the edges for face edge i
+/// (from corner i to i+1) being a boundary, inf-sharp or non-manifold edge, and bit i of
+/// the vertices for corner i having such features. `tags` are the corners' tags.
+pub(crate) fn tri_boundary_mask(level: &Level, face: usize, tags: &[FarTag]) -> u32 {
+    if !FarTag::or(&tags[..3]).inf_sharp_edges {
+        return 0;
+    }
+    let edges = level.face_edges(face);
+    let mut e_bits = 0;
+    let mut v_bits = 0;
+    for i in 0..3 {
+        let et = level.edge_tags[edges[i] as usize];
+        if et.boundary || et.inf_sharp || et.non_manifold {
+            e_bits |= 1 << i;
+        }
+        let vt = &tags[i];
+        if vt.boundary || vt.inf_sharp_edges || vt.non_manifold {
+            v_bits |= 1 << i;
+        }
+    }
+    if e_bits == 0 && v_bits == 0 {
+        0
+    } else {
+        encode_tri_mask(e_bits, v_bits)
+    }
+}
+
+/// The face after the one at `i` in the incident faces of `v`, and `v`'s position in it
+/// (`getNextFaceInVertFaces`): by index around a manifold vertex, otherwise across the
+/// face's edge entering `v`.
+fn next_face(level: &Level, v: usize, i: usize, manifold: bool) -> (usize, usize) {
+    let faces = level.vertex_faces.get(v);
+    let locals = level.vertex_face_locals(v);
+    if manifold {
+        let j = (i + 1) % faces.len();
+        return (faces[j] as usize, locals[j] as usize);
+    }
+    let f = faces[i] as usize;
+    let fe = level.face_edges(f);
+    let e = fe[(locals[i] as usize + fe.len() - 1) % fe.len()] as usize;
+    let ef = level.edge_faces.get(e);
+    let g = if ef[0] as usize == f { ef[1] } else { ef[0] } as usize;
+    let pos = level.face_edges(g).iter().position(|&x| x as usize == e);
+    (g, pos.unwrap_or(0))
+}
+
+/// The face before the one at `i` in the incident faces of `v`, and `v`'s position in it
+/// (`getPrevFaceInVertFaces`), across the face's edge leaving `v` when non-manifold.
+fn prev_face(level: &Level, v: usize, i: usize, manifold: bool) -> (usize, usize) {
+    let faces = level.vertex_faces.get(v);
+    let locals = level.vertex_face_locals(v);
+    if manifold {
+        let j = (i + faces.len() - 1) % faces.len();
+        return (faces[j] as usize, locals[j] as usize);
+    }
+    let f = faces[i] as usize;
+    let fe = level.face_edges(f);
+    let e = fe[locals[i] as usize] as usize;
+    let ef = level.edge_faces.get(e);
+    let g = if ef[0] as usize == f { ef[1] } else { ef[0] } as usize;
+    let pos = level.face_edges(g).iter().position(|&x| x as usize == e);
+    (g, (pos.unwrap_or(0) + 1) % fe.len())
+}
+
+/// Position of `f` among the incident faces of `v` (the first occurrence).
+fn face_in_vertex(level: &Level, v: usize, f: usize) -> usize {
+    level
+        .vertex_faces
+        .get(v)
+        .iter()
+        .position(|&x| x as usize == f)
+        .unwrap_or(0)
+}
+
+/// The 12 points of the regular Loop patch of triangle `face` in Far's order
+/// (`getTriRegularPatchPoints` with `fillMissingBoundaryPoints`): points missing beyond
+/// boundaries are filled with the face's first vertex (their weights are zero after
+/// `bound_box_spline` with the same mask).
+pub(crate) fn tri_regular_patch_points(level: &Level, face: usize, mask: u32) -> [Index; 12] {
+    // Patch points of each corner: the corner, then the three exterior points met turning
+    // from the face's third edge away from the face.
+    const CORNER_POINTS: [[usize; 4]; 3] = [[4, 7, 3, 0], [5, 1, 2, 6], [8, 9, 11, 10]];
+    let interior_patch = mask == 0;
+    let (e_mask, v_mask) = if interior_patch {
+        (0, 0)
+    } else {
+        decode_tri_mask(mask)
+    };
+    let fv = level.face(face);
+    let fill = fv[0];
+    let pt = |f: usize, i: usize| level.face(f)[i % 3];
+    let mut points = [fill; 12];
+    for (i, cp) in CORNER_POINTS.iter().enumerate() {
+        let v = fv[i] as usize;
+        let faces = level.vertex_faces.get(v);
+        let locals = level.vertex_face_locals(v);
+        let manifold = !level.vertex_tags[v].non_manifold;
+        let fi = face_in_vertex(level, v, face);
+        let edge = |k: usize| e_mask & (1 << (k % 3)) != 0;
+        if interior_patch || v_mask & (1 << i) == 0 {
+            // A regular interior corner: six faces around it.
+            let (j2, j3) = ((fi + 2) % 6, (fi + 3) % 6);
+            let (f2, l2) = (faces[j2] as usize, locals[j2] as usize);
+            let (f3, l3) = (faces[j3] as usize, locals[j3] as usize);
+            points[cp[1]] = pt(f2, l2 + 1);
+            points[cp[2]] = pt(f3, l3 + 1);
+            points[cp[3]] = pt(f3, l3 + 2);
+        } else if edge(i) && edge(i + 2) {
+            // Both of the corner's edges in the face are boundaries: nothing beyond.
+        } else if edge(i) {
+            // The outgoing edge is a boundary: the face is the first of three.
+            let (f2, l2) = if manifold {
+                let j = (fi + 2) % faces.len();
+                (faces[j] as usize, locals[j] as usize)
+            } else {
+                let (f1, _) = next_face(level, v, fi, false);
+                next_face(level, v, face_in_vertex(level, v, f1), false)
+            };
+            points[cp[1]] = pt(f2, l2 + 1);
+            points[cp[2]] = pt(f2, l2 + 2);
+        } else if edge(i + 2) {
+            // The incoming edge is a boundary: the face is the last of three.
+            let (f0, l0) = if manifold {
+                let j = (fi + faces.len() - 2) % faces.len();
+                (faces[j] as usize, locals[j] as usize)
+            } else {
+                let (f1, _) = prev_face(level, v, fi, false);
+                prev_face(level, v, face_in_vertex(level, v, f1), false)
+            };
+            points[cp[3]] = pt(f0, l0 + 1);
+        } else {
+            // A boundary vertex whose edges in the face are interior: the middle of three.
+            let (f2, l2) = next_face(level, v, fi, manifold);
+            points[cp[1]] = pt(f2, l2 + 2);
+        }
+        points[cp[0]] = fv[i];
+    }
+    points
+}
+
+/// Position in Far's 15-point quartic Bézier triangle of the control point with
+/// exponents `i` of u and `j` of v (rows of constant j, i increasing).
+fn bezier_index(i: usize, j: usize) -> usize {
+    const ROW_START: [usize; 5] = [0, 5, 9, 12, 14];
+    ROW_START[j] + i
+}
+
+/// `∂^(ds+dt) (c u^i v^j w^k)` with u = s, v = t, w = 1 − s − t.
+#[allow(clippy::too_many_arguments)]
+fn bernstein_term(c: f64, i: u32, j: u32, k: u32, ds: u32, dt: u32, u: f64, v: f64, w: f64) -> f64 {
+    if c == 0.0 {
+        return 0.0;
+    }
+    let dk = |kk: u32| if kk == 0 { 0.0 } else { kk as f64 };
+    if ds > 0 {
+        let a = if i > 0 {
+            bernstein_term(c * i as f64, i - 1, j, k, ds - 1, dt, u, v, w)
+        } else {
+            0.0
+        };
+        let b = if k > 0 {
+            bernstein_term(c * dk(k), i, j, k - 1, ds - 1, dt, u, v, w)
+        } else {
+            0.0
+        };
+        a - b
+    } else if dt > 0 {
+        let a = if j > 0 {
+            bernstein_term(c * j as f64, i, j - 1, k, ds, dt - 1, u, v, w)
+        } else {
+            0.0
+        };
+        let b = if k > 0 {
+            bernstein_term(c * dk(k), i, j, k - 1, ds, dt - 1, u, v, w)
+        } else {
+            0.0
+        };
+        a - b
+    } else {
+        c * u.powi(i as i32) * v.powi(j as i32) * w.powi(k as i32)
+    }
+}
+
+/// The quartic Bernstein basis of the triangle and its derivatives in Far's point order
+/// (`EvalBasisBezierTri`).
+fn bezier_tri_basis(s: f64, t: f64) -> [[f64; 15]; 6] {
+    const FACT: [f64; 5] = [1.0, 1.0, 2.0, 6.0, 24.0];
+    let (u, v, w) = (s, t, 1.0 - s - t);
+    let mut b = [[0.0; 15]; 6];
+    for (n, &(ds, dt)) in ORDERS.iter().enumerate() {
+        for j in 0..5usize {
+            for i in 0..5 - j {
+                let k = 4 - i - j;
+                let c = FACT[4] / (FACT[i] * FACT[j] * FACT[k]);
+                b[n][bezier_index(i, j)] =
+                    bernstein_term(c, i as u32, j as u32, k as u32, ds, dt, u, v, w);
+            }
+        }
+    }
+    b
+}
+
+/// The weights of the 18 Gregory-triangle points at (s, t) (`EvalBasisGregoryTri`). The
+/// points are grouped by corner — P, Ep, Em, Fp, Fm for corners 0, 1, 2 — followed by the
+/// three quartic mid-edge points of edges 0, 1, 2. Each interior Bézier point is the
+/// rational blend of a face-point pair (weights u/(u+v) and v/(u+v) at corner 0's, and
+/// cyclically). As in Far (without `OPENSUBDIV_GREGORY_EVAL_TRUE_DERIVATIVES`), the
+/// derivatives are those of the Bézier triangle whose interior points are the blends at
+/// (s, t): the rational factors are not differentiated.
+pub(crate) fn gregory_tri_basis(s: f64, t: f64) -> [[f64; 18]; 6] {
+    let (u, v, w) = (s, t, 1.0 - s - t);
+    let pair = |a: f64, b: f64| {
+        if a + b > 0.0 {
+            (a / (a + b), b / (a + b))
+        } else {
+            (1.0, 0.0)
+        }
+    };
+    let g = [pair(u, v), pair(v, w), pair(w, u)];
+    let bz = bezier_tri_basis(s, t);
+    let mut out = [[0.0; 18]; 6];
+    for (o, b) in out.iter_mut().zip(&bz) {
+        // Corner 0 (u⁰v⁰w⁴), corner 1 (u⁴), corner 2 (v⁴), each with its two edge points,
+        // its face-point pair and the mid-edge point of the edge leaving it.
+        *o = [
+            b[0],
+            b[1],
+            b[5],
+            b[6] * g[0].0,
+            b[6] * g[0].1,
+            b[4],
+            b[8],
+            b[3],
+            b[7] * g[1].0,
+            b[7] * g[1].1,
+            b[14],
+            b[12],
+            b[13],
+            b[10] * g[2].0,
+            b[10] * g[2].1,
+            b[2],
+            b[11],
+            b[9],
+        ];
+    }
+    out
+}
+
+/// What the Gregory triangle conversion reads of one corner of a source patch
+/// (`Far::SourcePatch::Corner` and its ring from `GetCornerRingPoints`).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct TriCorner {
+    /// Faces in the corner's span.
+    pub num_faces: usize,
+    /// Position of the patch face in the span.
+    pub face_in_ring: usize,
+    /// The span is bounded.
+    pub boundary: bool,
+    /// The corner is inf-sharp.
+    pub sharp: bool,
+    /// The ring of source points (indices into the source points): the far end of each
+    /// edge of the span, in order; the patch face lies between ring entries
+    /// `face_in_ring` (corner + 1) and `face_in_ring + 1` (corner + 2).
+    pub ring: Vec<usize>,
+}
+
+/// The per-corner classification `GregoryTriConverter::Initialize` derives.
+#[derive(Debug, Clone, Copy, Default)]
+struct CornerClass {
+    valence: usize,
+    regular: bool,
+    cos_face_angle: f64,
+    ep_on_boundary: bool,
+    em_on_boundary: bool,
+    fp_regular: bool,
+    fm_regular: bool,
+    fp_copied: bool,
+    fm_copied: bool,
+}
+
+fn classify(corners: &[TriCorner; 3], force_irregular: bool) -> [CornerClass; 3] {
+    let mut cl = [CornerClass::default(); 3];
+    for (c, k) in cl.iter_mut().zip(corners) {
+        c.valence = k.num_faces + k.boundary as usize;
+        c.regular = (k.num_faces << k.boundary as usize) == 6 && !k.sharp && !force_irregular;
+        c.cos_face_angle = if c.regular {
+            0.5
+        } else {
+            let full = if k.boundary { PI } else { 2.0 * PI };
+            (full / k.num_faces as f64).cos()
+        };
+    }
+    for i in 0..3 {
+        let (next, prev) = (cl[(i + 1) % 3].regular, cl[(i + 2) % 3].regular);
+        let k = &corners[i];
+        let c = &mut cl[i];
+        c.fp_regular = c.regular && next;
+        c.fm_regular = c.regular && prev;
+        if k.boundary {
+            c.ep_on_boundary = k.face_in_ring == 0;
+            c.em_on_boundary = k.face_in_ring + 1 == k.num_faces;
+            if k.num_faces > 1 {
+                // A face point next to a boundary edge has no partner across it: it is
+                // shared with the other one (copied unless regular).
+                if c.ep_on_boundary {
+                    c.fp_regular = c.fm_regular;
+                    c.fp_copied = !c.fp_regular;
+                }
+                if c.em_on_boundary {
+                    c.fm_regular = c.fp_regular;
+                    c.fm_copied = !c.fm_regular;
+                }
+            } else {
+                c.fp_regular = true;
+                c.fm_regular = true;
+            }
+        }
+    }
+    cl
+}
+
+/// Loop limit masks of a smooth interior vertex of `valence` (`LoopLimits::
+/// ComputeInteriorPointWeights`): the position, and the points one third of the way along
+/// the limit tangent towards ring edges `face_in_ring` (Ep) and `face_in_ring + 1` (Em),
+/// scaled by the subdominant eigenvalue as in Far. Index 0 is the vertex, 1.. the ring.
+fn interior_point_weights(valence: usize, face_in_ring: usize) -> [Vec<f64>; 3] {
+    let rules = Rules::new(Scheme::Loop, Options::default());
+    let sharp = vec![crease::SMOOTH; valence];
+    let hood = VertexHood {
+        face_count: valence,
+        sharpness: 0.0,
+        edge_sharpness: &sharp,
+        child_sharpness: 0.0,
+    };
+    let (mut pm, mut t1, mut t2) = (Mask::default(), Mask::default(), Mask::default());
+    rules.limit_mask(hood, Rule::Smooth, &mut pm);
+    rules.limit_tangent_masks(hood, Rule::Smooth, &mut t1, &mut t2);
+    let flat = |m: &Mask| {
+        let mut w = vec![m.vertex[0]];
+        w.extend_from_slice(&m.edge);
+        w
+    };
+    let p = flat(&pm);
+    let t = flat(&t1);
+    let theta = 2.0 * PI / valence as f64;
+    let scale = (3.0 + 2.0 * theta.cos()) / (6.0 * valence as f64);
+    let along: Vec<f64> = p.iter().zip(&t).map(|(a, b)| a + b * scale).collect();
+    // Rotate the edge weights so the tangent's first edge becomes edge `first`.
+    let rotated = |first: usize| {
+        let mut w = vec![along[0]; valence + 1];
+        for k in 0..valence {
+            w[1 + k] = along[1 + (k + valence - first) % valence];
+        }
+        w
+    };
+    let ep = rotated(face_in_ring);
+    let em = rotated((face_in_ring + 1) % valence);
+    [p, ep, em]
+}
+
+/// Loop limit masks of a smooth boundary (crease) vertex with `valence` edges
+/// (`LoopLimits::ComputeBoundaryPointWeights`): the position, and Ep/Em — on a boundary
+/// edge two thirds vertex plus one third of that edge's end, otherwise the position moved
+/// along the limit tangents combined for the direction of the ring edge.
+fn boundary_point_weights(valence: usize, face_in_ring: usize) -> [Vec<f64>; 3] {
+    let rules = Rules::new(Scheme::Loop, Options::default());
+    let mut sharp = vec![crease::SMOOTH; valence];
+    sharp[0] = crease::INFINITE;
+    sharp[valence - 1] = crease::INFINITE;
+    let hood = VertexHood {
+        face_count: valence - 1,
+        sharpness: 0.0,
+        edge_sharpness: &sharp,
+        child_sharpness: 0.0,
+    };
+    let (mut pm, mut t1, mut t2) = (Mask::default(), Mask::default(), Mask::default());
+    rules.limit_mask(hood, Rule::Crease, &mut pm);
+    rules.limit_tangent_masks(hood, Rule::Crease, &mut t1, &mut t2);
+    let flat = |m: &Mask| {
+        let mut w = vec![m.vertex[0]];
+        w.extend_from_slice(&m.edge);
+        w
+    };
+    let p = flat(&pm);
+    let t2 = flat(&t2);
+    let face_angle = PI / (valence - 1) as f64;
+    let toward = |edge: usize, on_boundary: bool, boundary_end: usize| {
+        let mut w = vec![0.0; valence + 1];
+        if on_boundary {
+            w[0] = 2.0 / 3.0;
+            w[boundary_end] = 1.0 / 3.0;
+        } else {
+            let a = face_angle * edge as f64;
+            let (sin_a, cos_a) = a.sin_cos();
+            for (x, y) in w.iter_mut().zip(&t2) {
+                *x = y * sin_a / 24.0;
+            }
+            w[0] += p[0];
+            w[1] += p[1] + cos_a / 6.0;
+            w[valence] += p[valence] - cos_a / 6.0;
+        }
+        w
+    };
+    let ep = toward(face_in_ring, face_in_ring == 0, 1);
+    let em = toward(
+        (face_in_ring + 1) % valence,
+        face_in_ring == valence - 2,
+        valence,
+    );
+    [p, ep, em]
+}
+
+/// The 18 Gregory points as dense rows over `n` source points (`GregoryTriConverter::
+/// Convert`); `force_irregular` treats regular corners with the irregular formulas (a
+/// test of those against the regular ones).
+fn gregory_tri_rows(corners: &[TriCorner; 3], n: usize, force_irregular: bool) -> Vec<Vec<f64>> {
+    let cl = classify(corners, force_irregular);
+    let mut rows = vec![vec![0.0; n]; 18];
+    let combine = |a: f64, x: &[f64], b: f64, y: &[f64]| -> Vec<f64> {
+        x.iter().zip(y).map(|(p, q)| a * p + b * q).collect()
+    };
+
+    // Corner points P and the cubic edge points Ep, Em.
+    for c in 0..3 {
+        let k = &corners[c];
+        let r = &k.ring;
+        let (next, prev) = ((c + 1) % 3, (c + 2) % 3);
+        let mut p = vec![0.0; n];
+        let mut ep = vec![0.0; n];
+        let mut em = vec![0.0; n];
+        if cl[c].regular && !k.boundary {
+            const E: [f64; 6] = [7.0, 5.0, 1.0, -1.0, 1.0, 5.0];
+            p[c] += 0.5;
+            for &x in &r[..6] {
+                p[x] += 1.0 / 12.0;
+            }
+            let (i_ep, i_em) = (k.face_in_ring, (k.face_in_ring + 1) % 6);
+            ep[c] += 0.5;
+            em[c] += 0.5;
+            for (j, e) in E.iter().enumerate() {
+                ep[r[(i_ep + j) % 6]] += e / 36.0;
+                em[r[(i_em + j) % 6]] += e / 36.0;
+            }
+        } else if cl[c].regular {
+            // Regular boundary corner (three faces, ring of four).
+            p[c] += 2.0 / 3.0;
+            p[r[0]] += 1.0 / 6.0;
+            p[r[3]] += 1.0 / 6.0;
+            if cl[c].ep_on_boundary {
+                ep[c] += 2.0 / 3.0;
+                ep[r[0]] += 1.0 / 3.0;
+            } else {
+                ep[c] += 0.5;
+                ep[r[1]] += 1.0 / 6.0;
+                ep[r[2]] += 1.0 / 6.0;
+                ep[r[if cl[c].em_on_boundary { 3 } else { 0 }]] += 1.0 / 6.0;
+            }
+            if cl[c].em_on_boundary {
+                em[c] += 2.0 / 3.0;
+                em[r[3]] += 1.0 / 3.0;
+            } else {
+                em[c] += 0.5;
+                em[r[1]] += 1.0 / 6.0;
+                em[r[2]] += 1.0 / 6.0;
+                em[r[if cl[c].ep_on_boundary { 0 } else { 3 }]] += 1.0 / 6.0;
+            }
+        } else if k.sharp {
+            // Far approximates the tangents at sharp corners by the face's edges.
+            p[c] = 1.0;
+            ep[c] += 2.0 / 3.0;
+            ep[next] += 1.0 / 3.0;
+            em[c] += 2.0 / 3.0;
+            em[prev] += 1.0 / 3.0;
+        } else if !k.boundary || k.num_faces > 1 {
+            let [wp, wep, wem] = if k.boundary {
+                boundary_point_weights(cl[c].valence, k.face_in_ring)
+            } else {
+                interior_point_weights(cl[c].valence, k.face_in_ring)
+            };
+            for (dst, src) in [(&mut p, &wp), (&mut ep, &wep), (&mut em, &wem)] {
+                dst[c] += src[0];
+                for (j, &x) in r[..cl[c].valence].iter().enumerate() {
+                    dst[x] += src[1 + j];
+                }
+            }
+        } else {
+            // A smooth (not sharp) corner of a single face.
+            p[c] += 4.0 / 6.0;
+            p[next] += 1.0 / 6.0;
+            p[prev] += 1.0 / 6.0;
+            ep[c] += 2.0 / 3.0;
+            ep[next] += 1.0 / 3.0;
+            em[c] += 2.0 / 3.0;
+            em[prev] += 1.0 / 3.0;
+        }
+        rows[5 * c] = p;
+        rows[5 * c + 1] = ep;
+        rows[5 * c + 2] = em;
+    }
+
+    // Face points Fp, Fm.
+    for c in 0..3 {
+        let k = &corners[c];
+        let r = &k.ring;
+        let (next, prev) = ((c + 1) % 3, (c + 2) % 3);
+        for (is_fm, regular) in [(false, cl[c].fp_regular), (true, cl[c].fm_regular)] {
+            if !regular {
+                continue;
+            }
+            let mut f = vec![0.0; n];
+            if k.num_faces == 1 {
+                f[c] += 0.5;
+                f[next] += 0.25;
+                f[prev] += 0.25;
+            } else if cl[c].ep_on_boundary {
+                f[c] += 11.0 / 24.0;
+                f[r[0]] += 7.0 / 24.0;
+                f[r[1]] += 5.0 / 24.0;
+                f[r[2]] += 1.0 / 24.0;
+            } else if cl[c].em_on_boundary {
+                f[c] += 11.0 / 24.0;
+                f[r[3]] += 7.0 / 24.0;
+                f[r[2]] += 5.0 / 24.0;
+                f[r[1]] += 1.0 / 24.0;
+            } else {
+                let (e_next, e_prev) = if k.boundary {
+                    (0, 3)
+                } else {
+                    ((k.face_in_ring + 5) % 6, (k.face_in_ring + 2) % 6)
+                };
+                f[c] += 10.0 / 24.0;
+                f[prev] += 0.25;
+                f[next] += 0.25;
+                f[r[e_prev]] += 1.0 / 24.0;
+                f[r[e_next]] += 1.0 / 24.0;
+            }
+            rows[5 * c + 3 + is_fm as usize] = f;
+        }
+    }
+    for c in 0..3 {
+        let k = &corners[c];
+        let (next, prev) = ((c + 1) % 3, (c + 2) % 3);
+        // Loop, Schaefer, Ni & Castaño 2009: F = (c_far P + (4 − 2 c_near − c_far) E_near
+        // + 2 c_near E_far + R) / 4, R from the two ring points beside the interior edge.
+        let face_point = |edge: usize, far: usize, e_near: usize, e_far: usize, sign: f64| {
+            let (cn, cf) = (cl[c].cos_face_angle, cl[far].cos_face_angle);
+            let mut f = vec![0.0; n];
+            for (row, w) in [
+                (5 * c, cf / 4.0),
+                (e_near, (4.0 - 2.0 * cn - cf) / 4.0),
+                (e_far, 2.0 * cn / 4.0),
+            ] {
+                for (x, y) in f.iter_mut().zip(&rows[row]) {
+                    *x += w * y;
+                }
+            }
+            let val = cl[c].valence;
+            let r_scale = 0.25 * (7.0 / 18.0);
+            f[k.ring[(edge + val - 1) % val]] -= sign * r_scale;
+            f[k.ring[(edge + 1) % val]] += sign * r_scale;
+            f
+        };
+        let fp = (!cl[c].fp_regular && !cl[c].fp_copied)
+            .then(|| face_point(k.face_in_ring, next, 5 * c + 1, 5 * next + 2, 1.0));
+        let fm = (!cl[c].fm_regular && !cl[c].fm_copied).then(|| {
+            let edge = (k.face_in_ring + 1) % cl[c].valence;
+            face_point(edge, prev, 5 * c + 2, 5 * prev + 1, -1.0)
+        });
+        if let Some(f) = fp {
+            rows[5 * c + 3] = f;
+        }
+        if let Some(f) = fm {
+            rows[5 * c + 4] = f;
+        }
+        if cl[c].fp_copied {
+            rows[5 * c + 3] = rows[5 * c + 4].clone();
+        }
+        if cl[c].fm_copied {
+            rows[5 * c + 4] = rows[5 * c + 3].clone();
+        }
+    }
+
+    // Quartic mid-edge points of edges 0, 1, 2 (corner e to e + 1).
+    for e in 0..3 {
+        let (c0, c1) = (&cl[e], &cl[(e + 1) % 3]);
+        let boundary_edge = c0.ep_on_boundary && c1.em_on_boundary;
+        let dart_edge = c0.ep_on_boundary != c1.em_on_boundary;
+        let mut m = vec![0.0; n];
+        if boundary_edge {
+            m[e] += 0.5;
+            m[(e + 1) % 3] += 0.5;
+        } else if c0.regular && c1.regular && !dart_edge {
+            let k = &corners[e];
+            let opposite = if k.boundary {
+                k.face_in_ring - 1
+            } else {
+                (k.face_in_ring + 5) % 6
+            };
+            m[e] += 1.0 / 3.0;
+            m[(e + 1) % 3] += 1.0 / 3.0;
+            m[(e + 2) % 3] += 1.0 / 6.0;
+            m[k.ring[opposite]] += 1.0 / 6.0;
+        } else {
+            m = combine(0.5, &rows[5 * e + 1], 0.5, &rows[5 * ((e + 1) % 3) + 2]);
+        }
+        rows[15 + e] = m;
+    }
+
+    // Raise the cubic edge points to quartic: E4 = P/4 + 3 E3/4 (Far's tabulated quartic
+    // weights for regular and boundary edge points are this same elevation).
+    for c in 0..3 {
+        for j in [1, 2] {
+            rows[5 * c + j] = combine(0.25, &rows[5 * c], 0.75, &rows[5 * c + j]);
+        }
+    }
+    rows
+}
+
+fn sparse(rows: Vec<Vec<f64>>) -> Vec<Vec<(usize, f64)>> {
+    rows.into_iter()
+        .map(|r| {
+            r.into_iter()
+                .enumerate()
+                .filter(|&(_, w)| w != 0.0)
+                .collect()
+        })
+        .collect()
+}
