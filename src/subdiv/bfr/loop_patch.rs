@@ -850,3 +850,350 @@ fn sparse(rows: Vec<Vec<f64>>) -> Vec<Vec<(usize, f64)>> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subdiv::bfr::tags::face_tags;
+    use crate::subdiv::sdc::options::VtxBoundaryInterpolation;
+    use crate::subdiv::{Refiner, TopologyDescriptor};
+    use std::collections::HashMap;
+
+    fn desc(n: usize, faces: &[[usize; 3]]) -> TopologyDescriptor {
+        TopologyDescriptor {
+            vertex_count: n,
+            face_counts: vec![3; faces.len()],
+            face_vertices: faces.iter().flatten().copied().collect(),
+            ..Default::default()
+        }
+    }
+
+    /// A wobbly torus of n × m quads split along one diagonal: every vertex has valence 6.
+    fn torus(n: usize, m: usize) -> (TopologyDescriptor, Vec<f64>) {
+        let id = |i: usize, j: usize| (j % m) * n + (i % n);
+        let mut faces = Vec::new();
+        for j in 0..m {
+            for i in 0..n {
+                let q = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
+                faces.push([q[0], q[1], q[2]]);
+                faces.push([q[0], q[2], q[3]]);
+            }
+        }
+        let mut p = Vec::new();
+        for j in 0..m {
+            for i in 0..n {
+                let (u, v) = (TAU * i as f64 / n as f64, TAU * j as f64 / m as f64);
+                let r = 1.0 + 0.07 * ((3 * i + 7 * j) % 5) as f64;
+                p.extend([
+                    (2.0 + r * v.cos()) * u.cos(),
+                    (2.0 + r * v.cos()) * u.sin() + 0.03 * ((i * j) % 3) as f64,
+                    r * v.sin(),
+                ]);
+            }
+        }
+        (desc(n * m, &faces), p)
+    }
+    use std::f64::consts::TAU;
+
+    /// An nx × ny grid of quads split along one diagonal, bent out of plane.
+    fn grid(nx: usize, ny: usize) -> (TopologyDescriptor, Vec<f64>) {
+        let id = |i: usize, j: usize| j * (nx + 1) + i;
+        let mut faces = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                let q = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
+                faces.push([q[0], q[1], q[2]]);
+                faces.push([q[0], q[2], q[3]]);
+            }
+        }
+        let mut p = Vec::new();
+        for j in 0..=ny {
+            for i in 0..=nx {
+                let (x, y) = (i as f64 + 0.1 * ((i * 7 + j * 3) % 4) as f64, j as f64);
+                p.extend([x, y, 0.3 * (x * 0.7).sin() * (y * 0.9).cos() + 0.05 * x * y]);
+            }
+        }
+        (desc((nx + 1) * (ny + 1), &faces), p)
+    }
+
+    fn opts(corner: bool) -> Options {
+        Options {
+            vtx_boundary: if corner {
+                VtxBoundaryInterpolation::EdgeAndCorner
+            } else {
+                VtxBoundaryInterpolation::EdgeOnly
+            },
+            ..Options::default()
+        }
+    }
+
+    fn combine3(rows: &[(usize, f64)], pos: &[f64]) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for &(i, w) in rows {
+            for k in 0..3 {
+                out[k] += w * pos[3 * i + k];
+            }
+        }
+        out
+    }
+
+    fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+        (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+    }
+
+    fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    }
+
+    fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+        (0..3).map(|k| a[k] * b[k]).sum()
+    }
+
+    fn norm(a: [f64; 3]) -> f64 {
+        dot(a, a).sqrt()
+    }
+
+    /// The box-spline patch of `face` (with its boundary mask) at (s, t): position and
+    /// the five derivatives.
+    fn box_patch(level: &Level, face: usize, pos: &[f64], s: f64, t: f64) -> [[f64; 3]; 6] {
+        let tags = face_tags(level, face, 3, false);
+        let mask = tri_boundary_mask(level, face, &tags);
+        let pts = tri_regular_patch_points(level, face, mask);
+        let mut w = box_spline_basis(s, t);
+        bound_box_spline(mask, &mut w);
+        std::array::from_fn(|k| {
+            let rows: Vec<(usize, f64)> = (0..12).map(|i| (pts[i] as usize, w[k][i])).collect();
+            combine3(&rows, pos)
+        })
+    }
+
+    /// The level-2 vertices of refiner `r` inside base face `f` with their (s, t) in the
+    /// face: corners keep theirs, each edge's child sits at the midpoint of its ends.
+    fn dyadic_vertices(r: &Refiner, f: usize) -> Vec<(usize, (f64, f64))> {
+        let l0 = r.level(0).unwrap();
+        let l1 = r.level(1).unwrap();
+        let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)];
+        let mid = |a: (f64, f64), b: (f64, f64)| (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
+        let mut st1: HashMap<usize, (f64, f64)> = HashMap::new();
+        let fv = l0.face(f);
+        for k in 0..3 {
+            st1.insert(r.maps[0].vertex_child(fv[k] as usize), corners[k]);
+        }
+        for (k, &e) in l0.face_edges(f).iter().enumerate() {
+            let c = r.maps[0].edge_child_vertex(e as usize);
+            st1.insert(c, mid(corners[k], corners[(k + 1) % 3]));
+        }
+        let mut st2: HashMap<usize, (f64, f64)> = HashMap::new();
+        for c in 0..4 {
+            let g = r.maps[0].face_child_face(l0, f, c);
+            for &v in l1.face(g) {
+                st2.insert(r.maps[1].vertex_child(v as usize), st1[&(v as usize)]);
+            }
+            for &e in l1.face_edges(g) {
+                let [a, b] = l1.edge_vertices[e as usize];
+                let x = mid(st1[&(a as usize)], st1[&(b as usize)]);
+                st2.insert(r.maps[1].edge_child_vertex(e as usize), x);
+            }
+        }
+        let mut out: Vec<_> = st2.into_iter().collect();
+        out.sort_by_key(|x| x.0);
+        out
+    }
+
+    /// Largest distance between the box-spline patches of the regular faces of `desc`
+    /// and the Loop limit positions: of the face corners (level 0) and of the 15 level-2
+    /// vertices inside each face. Returns the error and the masks met.
+    fn box_spline_vs_limit(d: &TopologyDescriptor, pos: &[f64], o: Options) -> (f64, Vec<u32>) {
+        let r0 = Refiner::try_new(d, Scheme::Loop, o, 0).unwrap();
+        let lim0 = r0.limit(3, pos).unwrap();
+        let r2 = Refiner::try_new(d, Scheme::Loop, o, 2).unwrap();
+        let p2 = r2.interpolate(2, 3, pos).unwrap();
+        let lim2 = r2.limit(3, &p2).unwrap();
+        let level = r0.level(0).unwrap();
+        let (mut err, mut masks) = (0.0f64, Vec::new());
+        let mut faces = 0;
+        for f in 0..level.face_count() {
+            let tags = face_tags(level, f, 3, true);
+            if tags
+                .iter()
+                .any(|t| t.xordinary || t.inf_irregular || t.non_manifold)
+            {
+                continue;
+            }
+            faces += 1;
+            masks.push(tri_boundary_mask(level, f, &tags));
+            let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)];
+            for (k, &(s, t)) in corners.iter().enumerate() {
+                let v = level.face(f)[k] as usize;
+                let want = [0, 1, 2].map(|i| lim0.positions[3 * v + i]);
+                err = err.max(dist(box_patch(level, f, pos, s, t)[0], want));
+            }
+            let dy = dyadic_vertices(&r2, f);
+            assert_eq!(dy.len(), 15);
+            for (v, (s, t)) in dy {
+                let want = [0, 1, 2].map(|i| lim2.positions[3 * v + i]);
+                err = err.max(dist(box_patch(level, f, pos, s, t)[0], want));
+            }
+        }
+        assert!(faces > 0);
+        masks.sort();
+        masks.dedup();
+        (err, masks)
+    }
+
+    #[test]
+    fn regular_box_spline_patches_are_the_loop_limit_surface() {
+        let (d, p) = torus(8, 6);
+        let (err, masks) = box_spline_vs_limit(&d, &p, Options::default());
+        assert_eq!(masks, vec![0]);
+        eprintln!("torus: {err:e}");
+        assert!(err < 1e-13, "torus: {err:e}");
+        // The corner tangents span the limit tangent plane.
+        let r0 = Refiner::try_new(&d, Scheme::Loop, Options::default(), 0).unwrap();
+        let lim = r0.limit(3, &p).unwrap();
+        let level = r0.level(0).unwrap();
+        let mut worst = 0.0f64;
+        for f in 0..level.face_count() {
+            let v = level.face(f)[0] as usize;
+            let t1 = [0, 1, 2].map(|i| lim.tangent1[3 * v + i]);
+            let t2 = [0, 1, 2].map(|i| lim.tangent2[3 * v + i]);
+            let n = cross(t1, t2);
+            let n = n.map(|x| x / norm(n));
+            let b = box_patch(level, f, &p, 0.0, 0.0);
+            worst = worst.max((dot(b[1], n) / norm(b[1])).abs());
+            worst = worst.max((dot(b[2], n) / norm(b[2])).abs());
+        }
+        eprintln!("torus tangent off plane {worst:e}");
+        assert!(worst < 1e-13, "tangent off plane {worst:e}");
+    }
+
+    #[test]
+    fn boundary_box_spline_patches_are_the_loop_limit_surface() {
+        // A grid (boundary edges, boundary vertices, corners of one face with
+        // edge-and-corner interpolation) and a one-row strip (a boundary edge with the
+        // opposite vertex on the other boundary).
+        let mut all = Vec::new();
+        for (nx, ny, corner) in [(6, 4, false), (6, 4, true), (7, 1, true), (7, 1, false)] {
+            let (d, p) = grid(nx, ny);
+            let (err, masks) = box_spline_vs_limit(&d, &p, opts(corner));
+            eprintln!("grid {nx}x{ny} corner {corner}: {err:e} masks {masks:?}");
+            assert!(
+                err < 1e-13,
+                "grid {nx}x{ny} corner {corner}: {err:e} {masks:?}"
+            );
+            all.extend(masks);
+        }
+        all.sort();
+        all.dedup();
+        // Edges only (one edge 1/2/4, two edges at a corner 3), vertices only (upper bits 1),
+        // an edge with the opposite vertex (upper bits 2).
+        for m in [0, 1, 2, 4, 8 | 1, 8 | 2, 8 | 4, 16 | 1, 16 | 2] {
+            assert!(all.contains(&m), "mask {m} not exercised: {all:?}");
+        }
+        assert!(all.iter().any(|&m| m == 3 || m == 5 || m == 6), "{all:?}");
+    }
+
+    #[test]
+    fn tri_mask_encoding_round_trips_and_bounding_keeps_sums() {
+        for e in 0..8u32 {
+            for v in 0..8u32 {
+                let m = encode_tri_mask(e, v);
+                let (de, dv) = decode_tri_mask(m);
+                assert_eq!(de, e);
+                // Vertex bits survive when alone or with a single edge and all vertices;
+                // otherwise those at the ends of the edges are implied.
+                let ends = [0, 3, 6, 7, 5, 7, 7, 7][e as usize];
+                let kept = (e == 0 && v != 0) || (v == 7 && matches!(e, 1 | 2 | 4));
+                assert_eq!(dv, if kept { v } else { ends }, "e {e} v {v}");
+            }
+        }
+        for mask in (0..8).chain(8..16).chain([16 | 1, 16 | 2, 16 | 4]) {
+            let mut w = box_spline_basis(0.3, 0.2);
+            bound_box_spline(mask, &mut w);
+            let sums: Vec<f64> = w.iter().map(|r| r.iter().sum()).collect();
+            assert!((sums[0] - 1.0).abs() < 1e-14);
+            assert!(sums[1..].iter().all(|x| x.abs() < 1e-13), "{sums:?}");
+        }
+    }
+
+    /// Finite-difference check of the derivative sets of a basis (6 sets of `n` weights).
+    fn fd_error<const N: usize>(f: impl Fn(f64, f64) -> [[f64; N]; 6], s: f64, t: f64) -> f64 {
+        let h = 1e-5;
+        let w = f(s, t);
+        let (ps, ms, pt, mt) = (f(s + h, t), f(s - h, t), f(s, t + h), f(s, t - h));
+        let mut err = 0.0f64;
+        for i in 0..N {
+            let fd = [
+                (ps[0][i] - ms[0][i]) / (2.0 * h),
+                (pt[0][i] - mt[0][i]) / (2.0 * h),
+                (ps[1][i] - ms[1][i]) / (2.0 * h),
+                (pt[1][i] - mt[1][i]) / (2.0 * h),
+                (ps[2][i] - ms[2][i]) / (2.0 * h),
+            ];
+            let exact = [w[1][i], w[2][i], w[3][i], w[4][i], w[4][i]];
+            let alt = (pt[1][i] - mt[1][i]) / (2.0 * h);
+            err = err.max((alt - w[4][i]).abs());
+            for k in 0..5 {
+                err = err.max((fd[k] - exact[k]).abs());
+            }
+            err = err.max(((pt[2][i] - mt[2][i]) / (2.0 * h) - w[5][i]).abs());
+        }
+        err
+    }
+
+    #[test]
+    fn bases_sum_to_one_and_derivatives_match_finite_differences() {
+        let params = [(0.2, 0.3), (0.05, 0.9), (0.6, 0.1), (1.0 / 3.0, 1.0 / 3.0)];
+        let (mut box_fd, mut greg_fd) = (0.0f64, 0.0f64);
+        for &(s, t) in &params {
+            let w = box_spline_basis(s, t);
+            assert!((w[0].iter().sum::<f64>() - 1.0).abs() < 1e-14);
+            assert!(w[1..].iter().all(|r| r.iter().sum::<f64>().abs() < 1e-13));
+            box_fd = box_fd.max(fd_error(box_spline_basis, s, t));
+            for mask in [1, 3, 7, 8 | 5, 16 | 2] {
+                let bounded = |s, t| {
+                    let mut w = box_spline_basis(s, t);
+                    bound_box_spline(mask, &mut w);
+                    w
+                };
+                box_fd = box_fd.max(fd_error(bounded, s, t));
+            }
+            let g = gregory_tri_basis(s, t);
+            assert!((g[0].iter().sum::<f64>() - 1.0).abs() < 1e-14);
+            assert!(g[1..].iter().all(|r| r.iter().sum::<f64>().abs() < 1e-12));
+            // Far's Gregory derivatives are those of the Bézier triangle with the blended
+            // interior points: exact when each face-point pair coincides, which summing
+            // the pair's weights expresses.
+            let merged = |s, t| {
+                let g = gregory_tri_basis(s, t);
+                g.map(|r| {
+                    let mut m = [0.0; 15];
+                    let mut k = 0;
+                    for (i, &x) in r.iter().enumerate() {
+                        if matches!(i, 4 | 9 | 14) {
+                            m[k - 1] += x;
+                        } else {
+                            m[k] = x;
+                            k += 1;
+                        }
+                    }
+                    m
+                })
+            };
+            greg_fd = greg_fd.max(fd_error(merged, s, t));
+        }
+        eprintln!("fd: box {box_fd:e} gregory {greg_fd:e}");
+        assert!(box_fd < 1e-8, "box spline fd {box_fd:e}");
+        assert!(greg_fd < 1e-8, "gregory fd {greg_fd:e}");
+        // The Gregory basis reproduces the Bézier basis when pairs coincide, and at the
+        // corners it interpolates the corner points.
+        for (c, (s, t)) in [(0, (0.0, 0.0)), (1, (1.0, 0.0)), (2, (0.0, 1.0))] {
+            let g = gregory_tri_basis(s, t);
+            assert!((g[0][5 * c] - 1.0).abs() < 1e-15);
+        }
+    }
+}
