@@ -5,6 +5,8 @@
 //! patches and, at the deepest level, Gregory end-cap patches built as `Far::PatchBuilder`
 //! builds them.
 
+pub mod gregory;
 pub mod loop_patch;
 pub mod source_patch;
+pub mod span;
 pub mod tags;
