@@ -13,6 +13,8 @@
 
 use std::f64::consts::PI;
 
+use super::source_patch::{irregular_source_patch, SourcePatch};
+use super::span::irregular_corner_spans;
 use super::tags::FarTag;
 use crate::subdiv::sdc::crease::{self, Rule};
 use crate::subdiv::sdc::mask::Mask;
@@ -851,6 +853,49 @@ fn sparse(rows: Vec<Vec<f64>>) -> Vec<Vec<(usize, f64)>> {
         .collect()
 }
 
+/// The 18 Gregory-triangle points of a source patch as rows over its source points
+/// (`convertToGregory` for Loop), in the order of `gregory_tri_basis`.
+pub(crate) fn gregory_tri_conversion(patch: &SourcePatch) -> Vec<Vec<(usize, f64)>> {
+    let corners: [TriCorner; 3] = std::array::from_fn(|c| {
+        let k = &patch.corners[c];
+        TriCorner {
+            num_faces: k.num_faces,
+            face_in_ring: k.patch_face,
+            boundary: k.boundary,
+            sharp: k.sharp,
+            ring: patch.corner_ring_points(c),
+        }
+    });
+    sparse(gregory_tri_rows(&corners, patch.num_source_points, false))
+}
+
+/// The Gregory triangle of an irregular triangle `face` of `level` as 18 sparse rows over
+/// the level's vertices: corner spans, source patch, conversion, and the source points
+/// mapped to their level vertices (weights of a vertex met twice summed). `tags` are the
+/// face's corner tags ([`crate::subdiv::bfr::tags::face_tags`]).
+pub(crate) fn gregory_tri_patch(
+    level: &Level,
+    face: usize,
+    tags: &[FarTag],
+) -> Vec<Vec<(Index, f64)>> {
+    let spans = irregular_corner_spans(level, face, tags);
+    let (patch, points) = irregular_source_patch(level, face, &spans);
+    gregory_tri_conversion(&patch)
+        .into_iter()
+        .map(|row| {
+            let mut out: Vec<(Index, f64)> = Vec::with_capacity(row.len());
+            for (i, w) in row {
+                let v = points[i];
+                match out.iter_mut().find(|(u, _)| *u == v) {
+                    Some(e) => e.1 += w,
+                    None => out.push((v, w)),
+                }
+            }
+            out
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -974,29 +1019,35 @@ mod tests {
     /// The level-2 vertices of refiner `r` inside base face `f` with their (s, t) in the
     /// face: corners keep theirs, each edge's child sits at the midpoint of its ends.
     fn dyadic_vertices(r: &Refiner, f: usize) -> Vec<(usize, (f64, f64))> {
-        let l0 = r.level(0).unwrap();
-        let l1 = r.level(1).unwrap();
+        dyadic_vertices_at(r, 0, f)
+    }
+
+    /// As `dyadic_vertices` for face `f` of level `l` and the vertices of level `l + 2`.
+    fn dyadic_vertices_at(r: &Refiner, l: usize, f: usize) -> Vec<(usize, (f64, f64))> {
+        let l0 = r.level(l).unwrap();
+        let l1 = r.level(l + 1).unwrap();
+        let maps = &r.maps[l..];
         let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)];
         let mid = |a: (f64, f64), b: (f64, f64)| (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
         let mut st1: HashMap<usize, (f64, f64)> = HashMap::new();
         let fv = l0.face(f);
         for k in 0..3 {
-            st1.insert(r.maps[0].vertex_child(fv[k] as usize), corners[k]);
+            st1.insert(maps[0].vertex_child(fv[k] as usize), corners[k]);
         }
         for (k, &e) in l0.face_edges(f).iter().enumerate() {
-            let c = r.maps[0].edge_child_vertex(e as usize);
+            let c = maps[0].edge_child_vertex(e as usize);
             st1.insert(c, mid(corners[k], corners[(k + 1) % 3]));
         }
         let mut st2: HashMap<usize, (f64, f64)> = HashMap::new();
         for c in 0..4 {
-            let g = r.maps[0].face_child_face(l0, f, c);
+            let g = maps[0].face_child_face(l0, f, c);
             for &v in l1.face(g) {
-                st2.insert(r.maps[1].vertex_child(v as usize), st1[&(v as usize)]);
+                st2.insert(maps[1].vertex_child(v as usize), st1[&(v as usize)]);
             }
             for &e in l1.face_edges(g) {
                 let [a, b] = l1.edge_vertices[e as usize];
                 let x = mid(st1[&(a as usize)], st1[&(b as usize)]);
-                st2.insert(r.maps[1].edge_child_vertex(e as usize), x);
+                st2.insert(maps[1].edge_child_vertex(e as usize), x);
             }
         }
         let mut out: Vec<_> = st2.into_iter().collect();
@@ -1194,6 +1245,337 @@ mod tests {
         for (c, (s, t)) in [(0, (0.0, 0.0)), (1, (1.0, 0.0)), (2, (0.0, 1.0))] {
             let g = gregory_tri_basis(s, t);
             assert!((g[0][5 * c] - 1.0).abs() < 1e-15);
+        }
+    }
+
+    /// An n-sided bipyramid: apexes 0 and 1 of valence n, ring vertices of valence 4.
+    fn bipyramid(n: usize) -> (TopologyDescriptor, Vec<f64>) {
+        let r = |i: usize| 2 + i % n;
+        let mut faces = Vec::new();
+        for i in 0..n {
+            faces.push([0, r(i), r(i + 1)]);
+            faces.push([1, r(i + 1), r(i)]);
+        }
+        let mut p = vec![0.1, 0.0, 1.2, -0.05, 0.1, -0.9];
+        for i in 0..n {
+            let a = TAU * i as f64 / n as f64;
+            let rad = 1.0 + 0.1 * (i % 3) as f64;
+            p.extend([rad * a.cos(), rad * a.sin(), 0.1 * (i % 2) as f64]);
+        }
+        (desc(n + 2, &faces), p)
+    }
+
+    /// A fan of m triangles around vertex 0 on the boundary (m + 1 edges).
+    fn half_disk(m: usize) -> (TopologyDescriptor, Vec<f64>) {
+        let faces: Vec<[usize; 3]> = (0..m).map(|i| [0, i + 1, i + 2]).collect();
+        let mut p = vec![0.0, 0.0, 0.2];
+        for i in 0..=m {
+            let a = std::f64::consts::PI * i as f64 / m as f64;
+            p.extend([a.cos(), a.sin(), 0.15 * (i % 2) as f64 - 0.1 * a]);
+        }
+        (desc(m + 2, &faces), p)
+    }
+
+    /// Corners of the Gregory conversion gathered straight from the level (full rings, as
+    /// Far's `gatherTriRegularRingAroundVertex`), with source points numbered by first
+    /// appearance after the face's corners: an independent check of the source patch.
+    fn level_tri_corners(level: &Level, face: usize) -> ([TriCorner; 3], Vec<Index>) {
+        let mut points: Vec<Index> = level.face(face).to_vec();
+        fn index(v: Index, points: &mut Vec<Index>) -> usize {
+            match points.iter().position(|&x| x == v) {
+                Some(i) => i,
+                None => {
+                    points.push(v);
+                    points.len() - 1
+                }
+            }
+        }
+        let corners = std::array::from_fn(|c| {
+            let v = level.face(face)[c] as usize;
+            let faces = level.vertex_faces.get(v);
+            let locals = level.vertex_face_locals(v);
+            let boundary = level.vertex_edges.count(v) > faces.len();
+            let mut ring = Vec::new();
+            for (i, (&f, &l)) in faces.iter().zip(locals).enumerate() {
+                let fv = level.face(f as usize);
+                ring.push(index(fv[(l as usize + 1) % 3], &mut points));
+                if boundary && i + 1 == faces.len() {
+                    ring.push(index(fv[(l as usize + 2) % 3], &mut points));
+                }
+            }
+            TriCorner {
+                num_faces: faces.len(),
+                face_in_ring: face_in_vertex(level, v, face),
+                boundary,
+                sharp: false,
+                ring,
+            }
+        });
+        (corners, points)
+    }
+
+    /// Dense rows over level vertices.
+    fn dense(rows: &[Vec<(Index, f64)>], n: usize) -> Vec<Vec<f64>> {
+        rows.iter()
+            .map(|r| {
+                let mut d = vec![0.0; n];
+                for &(v, w) in r {
+                    d[v as usize] += w;
+                }
+                d
+            })
+            .collect()
+    }
+
+    fn gregory_eval(rows: &[Vec<(Index, f64)>], pos: &[f64], s: f64, t: f64) -> [[f64; 3]; 6] {
+        let b = gregory_tri_basis(s, t);
+        let pts: Vec<[f64; 3]> = rows
+            .iter()
+            .map(|r| {
+                let r: Vec<(usize, f64)> = r.iter().map(|&(v, w)| (v as usize, w)).collect();
+                combine3(&r, pos)
+            })
+            .collect();
+        std::array::from_fn(|k| {
+            let mut o = [0.0; 3];
+            for i in 0..18 {
+                for x in 0..3 {
+                    o[x] += b[k][i] * pts[i][x];
+                }
+            }
+            o
+        })
+    }
+
+    fn irregular(tags: &[FarTag]) -> bool {
+        tags.iter().any(|t| t.xordinary || t.inf_irregular)
+    }
+
+    /// The surface of `face` at (s, t): its Gregory triangle when a corner is irregular,
+    /// its box-spline patch otherwise.
+    fn surface(level: &Level, face: usize, pos: &[f64], s: f64, t: f64) -> [[f64; 3]; 6] {
+        let tags = face_tags(level, face, 3, false);
+        if irregular(&tags) {
+            gregory_eval(&gregory_tri_patch(level, face, &tags), pos, s, t)
+        } else {
+            box_patch(level, face, pos, s, t)
+        }
+    }
+
+    /// (s, t) of the point a fraction `x` along the edge of `face` from `a` to `b`.
+    fn on_edge(level: &Level, face: usize, a: Index, b: Index, x: f64) -> (f64, f64) {
+        let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)];
+        let fv = level.face(face);
+        for k in 0..3 {
+            let (p, q) = (corners[k], corners[(k + 1) % 3]);
+            let lerp = |x: f64| (p.0 + x * (q.0 - p.0), p.1 + x * (q.1 - p.1));
+            if fv[k] == a && fv[(k + 1) % 3] == b {
+                return lerp(x);
+            }
+            if fv[k] == b && fv[(k + 1) % 3] == a {
+                return lerp(1.0 - x);
+            }
+        }
+        panic!("edge not in face");
+    }
+
+    #[test]
+    fn source_patch_rings_agree_with_rings_gathered_from_the_level() {
+        let meshes = [
+            torus(6, 5),
+            bipyramid(5),
+            bipyramid(7),
+            half_disk(2),
+            half_disk(4),
+        ];
+        let mut faces = 0;
+        for (d, _) in &meshes {
+            for levels in [0, 2] {
+                let r = Refiner::try_new(d, Scheme::Loop, Options::default(), levels + 1).unwrap();
+                let level = r.level(levels).unwrap();
+                for f in 0..level.face_count() {
+                    let tags = face_tags(level, f, 3, levels == 0);
+                    let ours = dense(&gregory_tri_patch(level, f, &tags), level.vertex_count);
+                    let (corners, points) = level_tri_corners(level, f);
+                    let rows = gregory_tri_rows(&corners, points.len(), false);
+                    let mut theirs = vec![vec![0.0; level.vertex_count]; 18];
+                    for (t, r) in theirs.iter_mut().zip(&rows) {
+                        for (i, &w) in r.iter().enumerate() {
+                            t[points[i] as usize] += w;
+                        }
+                    }
+                    for (a, b) in ours.iter().zip(&theirs) {
+                        for (x, y) in a.iter().zip(b) {
+                            assert!((x - y).abs() < 1e-14, "face {f}: {x} vs {y}");
+                        }
+                    }
+                    faces += 1;
+                }
+            }
+        }
+        assert!(faces > 100);
+    }
+
+    #[test]
+    fn gregory_triangle_of_a_regular_face_is_its_box_spline_patch() {
+        let (d, p) = torus(6, 5);
+        let r = Refiner::try_new(&d, Scheme::Loop, Options::default(), 0).unwrap();
+        let level = r.level(0).unwrap();
+        let (mut pos_err, mut d_err, mut forced) = (0.0f64, 0.0f64, 0.0f64);
+        for f in 0..level.face_count() {
+            let tags = face_tags(level, f, 3, true);
+            let rows = gregory_tri_patch(level, f, &tags);
+            for i in 0..=8 {
+                for j in 0..=8 - i {
+                    let (s, t) = (i as f64 / 8.0, j as f64 / 8.0);
+                    let g = gregory_eval(&rows, &p, s, t);
+                    let b = box_patch(level, f, &p, s, t);
+                    pos_err = pos_err.max(dist(g[0], b[0]));
+                    for k in 1..6 {
+                        d_err = d_err.max(dist(g[k], b[k]));
+                    }
+                }
+            }
+            // The irregular formulas at valence 6 give the regular points.
+            let (corners, points) = level_tri_corners(level, f);
+            let a = gregory_tri_rows(&corners, points.len(), false);
+            let b = gregory_tri_rows(&corners, points.len(), true);
+            // (Only P, Ep, Em: Far's irregular face and mid-edge points are built for
+            // cubic boundary curves and differ from the regular quartic ones.)
+            for i in (0..15).filter(|i| i % 5 < 3) {
+                let d = a[i].iter().zip(&b[i]).map(|(x, y)| (x - y).abs());
+                forced = forced.max(d.fold(0.0, f64::max));
+            }
+        }
+        eprintln!("regular gregory vs box spline: pos {pos_err:e}, derivs {d_err:e}; forced irregular {forced:e}");
+        assert!(pos_err < 1e-13 && d_err < 1e-12, "{pos_err:e} {d_err:e}");
+        assert!(forced < 1e-15, "{forced:e}");
+    }
+
+    #[test]
+    fn gregory_triangles_at_extraordinary_vertices() {
+        let cases = [
+            ("valence 5", bipyramid(5), 5usize, false),
+            ("valence 7", bipyramid(7), 7, false),
+            ("boundary, 2 faces", half_disk(2), 2, true),
+            ("boundary, 4 faces", half_disk(4), 4, true),
+            ("boundary, 5 faces", half_disk(5), 5, true),
+        ];
+        for (name, (d, p), faces_at_center, boundary) in cases {
+            let r4 = Refiner::try_new(&d, Scheme::Loop, Options::default(), 4).unwrap();
+            let lim4 = r4.limit(3, &r4.interpolate(4, 3, &p).unwrap()).unwrap();
+            let r3 = Refiner::try_new(&d, Scheme::Loop, Options::default(), 3).unwrap();
+            let r2 = Refiner::try_new(&d, Scheme::Loop, Options::default(), 2).unwrap();
+            let level = r3.level(2).unwrap();
+            let pos = r2.interpolate(2, 3, &p).unwrap();
+            let lim = r2.limit(3, &pos).unwrap();
+            let v0 = 0usize; // the extraordinary vertex keeps its index
+            assert_eq!(level.vertex_faces.count(v0), faces_at_center);
+            assert_eq!(level.vertex_tags[v0].boundary, boundary);
+            let (mut p_err, mut plane, mut gg, mut gb) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            let (mut n_gg, mut n_gb) = (0, 0);
+            let (mut kink_gg, mut kink_gb) = (0.0f64, 0.0f64);
+            let (mut aligned, mut approx) = (1.0f64, 0.0f64);
+            for &f in level.vertex_faces.get(v0) {
+                let f = f as usize;
+                let tags = face_tags(level, f, 3, false);
+                assert!(irregular(&tags));
+                let rows = gregory_tri_patch(level, f, &tags);
+                let fv = level.face(f);
+                for (k, st) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)].into_iter().enumerate() {
+                    let v = fv[k] as usize;
+                    let g = gregory_eval(&rows, &pos, st.0, st.1);
+                    let at = |x: &[f64]| [0, 1, 2].map(|i| x[3 * v + i]);
+                    p_err = p_err.max(dist(g[0], at(&lim.positions)));
+                    let n = cross(at(&lim.tangent1), at(&lim.tangent2));
+                    let n = n.map(|x| x / norm(n));
+                    for dv in [g[1], g[2]] {
+                        plane = plane.max((dot(dv, n) / norm(dv)).abs());
+                    }
+                }
+                // The corner derivatives along the face's edges point along them: the
+                // tangent rows are rotated to the right edges of the ring.
+                let corner_pos = |k: usize| {
+                    let v = fv[k] as usize;
+                    [0, 1, 2].map(|i| lim.positions[3 * v + i])
+                };
+                let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+                let neg = |a: [f64; 3]| a.map(|x| -x);
+                for (k, st) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)].into_iter().enumerate() {
+                    let g = gregory_eval(&rows, &pos, st.0, st.1);
+                    let (ds, dt) = (g[1], g[2]);
+                    let along = match k {
+                        0 => [(ds, 1), (dt, 2)],
+                        1 => [(sub(dt, ds), 2), (neg(ds), 0)],
+                        _ => [(neg(dt), 0), (sub(ds, dt), 1)],
+                    };
+                    for (dv, to) in along {
+                        let e = sub(corner_pos(to), corner_pos(k));
+                        aligned = aligned.min(dot(dv, e) / (norm(dv) * norm(e)));
+                    }
+                }
+                // Distance to the limit surface at the level-4 vertices inside the face,
+                // relative to the face's size.
+                let size = norm(sub(corner_pos(1), corner_pos(0)));
+                for (v, (s, t)) in dyadic_vertices_at(&r4, 2, f) {
+                    let want = [0, 1, 2].map(|i| lim4.positions[3 * v + i]);
+                    let got = gregory_eval(&rows, &pos, s, t)[0];
+                    approx = approx.max(dist(got, want) / size);
+                }
+                // Each edge's curve agrees with the neighbouring patch's.
+                for &e in level.face_edges(f) {
+                    let e = e as usize;
+                    let [a, b] = level.edge_vertices[e];
+                    let Some(&g) = level.edge_faces.get(e).iter().find(|&&g| g as usize != f)
+                    else {
+                        continue;
+                    };
+                    let g = g as usize;
+                    let g_irregular = irregular(&face_tags(level, g, 3, false));
+                    for i in 0..=8 {
+                        let x = i as f64 / 8.0;
+                        let (s, t) = on_edge(level, f, a, b, x);
+                        let (s2, t2) = on_edge(level, g, a, b, x);
+                        let here = gregory_eval(&rows, &pos, s, t);
+                        let there = surface(level, g, &pos, s2, t2);
+                        if g_irregular {
+                            gg = gg.max(dist(here[0], there[0]));
+                        } else {
+                            gb = gb.max(dist(here[0], there[0]));
+                        }
+                        if i > 0 && i < 8 {
+                            let n1 = cross(here[1], here[2]);
+                            let n2 = cross(there[1], there[2]);
+                            let c = norm(cross(n1, n2)) / (norm(n1) * norm(n2));
+                            if g_irregular {
+                                kink_gg = kink_gg.max(c);
+                            } else {
+                                kink_gb = kink_gb.max(c);
+                            }
+                        }
+                    }
+                    if g_irregular {
+                        n_gg += 1;
+                    } else {
+                        n_gb += 1;
+                    }
+                }
+            }
+            eprintln!(
+                "{name}: corner positions {p_err:e}, derivatives off tangent plane {plane:e}, \
+                 edge gaps gregory-gregory {gg:e} ({n_gg}), gregory-box {gb:e} ({n_gb}); \
+                 sine of normal kink gregory-gregory {kink_gg:e}, gregory-box {kink_gb:e}; \
+                 min cosine of corner derivatives to edges {aligned:.3}; \
+                 relative distance to the limit surface {approx:e}"
+            );
+            assert!(p_err < 1e-13, "{name}: {p_err:e}");
+            assert!(plane < 1e-12, "{name}: {plane:e}");
+            assert!(gg < 1e-13 && gb < 1e-13, "{name}: {gg:e} {gb:e}");
+            assert!(
+                kink_gg < 1e-12 && kink_gb < 1e-12,
+                "{name}: {kink_gg:e} {kink_gb:e}"
+            );
+            assert!(n_gb > 0);
         }
     }
 }
