@@ -1575,6 +1575,10 @@ mod tests {
                 kink_gg < 1e-12 && kink_gb < 1e-12,
                 "{name}: {kink_gg:e} {kink_gb:e}"
             );
+            assert!(
+                aligned > 0.9,
+                "{name}: corner derivatives off their edges {aligned}"
+            );
             assert!(n_gb > 0);
         }
     }
