@@ -326,3 +326,94 @@ fn the_modes_agree_on_regular_meshes_and_differ_near_extraordinary_vertices() {
     );
 }
 
+/// An octahedron (every vertex of valence 4: extraordinary for Loop), slightly irregular.
+fn octahedron() -> (TopologyDescriptor, Vec<f64>) {
+    let p = vec![
+        1.0, 0.0, 0.0, -1.1, 0.0, 0.0, 0.0, 1.2, 0.0, 0.0, -0.9, 0.0, 0.0, 0.0, 1.05, 0.0, 0.0,
+        -1.0,
+    ];
+    let faces = vec![
+        vec![0, 2, 4],
+        vec![2, 1, 4],
+        vec![1, 3, 4],
+        vec![3, 0, 4],
+        vec![2, 0, 5],
+        vec![1, 2, 5],
+        vec![3, 1, 5],
+        vec![0, 3, 5],
+    ];
+    (desc(6, &faces), p)
+}
+
+/// Loop: at the corners and edge midpoints of every base triangle the compatible surface is
+/// the limit position of the level-1 vertex there (box splines and Gregory triangles
+/// interpolate them); first and second derivatives agree with central differences inside
+/// sub-triangles of every orientation (the centre ones are turned by half a turn).
+fn check_loop(d: &TopologyDescriptor, p: &[f64], label: &str) {
+    let o = Options::default();
+    let s = LimitSurface::try_new(d, Scheme::Loop, o, LimitMode::Compatible, 3, p).unwrap();
+    let r = Refiner::try_new(d, Scheme::Loop, o, 1).unwrap();
+    let p1 = r.interpolate(1, 3, p).unwrap();
+    let lim1 = r.limit(3, &p1).unwrap().positions;
+    let l1 = r.level(1).unwrap();
+    let mut worst = [0.0f64; 3];
+    for f in 0..d.face_counts.len() {
+        assert_eq!(s.parameterization(f).unwrap(), Parameterization::Triangle);
+        // Child 3 is [e1, e2, e0]; children 0..2 hold the corners.
+        let c3 = l1.face(4 * f + 3);
+        let points = [
+            ((0.0, 0.0), l1.face(4 * f)[0]),
+            ((1.0, 0.0), l1.face(4 * f + 1)[1]),
+            ((0.0, 1.0), l1.face(4 * f + 2)[2]),
+            ((0.5, 0.0), c3[2]),
+            ((0.5, 0.5), c3[0]),
+            ((0.0, 0.5), c3[1]),
+        ];
+        for ((u, v), x) in points {
+            let a = s.evaluate(f, u, v).unwrap();
+            let want = &lim1[3 * x as usize..3 * x as usize + 3];
+            let e =
+                a.p.iter()
+                    .zip(want)
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            worst[0] = worst[0].max(e);
+        }
+        // Derivatives inside box-spline sub-triangles (Gregory patches differentiate only
+        // approximately, as in OpenSubdiv): the centre of child 0 (0.1, 0.17), child 3
+        // (0.3, 0.3), the centre of child 1 (0.62, 0.13), child 3 again (0.4, 0.35).
+        let h = 1e-5;
+        for (u, v) in [(0.1, 0.17), (0.3, 0.3), (0.62, 0.13), (0.4, 0.35)] {
+            let at = |du: f64, dv: f64| s.evaluate(f, u + du, v + dv).unwrap();
+            let c = at(0.0, 0.0);
+            let (pu, mu, pv, mv) = (at(h, 0.0), at(-h, 0.0), at(0.0, h), at(0.0, -h));
+            for k in 0..3 {
+                let fu = (pu.p[k] - mu.p[k]) / (2.0 * h);
+                let fv = (pv.p[k] - mv.p[k]) / (2.0 * h);
+                worst[1] = worst[1].max((fu - c.du[k]).abs()).max((fv - c.dv[k]).abs());
+                let fuu = (pu.du[k] - mu.du[k]) / (2.0 * h);
+                let fvv = (pv.dv[k] - mv.dv[k]) / (2.0 * h);
+                let fuv = (pv.du[k] - mv.du[k]) / (2.0 * h);
+                worst[2] = worst[2]
+                    .max((fuu - c.duu[k]).abs())
+                    .max((fvv - c.dvv[k]).abs())
+                    .max((fuv - c.duv[k]).abs());
+            }
+        }
+    }
+    eprintln!(
+        "{label}: vertices {:.1e}, d1 vs differences {:.1e}, d2 {:.1e}",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(
+        worst[0] < 1e-13 && worst[1] < 1e-6 && worst[2] < 1e-4,
+        "{label}: {worst:?}"
+    );
+}
+
+#[test]
+fn loop_regular_and_extraordinary_triangles_interpolate_limits_with_consistent_derivatives() {
+    let (d, p) = torus(6, 5, true);
+    check_loop(&d, &p, "loop torus (regular)");
+    let (d, p) = octahedron();
+    check_loop(&d, &p, "loop octahedron (valence 4)");
+}

@@ -11,9 +11,6 @@
 //! come from the limit position and (scaled) limit tangents at the corner; the face points
 //! from the edge points and the corners' face angles.
 
-// Used by the patch tree built in surface.rs (not wired yet).
-#![cfg_attr(not(test), allow(dead_code))]
-
 use std::f64::consts::PI;
 
 use crate::subdiv::bfr::source_patch::{irregular_source_patch, SourcePatch};

@@ -3,16 +3,12 @@
 //! the corner is on a boundary, sharp or a dart. Irregular (Gregory) patch points are
 //! computed from the rings of source points around each corner.
 
-// Used by the patch tree built in surface.rs (not wired yet).
-#![cfg_attr(not(test), allow(dead_code))]
-
 use crate::subdiv::bfr::span::CornerSpan;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::topo::{Index, Level};
 
 /// One corner of a source patch (`Far::SourcePatch::Corner`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-#[allow(dead_code)] // used by the Gregory and Loop patch builders, landing next
 pub(crate) struct SourceCorner {
     /// Faces in the corner's span (its valence within the span).
     pub num_faces: usize,
@@ -36,7 +32,6 @@ pub(crate) struct SourceCorner {
 
 /// A source patch (`Far::SourcePatch`): 3 or 4 corners and the sizes derived from them.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
-#[allow(dead_code)] // see SourceCorner
 pub(crate) struct SourcePatch {
     /// The corners (the first `num_corners` are used).
     pub corners: [SourceCorner; 4],

@@ -4,9 +4,6 @@
 //! the nearest singular edges (boundary, non-manifold or infinitely sharp) on either side of
 //! the patch face.
 
-// Used by the patch tree built in surface.rs (not wired yet).
-#![cfg_attr(not(test), allow(dead_code))]
-
 use crate::subdiv::bfr::tags::FarTag;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::topo::{Index, Level};
