@@ -417,3 +417,64 @@ fn loop_regular_and_extraordinary_triangles_interpolate_limits_with_consistent_d
     let (d, p) = octahedron();
     check_loop(&d, &p, "loop octahedron (valence 4)");
 }
+
+#[test]
+fn bilinear_faces_are_bilinear_patches_of_the_control_points() {
+    // Bilinear subdivision converges to the control mesh's bilinear patches: the limit at
+    // dyadic points is the refined vertex there. Checked on the prism (quads and pentagon
+    // sub-faces) at the corners and centres of the level-1 faces, plus derivatives.
+    let (d, p) = prism();
+    let o = Options::default();
+    let s = LimitSurface::try_new(&d, Scheme::Bilinear, o, LimitMode::Compatible, 3, &p).unwrap();
+    let r = Refiner::try_new(&d, Scheme::Bilinear, o, 1).unwrap();
+    let p1 = r.interpolate(1, 3, &p).unwrap();
+    let l0 = r.level(0).unwrap();
+    let l1 = r.level(1).unwrap();
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-14);
+    for f in 0..d.face_counts.len() {
+        let n = d.face_counts[f];
+        let param = s.parameterization(f).unwrap();
+        for k in 0..n {
+            let child = l1.face(l0.face_vertices.offsets[f] as usize + k);
+            // Corner k of the face and its centre in the face's (u, v).
+            let ((u0, v0), (uc, vc)) = match param {
+                Parameterization::Quad => (
+                    [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)][k],
+                    (0.5, 0.5),
+                ),
+                Parameterization::QuadSubFaces { udim, .. } => {
+                    let (tu, tv) = tile(k, udim);
+                    ((tu, tv), (tu + 0.5, tv + 0.5))
+                }
+                Parameterization::Triangle => unreachable!(),
+            };
+            // A quad's child k holds the parent's corner k at its corner k (OpenSubdiv keeps
+            // quads' orientation), an n-gon's at its corner 0.
+            let (corner, centre) = if n == 4 {
+                (child[k], child[(k + 2) % 4])
+            } else {
+                (child[0], child[2])
+            };
+            let a = s.evaluate(f, u0, v0).unwrap();
+            assert!(
+                close(&a.p, &p1[3 * corner as usize..][..3]),
+                "face {f} corner {k}"
+            );
+            let c = s.evaluate(f, uc, vc).unwrap();
+            assert!(
+                close(&c.p, &p1[3 * centre as usize..][..3]),
+                "face {f} centre"
+            );
+        }
+    }
+    // Derivatives of a bilinear quad: du = (P1 - P0)(1 - v) + (P2 - P3) v.
+    let q = s.evaluate(2, 0.3, 0.6).unwrap();
+    let fv = &d.face_vertices[10..14];
+    let pt = |i: usize, c: usize| p[3 * fv[i] + c];
+    for c in 0..3 {
+        let du = (pt(1, c) - pt(0, c)) * 0.4 + (pt(2, c) - pt(3, c)) * 0.6;
+        let duv = pt(0, c) - pt(1, c) + pt(2, c) - pt(3, c);
+        assert!((q.du[c] - du).abs() < 1e-14 && (q.duv[c] - duv).abs() < 1e-14);
+        assert_eq!(q.duu[c], 0.0);
+    }
+}

@@ -531,12 +531,6 @@ impl CompatibleSurface {
         width: usize,
         points: &[f64],
     ) -> Result<CompatibleSurface> {
-        if scheme == Scheme::Bilinear {
-            return Err(Error::Unsupported(
-                "OpenSubdiv-compatible limit evaluation of bilinear (catmark and loop only, as yet)"
-                    .into(),
-            ));
-        }
         let base = Refiner::try_new(desc, scheme, options, 0)?;
         base.check_values(0, width, points)?;
         Ok(CompatibleSurface {
@@ -568,6 +562,58 @@ impl CompatibleSurface {
         ))
     }
 
+    /// The bilinear scheme's limit surface (Bfr's linear surfaces): a quad is its bilinear
+    /// patch; an n-gon's sub-face `sub` is the bilinear patch of its vertex, the midpoints of
+    /// its two edges there and its centroid, with derivatives per unit of the tile
+    /// (`evalMultiLinearBasis`).
+    fn linear(&self, face: usize, sub: usize, s: f64, t: f64) -> Result<LimitSample> {
+        let w = self.width;
+        let fv = self.base.level(0)?.face(face);
+        let n = fv.len();
+        let at = |x: Index| &self.points[x as usize * w..(x as usize + 1) * w];
+        // Corners of the bilinear patch, and the derivative scale of its parameters.
+        let (corners, scale): ([Vec<f64>; 4], f64) = if n == 4 {
+            ([0, 1, 2, 3].map(|k| at(fv[k]).to_vec()), 1.0)
+        } else {
+            let mid = |a: Index, b: Index| -> Vec<f64> {
+                at(a)
+                    .iter()
+                    .zip(at(b))
+                    .map(|(x, y)| 0.5 * (x + y))
+                    .collect()
+            };
+            let centre: Vec<f64> = (0..w)
+                .map(|c| fv.iter().map(|&x| at(x)[c]).sum::<f64>() / n as f64)
+                .collect();
+            let (prev, next) = (fv[(sub + n - 1) % n], fv[(sub + 1) % n]);
+            (
+                [
+                    at(fv[sub]).to_vec(),
+                    mid(fv[sub], next),
+                    centre,
+                    mid(prev, fv[sub]),
+                ],
+                2.0,
+            )
+        };
+        let combine = |wt: [f64; 4]| -> Vec<f64> {
+            (0..w)
+                .map(|c| (0..4).map(|k| wt[k] * corners[k][c]).sum())
+                .collect()
+        };
+        let (sc, tc) = (1.0 - s, 1.0 - t);
+        let d1 = scale;
+        let d2 = scale * scale;
+        Ok(LimitSample {
+            p: combine([sc * tc, s * tc, s * t, sc * t]),
+            du: combine([-tc * d1, tc * d1, t * d1, -t * d1]),
+            dv: combine([-sc * d1, -s * d1, s * d1, sc * d1]),
+            duu: vec![0.0; w],
+            duv: combine([d2, -d2, d2, -d2]),
+            dvv: vec![0.0; w],
+        })
+    }
+
     /// Whether base face `face` has a limit surface (`SurfaceFactory::FaceHasLimitSurface`):
     /// not a hole (faces at a smooth boundary under boundary interpolation `None` are holes).
     pub fn has_limit(&self, face: usize) -> Result<bool> {
@@ -586,6 +632,9 @@ impl CompatibleSurface {
         }
         let (sub, mut s, mut t) = param.locate(u, v)?;
         let w = self.width;
+        if self.scheme == Scheme::Bilinear {
+            return self.linear(face, sub, s, t);
+        }
         let reg = if self.scheme == Scheme::Loop { 3 } else { 4 };
         let level0 = self.base.level(0)?;
         let base_tags = face_tags(level0, face, reg, true);
