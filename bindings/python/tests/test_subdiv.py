@@ -748,3 +748,51 @@ def test_stencils_reproduce_refinement_and_limits():
         r.stencils(1, limit=True)
     with pytest.raises(knotwork.IndexOutOfRangeError):
         r.stencils(3)
+
+
+def test_compatible_limit_evaluation():
+    # The default mode is OpenSubdiv's Bfr surface: Gregory end caps near the cube's
+    # valence-3 corners interpolate the limit positions and stay close to the exact surface.
+    m = cube()
+    lim0 = m.refine(0).limit_points()
+    corners = m.evaluate_limit(np.arange(6), np.zeros(6), np.zeros(6))
+    assert np.abs(corners - lim0[[f[0] for f in CUBE_F]]).max() < 1e-14
+    # (Near the corners, inside the end caps; elsewhere the patches are regular and equal.)
+    p, du, dv = m.evaluate_limit([1, 2], [0.1, 0.9], [0.05, 0.12], derivatives=1)
+    pe = m.evaluate_limit([1, 2], [0.1, 0.9], [0.05, 0.12], mode="exact")
+    assert 0 < np.abs(p - pe).max() < 1e-2
+    assert np.isfinite(du).all() and np.isfinite(dv).all()
+    dev = m.limit_mode_deviation(samples=5)
+    assert dev.shape == (6,) and (dev > 0).all() and (dev < 1e-2).all()
+    assert m.parameterization(0) == ("quad", 0)
+    assert m.has_limit(0)
+    with pytest.raises(ValueError, match="mode"):
+        m.evaluate_limit([0], [0.5], [0.5], mode="bfr")
+
+
+def test_compatible_limit_n_gons_holes_and_loop():
+    # A pentagon with a quad on each side (an open cup): sub-face tiles, a hole, and Loop.
+    pts = [[np.cos(2 * np.pi * k / 5), np.sin(2 * np.pi * k / 5), 0.0] for k in range(5)]
+    pts += [[2 * np.cos(2 * np.pi * k / 5), 2 * np.sin(2 * np.pi * k / 5), 0.5] for k in range(5)]
+    faces = [[0, 1, 2, 3, 4]] + [[k, k + 5, (k + 1) % 5 + 5, (k + 1) % 5] for k in range(5)]
+    counts = [len(f) for f in faces]
+    flat = [i for f in faces for i in f]
+    m = knotwork.SubdivisionMesh(counts, flat, pts, holes=[3])
+    assert m.parameterization(0) == ("quad_subfaces", 3)
+    assert not m.has_limit(3) and m.has_limit(1)
+    with pytest.raises(knotwork.NoLimitSurfaceError, match="face 3"):
+        m.evaluate_limit([3], [0.5], [0.5])
+    # Sub-face k's corner (k % 3, k // 3) is vertex k's limit; between tiles is outside.
+    r1 = m.refine(1)
+    lim1 = r1.limit_points()
+    lv1 = r1.level(1)
+    for k in range(5):
+        at = m.evaluate_limit([0], [k % 3], [k // 3])[0]
+        assert np.abs(at - lim1[lv1.all_face_indices[4 * k]]).max() < 1e-13
+    with pytest.raises(knotwork.ParameterOutOfDomainError):
+        m.evaluate_limit([0], [0.6], [0.2])
+    tet = knotwork.SubdivisionMesh([3] * 4, TET_F, TET_P, scheme="loop")
+    p = tet.evaluate_limit([0], [0.0], [0.0])
+    assert np.abs(p[0] - tet.refine(0).limit_points()[TET_F[0][0]]).max() < 1e-14
+    with pytest.raises(knotwork.UnsupportedError, match="catmark only"):
+        tet.evaluate_limit([0], [0.2], [0.2], mode="exact")
