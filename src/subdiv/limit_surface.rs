@@ -1,7 +1,7 @@
 //! A mesh's limit surface in either evaluation mode: OpenSubdiv-compatible (the default, the
 //! surface `Bfr::Surface` builds) or exact (the true limit near extraordinary vertices).
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::subdiv::bfr::surface::{CompatibleSurface, Parameterization};
 use crate::subdiv::eval::{evaluate_many_with, stride, ExactSurface, LimitSample};
 use crate::subdiv::sdc::options::{Options, Scheme};
@@ -15,7 +15,7 @@ pub enum LimitMode {
     /// sharp). Faces of any size (n-gons through quad sub-faces).
     #[default]
     Compatible,
-    /// The true limit surface (refinement until the patch is regular); quads only, as yet.
+    /// The true limit surface (refinement until the patch is regular); Catmull–Clark.
     Exact,
 }
 
@@ -74,13 +74,11 @@ impl LimitSurface {
         }
     }
 
-    /// The `(u, v)` layout of base face `face` (the exact mode takes quads only).
+    /// The `(u, v)` layout of base face `face` (the same in both modes).
     pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
         match &self.inner {
             Inner::Compatible(s) => s.parameterization(face),
-            Inner::Exact(_) => Err(Error::Unsupported(
-                "parameterization of the exact mode (quads, [0,1]²)".into(),
-            )),
+            Inner::Exact(s) => s.parameterization(face),
         }
     }
 
@@ -110,4 +108,37 @@ impl LimitSurface {
             self.evaluate(f, s, t)
         })
     }
+}
+
+/// How far the OpenSubdiv-compatible surface of a mesh is from its exact limit surface: for
+/// each base face the largest distance between the two modes' positions over
+/// [`Parameterization::grid`]`(samples)`, NaN for a face without a limit surface. Zero (to
+/// rounding) where Bfr's patches are regular; the Gregory end caps near irregular features
+/// account for the rest.
+pub fn mode_deviation(
+    desc: &TopologyDescriptor,
+    scheme: Scheme,
+    options: Options,
+    width: usize,
+    points: &[f64],
+    samples: usize,
+) -> Result<Vec<f64>> {
+    let compatible =
+        LimitSurface::try_new(desc, scheme, options, LimitMode::Compatible, width, points)?;
+    let exact = LimitSurface::try_new(desc, scheme, options, LimitMode::Exact, width, points)?;
+    (0..desc.face_counts.len())
+        .map(|f| {
+            if !compatible.has_limit(f)? {
+                return Ok(f64::NAN);
+            }
+            let mut worst = 0.0f64;
+            for (u, v) in compatible.parameterization(f)?.grid(samples) {
+                let a = compatible.evaluate(f, u, v)?;
+                let b = exact.evaluate(f, u, v)?;
+                let d2: f64 = a.p.iter().zip(&b.p).map(|(x, y)| (x - y) * (x - y)).sum();
+                worst = worst.max(d2.sqrt());
+            }
+            Ok(worst)
+        })
+        .collect()
 }

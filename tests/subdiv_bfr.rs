@@ -1,0 +1,480 @@
+//! OpenSubdiv-compatible limit evaluation (`LimitMode::Compatible`, Bfr's surface). Where
+//! Bfr's patches are regular B-spline patches it must equal the exact limit surface (an
+//! independent path: local refinement until regular); at vertices Gregory end caps
+//! interpolate the limit positions (`Refiner::limit`); the sub-faces of n-gons join up.
+//! The numbers against OpenSubdiv's own `Bfr::Surface` are checked in cpp-tests (osd_bfr).
+
+use knotwork::subdiv::*;
+
+mod common;
+use common::{desc, torus, Rng};
+
+fn grid(n: usize) -> (TopologyDescriptor, Vec<f64>) {
+    let id = |i: usize, j: usize| j * (n + 1) + i;
+    let mut faces = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            faces.push(vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let mut p = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f64, j as f64);
+            p.extend([x, y, 0.3 * (x * 0.7).sin() * (y * 0.5).cos()]);
+        }
+    }
+    (desc((n + 1) * (n + 1), &faces), p)
+}
+
+fn surfaces(d: &TopologyDescriptor, p: &[f64], options: Options) -> (LimitSurface, LimitSurface) {
+    let c =
+        LimitSurface::try_new(d, Scheme::Catmark, options, LimitMode::Compatible, 3, p).unwrap();
+    let e = LimitSurface::try_new(d, Scheme::Catmark, options, LimitMode::Exact, 3, p).unwrap();
+    (c, e)
+}
+
+fn max_diff(a: &LimitSample, b: &LimitSample) -> [f64; 3] {
+    let d = |x: &[f64], y: &[f64]| {
+        x.iter()
+            .zip(y)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+    };
+    [
+        d(&a.p, &b.p),
+        d(&a.du, &b.du).max(d(&a.dv, &b.dv)),
+        d(&a.duu, &b.duu)
+            .max(d(&a.duv, &b.duv))
+            .max(d(&a.dvv, &b.dvv)),
+    ]
+}
+
+/// Compatible and exact agree on `faces` at random and grid parameters.
+fn check_equal(c: &LimitSurface, e: &LimitSurface, faces: &[usize], label: &str) {
+    let mut rng = Rng(7);
+    let mut worst = [0.0f64; 3];
+    for &f in faces {
+        let mut params: Vec<(f64, f64)> = (0..6).map(|_| (rng.f(), rng.f())).collect();
+        params.extend([(0.5, 0.5), (0.25, 0.75), (1.0, 0.5), (0.0, 0.3)]);
+        for (u, v) in params {
+            let a = c.evaluate(f, u, v).unwrap();
+            let b = e.evaluate(f, u, v).unwrap();
+            let m = max_diff(&a, &b);
+            for k in 0..3 {
+                worst[k] = worst[k].max(m[k]);
+            }
+        }
+    }
+    eprintln!(
+        "{label}: compatible vs exact max |dP| {:.2e}, |dD1| {:.2e}, |dD2| {:.2e}",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(
+        worst[0] < 1e-13 && worst[1] < 1e-12 && worst[2] < 1e-10,
+        "{label}: {worst:?}"
+    );
+}
+
+#[test]
+fn regular_faces_are_the_exact_bspline_patches() {
+    // A regular torus: every face is one bicubic patch in both modes.
+    let (d, p) = torus(8, 6, false);
+    let (c, e) = surfaces(&d, &p, Options::default());
+    check_equal(
+        &c,
+        &e,
+        &(0..d.face_counts.len()).collect::<Vec<_>>(),
+        "torus",
+    );
+}
+
+#[test]
+fn regular_boundary_corner_and_inf_crease_faces_match_the_exact_surface() {
+    let (mut d, p) = grid(6);
+    // An infinitely sharp crease straight across the interior (row j = 3): it bisects
+    // regular vertices, so the faces beside it are regular patches with a boundary mask.
+    let id = |i: usize, j: usize| j * 7 + i;
+    for i in 0..6 {
+        d.creases.push(EdgeCrease {
+            v0: id(i, 3),
+            v1: id(i + 1, 3),
+            sharpness: 10.0,
+        });
+    }
+    let options = Options {
+        vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
+        ..Options::default()
+    };
+    let (c, e) = surfaces(&d, &p, options);
+    // Every face of the grid: interior, boundary, corner, beside the crease; the crease's
+    // ends at the boundary are regular (a T of sharp edges is an inf-sharp corner of valence
+    // 3, all edges sharp).
+    check_equal(&c, &e, &(0..36).collect::<Vec<_>>(), "creased grid");
+}
+
+#[test]
+fn decayed_semi_sharp_creases_leave_regular_patches() {
+    // Sharpness 1.5 along a row: isolated until it decays (two levels), then the patches
+    // are regular, so the compatible surface is the exact one.
+    let (mut d, p) = grid(6);
+    let id = |i: usize, j: usize| j * 7 + i;
+    for i in 0..6 {
+        d.creases.push(EdgeCrease {
+            v0: id(i, 3),
+            v1: id(i + 1, 3),
+            sharpness: 1.5,
+        });
+    }
+    let options = Options {
+        vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
+        ..Options::default()
+    };
+    let (c, e) = surfaces(&d, &p, options);
+    let beside: Vec<usize> = (12..24).collect();
+    check_equal(&c, &e, &beside, "semi-sharp grid");
+}
+
+#[test]
+fn parameterization_follows_bfr() {
+    assert_eq!(
+        Parameterization::of(Scheme::Catmark, 4),
+        Parameterization::Quad
+    );
+    assert_eq!(
+        Parameterization::of(Scheme::Loop, 3),
+        Parameterization::Triangle
+    );
+    // udim = 2 for triangles and quads' neighbours, 3 up to 9 sides, then 1 + floor(sqrt(n-1)).
+    for (n, udim) in [(3, 2), (5, 3), (9, 3), (10, 4), (17, 5), (26, 6)] {
+        assert_eq!(
+            Parameterization::of(Scheme::Catmark, n),
+            Parameterization::QuadSubFaces { faces: n, udim }
+        );
+    }
+}
+
+#[test]
+fn holes_have_no_limit_surface_and_bad_parameters_are_rejected() {
+    let (mut d, p) = grid(3);
+    d.holes = vec![4];
+    let c = LimitSurface::try_new(
+        &d,
+        Scheme::Catmark,
+        Options::default(),
+        LimitMode::Compatible,
+        3,
+        &p,
+    )
+    .unwrap();
+    assert!(!c.has_limit(4).unwrap());
+    assert!(c.has_limit(3).unwrap());
+    assert!(matches!(
+        c.evaluate(4, 0.5, 0.5),
+        Err(knotwork::Error::NoLimitSurface { face: 4, .. })
+    ));
+    assert!(matches!(
+        c.evaluate(9, 0.5, 0.5),
+        Err(knotwork::Error::IndexOutOfRange { .. })
+    ));
+    for (u, v) in [(1.5, 0.5), (0.5, -0.1), (f64::NAN, 0.5)] {
+        assert!(matches!(
+            c.evaluate(0, u, v),
+            Err(knotwork::Error::ParameterOutOfDomain { .. })
+        ));
+    }
+    assert!(matches!(
+        LimitSurface::try_new(
+            &d,
+            Scheme::Loop,
+            Options::default(),
+            LimitMode::Compatible,
+            3,
+            &p
+        ),
+        Err(knotwork::Error::Unsupported(_)) | Err(knotwork::Error::NonTriangleFace { .. })
+    ));
+}
+
+/// A pentagonal prism (two pentagons, five quads), slightly irregular.
+fn prism() -> (TopologyDescriptor, Vec<f64>) {
+    let mut p = Vec::new();
+    for z in [0.0, 1.3] {
+        for k in 0..5 {
+            let a = std::f64::consts::TAU * k as f64 / 5.0;
+            let r = 1.0 + 0.1 * k as f64;
+            p.extend([r * a.cos(), r * a.sin(), z + 0.05 * k as f64]);
+        }
+    }
+    let mut faces = vec![vec![4, 3, 2, 1, 0], vec![5, 6, 7, 8, 9]];
+    for k in 0..5 {
+        let n = (k + 1) % 5;
+        faces.push(vec![k, n, n + 5, k + 5]);
+    }
+    (desc(10, &faces), p)
+}
+
+/// Sub-face `k`'s origin in the parameterization of an n-gon with `udim` columns.
+fn tile(k: usize, udim: usize) -> (f64, f64) {
+    ((k % udim) as f64, (k / udim) as f64)
+}
+
+fn eval_n_gon_checks(mode: LimitMode, tol: f64) {
+    let (d, p) = prism();
+    let s = LimitSurface::try_new(&d, Scheme::Catmark, Options::default(), mode, 3, &p).unwrap();
+    let r = Refiner::try_new(&d, Scheme::Catmark, Options::default(), 1).unwrap();
+    let p1 = r.interpolate(1, 3, &p).unwrap();
+    let lim1 = r.limit(3, &p1).unwrap().positions;
+    let udim = match s.parameterization(0).unwrap() {
+        Parameterization::QuadSubFaces { faces: 5, udim } => udim,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(udim, 3);
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol);
+    // The limit positions of level 1 (all quads, where the limit masks are exact; at level 0
+    // they are not next to the n-gons) at the corners of the pentagons' sub-faces.
+    let l0 = r.level(0).unwrap();
+    let l1 = r.level(1).unwrap();
+    for f in 0..2 {
+        let child = |k: usize| l1.face(l0.face_vertices.offsets[f] as usize + k);
+        let at = |x: u32| &lim1[3 * x as usize..3 * x as usize + 3];
+        for k in 0..5 {
+            let (tu, tv) = tile(k, udim);
+            let at_vertex = s.evaluate(f, tu, tv).unwrap();
+            assert_eq!(child(k)[0] as usize, d.face_vertices[5 * f + k]);
+            assert!(
+                close(&at_vertex.p, at(child(k)[0])),
+                "{mode:?} face {f} corner {k}: {:?} vs {:?}",
+                at_vertex.p,
+                at(child(k)[0])
+            );
+            let at_centre = s.evaluate(f, tu + 0.5, tv + 0.5).unwrap();
+            assert!(
+                close(&at_centre.p, at(child(k)[2])),
+                "{mode:?} face {f} centre via {k}"
+            );
+            // Sub-face k's edge towards the centre from edge k's midpoint is sub-face k+1's
+            // edge from the same midpoint: (1/2, τ/2) in k is (τ/2, 1/2) in k+1.
+            let (nu, nv) = tile((k + 1) % 5, udim);
+            for tau in [0.1, 0.37, 0.8] {
+                let a = s.evaluate(f, tu + 0.5, tv + 0.5 * tau).unwrap();
+                let b = s.evaluate(f, nu + 0.5 * tau, nv + 0.5).unwrap();
+                assert!(
+                    close(&a.p, &b.p),
+                    "{mode:?} face {f} seam {k}: {:?} vs {:?}",
+                    a.p,
+                    b.p
+                );
+            }
+        }
+        // Outside the sub-faces: between tiles, beyond the grid.
+        for (u, v) in [(0.6, 0.2), (2.2, 1.2), (-0.1, 0.0), (3.1, 0.0)] {
+            assert!(matches!(
+                s.evaluate(f, u, v),
+                Err(knotwork::Error::ParameterOutOfDomain { .. })
+            ));
+        }
+    }
+}
+
+#[test]
+fn n_gons_exact_mode_interpolates_limits_and_joins_its_sub_faces() {
+    eval_n_gon_checks(LimitMode::Exact, 1e-13);
+}
+
+#[test]
+fn n_gons_compatible_mode_interpolates_limits_and_joins_its_sub_faces() {
+    // Gregory end caps interpolate the limit positions at their corners and agree along
+    // shared edges (their boundary curves come from the shared corners' data).
+    eval_n_gon_checks(LimitMode::Compatible, 1e-13);
+}
+
+#[test]
+fn parameter_grids_cover_each_domain() {
+    let q = Parameterization::Quad.grid(4);
+    assert_eq!(q.len(), 25);
+    assert!(q.contains(&(0.0, 0.0)) && q.contains(&(1.0, 1.0)) && q.contains(&(0.25, 0.75)));
+    let t = Parameterization::Triangle.grid(4);
+    assert_eq!(t.len(), 15);
+    assert!(t.iter().all(|&(u, v)| u + v <= 1.0));
+    let p = Parameterization::of(Scheme::Catmark, 5);
+    let g = p.grid(4);
+    assert_eq!(g.len(), 5 * 25);
+    // Every point lies in its sub-face: sub-face k's points come k-th.
+    for (i, &(u, v)) in g.iter().enumerate() {
+        assert!(p.locate(u, v).is_ok(), "({u}, {v})");
+        let k = i / 25;
+        let (tu, tv) = tile(k, 3);
+        assert!(u >= tu && u <= tu + 0.5 && v >= tv && v <= tv + 0.5);
+    }
+}
+
+#[test]
+fn the_modes_agree_on_regular_meshes_and_differ_near_extraordinary_vertices() {
+    let (d, p) = torus(6, 5, false);
+    let dev = mode_deviation(&d, Scheme::Catmark, Options::default(), 3, &p, 4).unwrap();
+    assert!(dev.iter().all(|&x| x < 1e-13), "{dev:?}");
+    // The prism: every face touches valence-3 vertices (the pentagons a valence-5 face
+    // point); the Gregory end caps Bfr uses near them are an approximation, close to the
+    // exact surface but not equal to it.
+    let (d, p) = prism();
+    // (Samples off the dyadic points, where the end caps interpolate the limit positions.)
+    let dev = mode_deviation(&d, Scheme::Catmark, Options::default(), 3, &p, 5).unwrap();
+    eprintln!("prism: compatible vs exact per face {dev:?}");
+    assert!(
+        dev.iter().all(|&x| x.is_finite() && x > 1e-9 && x < 2e-2),
+        "{dev:?}"
+    );
+}
+
+/// An octahedron (every vertex of valence 4: extraordinary for Loop), slightly irregular.
+fn octahedron() -> (TopologyDescriptor, Vec<f64>) {
+    let p = vec![
+        1.0, 0.0, 0.0, -1.1, 0.0, 0.0, 0.0, 1.2, 0.0, 0.0, -0.9, 0.0, 0.0, 0.0, 1.05, 0.0, 0.0,
+        -1.0,
+    ];
+    let faces = vec![
+        vec![0, 2, 4],
+        vec![2, 1, 4],
+        vec![1, 3, 4],
+        vec![3, 0, 4],
+        vec![2, 0, 5],
+        vec![1, 2, 5],
+        vec![3, 1, 5],
+        vec![0, 3, 5],
+    ];
+    (desc(6, &faces), p)
+}
+
+/// Loop: at the corners and edge midpoints of every base triangle the compatible surface is
+/// the limit position of the level-1 vertex there (box splines and Gregory triangles
+/// interpolate them); first and second derivatives agree with central differences inside
+/// sub-triangles of every orientation (the centre ones are turned by half a turn).
+fn check_loop(d: &TopologyDescriptor, p: &[f64], label: &str) {
+    let o = Options::default();
+    let s = LimitSurface::try_new(d, Scheme::Loop, o, LimitMode::Compatible, 3, p).unwrap();
+    let r = Refiner::try_new(d, Scheme::Loop, o, 1).unwrap();
+    let p1 = r.interpolate(1, 3, p).unwrap();
+    let lim1 = r.limit(3, &p1).unwrap().positions;
+    let l1 = r.level(1).unwrap();
+    let mut worst = [0.0f64; 3];
+    for f in 0..d.face_counts.len() {
+        assert_eq!(s.parameterization(f).unwrap(), Parameterization::Triangle);
+        // Child 3 is [e1, e2, e0]; children 0..2 hold the corners.
+        let c3 = l1.face(4 * f + 3);
+        let points = [
+            ((0.0, 0.0), l1.face(4 * f)[0]),
+            ((1.0, 0.0), l1.face(4 * f + 1)[1]),
+            ((0.0, 1.0), l1.face(4 * f + 2)[2]),
+            ((0.5, 0.0), c3[2]),
+            ((0.5, 0.5), c3[0]),
+            ((0.0, 0.5), c3[1]),
+        ];
+        for ((u, v), x) in points {
+            let a = s.evaluate(f, u, v).unwrap();
+            let want = &lim1[3 * x as usize..3 * x as usize + 3];
+            let e =
+                a.p.iter()
+                    .zip(want)
+                    .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            worst[0] = worst[0].max(e);
+        }
+        // Derivatives inside box-spline sub-triangles (Gregory patches differentiate only
+        // approximately, as in OpenSubdiv): the centre of child 0 (0.1, 0.17), child 3
+        // (0.3, 0.3), the centre of child 1 (0.62, 0.13), child 3 again (0.4, 0.35).
+        let h = 1e-5;
+        for (u, v) in [(0.1, 0.17), (0.3, 0.3), (0.62, 0.13), (0.4, 0.35)] {
+            let at = |du: f64, dv: f64| s.evaluate(f, u + du, v + dv).unwrap();
+            let c = at(0.0, 0.0);
+            let (pu, mu, pv, mv) = (at(h, 0.0), at(-h, 0.0), at(0.0, h), at(0.0, -h));
+            for k in 0..3 {
+                let fu = (pu.p[k] - mu.p[k]) / (2.0 * h);
+                let fv = (pv.p[k] - mv.p[k]) / (2.0 * h);
+                worst[1] = worst[1].max((fu - c.du[k]).abs()).max((fv - c.dv[k]).abs());
+                let fuu = (pu.du[k] - mu.du[k]) / (2.0 * h);
+                let fvv = (pv.dv[k] - mv.dv[k]) / (2.0 * h);
+                let fuv = (pv.du[k] - mv.du[k]) / (2.0 * h);
+                worst[2] = worst[2]
+                    .max((fuu - c.duu[k]).abs())
+                    .max((fvv - c.dvv[k]).abs())
+                    .max((fuv - c.duv[k]).abs());
+            }
+        }
+    }
+    eprintln!(
+        "{label}: vertices {:.1e}, d1 vs differences {:.1e}, d2 {:.1e}",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(
+        worst[0] < 1e-13 && worst[1] < 1e-6 && worst[2] < 1e-4,
+        "{label}: {worst:?}"
+    );
+}
+
+#[test]
+fn loop_regular_and_extraordinary_triangles_interpolate_limits_with_consistent_derivatives() {
+    let (d, p) = torus(6, 5, true);
+    check_loop(&d, &p, "loop torus (regular)");
+    let (d, p) = octahedron();
+    check_loop(&d, &p, "loop octahedron (valence 4)");
+}
+
+#[test]
+fn bilinear_faces_are_bilinear_patches_of_the_control_points() {
+    // Bilinear subdivision converges to the control mesh's bilinear patches: the limit at
+    // dyadic points is the refined vertex there. Checked on the prism (quads and pentagon
+    // sub-faces) at the corners and centres of the level-1 faces, plus derivatives.
+    let (d, p) = prism();
+    let o = Options::default();
+    let s = LimitSurface::try_new(&d, Scheme::Bilinear, o, LimitMode::Compatible, 3, &p).unwrap();
+    let r = Refiner::try_new(&d, Scheme::Bilinear, o, 1).unwrap();
+    let p1 = r.interpolate(1, 3, &p).unwrap();
+    let l0 = r.level(0).unwrap();
+    let l1 = r.level(1).unwrap();
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-14);
+    for f in 0..d.face_counts.len() {
+        let n = d.face_counts[f];
+        let param = s.parameterization(f).unwrap();
+        for k in 0..n {
+            let child = l1.face(l0.face_vertices.offsets[f] as usize + k);
+            // Corner k of the face and its centre in the face's (u, v).
+            let ((u0, v0), (uc, vc)) = match param {
+                Parameterization::Quad => (
+                    [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)][k],
+                    (0.5, 0.5),
+                ),
+                Parameterization::QuadSubFaces { udim, .. } => {
+                    let (tu, tv) = tile(k, udim);
+                    ((tu, tv), (tu + 0.5, tv + 0.5))
+                }
+                Parameterization::Triangle => unreachable!(),
+            };
+            // A quad's child k holds the parent's corner k at its corner k (OpenSubdiv keeps
+            // quads' orientation), an n-gon's at its corner 0.
+            let (corner, centre) = if n == 4 {
+                (child[k], child[(k + 2) % 4])
+            } else {
+                (child[0], child[2])
+            };
+            let a = s.evaluate(f, u0, v0).unwrap();
+            assert!(
+                close(&a.p, &p1[3 * corner as usize..][..3]),
+                "face {f} corner {k}"
+            );
+            let c = s.evaluate(f, uc, vc).unwrap();
+            assert!(
+                close(&c.p, &p1[3 * centre as usize..][..3]),
+                "face {f} centre"
+            );
+        }
+    }
+    // Derivatives of a bilinear quad: du = (P1 - P0)(1 - v) + (P2 - P3) v.
+    let q = s.evaluate(2, 0.3, 0.6).unwrap();
+    let fv = &d.face_vertices[10..14];
+    let pt = |i: usize, c: usize| p[3 * fv[i] + c];
+    for c in 0..3 {
+        let du = (pt(1, c) - pt(0, c)) * 0.4 + (pt(2, c) - pt(3, c)) * 0.6;
+        let duv = pt(0, c) - pt(1, c) + pt(2, c) - pt(3, c);
+        assert!((q.du[c] - du).abs() < 1e-14 && (q.duv[c] - duv).abs() < 1e-14);
+        assert_eq!(q.duu[c], 0.0);
+    }
+}
