@@ -214,6 +214,69 @@ std::vector<char> val2_bug_faces(const Far::TopologyRefiner& refiner) {
   return out;
 }
 
+// OpenSubdiv (3.5.0, and 3.6.0 unchanged) returns the second derivatives of a triangular patch
+// with the wrong sign in the rotated (centre) sub-triangles of Bfr's triangle quadtree:
+// Far::internal::EvaluatePatchBasis (far/patchBasis.cpp) scales the first-derivative weights by
+// derivSign * 2^depth (derivSign = -1 for a rotated triangle, right: the sub-triangle's axes run
+// against the face's) and the second-derivative weights by derivSign * (derivSign * 2^depth)^2,
+// one factor derivSign too many (the chain rule gives (-1)^2 = +1). Bfr's own first derivatives
+// are right, so their central (at the domain's edges one-sided, second order) differences tell
+// the true second derivatives: true when those match Bfr's second derivatives negated and not
+// Bfr's own (the sample is then in a rotated sub-triangle). `val` holds Bfr's 18 values at `s`.
+bool rotated_d2_sign(const BfrEval& bfr, const Sample& s, const double* val, double diag) {
+  // Small: across a junction of patches that are only C2 the differences are off by O(h) d3.
+  const double h = 1e-6;
+  // d/du and d/dv of (Du, Dv) by differences that stay in the unit triangle.
+  auto d1_at = [&](double u, double v, double* du, double* dv) {
+    double out[kValues];
+    bfr.evaluate(u, v, out);
+    std::copy(out + 3, out + 6, du);
+    std::copy(out + 6, out + 9, dv);
+  };
+  // Derivative along (eu, ev) of (Du, Dv): central if both neighbours are inside, else one-sided.
+  auto diff = [&](double eu, double ev, double* ddu, double* ddv) {
+    auto inside = [&](double u, double v) { return u >= 0 && v >= 0 && u + v <= 1; };
+    double a_du[3], a_dv[3], b_du[3], b_dv[3], c_du[3], c_dv[3];
+    if (inside(s.u - h * eu, s.v - h * ev) && inside(s.u + h * eu, s.v + h * ev)) {
+      d1_at(s.u - h * eu, s.v - h * ev, a_du, a_dv);
+      d1_at(s.u + h * eu, s.v + h * ev, b_du, b_dv);
+      for (int k = 0; k < 3; ++k) {
+        ddu[k] = (b_du[k] - a_du[k]) / (2 * h);
+        ddv[k] = (b_dv[k] - a_dv[k]) / (2 * h);
+      }
+    } else {
+      const double sg = inside(s.u + 2 * h * eu, s.v + 2 * h * ev) ? 1.0 : -1.0;
+      std::copy(val + 3, val + 6, a_du);
+      std::copy(val + 6, val + 9, a_dv);
+      d1_at(s.u + sg * h * eu, s.v + sg * h * ev, b_du, b_dv);
+      d1_at(s.u + sg * 2 * h * eu, s.v + sg * 2 * h * ev, c_du, c_dv);
+      for (int k = 0; k < 3; ++k) {
+        ddu[k] = sg * (-3 * a_du[k] + 4 * b_du[k] - c_du[k]) / (2 * h);
+        ddv[k] = sg * (-3 * a_dv[k] + 4 * b_dv[k] - c_dv[k]) / (2 * h);
+      }
+    }
+  };
+  double duu[3], dvu[3], duv[3], dvv[3];
+  diff(1, 0, duu, dvu);  // d(Du)/du = Duu, d(Dv)/du = Duv
+  diff(0, 1, duv, dvv);  // d(Du)/dv = Duv, d(Dv)/dv = Dvv
+  double fd[9];
+  for (int k = 0; k < 3; ++k) {
+    fd[k] = duu[k];
+    fd[3 + k] = 0.5 * (dvu[k] + duv[k]);
+    fd[6 + k] = dvv[k];
+  }
+  double err_same = 0, err_flip = 0, mag = 0;
+  for (int k = 0; k < 9; ++k) {
+    err_same = std::max(err_same, std::fabs(fd[k] - val[9 + k]));
+    err_flip = std::max(err_flip, std::fabs(fd[k] + val[9 + k]));
+    mag = std::max(mag, std::fabs(val[9 + k]));
+  }
+  // The differences are good to ~1e-6 relative (O(h) d3 at C2 junctions, rounding of 1e-16 / h);
+  // the two candidates differ by 2 |d2|.
+  const double tol = 1e-3 * mag + 1e-6 * diag;
+  return err_flip <= tol && err_same > 10 * tol;
+}
+
 #ifdef KW_OSD_HAVE_KNOTWORK_SURFACE
 class KwSurface {
  public:
@@ -330,7 +393,7 @@ int run_shape(const std::string& path) {
   const std::vector<char> bug = val2_bug_faces(*refiner);
 
   int limit_faces = 0, has_limit_mismatch = 0, param_mismatch = 0, bfr_failed = 0, kw_failed = 0;
-  int excluded_faces = 0, regular_faces = 0;
+  int excluded_faces = 0, regular_faces = 0, rotated_samples = 0;
   size_t samples = 0, excluded_samples = 0, over = 0;
   Err max_err;
   double worst_ratio = -1;
@@ -391,7 +454,13 @@ int run_shape(const std::string& path) {
     fs.clear();
     face_samples(f, p, fs);
     ref.assign(fs.size() * kValues, 0.0);
-    for (size_t i = 0; i < fs.size(); ++i) bfr.evaluate(fs[i].u, fs[i].v, &ref[i * kValues]);
+    for (size_t i = 0; i < fs.size(); ++i) {
+      bfr.evaluate(fs[i].u, fs[i].v, &ref[i * kValues]);
+      if (p.type == Bfr::Parameterization::TRI && !regular && rotated_d2_sign(bfr, fs[i], &ref[i * kValues], diag)) {
+        for (int k = 9; k < 18; ++k) ref[i * kValues + static_cast<size_t>(k)] = -ref[i * kValues + static_cast<size_t>(k)];
+        ++rotated_samples;
+      }
+    }
     if ((st = kw_evaluate(kw, fs, 0, fs.size(), got, why)) != KW_STATUS_OK) {
       ++kw_failed;
       note("face " + std::to_string(f) + " (" + std::to_string(p.size) + " sides, " +
@@ -446,6 +515,11 @@ int run_shape(const std::string& path) {
                 "fixed in 3.5.1/3.6.0): not compared (Bfr builds a wrong patch there and may crash); see "
                 "osd_bfr_350_val2_bug\n",
                 excluded_faces, excluded_samples);
+  if (rotated_samples > 0)
+    std::printf("    %d samples in rotated sub-triangles of Bfr's triangle quadtree: expected second derivatives are "
+                "Bfr's negated (OpenSubdiv bug, see rotated_d2_sign; confirmed per sample by finite differences of "
+                "Bfr's first derivatives)\n",
+                rotated_samples);
   if (worst.face >= 0 && worst_ratio > 0) {
     std::printf("    worst sample: face %d (u, v) = (%.6g, %.6g)\n", worst.face, worst.u, worst.v);
     const char* lbl[6] = {"P", "Du", "Dv", "Duu", "Duv", "Dvv"};
