@@ -103,7 +103,7 @@
 #define KW_SUBDIV_LIMIT_COMPATIBLE 0
 
 // `mode` of `kw_subdiv_surface_new`: the true limit surface (local refinement until the
-// patch is regular), Catmull–Clark quads.
+// patch is regular).
 #define KW_SUBDIV_LIMIT_EXACT 1
 
 // `kw_subdiv_surface_parameterization`: the face is the unit square.
@@ -1579,9 +1579,8 @@ enum kw_status kw_subdiv_refiner_interpolate_face_uniform(const struct kw_subdiv
 
 // The limit surface of a mesh with `width` doubles of vertex data per vertex
 // (`points_len` = vertex count × width), evaluated in `mode` (`KW_SUBDIV_LIMIT_*`). Errors
-// as `kw_subdiv_refiner_new`, plus `KW_STATUS_INVALID_ARGUMENT` for an unknown mode and
-// `KW_STATUS_UNSUPPORTED` for a scheme the mode does not handle yet (both modes:
-// Catmull–Clark only, as yet).
+// as `kw_subdiv_refiner_new` (e.g. `KW_STATUS_NON_TRIANGLE_FACE` for Loop on other faces),
+// plus `KW_STATUS_INVALID_ARGUMENT` for an unknown mode. Both modes take every scheme.
 //
 // # Safety
 // `desc`, `options` NULL or valid; `points` readable for `points_len`; `out` writable.
@@ -1607,8 +1606,8 @@ void kw_subdiv_surface_free(struct kw_subdiv_surface *surface);
 // exactly the derivatives are NaN (the parameterization does not define them there).
 // Errors: face out of range (`KW_STATUS_INDEX_OUT_OF_RANGE`), (u, v) outside the face's
 // domain or NaN (`KW_STATUS_PARAMETER_OUT_OF_DOMAIN`), a face without limit surface
-// (`KW_STATUS_NO_LIMIT_SURFACE`), `derivatives` > 2 (`KW_STATUS_INVALID_ARGUMENT`), a
-// non-quad in the exact mode (`KW_STATUS_INVALID_ARGUMENT`). Nothing is written on error.
+// (`KW_STATUS_NO_LIMIT_SURFACE`), `derivatives` > 2 (`KW_STATUS_INVALID_ARGUMENT`). Nothing
+// is written on error.
 //
 // # Safety
 // `surface` NULL or live; `faces`, `u`, `v` readable for `count`; `out` writable for
@@ -1632,8 +1631,8 @@ enum kw_status kw_subdiv_surface_has_limit(const struct kw_subdiv_surface *surfa
                                            bool *out);
 
 // The `(u, v)` layout of base face `face`: `*kind` receives `KW_SUBDIV_PARAM_*`, `*udim`
-// the grid's columns for `KW_SUBDIV_PARAM_QUAD_SUBFACES` (0 otherwise). Compatible mode
-// only (the exact mode takes quads, the unit square): `KW_STATUS_UNSUPPORTED` there.
+// the grid's columns for `KW_SUBDIV_PARAM_QUAD_SUBFACES` (0 otherwise); the same in both
+// modes.
 //
 // # Safety
 // `surface` NULL or live; `kind`, `udim` writable.
@@ -1646,7 +1645,7 @@ enum kw_status kw_subdiv_surface_parameterization(const struct kw_subdiv_surface
 // base face, into `out[face]`, the largest distance between the two modes' positions over a
 // grid of parameters (`samples` + 1 per side of a quad or of each n-gon sub-face), NaN for a
 // face without a limit surface. `out_len` ≥ the face count. Errors as
-// `kw_subdiv_surface_new` (both modes must support the scheme: Catmull–Clark).
+// `kw_subdiv_surface_new`.
 //
 // # Safety
 // `desc`, `options` NULL or valid; `points` readable for `points_len`; `out` writable for

@@ -478,3 +478,67 @@ fn bilinear_faces_are_bilinear_patches_of_the_control_points() {
         assert_eq!(q.duu[c], 0.0);
     }
 }
+
+#[test]
+fn loop_exact_mode_equals_refined_limits_and_differs_from_the_end_caps() {
+    let (d, p) = octahedron();
+    let o = Options::default();
+    let e = LimitSurface::try_new(&d, Scheme::Loop, o, LimitMode::Exact, 3, &p).unwrap();
+    // Level-2 vertices at the dyadic points of face 0: through child c then child c' of it.
+    let r = Refiner::try_new(&d, Scheme::Loop, o, 2).unwrap();
+    let p2 = r.interpolate(2, 3, &p).unwrap();
+    let lim2 = r.limit(3, &p2).unwrap().positions;
+    let l2 = r.level(2).unwrap();
+    // Child c of a triangle: its corner k sits at these parent coordinates.
+    let frame = |c: usize| -> [(f64, f64); 3] {
+        match c {
+            0 => [(0.0, 0.0), (0.5, 0.0), (0.0, 0.5)],
+            1 => [(0.5, 0.0), (1.0, 0.0), (0.5, 0.5)],
+            2 => [(0.0, 0.5), (0.5, 0.5), (0.0, 1.0)],
+            _ => [(0.5, 0.5), (0.0, 0.5), (0.5, 0.0)],
+        }
+    };
+    let map = |c: usize, (s, t): (f64, f64)| {
+        let fr = frame(c);
+        (
+            fr[0].0 + s * (fr[1].0 - fr[0].0) + t * (fr[2].0 - fr[0].0),
+            fr[0].1 + s * (fr[1].1 - fr[0].1) + t * (fr[2].1 - fr[0].1),
+        )
+    };
+    let mut worst = 0.0f64;
+    for c1 in 0..4 {
+        for c2 in 0..4 {
+            // Grandchild c2 of child c1 of face 0; its corner k in face 0's coordinates.
+            let g = 4 * c1 + c2;
+            for (k, local) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)].into_iter().enumerate() {
+                let (u, v) = map(c1, map(c2, local));
+                let x = l2.face(g)[k] as usize;
+                let a = e.evaluate(0, u, v).unwrap();
+                let err =
+                    a.p.iter()
+                        .zip(&lim2[3 * x..3 * x + 3])
+                        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                worst = worst.max(err);
+            }
+        }
+    }
+    assert!(worst < 1e-13, "exact Loop vs level-2 limits: {worst:e}");
+    // Derivatives against differences near an extraordinary vertex (exact everywhere).
+    let h = 1e-5;
+    let at = |du: f64, dv: f64| e.evaluate(0, 0.03 + du, 0.02 + dv).unwrap();
+    let c = at(0.0, 0.0);
+    for k in 0..3 {
+        let fu = (at(h, 0.0).p[k] - at(-h, 0.0).p[k]) / (2.0 * h);
+        let fuu = (at(h, 0.0).du[k] - at(-h, 0.0).du[k]) / (2.0 * h);
+        assert!(
+            (fu - c.du[k]).abs() < 1e-6 && (fuu - c.duu[k]).abs() < 1e-3,
+            "{k}"
+        );
+    }
+    // The end caps approximate this surface: close, not equal.
+    let dev = mode_deviation(&d, Scheme::Loop, o, 3, &p, 5).unwrap();
+    assert!(dev.iter().all(|&x| x > 1e-9 && x < 2e-2), "{dev:?}");
+    let (d, p) = torus(6, 5, true);
+    let dev = mode_deviation(&d, Scheme::Loop, o, 3, &p, 5).unwrap();
+    assert!(dev.iter().all(|&x| x < 1e-13), "{dev:?}");
+}

@@ -3193,7 +3193,7 @@ static void rule_subdiv_surface(void) {
     EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, 3, SD_P, SD_NV * 3 - 1, &untouched), KW_STATUS_COUNT_MISMATCH, "vertex data");
     if (untouched != (kw_subdiv_surface *)SD_SENTINEL) KWT_FAIL("kw_subdiv_surface_new wrote *out on failure");
     o.scheme = KW_SUBDIV_SCHEME_LOOP;
-    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, 3, SD_P, SD_NV * 3, &s), KW_STATUS_UNSUPPORTED, "catmark only");
+    EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, KW_SUBDIV_LIMIT_EXACT, 3, SD_P, SD_NV * 3, &s), KW_STATUS_NON_TRIANGLE_FACE, "triangle");
     o = sd_options();
     EXPECT_ERROR(kw_subdiv_surface_new(&d, &o, 7, 3, SD_P, SD_NV * 3, &s), KW_STATUS_INVALID_ARGUMENT, "mode 7");
     o = sd_options();

@@ -21,6 +21,7 @@ use crate::subdiv::primvar::{limit_terms, LimitKind, Work};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::{self, Rule};
 use crate::subdiv::sdc::options::{Options, Scheme};
+use crate::subdiv::sdc::scheme::Rules;
 use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
 use crate::subdiv::topo::{Index, Level};
 
@@ -207,40 +208,13 @@ impl ExactSurface {
                 _ => None,
             };
             if let Some(c) = corner {
-                // The limit masks are exact once no semi-sharp feature at the vertex is left
-                // to decay; until then keep refining (the point stays a vertex).
                 let vtx = level.face(f)[c] as usize;
-                let tag = level.vertex_tags[vtx];
-                // An ordinary vertex lies in a regular patch one or two levels down, which
-                // also gives the derivatives; stop here only at irregular vertices.
-                // Catmull–Clark's limit masks hold for quads only, so a vertex next to an
-                // n-gon (at the base level) is refined once first.
-                let all_quads = level
-                    .vertex_faces
-                    .get(vtx)
-                    .iter()
-                    .all(|&g| level.face_vertices.count(g as usize) == 4);
-                if all_quads && !tag.semi_sharp && !tag.semi_sharp_edges && !is_ordinary(level, vtx)
+                let ordinary = is_ordinary(level, vtx);
+                let rules = &self.base.rules;
+                if let Some(sample) =
+                    corner_limit(rules, level, pts, w, vtx, 4, ordinary, &mut dart_previous)?
                 {
-                    let sample = self.vertex_limit(level, pts, vtx, w)?;
-                    if tag.rule != Rule::Dart {
-                        return Ok(sample);
-                    }
-                    // A dart's smooth limit mask is not its true limit (the sharp edge
-                    // changes the subdivision matrix): apply it at ever finer levels until
-                    // it stops moving.
-                    let tol = 1e-15 * sample.p.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-                    if let Some(prev) = &dart_previous {
-                        let moved = sample
-                            .p
-                            .iter()
-                            .zip(prev)
-                            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-                        if moved <= tol {
-                            return Ok(sample);
-                        }
-                    }
-                    dart_previous = Some(sample.p.clone());
+                    return Ok(sample);
                 }
             }
             // Refine the two-ring of f once and step into the quadrant holding (s, t).
@@ -264,45 +238,6 @@ impl ExactSurface {
         }
         Err(Error::NotConverged {
             what: format!("no regular patch within {MAX_DEPTH} local refinements"),
-        })
-    }
-
-    /// The limit position of vertex `vtx` of `level`, with NaN derivatives.
-    fn vertex_limit(
-        &self,
-        level: &Level,
-        pts: &[f64],
-        vtx: usize,
-        w: usize,
-    ) -> Result<LimitSample> {
-        // The refiner's limit masks, applied at this vertex of the current level.
-        let mut p = vec![0.0; w];
-        let mut work = Work::default();
-        let row = |x: usize| &pts[x * w..(x + 1) * w];
-        let rules = &self.base.rules;
-        let complete = limit_terms(
-            rules,
-            level,
-            vtx,
-            LimitKind::Position,
-            &mut work,
-            |x, wt| {
-                for (d, s) in p.iter_mut().zip(row(x)) {
-                    *d += wt * s;
-                }
-            },
-        );
-        if !complete {
-            p.copy_from_slice(row(vtx));
-        }
-        let nan = vec![f64::NAN; w];
-        Ok(LimitSample {
-            p,
-            du: nan.clone(),
-            dv: nan.clone(),
-            duu: nan.clone(),
-            duv: nan.clone(),
-            dvv: nan,
         })
     }
 
@@ -558,6 +493,85 @@ impl ExactSurface {
             dvv,
         })
     }
+}
+
+/// The limit position of vertex `vtx` of `level`, with NaN derivatives.
+fn vertex_limit(rules: &Rules, level: &Level, pts: &[f64], vtx: usize, w: usize) -> LimitSample {
+    // The refiner's limit masks, applied at this vertex of the current level.
+    let mut p = vec![0.0; w];
+    let mut work = Work::default();
+    let row = |x: usize| &pts[x * w..(x + 1) * w];
+    let complete = limit_terms(
+        rules,
+        level,
+        vtx,
+        LimitKind::Position,
+        &mut work,
+        |x, wt| {
+            for (d, s) in p.iter_mut().zip(row(x)) {
+                *d += wt * s;
+            }
+        },
+    );
+    if !complete {
+        p.copy_from_slice(row(vtx));
+    }
+    let nan = vec![f64::NAN; w];
+    LimitSample {
+        p,
+        du: nan.clone(),
+        dv: nan.clone(),
+        duu: nan.clone(),
+        duv: nan.clone(),
+        dvv: nan,
+    }
+}
+
+/// The exact surface at vertex `vtx` of `level`, hit exactly by the evaluation: its limit
+/// position (NaN derivatives, which the parameterization does not define there) once that
+/// is final, else `None` to keep refining. It is not final while semi-sharp features at the
+/// vertex still decay, next to faces of irregular size (`reg`: the scheme's face size),
+/// at an `ordinary` vertex (regular patches a level or two down give the derivatives too),
+/// and at a dart until the limit stops moving: a dart's smooth limit mask is not its true
+/// limit (the sharp edge changes the subdivision matrix), so it is applied at ever finer
+/// levels (`previous` holds the last value).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn corner_limit(
+    rules: &Rules,
+    level: &Level,
+    pts: &[f64],
+    w: usize,
+    vtx: usize,
+    reg: usize,
+    ordinary: bool,
+    previous: &mut Option<Vec<f64>>,
+) -> Result<Option<LimitSample>> {
+    let tag = level.vertex_tags[vtx];
+    let regular_faces = level
+        .vertex_faces
+        .get(vtx)
+        .iter()
+        .all(|&g| level.face_vertices.count(g as usize) == reg);
+    if !regular_faces || tag.semi_sharp || tag.semi_sharp_edges || ordinary {
+        return Ok(None);
+    }
+    let sample = vertex_limit(rules, level, pts, vtx, w);
+    if tag.rule != Rule::Dart {
+        return Ok(Some(sample));
+    }
+    let tol = 1e-15 * sample.p.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    if let Some(prev) = previous.as_ref() {
+        let moved = sample
+            .p
+            .iter()
+            .zip(prev)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        if moved <= tol {
+            return Ok(Some(sample));
+        }
+    }
+    *previous = Some(sample.p.clone());
+    Ok(None)
 }
 
 /// A vertex that regular patches surround: smooth of valence 4 among quads, or on a straight

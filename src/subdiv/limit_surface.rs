@@ -15,7 +15,7 @@ pub enum LimitMode {
     /// sharp). Faces of any size (n-gons through quad sub-faces).
     #[default]
     Compatible,
-    /// The true limit surface (refinement until the patch is regular); Catmull–Clark.
+    /// The true limit surface (refinement until the patch is regular).
     Exact,
 }
 
@@ -23,6 +23,9 @@ pub enum LimitMode {
 enum Inner {
     Compatible(CompatibleSurface),
     Exact(ExactSurface),
+    /// Loop's exact surface shares the compatible mode's descent (bilinear's is the
+    /// compatible one).
+    ExactLoop(CompatibleSurface),
 }
 
 /// A mesh with its vertex data and the mode its limit surface is evaluated in.
@@ -46,6 +49,13 @@ impl LimitSurface {
             LimitMode::Compatible => Inner::Compatible(CompatibleSurface::try_new(
                 desc, scheme, options, width, points,
             )?),
+            LimitMode::Exact if scheme == Scheme::Loop => {
+                Inner::ExactLoop(CompatibleSurface::exact_loop(desc, options, width, points)?)
+            }
+            // Bilinear subdivision converges to the bilinear patches Bfr evaluates.
+            LimitMode::Exact if scheme == Scheme::Bilinear => Inner::ExactLoop(
+                CompatibleSurface::try_new(desc, scheme, options, width, points)?,
+            ),
             LimitMode::Exact => {
                 Inner::Exact(ExactSurface::try_new(desc, scheme, options, width, points)?)
             }
@@ -57,7 +67,7 @@ impl LimitSurface {
     pub fn mode(&self) -> LimitMode {
         match self.inner {
             Inner::Compatible(_) => LimitMode::Compatible,
-            Inner::Exact(_) => LimitMode::Exact,
+            Inner::Exact(_) | Inner::ExactLoop(_) => LimitMode::Exact,
         }
     }
 
@@ -69,7 +79,7 @@ impl LimitSurface {
     /// The sample at `(u, v)` of base face `face`.
     pub fn evaluate(&self, face: usize, u: f64, v: f64) -> Result<LimitSample> {
         match &self.inner {
-            Inner::Compatible(s) => s.evaluate(face, u, v),
+            Inner::Compatible(s) | Inner::ExactLoop(s) => s.evaluate(face, u, v),
             Inner::Exact(s) => s.evaluate(face, u, v),
         }
     }
@@ -77,7 +87,7 @@ impl LimitSurface {
     /// The `(u, v)` layout of base face `face` (the same in both modes).
     pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
         match &self.inner {
-            Inner::Compatible(s) => s.parameterization(face),
+            Inner::Compatible(s) | Inner::ExactLoop(s) => s.parameterization(face),
             Inner::Exact(s) => s.parameterization(face),
         }
     }
@@ -86,7 +96,7 @@ impl LimitSurface {
     /// under boundary interpolation `None` are holes).
     pub fn has_limit(&self, face: usize) -> Result<bool> {
         match &self.inner {
-            Inner::Compatible(s) => s.has_limit(face),
+            Inner::Compatible(s) | Inner::ExactLoop(s) => s.has_limit(face),
             Inner::Exact(s) => s.has_limit(face),
         }
     }

@@ -232,14 +232,14 @@ class SubdivisionMesh:
         return d, keep
 
     def evaluate_limit(self, faces, u, v, derivatives=0, mode="compatible"):
-        """The limit surface (Catmull–Clark) at ``(faces[i], u[i], v[i])`` of base faces: an
+        """The limit surface at ``(faces[i], u[i], v[i])`` of base faces: an
         ``(n, width)`` array of positions, or with ``derivatives=1`` the tuple
         ``(p, du, dv)``, with ``derivatives=2`` ``(p, du, dv, duu, duv, dvv)``.
 
         ``mode="compatible"`` (default) gives the numbers of OpenSubdiv's ``Bfr::Surface``
         with default options (Gregory end caps near irregular features); ``mode="exact"``
-        the true limit surface (quads only; at an extraordinary vertex hit exactly the
-        derivatives are NaN). Corner ``j`` of a quad is ``(0,0), (1,0), (1,1), (0,1)`` for
+        the true limit surface (at an extraordinary vertex hit exactly its derivatives are
+        NaN). Triangles (Loop) are the unit triangle ``u + v <= 1``. Corner ``j`` of a quad is ``(0,0), (1,0), (1,1), (0,1)`` for
         ``j = 0..3`` in its winding; an n-gon has n quad sub-faces on a grid of ``udim``
         columns (:meth:`parameterization`), sub-face ``k`` covering
         ``[k % udim, k % udim + 1/2] x [k // udim, k // udim + 1/2]``. Faces without a limit
@@ -285,7 +285,7 @@ class SubdivisionMesh:
         """How far the OpenSubdiv-compatible limit surface is from the exact one: per base
         face the largest distance between the two modes' positions over a grid of
         ``samples + 1`` parameters per side (per sub-face of an n-gon); NaN for faces
-        without a limit surface. Catmull–Clark."""
+        without a limit surface."""
         desc, keep = self._descriptor()
         pts = self.points
         n = len(self._face_counts)

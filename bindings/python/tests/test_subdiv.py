@@ -718,9 +718,8 @@ def test_exact_limit_bad_queries():
         m.evaluate_limit([0], [0.5], [0.5], derivatives=3, mode="exact")
     with pytest.raises(ValueError, match="one length"):
         m.evaluate_limit([0, 1], [0.5], [0.5], mode="exact")
-    tet = knotwork.SubdivisionMesh([3] * 4, TET_F, TET_P, scheme="loop")
-    with pytest.raises(knotwork.UnsupportedError, match="catmark only"):
-        tet.evaluate_limit([0], [0.2], [0.2], mode="exact")
+    with pytest.raises(knotwork.NonTriangleFaceError):
+        cube(scheme="loop").evaluate_limit([0], [0.2], [0.2], mode="exact")
 
 
 def test_stencils_reproduce_refinement_and_limits():
@@ -794,5 +793,7 @@ def test_compatible_limit_n_gons_holes_and_loop():
     tet = knotwork.SubdivisionMesh([3] * 4, TET_F, TET_P, scheme="loop")
     p = tet.evaluate_limit([0], [0.0], [0.0])
     assert np.abs(p[0] - tet.refine(0).limit_points()[TET_F[0][0]]).max() < 1e-14
-    with pytest.raises(knotwork.UnsupportedError, match="catmark only"):
-        tet.evaluate_limit([0], [0.2], [0.2], mode="exact")
+    # Loop's exact mode refines until the box-spline patches are regular: at the vertex it
+    # gives the same limit position.
+    pe = tet.evaluate_limit([0], [0.0], [0.0], mode="exact")
+    assert np.abs(pe - p).max() < 1e-14

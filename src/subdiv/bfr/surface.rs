@@ -25,7 +25,7 @@ use crate::subdiv::bfr::loop_patch::{
 };
 use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
-use crate::subdiv::eval::{across, basis, refine_locally, LimitSample};
+use crate::subdiv::eval::{across, basis, corner_limit, refine_locally, LimitSample, MAX_DEPTH};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::sdc::options::{Options, Scheme};
@@ -519,17 +519,42 @@ pub struct CompatibleSurface {
     options: Options,
     width: usize,
     points: Vec<f64>,
+    /// Refine until the patch is regular instead of stopping where Bfr stops (the exact
+    /// surface; used for Loop, whose exact mode shares this descent).
+    exact: bool,
 }
 
 impl CompatibleSurface {
     /// The surface of `desc` under `scheme` and `options` with vertex data `points` (`width`
-    /// per vertex). Catmull–Clark, as yet.
+    /// per vertex).
     pub fn try_new(
         desc: &TopologyDescriptor,
         scheme: Scheme,
         options: Options,
         width: usize,
         points: &[f64],
+    ) -> Result<CompatibleSurface> {
+        Self::with_mode(desc, scheme, options, width, points, false)
+    }
+
+    /// The exact Loop limit surface: the same descent, refined until the patch holding
+    /// `(u, v)` is a regular box-spline patch (or `(u, v)` is an irregular vertex).
+    pub(crate) fn exact_loop(
+        desc: &TopologyDescriptor,
+        options: Options,
+        width: usize,
+        points: &[f64],
+    ) -> Result<CompatibleSurface> {
+        Self::with_mode(desc, Scheme::Loop, options, width, points, true)
+    }
+
+    fn with_mode(
+        desc: &TopologyDescriptor,
+        scheme: Scheme,
+        options: Options,
+        width: usize,
+        points: &[f64],
+        exact: bool,
     ) -> Result<CompatibleSurface> {
         let base = Refiner::try_new(desc, scheme, options, 0)?;
         base.check_values(0, width, points)?;
@@ -539,6 +564,7 @@ impl CompatibleSurface {
             options,
             width,
             points: points.to_vec(),
+            exact,
         })
     }
 
@@ -647,7 +673,13 @@ impl CompatibleSurface {
         // halves per level and a flag for the rotated (centre) sub-triangles; the patch is
         // evaluated in its face's own frame, which is (s, t) below.
         let mut tri = TriSearch::new(u, v);
-        for depth in 0..=APPROX_LEVEL_SHARP {
+        let mut dart_previous = None;
+        let max_depth = if self.exact {
+            MAX_DEPTH
+        } else {
+            APPROX_LEVEL_SHARP
+        };
+        for depth in 0..=max_depth {
             let (level, pts): (&Level, &[f64]) = match &owned {
                 None => (level0, &self.points),
                 Some((r, p)) => (r.level(1)?, p),
@@ -657,10 +689,36 @@ impl CompatibleSurface {
             } else {
                 face_tags(level, f, reg, false)
             };
-            let selected = depth < APPROX_LEVEL_SHARP
-                && FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth);
-            if !selected {
-                let regular = is_patch_regular(level, f, &tags, depth, irregular_faces);
+            let regular = is_patch_regular(level, f, &tags, depth, irregular_faces);
+            let leaf = if self.exact {
+                // Exact: stop at a regular patch once no semi-sharp feature is left to decay.
+                let comp = FarTag::or(&tags);
+                regular && !comp.semi_sharp && !comp.semi_sharp_edges
+            } else {
+                depth == APPROX_LEVEL_SHARP
+                    || !FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth)
+            };
+            if self.exact && !leaf {
+                // Exactly at a triangle's corner: the vertex's limit (see `corner_limit`).
+                let corner = match (s, t) {
+                    (0.0, 0.0) => Some(0),
+                    (1.0, 0.0) => Some(1),
+                    (0.0, 1.0) => Some(2),
+                    _ => None,
+                };
+                if let Some(c) = corner {
+                    let vt = tags[c];
+                    let ordinary = !vt.xordinary && !vt.inf_irregular && !vt.non_manifold;
+                    let vtx = level.face(f)[c] as usize;
+                    let rules = &self.base.rules;
+                    if let Some(sample) =
+                        corner_limit(rules, level, pts, w, vtx, reg, ordinary, &mut dart_previous)?
+                    {
+                        return Ok(sample);
+                    }
+                }
+            }
+            if leaf {
                 let parts = match (reg, regular) {
                     (4, true) => {
                         let mask = quad_boundary_mask(level, f, &FarTag::or(&tags));
@@ -740,7 +798,7 @@ impl CompatibleSurface {
             owned = Some((r, p1));
         }
         Err(Error::NotConverged {
-            what: format!("no patch within {APPROX_LEVEL_SHARP} levels"),
+            what: format!("no patch within {max_depth} levels"),
         })
     }
 }
