@@ -184,6 +184,7 @@ impl ExactSurface {
                 &self.points,
                 w,
                 face,
+                2,
                 Scheme::Catmark,
                 self.desc_options,
             )?);
@@ -218,7 +219,7 @@ impl ExactSurface {
                 }
             }
             // Refine the two-ring of f once and step into the quadrant holding (s, t).
-            let (r, p1) = refine_locally(level, pts, w, f, Scheme::Catmark, self.desc_options)?;
+            let (r, p1) = refine_locally(level, pts, w, f, 2, Scheme::Catmark, self.desc_options)?;
             let sub_face = 0;
             let (qu, qv) = (s >= 0.5, t >= 0.5);
             let j = match (qu, qv) {
@@ -686,21 +687,21 @@ fn neighbourhood(
     (desc, out_pts)
 }
 
-fn two_ring(level: &Level, pts: &[f64], w: usize, f: usize) -> (TopologyDescriptor, Vec<f64>) {
-    neighbourhood(level, pts, w, level.face(f), 2, Some(f))
-}
-
-/// Refines the two-ring of face `f` of `level` once: a refiner whose level 1 holds the
-/// children of `f` as its first faces (child `j` at corner `j`), with their vertex data.
+/// Refines the neighbourhood of face `f` of `level` once, `rings` rings of faces deep: a
+/// refiner whose level 1 holds the children of `f` as its first faces (child `j` at corner
+/// `j`), with their vertex data. One ring (the faces at `f`'s corners) is all the limit
+/// surface over `f` depends on, and is what OpenSubdiv's Bfr refines; two rings also keep
+/// the neighbours' own tags right.
 pub(crate) fn refine_locally(
     level: &Level,
     pts: &[f64],
     w: usize,
     f: usize,
+    rings: usize,
     scheme: Scheme,
     options: Options,
 ) -> Result<(Refiner, Vec<f64>)> {
-    let (sub, sub_points) = two_ring(level, pts, w, f);
+    let (sub, sub_points) = neighbourhood(level, pts, w, level.face(f), rings, Some(f));
     let r = Refiner::try_new(&sub, scheme, options, 1)?;
     let p1 = r.interpolate(1, w, &sub_points)?;
     Ok((r, p1))

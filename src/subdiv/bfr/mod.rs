@@ -6,6 +6,7 @@
 //! builds them.
 
 pub mod gregory;
+pub mod hull;
 pub mod loop_patch;
 pub mod source_patch;
 pub mod span;

@@ -19,6 +19,7 @@
 
 use crate::error::{Error, Result};
 use crate::subdiv::bfr::gregory::{gregory_basis, gregory_patch};
+use crate::subdiv::bfr::hull::bfr_hull;
 use crate::subdiv::bfr::loop_patch::{
     bound_box_spline, box_spline_basis, gregory_tri_basis, gregory_tri_patch, tri_boundary_mask,
     tri_regular_patch_points,
@@ -28,7 +29,7 @@ use crate::subdiv::bfr::tags::{face_tags, FarTag};
 use crate::subdiv::eval::{across, basis, corner_limit, refine_locally, LimitSample, MAX_DEPTH};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
-use crate::subdiv::sdc::options::{Options, Scheme};
+use crate::subdiv::sdc::options::{Options, Scheme, VtxBoundaryInterpolation};
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 use crate::subdiv::topo::{Index, Level};
 
@@ -662,7 +663,25 @@ impl CompatibleSurface {
             return self.linear(face, sub, s, t);
         }
         let reg = if self.scheme == Scheme::Loop { 3 } else { 4 };
-        let level0 = self.base.level(0)?;
+        // As Bfr: the face's control hull (its one-ring, with the sharpness Bfr gathers) with
+        // boundary interpolation edge-only and the crease rules in effect
+        // (`FaceSurface::reviseSdcOptionsInEffect`; true corners keep their sharpness as
+        // explicit corners), refined on from there.
+        let local = Options {
+            vtx_boundary: VtxBoundaryInterpolation::EdgeOnly,
+            ..self.options
+        };
+        // (The exact mode refines the whole mesh's neighbourhood instead.)
+        let hull = if self.exact {
+            None
+        } else {
+            let (desc, points) = bfr_hull(self.base.level(0)?, &self.points, w, face);
+            Some((Refiner::try_new(&desc, self.scheme, local, 0)?, points))
+        };
+        let (level0, points0, face) = match &hull {
+            Some((r, p)) => (r.level(0)?, p.as_slice(), 0),
+            None => (self.base.level(0)?, self.points.as_slice(), face),
+        };
         let base_tags = face_tags(level0, face, reg, true);
         let irregular_faces =
             level0.face_vertices.count(face) != reg || base_tags.iter().any(|t| t.incid_irreg_face);
@@ -681,7 +700,7 @@ impl CompatibleSurface {
         };
         for depth in 0..=max_depth {
             let (level, pts): (&Level, &[f64]) = match &owned {
-                None => (level0, &self.points),
+                None => (level0, points0),
                 Some((r, p)) => (r.level(1)?, p),
             };
             let tags = if depth == 0 {
@@ -770,7 +789,7 @@ impl CompatibleSurface {
             // quad child's corner 0 at the quadrant's lower-left corner; triangle children 0-2
             // keep the parent's orientation at its corners, child 3 (the centre) is turned by
             // half a turn.
-            let (r, p1) = refine_locally(level, pts, w, f, self.scheme, self.options)?;
+            let (r, p1) = refine_locally(level, pts, w, f, 2, self.scheme, local)?;
             let j = if level.face_vertices.count(f) != reg {
                 sub
             } else if reg == 3 {
