@@ -19,16 +19,17 @@
 
 use crate::error::{Error, Result};
 use crate::subdiv::bfr::gregory::{gregory_basis, gregory_patch};
+use crate::subdiv::bfr::hull::bfr_hull;
 use crate::subdiv::bfr::loop_patch::{
     bound_box_spline, box_spline_basis, gregory_tri_basis, gregory_tri_patch, tri_boundary_mask,
     tri_regular_patch_points,
 };
 use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
-use crate::subdiv::eval::{across, basis, refine_locally, LimitSample};
+use crate::subdiv::eval::{across, basis, corner_limit, refine_locally, LimitSample, MAX_DEPTH};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
-use crate::subdiv::sdc::options::{Options, Scheme};
+use crate::subdiv::sdc::options::{Options, Scheme, VtxBoundaryInterpolation};
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 use crate::subdiv::topo::{Index, Level};
 
@@ -519,17 +520,42 @@ pub struct CompatibleSurface {
     options: Options,
     width: usize,
     points: Vec<f64>,
+    /// Refine until the patch is regular instead of stopping where Bfr stops (the exact
+    /// surface; used for Loop, whose exact mode shares this descent).
+    exact: bool,
 }
 
 impl CompatibleSurface {
     /// The surface of `desc` under `scheme` and `options` with vertex data `points` (`width`
-    /// per vertex). Catmull–Clark, as yet.
+    /// per vertex).
     pub fn try_new(
         desc: &TopologyDescriptor,
         scheme: Scheme,
         options: Options,
         width: usize,
         points: &[f64],
+    ) -> Result<CompatibleSurface> {
+        Self::with_mode(desc, scheme, options, width, points, false)
+    }
+
+    /// The exact Loop limit surface: the same descent, refined until the patch holding
+    /// `(u, v)` is a regular box-spline patch (or `(u, v)` is an irregular vertex).
+    pub(crate) fn exact_loop(
+        desc: &TopologyDescriptor,
+        options: Options,
+        width: usize,
+        points: &[f64],
+    ) -> Result<CompatibleSurface> {
+        Self::with_mode(desc, Scheme::Loop, options, width, points, true)
+    }
+
+    fn with_mode(
+        desc: &TopologyDescriptor,
+        scheme: Scheme,
+        options: Options,
+        width: usize,
+        points: &[f64],
+        exact: bool,
     ) -> Result<CompatibleSurface> {
         let base = Refiner::try_new(desc, scheme, options, 0)?;
         base.check_values(0, width, points)?;
@@ -539,6 +565,7 @@ impl CompatibleSurface {
             options,
             width,
             points: points.to_vec(),
+            exact,
         })
     }
 
@@ -636,7 +663,25 @@ impl CompatibleSurface {
             return self.linear(face, sub, s, t);
         }
         let reg = if self.scheme == Scheme::Loop { 3 } else { 4 };
-        let level0 = self.base.level(0)?;
+        // As Bfr: the face's control hull (its one-ring, with the sharpness Bfr gathers) with
+        // boundary interpolation edge-only and the crease rules in effect
+        // (`FaceSurface::reviseSdcOptionsInEffect`; true corners keep their sharpness as
+        // explicit corners), refined on from there.
+        let local = Options {
+            vtx_boundary: VtxBoundaryInterpolation::EdgeOnly,
+            ..self.options
+        };
+        // (The exact mode refines the whole mesh's neighbourhood instead.)
+        let hull = if self.exact {
+            None
+        } else {
+            let (desc, points) = bfr_hull(self.base.level(0)?, &self.points, w, face);
+            Some((Refiner::try_new(&desc, self.scheme, local, 0)?, points))
+        };
+        let (level0, points0, face) = match &hull {
+            Some((r, p)) => (r.level(0)?, p.as_slice(), 0),
+            None => (self.base.level(0)?, self.points.as_slice(), face),
+        };
         let base_tags = face_tags(level0, face, reg, true);
         let irregular_faces =
             level0.face_vertices.count(face) != reg || base_tags.iter().any(|t| t.incid_irreg_face);
@@ -647,9 +692,15 @@ impl CompatibleSurface {
         // halves per level and a flag for the rotated (centre) sub-triangles; the patch is
         // evaluated in its face's own frame, which is (s, t) below.
         let mut tri = TriSearch::new(u, v);
-        for depth in 0..=APPROX_LEVEL_SHARP {
+        let mut dart_previous = None;
+        let max_depth = if self.exact {
+            MAX_DEPTH
+        } else {
+            APPROX_LEVEL_SHARP
+        };
+        for depth in 0..=max_depth {
             let (level, pts): (&Level, &[f64]) = match &owned {
-                None => (level0, &self.points),
+                None => (level0, points0),
                 Some((r, p)) => (r.level(1)?, p),
             };
             let tags = if depth == 0 {
@@ -657,10 +708,36 @@ impl CompatibleSurface {
             } else {
                 face_tags(level, f, reg, false)
             };
-            let selected = depth < APPROX_LEVEL_SHARP
-                && FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth);
-            if !selected {
-                let regular = is_patch_regular(level, f, &tags, depth, irregular_faces);
+            let regular = is_patch_regular(level, f, &tags, depth, irregular_faces);
+            let leaf = if self.exact {
+                // Exact: stop at a regular patch once no semi-sharp feature is left to decay.
+                let comp = FarTag::or(&tags);
+                regular && !comp.semi_sharp && !comp.semi_sharp_edges
+            } else {
+                depth == APPROX_LEVEL_SHARP
+                    || !FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth)
+            };
+            if self.exact && !leaf {
+                // Exactly at a triangle's corner: the vertex's limit (see `corner_limit`).
+                let corner = match (s, t) {
+                    (0.0, 0.0) => Some(0),
+                    (1.0, 0.0) => Some(1),
+                    (0.0, 1.0) => Some(2),
+                    _ => None,
+                };
+                if let Some(c) = corner {
+                    let vt = tags[c];
+                    let ordinary = !vt.xordinary && !vt.inf_irregular && !vt.non_manifold;
+                    let vtx = level.face(f)[c] as usize;
+                    let rules = &self.base.rules;
+                    if let Some(sample) =
+                        corner_limit(rules, level, pts, w, vtx, reg, ordinary, &mut dart_previous)?
+                    {
+                        return Ok(sample);
+                    }
+                }
+            }
+            if leaf {
                 let parts = match (reg, regular) {
                     (4, true) => {
                         let mask = quad_boundary_mask(level, f, &FarTag::or(&tags));
@@ -712,7 +789,7 @@ impl CompatibleSurface {
             // quad child's corner 0 at the quadrant's lower-left corner; triangle children 0-2
             // keep the parent's orientation at its corners, child 3 (the centre) is turned by
             // half a turn.
-            let (r, p1) = refine_locally(level, pts, w, f, self.scheme, self.options)?;
+            let (r, p1) = refine_locally(level, pts, w, f, 2, self.scheme, local)?;
             let j = if level.face_vertices.count(f) != reg {
                 sub
             } else if reg == 3 {
@@ -740,7 +817,7 @@ impl CompatibleSurface {
             owned = Some((r, p1));
         }
         Err(Error::NotConverged {
-            what: format!("no patch within {APPROX_LEVEL_SHARP} levels"),
+            what: format!("no patch within {max_depth} levels"),
         })
     }
 }
