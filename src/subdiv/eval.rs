@@ -744,6 +744,22 @@ pub(crate) fn evaluate_many_with(
     derivatives: usize,
     eval: impl Fn(usize, f64, f64) -> Result<LimitSample> + Sync,
 ) -> Result<Vec<f64>> {
+    evaluate_grouped(width, faces, u, v, derivatives, false, |f, params| {
+        params.iter().map(|&(s, t)| eval(f, s, t)).collect()
+    })
+}
+
+/// As [`evaluate_many_with`], with `eval` taking all the queries of one face at once when
+/// `by_face` (so it can share work among them), else one query at a time.
+pub(crate) fn evaluate_grouped(
+    width: usize,
+    faces: &[usize],
+    u: &[f64],
+    v: &[f64],
+    derivatives: usize,
+    by_face: bool,
+    eval: impl Fn(usize, &[(f64, f64)]) -> Result<Vec<LimitSample>> + Sync,
+) -> Result<Vec<f64>> {
     if derivatives > 2 {
         return Err(Error::InvalidArgument(format!(
             "derivatives {derivatives}: 0, 1 or 2 supported"
@@ -759,24 +775,36 @@ pub(crate) fn evaluate_many_with(
     let stride = stride(width, derivatives);
     let n = crate::limits::checked_len(faces.len(), stride, "limit samples")?;
     let mut out = crate::limits::try_zeroed(n)?;
-    let one = |i: usize, row: &mut [f64]| -> Result<()> {
-        let s = eval(faces[i], u[i], v[i])?;
-        let parts: [&[f64]; 6] = [&s.p, &s.du, &s.dv, &s.duu, &s.duv, &s.dvv];
-        for (k, part) in parts.iter().take(stride / width).enumerate() {
-            row[k * width..(k + 1) * width].copy_from_slice(part);
-        }
-        Ok(())
+    // Groups of query indices: one per face, or one per query.
+    let groups: Vec<Vec<usize>> = if by_face {
+        let mut order: Vec<usize> = (0..faces.len()).collect();
+        order.sort_by_key(|&i| faces[i]);
+        order
+            .chunk_by(|&a, &b| faces[a] == faces[b])
+            .map(|c| c.to_vec())
+            .collect()
+    } else {
+        (0..faces.len()).map(|i| vec![i]).collect()
+    };
+    let run = |g: &Vec<usize>| -> Result<Vec<LimitSample>> {
+        let params: Vec<(f64, f64)> = g.iter().map(|&i| (u[i], v[i])).collect();
+        eval(faces[g[0]], &params)
     };
     #[cfg(feature = "parallel")]
-    {
+    let samples: Vec<Vec<LimitSample>> = {
         use rayon::prelude::*;
-        out.par_chunks_mut(stride)
-            .enumerate()
-            .try_for_each(|(i, row)| one(i, row))?;
-    }
+        groups.par_iter().map(run).collect::<Result<_>>()?
+    };
     #[cfg(not(feature = "parallel"))]
-    for (i, row) in out.chunks_mut(stride).enumerate() {
-        one(i, row)?;
+    let samples: Vec<Vec<LimitSample>> = groups.iter().map(run).collect::<Result<_>>()?;
+    for (g, group) in groups.iter().zip(samples) {
+        for (&i, s) in g.iter().zip(group) {
+            let row = &mut out[i * stride..(i + 1) * stride];
+            let parts: [&[f64]; 6] = [&s.p, &s.du, &s.dv, &s.duu, &s.duv, &s.dvv];
+            for (k, part) in parts.iter().take(stride / width).enumerate() {
+                row[k * width..(k + 1) * width].copy_from_slice(part);
+            }
+        }
     }
     Ok(out)
 }

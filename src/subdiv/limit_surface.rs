@@ -3,7 +3,7 @@
 
 use crate::error::Result;
 use crate::subdiv::bfr::surface::{CompatibleSurface, Parameterization};
-use crate::subdiv::eval::{evaluate_many_with, stride, ExactSurface, LimitSample};
+use crate::subdiv::eval::{evaluate_grouped, stride, ExactSurface, LimitSample};
 use crate::subdiv::sdc::options::{Options, Scheme};
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 
@@ -101,6 +101,17 @@ impl LimitSurface {
         }
     }
 
+    /// The samples at `params` of base face `face` (sharing refinement where the mode can).
+    pub fn evaluate_face(&self, face: usize, params: &[(f64, f64)]) -> Result<Vec<LimitSample>> {
+        match &self.inner {
+            Inner::Compatible(s) | Inner::ExactLoop(s) => s.evaluate_face(face, params),
+            Inner::Exact(s) => params
+                .iter()
+                .map(|&(u, v)| s.evaluate(face, u, v))
+                .collect(),
+        }
+    }
+
     /// Values per query of [`LimitSurface::evaluate_many`] for a derivative order.
     pub fn stride(&self, derivatives: usize) -> usize {
         stride(self.width, derivatives)
@@ -114,9 +125,15 @@ impl LimitSurface {
         v: &[f64],
         derivatives: usize,
     ) -> Result<Vec<f64>> {
-        evaluate_many_with(self.width, faces, u, v, derivatives, |f, s, t| {
-            self.evaluate(f, s, t)
-        })
+        match &self.inner {
+            // Queries on one face share its patch tree.
+            Inner::Compatible(s) | Inner::ExactLoop(s) => {
+                evaluate_grouped(self.width, faces, u, v, derivatives, true, |f, params| {
+                    s.evaluate_face(f, params)
+                })
+            }
+            Inner::Exact(s) => s.evaluate_many(faces, u, v, derivatives),
+        }
     }
 }
 
@@ -142,8 +159,9 @@ pub fn mode_deviation(
                 return Ok(f64::NAN);
             }
             let mut worst = 0.0f64;
-            for (u, v) in compatible.parameterization(f)?.grid(samples) {
-                let a = compatible.evaluate(f, u, v)?;
+            let grid = compatible.parameterization(f)?.grid(samples);
+            let a_all = compatible.evaluate_face(f, &grid)?;
+            for ((u, v), a) in grid.into_iter().zip(a_all) {
                 let b = exact.evaluate(f, u, v)?;
                 let d2: f64 = a.p.iter().zip(&b.p).map(|(x, y)| (x - y) * (x - y)).sum();
                 worst = worst.max(d2.sqrt());

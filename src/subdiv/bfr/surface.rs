@@ -512,6 +512,211 @@ impl TriSearch {
     }
 }
 
+/// One evaluation on its way down the patch tree: its position in the current face (`s`,
+/// `t`), its n-gon sub-face, Bfr's triangle search state and a dart's last limit (exact).
+#[derive(Debug, Clone)]
+struct Query {
+    index: usize,
+    sub: usize,
+    s: f64,
+    t: f64,
+    tri: TriSearch,
+    dart: Option<Vec<f64>>,
+}
+
+/// What stays fixed while descending from one base face.
+struct Walk<'a> {
+    surface: &'a CompatibleSurface,
+    reg: usize,
+    local: Options,
+    irregular_faces: bool,
+    max_depth: usize,
+}
+
+impl Walk<'_> {
+    /// Evaluates `queries` on face `f` of `level` at `depth` (derivative scale `scale`):
+    /// those for which `f` is a patch (or, exact, which sit on an irregular vertex) are
+    /// written to `out`, the others go on to the child holding them after one refinement of
+    /// `f`'s neighbourhood shared by all of them.
+    #[allow(clippy::too_many_arguments)]
+    fn descend(
+        &self,
+        level: &Level,
+        pts: &[f64],
+        f: usize,
+        depth: usize,
+        scale: f64,
+        tags: Option<Vec<FarTag>>,
+        queries: Vec<Query>,
+        out: &mut [Option<LimitSample>],
+    ) -> Result<()> {
+        let sf = self.surface;
+        let (w, reg) = (sf.width, self.reg);
+        if depth > self.max_depth {
+            return Err(Error::NotConverged {
+                what: format!("no patch within {} levels", self.max_depth),
+            });
+        }
+        let tags = tags.unwrap_or_else(|| face_tags(level, f, reg, false));
+        let regular = is_patch_regular(level, f, &tags, depth, self.irregular_faces);
+        let leaf = if sf.exact {
+            // Exact: stop at a regular patch once no semi-sharp feature is left to decay.
+            let comp = FarTag::or(&tags);
+            regular && !comp.semi_sharp && !comp.semi_sharp_edges
+        } else {
+            depth == APPROX_LEVEL_SHARP
+                || !FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth)
+        };
+        if leaf {
+            let patch = Patch::new(level, f, &tags, reg, regular);
+            for q in queries {
+                let parts = patch.evaluate(level, pts, w, f, q.s, q.t)?;
+                // A rotated sub-triangle runs against the base face's directions: its first
+                // derivatives change sign, its second ones do not (OpenSubdiv negates those
+                // too, see `EvaluatePatchBasis`; the chain rule keeps them).
+                let sign = if reg == 3 && q.tri.rotated { -1.0 } else { 1.0 };
+                let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = parts;
+                for x in du.iter_mut().chain(dv.iter_mut()) {
+                    *x *= sign * scale;
+                }
+                for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
+                    *x *= scale * scale;
+                }
+                out[q.index] = Some(LimitSample {
+                    p,
+                    du,
+                    dv,
+                    duu,
+                    duv,
+                    dvv,
+                });
+            }
+            return Ok(());
+        }
+        let mut rest = Vec::with_capacity(queries.len());
+        for mut q in queries {
+            if sf.exact {
+                // Exactly at a triangle's corner: the vertex's limit (see `corner_limit`).
+                let corner = match (q.s, q.t) {
+                    (0.0, 0.0) => Some(0),
+                    (1.0, 0.0) => Some(1),
+                    (0.0, 1.0) => Some(2),
+                    _ => None,
+                };
+                if let Some(c) = corner {
+                    let vt = tags[c];
+                    let ordinary = !vt.xordinary && !vt.inf_irregular && !vt.non_manifold;
+                    let vtx = level.face(f)[c] as usize;
+                    let rules = &sf.base.rules;
+                    if let Some(sample) =
+                        corner_limit(rules, level, pts, w, vtx, reg, ordinary, &mut q.dart)?
+                    {
+                        out[q.index] = Some(sample);
+                        continue;
+                    }
+                }
+            }
+            rest.push(q);
+        }
+        if rest.is_empty() {
+            return Ok(());
+        }
+        // Into the child holding each query: an n-gon's sub-face at the base; else the
+        // quadrant as Bfr's quadtree search picks it (upper halves from 1/2 on). OpenSubdiv
+        // keeps a quad child's corner 0 at the quadrant's lower-left corner; triangle children
+        // 0-2 keep the parent's orientation at its corners, child 3 (the centre) is turned by
+        // half a turn.
+        let (r, p1) = refine_locally(level, pts, w, f, 1, sf.scheme, self.local)?;
+        let n_gon = level.face_vertices.count(f) != reg;
+        let mut groups: Vec<(usize, Vec<Query>)> = Vec::new();
+        for mut q in rest {
+            let j = if n_gon {
+                q.sub
+            } else if reg == 3 {
+                let j = q.tri.step();
+                (q.s, q.t) = match j {
+                    0 => (2.0 * q.s, 2.0 * q.t),
+                    1 => (2.0 * q.s - 1.0, 2.0 * q.t),
+                    2 => (2.0 * q.s, 2.0 * q.t - 1.0),
+                    _ => (1.0 - 2.0 * q.s, 1.0 - 2.0 * q.t),
+                };
+                j
+            } else {
+                let (qu, qv) = (q.s >= 0.5, q.t >= 0.5);
+                q.s = 2.0 * q.s - f64::from(u8::from(qu));
+                q.t = 2.0 * q.t - f64::from(u8::from(qv));
+                match (qu, qv) {
+                    (false, false) => 0,
+                    (true, false) => 1,
+                    (true, true) => 2,
+                    (false, true) => 3,
+                }
+            };
+            match groups.iter_mut().find(|(g, _)| *g == j) {
+                Some((_, qs)) => qs.push(q),
+                None => groups.push((j, vec![q])),
+            }
+        }
+        let child_level = r.level(1)?;
+        for (j, qs) in groups {
+            self.descend(child_level, &p1, j, depth + 1, scale * 2.0, None, qs, out)?;
+        }
+        Ok(())
+    }
+}
+
+/// A leaf of the patch tree, built once for all the queries it holds.
+enum Patch {
+    /// A bicubic B-spline with its boundary mask.
+    BSpline(u32),
+    /// A quartic box spline (Loop) with its boundary mask and its 12 points.
+    BoxSpline(u32, Vec<Vec<(Index, f64)>>),
+    /// A Gregory quad (20 points) or triangle (18), each a combination of level vertices.
+    Gregory(Vec<Vec<(Index, f64)>>),
+}
+
+impl Patch {
+    fn new(level: &Level, f: usize, tags: &[FarTag], reg: usize, regular: bool) -> Patch {
+        match (reg, regular) {
+            (4, true) => Patch::BSpline(quad_boundary_mask(level, f, &FarTag::or(tags))),
+            (4, false) => Patch::Gregory(gregory_patch(level, f, tags)),
+            (_, true) => {
+                let mask = tri_boundary_mask(level, f, tags);
+                let rows = tri_regular_patch_points(level, f, mask)
+                    .iter()
+                    .map(|&x| vec![(x, 1.0)])
+                    .collect();
+                Patch::BoxSpline(mask, rows)
+            }
+            (_, false) => Patch::Gregory(gregory_tri_patch(level, f, tags)),
+        }
+    }
+
+    /// Position and derivatives in the face's own `(s, t)`.
+    fn evaluate(
+        &self,
+        level: &Level,
+        pts: &[f64],
+        w: usize,
+        f: usize,
+        s: f64,
+        t: f64,
+    ) -> Result<[Vec<f64>; 6]> {
+        Ok(match self {
+            Patch::BSpline(mask) => bspline_patch(level, pts, w, f, *mask, s, t)?,
+            Patch::BoxSpline(mask, rows) => {
+                let mut b = box_spline_basis(s, t);
+                if *mask != 0 {
+                    bound_box_spline(*mask, &mut b);
+                }
+                combine(pts, w, rows, &b)
+            }
+            Patch::Gregory(rows) if rows.len() == 20 => combine(pts, w, rows, &gregory_basis(s, t)),
+            Patch::Gregory(rows) => combine(pts, w, rows, &gregory_tri_basis(s, t)),
+        })
+    }
+}
+
 /// A mesh with its vertex data, evaluated on the limit surface OpenSubdiv's `Bfr` builds.
 #[derive(Debug)]
 pub struct CompatibleSurface {
@@ -650,6 +855,13 @@ impl CompatibleSurface {
 
     /// The sample at `(u, v)` of base face `face`.
     pub fn evaluate(&self, face: usize, u: f64, v: f64) -> Result<LimitSample> {
+        let mut out = self.evaluate_face(face, &[(u, v)])?;
+        Ok(out.swap_remove(0))
+    }
+
+    /// The samples at `params` of base face `face`, sharing the refinement (Bfr's patch tree)
+    /// among them: each node of the descent is refined once for all the queries below it.
+    pub fn evaluate_face(&self, face: usize, params: &[(f64, f64)]) -> Result<Vec<LimitSample>> {
         let param = self.parameterization(face)?;
         if !self.has_limit(face)? {
             return Err(Error::NoLimitSurface {
@@ -657,11 +869,25 @@ impl CompatibleSurface {
                 reason: "a hole (or at a smooth boundary with boundary interpolation none)",
             });
         }
-        let (sub, mut s, mut t) = param.locate(u, v)?;
-        let w = self.width;
-        if self.scheme == Scheme::Bilinear {
-            return self.linear(face, sub, s, t);
+        let mut queries = Vec::with_capacity(params.len());
+        for (index, &(u, v)) in params.iter().enumerate() {
+            let (sub, s, t) = param.locate(u, v)?;
+            queries.push(Query {
+                index,
+                sub,
+                s,
+                t,
+                tri: TriSearch::new(u, v),
+                dart: None,
+            });
         }
+        if self.scheme == Scheme::Bilinear {
+            return queries
+                .iter()
+                .map(|q| self.linear(face, q.sub, q.s, q.t))
+                .collect();
+        }
+        let w = self.width;
         let reg = if self.scheme == Scheme::Loop { 3 } else { 4 };
         // As Bfr: the face's control hull (its one-ring, with the sharpness Bfr gathers) with
         // boundary interpolation edge-only and the crease rules in effect
@@ -678,146 +904,41 @@ impl CompatibleSurface {
             let (desc, points) = bfr_hull(self.base.level(0)?, &self.points, w, face);
             Some((Refiner::try_new(&desc, self.scheme, local, 0)?, points))
         };
-        let (level0, points0, face) = match &hull {
+        let (level0, points0, root) = match &hull {
             Some((r, p)) => (r.level(0)?, p.as_slice(), 0),
             None => (self.base.level(0)?, self.points.as_slice(), face),
         };
-        let base_tags = face_tags(level0, face, reg, true);
+        let base_tags = face_tags(level0, root, reg, true);
         let irregular_faces =
-            level0.face_vertices.count(face) != reg || base_tags.iter().any(|t| t.incid_irreg_face);
-        let mut owned: Option<(Refiner, Vec<f64>)> = None;
-        let mut f = face;
-        let mut scale = 1.0f64;
-        // Triangles: Bfr's quadtree search runs in the base face's (u, v) with a median that
-        // halves per level and a flag for the rotated (centre) sub-triangles; the patch is
-        // evaluated in its face's own frame, which is (s, t) below.
-        let mut tri = TriSearch::new(u, v);
-        let mut dart_previous = None;
-        let max_depth = if self.exact {
-            MAX_DEPTH
-        } else {
-            APPROX_LEVEL_SHARP
+            level0.face_vertices.count(root) != reg || base_tags.iter().any(|t| t.incid_irreg_face);
+        let walk = Walk {
+            surface: self,
+            reg,
+            local,
+            irregular_faces,
+            max_depth: if self.exact {
+                MAX_DEPTH
+            } else {
+                APPROX_LEVEL_SHARP
+            },
         };
-        for depth in 0..=max_depth {
-            let (level, pts): (&Level, &[f64]) = match &owned {
-                None => (level0, points0),
-                Some((r, p)) => (r.level(1)?, p),
-            };
-            let tags = if depth == 0 {
-                base_tags.clone()
-            } else {
-                face_tags(level, f, reg, false)
-            };
-            let regular = is_patch_regular(level, f, &tags, depth, irregular_faces);
-            let leaf = if self.exact {
-                // Exact: stop at a regular patch once no semi-sharp feature is left to decay.
-                let comp = FarTag::or(&tags);
-                regular && !comp.semi_sharp && !comp.semi_sharp_edges
-            } else {
-                depth == APPROX_LEVEL_SHARP
-                    || !FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth)
-            };
-            if self.exact && !leaf {
-                // Exactly at a triangle's corner: the vertex's limit (see `corner_limit`).
-                let corner = match (s, t) {
-                    (0.0, 0.0) => Some(0),
-                    (1.0, 0.0) => Some(1),
-                    (0.0, 1.0) => Some(2),
-                    _ => None,
-                };
-                if let Some(c) = corner {
-                    let vt = tags[c];
-                    let ordinary = !vt.xordinary && !vt.inf_irregular && !vt.non_manifold;
-                    let vtx = level.face(f)[c] as usize;
-                    let rules = &self.base.rules;
-                    if let Some(sample) =
-                        corner_limit(rules, level, pts, w, vtx, reg, ordinary, &mut dart_previous)?
-                    {
-                        return Ok(sample);
-                    }
-                }
-            }
-            if leaf {
-                let parts = match (reg, regular) {
-                    (4, true) => {
-                        let mask = quad_boundary_mask(level, f, &FarTag::or(&tags));
-                        bspline_patch(level, pts, w, f, mask, s, t)?
-                    }
-                    (4, false) => {
-                        let rows = gregory_patch(level, f, &tags);
-                        combine(pts, w, &rows, &gregory_basis(s, t))
-                    }
-                    (_, true) => {
-                        let mask = tri_boundary_mask(level, f, &tags);
-                        let mut b = box_spline_basis(s, t);
-                        if mask != 0 {
-                            bound_box_spline(mask, &mut b);
-                        }
-                        let rows: Vec<Vec<(Index, f64)>> = tri_regular_patch_points(level, f, mask)
-                            .iter()
-                            .map(|&x| vec![(x, 1.0)])
-                            .collect();
-                        combine(pts, w, &rows, &b)
-                    }
-                    (_, false) => {
-                        let rows = gregory_tri_patch(level, f, &tags);
-                        combine(pts, w, &rows, &gregory_tri_basis(s, t))
-                    }
-                };
-                // A rotated sub-triangle runs against the base face's directions: its first
-                // derivatives change sign, its second ones do not (OpenSubdiv negates those too,
-                // see `EvaluatePatchBasis`; the chain rule keeps them).
-                let sign = if reg == 3 && tri.rotated { -1.0 } else { 1.0 };
-                let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = parts;
-                for x in du.iter_mut().chain(dv.iter_mut()) {
-                    *x *= sign * scale;
-                }
-                for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
-                    *x *= scale * scale;
-                }
-                return Ok(LimitSample {
-                    p,
-                    du,
-                    dv,
-                    duu,
-                    duv,
-                    dvv,
-                });
-            }
-            // Into the child holding (s, t): an n-gon's sub-face at the base; else the quadrant
-            // as Bfr's quadtree search picks it (upper halves from 1/2 on). OpenSubdiv keeps a
-            // quad child's corner 0 at the quadrant's lower-left corner; triangle children 0-2
-            // keep the parent's orientation at its corners, child 3 (the centre) is turned by
-            // half a turn.
-            let (r, p1) = refine_locally(level, pts, w, f, 2, self.scheme, local)?;
-            let j = if level.face_vertices.count(f) != reg {
-                sub
-            } else if reg == 3 {
-                let j = tri.step();
-                (s, t) = match j {
-                    0 => (2.0 * s, 2.0 * t),
-                    1 => (2.0 * s - 1.0, 2.0 * t),
-                    2 => (2.0 * s, 2.0 * t - 1.0),
-                    _ => (1.0 - 2.0 * s, 1.0 - 2.0 * t),
-                };
-                j
-            } else {
-                let (qu, qv) = (s >= 0.5, t >= 0.5);
-                s = 2.0 * s - f64::from(u8::from(qu));
-                t = 2.0 * t - f64::from(u8::from(qv));
-                match (qu, qv) {
-                    (false, false) => 0,
-                    (true, false) => 1,
-                    (true, true) => 2,
-                    (false, true) => 3,
-                }
-            };
-            f = j;
-            scale *= 2.0;
-            owned = Some((r, p1));
-        }
-        Err(Error::NotConverged {
-            what: format!("no patch within {max_depth} levels"),
-        })
+        let mut out: Vec<Option<LimitSample>> = vec![None; params.len()];
+        walk.descend(
+            level0,
+            points0,
+            root,
+            0,
+            1.0,
+            Some(base_tags),
+            queries,
+            &mut out,
+        )?;
+        out.into_iter()
+            .map(|x| {
+                x.ok_or_else(|| Error::NotConverged {
+                    what: "limit sample".into(),
+                })
+            })
+            .collect()
     }
 }
