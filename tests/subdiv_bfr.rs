@@ -10,21 +10,7 @@ mod common;
 use common::{desc, torus, Rng};
 
 fn grid(n: usize) -> (TopologyDescriptor, Vec<f64>) {
-    let id = |i: usize, j: usize| j * (n + 1) + i;
-    let mut faces = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            faces.push(vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    let mut p = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            let (x, y) = (i as f64, j as f64);
-            p.extend([x, y, 0.3 * (x * 0.7).sin() * (y * 0.5).cos()]);
-        }
-    }
-    (desc((n + 1) * (n + 1), &faces), p)
+    common::wavy_grid(n)
 }
 
 fn surfaces(d: &TopologyDescriptor, p: &[f64], options: Options) -> (LimitSurface, LimitSurface) {
@@ -88,50 +74,41 @@ fn regular_faces_are_the_exact_bspline_patches() {
     );
 }
 
-#[test]
-fn regular_boundary_corner_and_inf_crease_faces_match_the_exact_surface() {
+/// A 6 x 6 grid with a crease of `sharpness` straight across row j = 3, edge-and-corner
+/// boundaries: compatible and exact modes on `faces`.
+fn creased_grid(sharpness: f64) -> (LimitSurface, LimitSurface) {
     let (mut d, p) = grid(6);
-    // An infinitely sharp crease straight across the interior (row j = 3): it bisects
-    // regular vertices, so the faces beside it are regular patches with a boundary mask.
     let id = |i: usize, j: usize| j * 7 + i;
     for i in 0..6 {
         d.creases.push(EdgeCrease {
             v0: id(i, 3),
             v1: id(i + 1, 3),
-            sharpness: 10.0,
+            sharpness,
         });
     }
     let options = Options {
         vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
         ..Options::default()
     };
-    let (c, e) = surfaces(&d, &p, options);
-    // Every face of the grid: interior, boundary, corner, beside the crease; the crease's
-    // ends at the boundary are regular (a T of sharp edges is an inf-sharp corner of valence
-    // 3, all edges sharp).
+    surfaces(&d, &p, options)
+}
+
+#[test]
+fn regular_boundary_corner_and_inf_crease_faces_match_the_exact_surface() {
+    // The infinitely sharp crease bisects regular vertices, so the faces beside it are
+    // regular patches with a boundary mask; every face of the grid (interior, boundary,
+    // corner, beside the crease) matches. The crease's ends at the boundary are regular too
+    // (a T of sharp edges is an inf-sharp corner of valence 3, all edges sharp).
+    let (c, e) = creased_grid(10.0);
     check_equal(&c, &e, &(0..36).collect::<Vec<_>>(), "creased grid");
 }
 
 #[test]
 fn decayed_semi_sharp_creases_leave_regular_patches() {
-    // Sharpness 1.5 along a row: isolated until it decays (two levels), then the patches
-    // are regular, so the compatible surface is the exact one.
-    let (mut d, p) = grid(6);
-    let id = |i: usize, j: usize| j * 7 + i;
-    for i in 0..6 {
-        d.creases.push(EdgeCrease {
-            v0: id(i, 3),
-            v1: id(i + 1, 3),
-            sharpness: 1.5,
-        });
-    }
-    let options = Options {
-        vtx_boundary: VtxBoundaryInterpolation::EdgeAndCorner,
-        ..Options::default()
-    };
-    let (c, e) = surfaces(&d, &p, options);
-    let beside: Vec<usize> = (12..24).collect();
-    check_equal(&c, &e, &beside, "semi-sharp grid");
+    // Sharpness 1.5: isolated until it decays (two levels), then the patches are regular,
+    // so the compatible surface is the exact one.
+    let (c, e) = creased_grid(1.5);
+    check_equal(&c, &e, &(12..24).collect::<Vec<_>>(), "semi-sharp grid");
 }
 
 #[test]

@@ -29,21 +29,7 @@ fn cube() -> (TopologyDescriptor, Vec<f64>) {
 }
 
 fn grid(n: usize) -> (TopologyDescriptor, Vec<f64>) {
-    let id = |i: usize, j: usize| j * (n + 1) + i;
-    let mut faces = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            faces.push(vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    let mut p = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            let (x, y) = (i as f64, j as f64);
-            p.extend([x, y, 0.3 * (x * 0.7).sin() * (y * 0.5).cos()]);
-        }
-    }
-    (desc((n + 1) * (n + 1), &faces), p)
+    common::wavy_grid(n)
 }
 
 /// The vertex of `r`'s level `depth` at dyadic `(u, v)` of base face `f` (denominator

@@ -16,7 +16,7 @@
 //! define there, are NaN.
 
 use crate::error::{Error, Result};
-use crate::subdiv::bfr::surface::Parameterization;
+use crate::subdiv::bfr::surface::{bspline_patch, Parameterization};
 use crate::subdiv::primvar::{limit_terms, LimitKind, Work};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::{self, Rule};
@@ -346,144 +346,20 @@ impl ExactSurface {
                 return None;
             }
         }
-        // Gather the 4x4 control points: grid[r][col], rows along v, columns along u.
-        let w = self.width;
-        let mut grid = [[usize::MAX; 4]; 4];
-        grid[1][1] = c[0] as usize;
-        grid[1][2] = c[1] as usize;
-        grid[2][2] = c[2] as usize;
-        grid[2][1] = c[3] as usize;
-        let sides = [
-            (c[0], c[1], [(0, 1), (0, 2)], 0),
-            (c[1], c[2], [(1, 3), (2, 3)], 1),
-            (c[2], c[3], [(3, 2), (3, 1)], 2),
-            (c[3], c[0], [(2, 0), (1, 0)], 3),
-        ];
-        let mut side_face = [usize::MAX; 4];
-        for &(a, b, cells, edge) in &sides {
-            let real = match kind {
-                Patch::Interior => true,
-                Patch::Boundary => edge != 0,
-                Patch::Corner => edge != 0 && edge != 3,
-            };
-            if !real {
-                continue;
-            }
-            let (g, xa, xb) = across(level, f, a, b)?;
-            side_face[edge] = g;
-            grid[cells[0].0][cells[0].1] = xa as usize;
-            grid[cells[1].0][cells[1].1] = xb as usize;
-        }
-        // Diagonal points through the side faces.
-        let diagonals = [
-            (
-                0usize,
-                c[0],
-                (0usize, 1usize),
-                (0usize, 0usize),
-                3usize,
-                (1usize, 0usize),
-            ),
-            (0, c[1], (0, 2), (0, 3), 1, (1, 3)),
-            (2, c[2], (3, 2), (3, 3), 1, (2, 3)),
-            (2, c[3], (3, 1), (3, 0), 3, (2, 0)),
-        ];
-        for &(side, corner_v, toward, cell, other_side, other_cell) in &diagonals {
-            if side_face[side] != usize::MAX {
-                let nb = grid[toward.0][toward.1] as Index;
-                if let Some((_, _, x)) = across(level, side_face[side], corner_v, nb) {
-                    grid[cell.0][cell.1] = x as usize;
-                    continue;
-                }
-            }
-            if side_face[other_side] != usize::MAX {
-                let nb = grid[other_cell.0][other_cell.1] as Index;
-                if let Some((_, _, x)) = across(level, side_face[other_side], corner_v, nb) {
-                    grid[cell.0][cell.1] = x as usize;
-                }
-            }
-        }
-        // Control values, with phantom rows and columns across sharp edges.
-        let mut cp = vec![0.0; 16 * w];
-        let at = |r: usize, col: usize| (4 * r + col) * w;
-        for r in 0..4 {
-            for col in 0..4 {
-                let g = grid[r][col];
-                if g != usize::MAX {
-                    cp[at(r, col)..at(r, col) + w].copy_from_slice(&pts[g * w..(g + 1) * w]);
-                }
-            }
-        }
-        if kind != Patch::Interior {
-            for col in 0..4 {
-                for k in 0..w {
-                    cp[at(0, col) + k] = 2.0 * cp[at(1, col) + k] - cp[at(2, col) + k];
-                }
-            }
-        }
-        if kind == Patch::Corner {
-            for r in 0..4 {
-                for k in 0..w {
-                    cp[at(r, 0) + k] = 2.0 * cp[at(r, 1) + k] - cp[at(r, 2) + k];
-                }
-            }
-        } else {
-            // Every needed point must have been found.
-            let first = if kind == Patch::Interior { 0 } else { 1 };
-            if grid[first..].iter().any(|row| row.contains(&usize::MAX)) {
-                return None;
-            }
-        }
-        if kind == Patch::Corner && (1..4).any(|r| (1..4).any(|col| grid[r][col] == usize::MAX)) {
-            return None;
-        }
-        // The rotation maps (s, t) of the face to the patch's own parameters.
-        let (pu, pv) = match rot {
-            0 => (s, t),
-            1 => (t, 1.0 - s),
-            2 => (1.0 - s, 1.0 - t),
-            _ => (1.0 - t, s),
+        // The patch in the face's own frame, the sharp edges taking the B-spline end
+        // condition (the same evaluation as the compatible mode's regular patches).
+        let mask = match kind {
+            Patch::Interior => 0,
+            Patch::Boundary => 1 << rot,
+            Patch::Corner => (1 << rot) | (1 << ((rot + 3) % 4)),
         };
-        let bu = basis(pu);
-        let bv = basis(pv);
-        let eval = |du: usize, dv: usize| -> Vec<f64> {
-            let mut out = vec![0.0; w];
-            for r in 0..4 {
-                for col in 0..4 {
-                    let b = bu[du][col] * bv[dv][r];
-                    for k in 0..w {
-                        out[k] += b * cp[at(r, col) + k];
-                    }
-                }
-            }
-            out
-        };
-        let (p, a_u, a_v, a_uu, a_uv, a_vv) = (
-            eval(0, 0),
-            eval(1, 0),
-            eval(0, 1),
-            eval(2, 0),
-            eval(1, 1),
-            eval(0, 2),
-        );
-        // Back to the face's (s, t), then to the base face by the refinement scale.
-        let mut du = vec![0.0; w];
-        let mut dv = vec![0.0; w];
-        let mut duu = vec![0.0; w];
-        let mut duv = vec![0.0; w];
-        let mut dvv = vec![0.0; w];
-        for k in 0..w {
-            let (x_u, x_v, x_uu, x_uv, x_vv) = match rot {
-                0 => (a_u[k], a_v[k], a_uu[k], a_uv[k], a_vv[k]),
-                1 => (-a_v[k], a_u[k], a_vv[k], -a_uv[k], a_uu[k]),
-                2 => (-a_u[k], -a_v[k], a_uu[k], a_uv[k], a_vv[k]),
-                _ => (a_v[k], -a_u[k], a_vv[k], -a_uv[k], a_uu[k]),
-            };
-            du[k] = x_u * scale;
-            dv[k] = x_v * scale;
-            duu[k] = x_uu * scale * scale;
-            duv[k] = x_uv * scale * scale;
-            dvv[k] = x_vv * scale * scale;
+        let [p, mut du, mut dv, mut duu, mut duv, mut dvv] =
+            bspline_patch(level, pts, self.width, f, mask, s, t).ok()?;
+        for x in du.iter_mut().chain(dv.iter_mut()) {
+            *x *= scale;
+        }
+        for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
+            *x *= scale * scale;
         }
         Some(LimitSample {
             p,

@@ -117,3 +117,22 @@ pub fn torus(
     }
     (desc(n * m, &refs), p)
 }
+
+/// An `n` x `n` grid of quads over a wavy height field, vertex `j * (n + 1) + i` at `(i, j)`.
+pub fn wavy_grid(n: usize) -> (knotwork::subdiv::TopologyDescriptor, Vec<f64>) {
+    let id = |i: usize, j: usize| j * (n + 1) + i;
+    let mut faces = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            faces.push(vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let mut p = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f64, j as f64);
+            p.extend([x, y, 0.3 * (x * 0.7).sin() * (y * 0.5).cos()]);
+        }
+    }
+    (desc((n + 1) * (n + 1), &faces), p)
+}

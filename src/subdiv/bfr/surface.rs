@@ -327,7 +327,7 @@ fn quad_boundary_mask(level: &Level, f: usize, comp: &FarTag) -> u32 {
 /// The bicubic B-spline patch of quad `f` with boundary mask `mask`: edges in the mask
 /// take the cubic B-spline end condition, i.e. phantom points `2 P1 - P2` beyond them
 /// (what `boundBasisBSpline` folds into the weights).
-fn bspline_patch(
+pub(crate) fn bspline_patch(
     level: &Level,
     pts: &[f64],
     w: usize,
