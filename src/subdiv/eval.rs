@@ -16,7 +16,7 @@
 //! define there, are NaN.
 
 use crate::error::{Error, Result};
-use crate::subdiv::bfr::surface::{bspline_patch, Parameterization};
+use crate::subdiv::bfr::surface::{bspline_patch, face_parameterization, Parameterization};
 use crate::subdiv::primvar::{limit_terms, LimitKind, Work};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::{self, Rule};
@@ -147,17 +147,7 @@ impl ExactSurface {
 
     /// The `(u, v)` layout of base face `face` (Bfr's, as the compatible mode).
     pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
-        let level0 = self.base.level(0)?;
-        if face >= level0.face_count() {
-            return Err(Error::IndexOutOfRange {
-                index: face,
-                len: level0.face_count(),
-            });
-        }
-        Ok(Parameterization::of(
-            Scheme::Catmark,
-            level0.face_vertices.count(face),
-        ))
+        face_parameterization(self.base.level(0)?, Scheme::Catmark, face)
     }
 
     /// The sample at `(u, v)` of base face `face` (not a hole), in Bfr's parameterization

@@ -157,6 +157,24 @@ impl Parameterization {
     }
 }
 
+/// The parameterization of face `face` of `level` under `scheme`, or `IndexOutOfRange`.
+pub(crate) fn face_parameterization(
+    level: &Level,
+    scheme: Scheme,
+    face: usize,
+) -> Result<Parameterization> {
+    if face >= level.face_count() {
+        return Err(Error::IndexOutOfRange {
+            index: face,
+            len: level.face_count(),
+        });
+    }
+    Ok(Parameterization::of(
+        scheme,
+        level.face_vertices.count(face),
+    ))
+}
+
 /// Which features adaptive refinement isolates (`Far::internal::FeatureMask`) with Bfr's
 /// options: inf-sharp patches on, single-crease patches off, no face-varying channels.
 #[derive(Debug, Clone, Copy)]
@@ -781,17 +799,7 @@ impl CompatibleSurface {
 
     /// The `(u, v)` layout of base face `face`.
     pub fn parameterization(&self, face: usize) -> Result<Parameterization> {
-        let level = self.base.level(0)?;
-        if face >= level.face_count() {
-            return Err(Error::IndexOutOfRange {
-                index: face,
-                len: level.face_count(),
-            });
-        }
-        Ok(Parameterization::of(
-            self.scheme,
-            level.face_vertices.count(face),
-        ))
+        face_parameterization(self.base.level(0)?, self.scheme, face)
     }
 
     /// The bilinear scheme's limit surface (Bfr's linear surfaces): a quad is its bilinear
