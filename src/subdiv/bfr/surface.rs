@@ -675,7 +675,9 @@ impl CompatibleSurface {
         let hull = if self.exact {
             None
         } else {
-            let (desc, points) = bfr_hull(self.base.level(0)?, &self.points, w, face);
+            let level = self.base.level(0)?;
+            let vtx_boundary = self.options.vtx_boundary;
+            let (desc, points) = bfr_hull(level, &self.points, w, face, reg, vtx_boundary);
             Some((Refiner::try_new(&desc, self.scheme, local, 0)?, points))
         };
         let (level0, points0, face) = match &hull {
