@@ -69,7 +69,6 @@ pub(crate) struct Corner {
     pub tag: CornerTag,
     reg_face_size: usize,
     exp_inf: bool,
-    exp_semi: bool,
     imp_inf: bool,
     imp_semi: bool,
 }
@@ -207,7 +206,6 @@ impl Corner {
             },
             reg_face_size,
             exp_inf: is_infinite(vertex_sharpness),
-            exp_semi: is_semi_sharp(vertex_sharpness),
             imp_inf: false,
             imp_semi: false,
         };
@@ -307,7 +305,7 @@ impl Corner {
         let corner = self.faces[self.face][0];
         let mut edges: Vec<RingEdge> = Vec::new();
         let mut fe_edge = vec![0usize; 2 * nf];
-        for fe in 0..2 * nf {
+        for (fe, slot) in fe_edge.iter_mut().enumerate() {
             let (f, trailing) = (fe / 2, fe % 2 == 1);
             let end = if trailing {
                 self.trailing_end(f)
@@ -315,13 +313,11 @@ impl Corner {
                 self.faces[f][1]
             };
             let found = if end != corner {
-                edges
-                    .iter()
-                    .position(|e| !e.degenerate && e.end == end)
+                edges.iter().position(|e| !e.degenerate && e.end == end)
             } else {
                 None
             };
-            fe_edge[fe] = match found {
+            *slot = match found {
                 Some(e) => {
                     edges[e].add_face(f, trailing);
                     e
@@ -410,21 +406,17 @@ impl Corner {
             }
             singular += usize::from(e.non_manifold || e.boundary || e.inf_sharp);
         }
-        let mut non_manifold = false;
-        let mut non_manifold_crease = false;
-        if non_manifold_edges > 0 {
-            non_manifold = true;
-            // Two interior non-manifold edges with fins between them: a crease, not a corner.
-            if !degenerate && !duplicate && !has_boundary {
-                non_manifold_crease = non_manifold_edges == 2 && nf > edges.len();
-            }
-        } else {
-            non_manifold = edges.len() as isize - nf as isize != isize::from(has_boundary);
-            if !non_manifold {
-                let s = self.connected_subset();
-                non_manifold = s.total < nf;
-            }
-        }
+        // Two interior non-manifold edges with fins between them: a crease, not a corner.
+        let non_manifold_crease = non_manifold_edges == 2
+            && !degenerate
+            && !duplicate
+            && !has_boundary
+            && nf > edges.len();
+        // Without non-manifold edges: more edges than a disk or fan of the faces has, or
+        // faces not all connected (two cones sharing their apex).
+        let non_manifold = non_manifold_edges > 0
+            || edges.len() as isize - nf as isize != isize::from(has_boundary)
+            || self.connected_subset().total < nf;
         self.tag.non_manifold = non_manifold;
         self.tag.boundary = has_boundary;
         self.tag.boundary_non_sharp = boundary_not_sharp;
@@ -506,7 +498,9 @@ impl Corner {
         }
         (0..self.faces.len())
             .filter(|&i| self.prev(i).is_some())
-            .fold(self.vertex_sharpness, |m, i| m.max(self.edge_sharpness[i][0]))
+            .fold(self.vertex_sharpness, |m, i| {
+                m.max(self.edge_sharpness[i][0])
+            })
     }
 
     /// `adjustSubsetTags`: a proper subset keeps only the irregular faces and sharp edges
@@ -569,14 +563,40 @@ impl Corner {
 }
 
 /// A face's corners and their subsets as `Bfr::FaceSurface::Initialize` leaves them, the
-/// tags of all subsets combined, and whether Bfr takes the face for a regular patch
-/// (`FaceSurface::isRegular`).
+/// tags of all subsets combined.
 #[derive(Debug, Clone)]
 pub(crate) struct FaceSurface {
     pub corners: Vec<Corner>,
     pub subsets: Vec<Subset>,
     pub tag: CornerTag,
-    pub regular: bool,
+}
+
+impl FaceSurface {
+    /// `FaceSurface::isRegular`: no sharp edges, semi-sharp corners or irregular faces, and
+    /// each corner of regular valence (one face where sharp, half the interior valence on a
+    /// boundary). The evaluation does not need it: Far's tags on the hull find such a face a
+    /// regular patch too (its sharp corners are explicit, its subsets' ends boundaries).
+    #[cfg(test)]
+    pub(crate) fn is_regular(&self, reg_face_size: usize) -> bool {
+        let tag = &self.tag;
+        if tag.sharp_edges() || tag.semi_sharp || tag.irregular_face_sizes {
+            return false;
+        }
+        if !tag.boundary && tag.inf_sharp {
+            return false;
+        }
+        let interior = if reg_face_size == 4 { 4 } else { 6 };
+        self.subsets.iter().all(|s| {
+            let want = if s.tag.inf_sharp {
+                1
+            } else if s.tag.boundary {
+                interior / 2
+            } else {
+                interior
+            };
+            s.total == want
+        })
+    }
 }
 
 /// The `FaceSurface` of `face` of `level` under a scheme whose regular faces have
@@ -607,35 +627,11 @@ pub(crate) fn face_surface(
         corners.push(c);
         subsets.push(s);
     }
-    let regular = is_regular(&subsets, &tag, reg_face_size);
     FaceSurface {
         corners,
         subsets,
         tag,
-        regular,
     }
-}
-
-/// `FaceSurface::isRegular`: no sharp edges, semi-sharp corners or irregular faces, and each
-/// corner of regular valence (one face where sharp, half the interior valence on a boundary).
-fn is_regular(subsets: &[Subset], tag: &CornerTag, reg_face_size: usize) -> bool {
-    if tag.sharp_edges() || tag.semi_sharp || tag.irregular_face_sizes {
-        return false;
-    }
-    let interior = if reg_face_size == 4 { 4 } else { 6 };
-    if !tag.boundary && tag.inf_sharp {
-        return false;
-    }
-    subsets.iter().all(|s| {
-        let want = if s.tag.inf_sharp {
-            1
-        } else if s.tag.boundary {
-            interior / 2
-        } else {
-            interior
-        };
-        s.total == want
-    })
 }
 
 /// How much of the hull a corner contributes (`IrregularPatchBuilder::CornerHull`).
@@ -1030,5 +1026,213 @@ fn same_face(a: &[usize], b: &[usize]) -> bool {
     match b.iter().position(|&x| x == a[0]) {
         Some(start) => (0..a.len()).all(|i| a[i] == b[(start + i) % a.len()]),
         None => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subdiv::topo::build::base_level;
+    use crate::subdiv::{EdgeCrease, Options, Scheme};
+
+    fn mesh(vertex_count: usize, faces: &[&[usize]]) -> TopologyDescriptor {
+        TopologyDescriptor {
+            vertex_count,
+            face_counts: faces.iter().map(|f| f.len()).collect(),
+            face_vertices: faces.iter().flat_map(|f| f.iter().copied()).collect(),
+            ..TopologyDescriptor::default()
+        }
+    }
+
+    fn options(vtx_boundary: VtxBoundaryInterpolation) -> Options {
+        Options {
+            vtx_boundary,
+            ..Options::default()
+        }
+    }
+
+    fn hull_of(desc: &TopologyDescriptor, face: usize) -> (TopologyDescriptor, Vec<Index>) {
+        let opts = options(VtxBoundaryInterpolation::EdgeOnly);
+        let level = base_level(desc, Scheme::Catmark, opts).unwrap();
+        // Each vertex's own index as its single value: the hull's values name its vertices.
+        let pts: Vec<f64> = (0..desc.vertex_count).map(|v| v as f64).collect();
+        let (hull, values) = bfr_hull(&level, &pts, 1, face, 4, opts.vtx_boundary);
+        (hull, values.iter().map(|&x| x as Index).collect())
+    }
+
+    fn faces_of(desc: &TopologyDescriptor) -> Vec<Vec<usize>> {
+        let mut at = 0;
+        desc.face_counts
+            .iter()
+            .map(|&n| {
+                at += n;
+                desc.face_vertices[at - n..at].to_vec()
+            })
+            .collect()
+    }
+
+    /// Three fins of two quads each on a spine 0-1-2: fin i is [0, 1, 4+3i, 3+3i] and
+    /// [1, 2, 5+3i, 4+3i]. Vertex 1 lies on an interior non-manifold crease (two non-manifold
+    /// edges, more faces than edges, no boundary edge), vertices 0 and 2 are non-manifold with
+    /// boundary edges.
+    fn fins(sharp_spoke_in_fin1: Option<f64>) -> TopologyDescriptor {
+        let mut faces: Vec<Vec<usize>> = Vec::new();
+        for i in 0..3 {
+            let (a, m, b) = (3 + 3 * i, 4 + 3 * i, 5 + 3 * i);
+            faces.push(vec![0, 1, m, a]);
+            faces.push(vec![1, 2, b, m]);
+        }
+        let refs: Vec<&[usize]> = faces.iter().map(|f| f.as_slice()).collect();
+        let mut desc = mesh(12, &refs);
+        if let Some(s) = sharp_spoke_in_fin1 {
+            desc.creases.push(EdgeCrease {
+                v0: 1,
+                v1: 7,
+                sharpness: s,
+            });
+        }
+        desc
+    }
+
+    #[test]
+    fn fin_hull_holds_only_its_own_fin() {
+        let desc = fins(None);
+        let opts = options(VtxBoundaryInterpolation::EdgeOnly);
+        let level = base_level(&desc, Scheme::Catmark, opts).unwrap();
+        let surf = face_surface(&level, 0, 4, opts.vtx_boundary);
+        // Corner 1 (the crease vertex): the fin's two faces, bounded by the non-manifold
+        // spine edges, not sharpened (Far leaves a non-manifold crease smooth, and Bfr finds
+        // only two singular edges there).
+        let s1 = surf.subsets[1];
+        assert_eq!(
+            (s1.total, s1.tag.boundary, s1.tag.inf_sharp),
+            (2, true, false)
+        );
+        // Corner 0 (spine end): only face 0, inf-sharp (non-manifold with boundary edges).
+        let s0 = surf.subsets[0];
+        assert_eq!(
+            (s0.total, s0.tag.boundary, s0.tag.inf_sharp),
+            (1, true, true)
+        );
+        assert!(!surf.is_regular(4));
+
+        let (hull, verts) = hull_of(&desc, 0);
+        assert_eq!(hull.face_counts, vec![4, 4]);
+        assert_eq!(hull.vertex_count, 6);
+        let mut seen = verts.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, vec![0, 1, 2, 3, 4, 5]);
+        assert_eq!(&verts[..4], &[0, 1, 4, 3]);
+        // Face 1 of the hull is mesh face 1, [1, 2, 5, 4].
+        let f1: Vec<Index> = faces_of(&hull)[1].iter().map(|&x| verts[x]).collect();
+        assert!(same_face(
+            &f1.iter().map(|&x| x as usize).collect::<Vec<_>>(),
+            &[1, 2, 5, 4]
+        ));
+        assert_eq!(hull.corners.len(), 1);
+        assert_eq!(hull.corners[0].vertex, 0);
+        assert!(hull.corners[0].sharpness >= f64::from(INFINITE));
+        assert!(hull.creases.is_empty());
+    }
+
+    #[test]
+    fn sharp_edge_of_another_fin_sharpens_the_crease_vertex() {
+        // A semi-sharp spoke 1-7 in fin 1: three sharp edges meet at vertex 1, which makes it
+        // implicitly semi-sharp with that sharpness (`GetImplicitVertexSharpness`), in fin 0's
+        // hull too, though the spoke is not in it.
+        let (hull, verts) = hull_of(&fins(Some(2.5)), 0);
+        assert_eq!(hull.face_counts.len(), 2);
+        assert!(!verts.contains(&7));
+        let c1: Vec<_> = hull.corners.iter().filter(|c| c.vertex == 1).collect();
+        assert_eq!(c1.len(), 1);
+        assert!((c1[0].sharpness - 2.5).abs() < 1e-12);
+        assert!(hull.creases.is_empty());
+        // In fin 1 the spoke is inside the subset: its crease is kept.
+        let (hull, verts) = hull_of(&fins(Some(2.5)), 2);
+        let spokes: Vec<_> = hull
+            .creases
+            .iter()
+            .filter(|c| {
+                let mut e = [verts[c.v0], verts[c.v1]];
+                e.sort_unstable();
+                e == [1, 7]
+            })
+            .collect();
+        assert_eq!(spokes.len(), 1);
+        assert!((spokes[0].sharpness - 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bow_tie_hull_is_one_face_regular_only_with_sharp_corners() {
+        // Two quads meeting at vertex 0 only.
+        let desc = mesh(7, &[&[0, 1, 2, 3], &[0, 4, 5, 6]]);
+        let (hull, verts) = hull_of(&desc, 0);
+        assert_eq!(hull.face_counts, vec![4]);
+        assert_eq!(verts, vec![0, 1, 2, 3]);
+        assert_eq!(hull.corners.len(), 1);
+        assert_eq!(hull.corners[0].vertex, 0);
+        assert!(hull.corners[0].sharpness >= f64::from(INFINITE));
+        for (vb, regular) in [
+            (VtxBoundaryInterpolation::EdgeOnly, false),
+            (VtxBoundaryInterpolation::EdgeAndCorner, true),
+        ] {
+            let level = base_level(&desc, Scheme::Catmark, options(vb)).unwrap();
+            let surf = face_surface(&level, 0, 4, vb);
+            assert_eq!(surf.subsets[0].total, 1);
+            assert!(surf.subsets[0].tag.inf_sharp);
+            assert_eq!(surf.is_regular(4), regular, "{vb:?}");
+        }
+    }
+
+    #[test]
+    fn degenerate_pole_hull_numbers_repeated_vertices_apart() {
+        // Three quads [a(i+1), a(i), P, P] around a pole P = 0 (a0..a2 = 1..3), as in
+        // catmark_nonman_quadpole: at each of the base face's two corners at P the subset is
+        // the face and its neighbour across the one real edge there; the degenerate edges
+        // bound it.
+        let desc = mesh(4, &[&[2, 1, 0, 0], &[3, 2, 0, 0], &[1, 3, 0, 0]]);
+        let (hull, verts) = hull_of(&desc, 0);
+        // Perimeter numbering: a2 is met from both a1 and a0, P from both pole corners.
+        assert_eq!(verts, vec![2, 1, 0, 0, 3, 3, 0, 0]);
+        assert_eq!(hull.vertex_count, 8);
+        assert_eq!(
+            faces_of(&hull),
+            vec![vec![0, 1, 2, 3], vec![1, 5, 6, 2], vec![3, 7, 4, 0]]
+        );
+        let mut sharp: Vec<usize> = hull.corners.iter().map(|c| c.vertex).collect();
+        sharp.sort_unstable();
+        assert_eq!(sharp, vec![2, 3]);
+    }
+
+    #[test]
+    fn manifold_interior_face_hull_is_its_one_ring() {
+        // 3x3 grid of quads; the centre face's hull is all nine faces on the 16 vertices.
+        let mut faces = Vec::new();
+        for j in 0..3 {
+            for i in 0..3 {
+                let v = j * 4 + i;
+                faces.push(vec![v, v + 1, v + 5, v + 4]);
+            }
+        }
+        let refs: Vec<&[usize]> = faces.iter().map(|f| f.as_slice()).collect();
+        let desc = mesh(16, &refs);
+        let (hull, verts) = hull_of(&desc, 4);
+        assert_eq!(hull.face_counts.len(), 9);
+        assert_eq!(hull.vertex_count, 16);
+        let mut seen = verts.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..16).collect::<Vec<Index>>());
+        // Every mesh face appears once, with its vertices in the mesh's order.
+        for f in &faces {
+            let n = faces_of(&hull)
+                .iter()
+                .filter(|h| {
+                    let m: Vec<usize> = h.iter().map(|&x| verts[x] as usize).collect();
+                    same_face(f, &m)
+                })
+                .count();
+            assert_eq!(n, 1, "{f:?}");
+        }
+        assert!(hull.corners.is_empty() && hull.creases.is_empty());
     }
 }
