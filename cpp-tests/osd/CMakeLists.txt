@@ -177,3 +177,16 @@ if(EXISTS "${KNOTWORK_CONFORMANCE_DIR}/shapes/catmark_val2_interior.obj")
 endif()
 add_test(NAME osd_bfr_350_val2_bug COMMAND osd_bfr val2bug ${_kw_osd_val2})
 set_tests_properties(osd_bfr_350_val2_bug PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Chaikin creasing: Bfr's sparse refinement misses OpenSubdiv's uniform-refinement limit on the faces
+# of osd_bfr.cpp's chaikin_sparse_faces, knotwork does not (and Bfr matches it everywhere else).
+# On the repository's catmark_creases_chaikin and, with the corpus, loop_chaikin1 and the other
+# Chaikin shapes as controls.
+set(_kw_osd_chaikin "${_kw_osd_own_dir}/catmark_creases_chaikin.obj")
+foreach(_s catmark_chaikin0 catmark_chaikin2 loop_chaikin1)
+  if(EXISTS "${KNOTWORK_CONFORMANCE_DIR}/shapes/${_s}.obj")
+    list(APPEND _kw_osd_chaikin "${KNOTWORK_CONFORMANCE_DIR}/shapes/${_s}.obj")
+  endif()
+endforeach()
+add_test(NAME osd_bfr_chaikin_sparse COMMAND osd_bfr chaikin ${_kw_osd_chaikin})
+set_tests_properties(osd_bfr_chaikin_sparse PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)

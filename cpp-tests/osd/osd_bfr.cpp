@@ -2,6 +2,8 @@
 // KW_SUBDIV_LIMIT_COMPATIBLE mode) with OpenSubdiv 3.5.0's Bfr::Surface<double>:
 //   osd_bfr shape SHAPE.obj            one shape (tests osd_bfr_<shape>, osd_bfr_own_<shape>)
 //   osd_bfr val2bug [SHAPE.obj ...]    the 3.5.0 valence-2 bug (test osd_bfr_350_val2_bug)
+//   osd_bfr chaikin SHAPE.obj ...      Bfr vs uniform refinement with Chaikin creasing (test
+//                                      osd_bfr_chaikin_sparse)
 //   osd_bfr skip MESSAGE               prints MESSAGE, exits with the ctest skip code
 //
 // shape: Bfr::RefinerSurfaceFactory<> with default Bfr::SurfaceFactory::Options over the shape's
@@ -15,6 +17,10 @@
 //
 // Faces meeting the condition of the 3.5.0 Bfr bug (see val2_bug_faces) are left out of that
 // check; val2bug shows on them that Bfr 3.5.0 misses the true limit where knotwork does not.
+// On the faces of chaikin_sparse_faces (Chaikin creasing, where Bfr's sparse refinement misses
+// OpenSubdiv's uniform limit) knotwork's positions are compared with uniform refinement +
+// Far::PrimvarRefiner::Limit instead (uniform_limit; derivatives not compared, samples counted
+// apart); `osd_bfr chaikin SHAPE.obj ...` (test osd_bfr_chaikin_sparse) shows the divergence.
 
 #include "osd_compare.hpp"
 #include "osd_obj.hpp"
@@ -214,6 +220,80 @@ std::vector<char> val2_bug_faces(const Far::TopologyRefiner& refiner) {
   return out;
 }
 
+// The faces where Bfr 3.5.0 (and 3.6.0: same code) misses the limit of Chaikin creasing. Bfr
+// refines the face's control hull with Far::TopologyRefiner::RefineAdaptive restricted to the
+// face (PatchTreeBuilder), i.e. sparse levels. With Chaikin creasing
+// (Sdc::Crease::SubdivideEdgeSharpnessAtVertex: a child edge gets 3/4 of its parent's sharpness
+// plus 1/4 of the mean of the other semi-sharp edges at the vertex, minus 1) that sparse
+// refinement does not reproduce OpenSubdiv's own uniform refinement: on catmark_creases_chaikin
+// face 26 at (1, 1) RefineAdaptive(6, secondary 2) + PatchTable on the whole mesh restricted to
+// face 26 gives Bfr's (-0.849843361948, -0.886044965255, -0.0246118043071) to all digits, while
+// RefineAdaptive on all faces, uniform refinement + Limit at levels 3..7 and the same uniform
+// refinement of the face's one-ring alone all give (-0.850911793597, -0.888474327521,
+// -0.024326328936) (so the hull's truncation is not the cause). The edge sharpness on the face's
+// closure is the same at every level in both adaptive refinements; what else the sparse levels
+// change (vertex rules of incomplete vertices, patch selection) is not pinned down here, so the
+// rule below is from the data, a superset checked by osd_bfr_chaikin_sparse (Bfr matches the
+// uniform limit on every other face of the corpus's and the repository's Chaikin shapes):
+//   (1) Chaikin creasing (Catmark or Loop);
+//   (2) an edge of the face is semi-sharp and at both of its ends Chaikin's average changes the
+//       decay, i.e. each end has at least two semi-sharp edges, not all of one sharpness (equal
+//       sharpness averages to the uniform rule: the all-5 vertices of loop_chaikin1 match);
+//       every divergent face seen has this (catmark_creases_chaikin 26, 27 on the 3.5 edge
+//       between (1.0, 3.5) and (3.5, 0.7); loop_chaikin1 0, 21..24, 34 on 5-edges next to
+//       1-edges), faces with only one such end do not diverge (catmark_creases_chaikin 20, 32);
+//   (3) no semi-sharp edge at a corner of the face is sharper than Bfr's sharp isolation depth
+//       (Bfr::SurfaceFactory::Options approxLevelSharp, 6): there Bfr stops refining with
+//       sharpness left on purpose and knotwork's compatible mode follows Bfr, not the uniform
+//       limit (catmark_creases_chaikin 2..5, 44..47 next to the 7.9 edge).
+// Returns one flag per face.
+// Condition (3) alone: a semi-sharp edge at a corner of face f is sharper than Bfr's isolation depth.
+bool beyond_bfr_depth(const Far::TopologyLevel& L, int f) {
+  const float depth = static_cast<float>(Bfr::SurfaceFactory::Options().GetApproxLevelSharp());
+  Far::ConstIndexArray fv = L.GetFaceVertices(f);
+  for (int k = 0; k < fv.size(); ++k) {
+    Far::ConstIndexArray ve = L.GetVertexEdges(fv[k]);
+    for (int e = 0; e < ve.size(); ++e) {
+      const float x = L.GetEdgeSharpness(ve[e]);
+      if (x > depth && x < Sdc::Crease::SHARPNESS_INFINITE) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<char> chaikin_sparse_faces(const Far::TopologyRefiner& refiner) {
+  const Far::TopologyLevel& L = refiner.GetLevel(0);
+  std::vector<char> out(static_cast<size_t>(L.GetNumFaces()), 0);
+  if (refiner.GetSchemeType() == Sdc::SCHEME_BILINEAR ||
+      refiner.GetSchemeOptions().GetCreasingMethod() != Sdc::Options::CREASE_CHAIKIN)
+    return out;
+  auto semi = [](float x) { return x > 0.0f && x < Sdc::Crease::SHARPNESS_INFINITE; };
+  // Does Chaikin's average change the decay of the semi-sharp edges at v?
+  auto averaged = [&](int v) {
+    Far::ConstIndexArray ve = L.GetVertexEdges(v);
+    int n = 0;
+    float lo = Sdc::Crease::SHARPNESS_INFINITE, hi = 0;
+    for (int e = 0; e < ve.size(); ++e) {
+      const float x = L.GetEdgeSharpness(ve[e]);
+      if (!semi(x)) continue;
+      ++n;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    return n >= 2 && lo != hi;
+  };
+  for (int f = 0; f < L.GetNumFaces(); ++f) {
+    Far::ConstIndexArray fe = L.GetFaceEdges(f);
+    bool hit = false;
+    for (int k = 0; k < fe.size(); ++k) {
+      Far::ConstIndexArray ev = L.GetEdgeVertices(fe[k]);
+      if (semi(L.GetEdgeSharpness(fe[k])) && averaged(ev[0]) && averaged(ev[1])) hit = true;
+    }
+    out[static_cast<size_t>(f)] = hit && !beyond_bfr_depth(L, f) ? 1 : 0;
+  }
+  return out;
+}
+
 // OpenSubdiv (3.5.0, and 3.6.0 unchanged) returns the second derivatives of a triangular patch
 // with the wrong sign in the rotated (centre) sub-triangles of Bfr's triangle quadtree:
 // Far::internal::EvaluatePatchBasis (far/patchBasis.cpp) scales the first-derivative weights by
@@ -275,6 +355,173 @@ bool rotated_d2_sign(const BfrEval& bfr, const Sample& s, const double* val, dou
   // the two candidates differ by 2 |d2|.
   const double tol = 1e-3 * mag + 1e-6 * diag;
   return err_flip <= tol && err_same > 10 * tol;
+}
+
+struct P3 {
+  double v[3];
+  void Clear() { v[0] = v[1] = v[2] = 0; }
+  void AddWithWeight(const P3& s, double w) {
+    for (int k = 0; k < 3; ++k) v[k] += w * s.v[k];
+  }
+};
+
+// Limit positions from OpenSubdiv's uniform refinement (Far::TopologyRefiner::RefineUniform on the
+// whole mesh, Far::PrimvarRefiner::Interpolate per level, Far::PrimvarRefiner::Limit on the last)
+// at the dyadic samples of face_samples: quads (i/4, j/4) and triangles (i/4, j/4) are vertices
+// of level 2, QUAD_SUBFACES tile + (i/8, j/8) of level 3. Each sample's vertex is found at level 3
+// by walking the face's child faces with the (u, v) of their corners (a vertex child keeps its
+// parent's (u, v), an edge child is the midpoint of its edge's ends, a face child the centroid;
+// for an n-gon's level-1 sub-face k Bfr's tile layout as in known_points), then followed through
+// its vertex children to the last level. The last level is the first (from 3 up) at which every
+// sample vertex has no semi-sharp edge and no semi-sharp vertex sharpness left: from there on its
+// rule stays fixed and its limit depends only on its one-ring with those rules, which is what
+// Limit() assumes (a vertex with semi-sharpness left would be taken as a crease or corner).
+// Interior valence-2 vertices are left out (Limit() returns the vertex itself there, see
+// known_points). `pos` gets 3 values per sample, `valid` 1 where a reference was found.
+struct UniformLimit {
+  std::vector<double> pos;
+  std::vector<char> valid;
+  int level = 0;
+  size_t val2 = 0;  // samples at interior valence-2 vertices (no reference)
+};
+
+UniformLimit uniform_limit(const kwosd::Shape& shape, const std::vector<Param>& params,
+                           const std::vector<Sample>& samples) {
+  constexpr int kLocate = 3;
+  UniformLimit out;
+  out.pos.assign(samples.size() * 3, 0.0);
+  out.valid.assign(samples.size(), 0);
+  for (int levels = kLocate; levels <= kLocate + 10; ++levels) {
+    std::unique_ptr<Far::TopologyRefiner> r = kwosd::create_reference_refiner(shape);
+    Far::TopologyRefiner::UniformOptions uo(levels);
+    uo.fullTopologyInLastLevel = true;  // Limit() needs the last level's vertex-face relations
+    r->RefineUniform(uo);
+    // Level-3 vertex of every sample, by face: the descendants of the face with their corners' (u, v).
+    std::vector<int> at3(samples.size(), -1);
+    struct Node {
+      int face;
+      std::vector<double> uv;  // 2 per corner
+    };
+    for (size_t i0 = 0; i0 < samples.size();) {
+      const int f = samples[i0].face;
+      size_t i1 = i0;
+      while (i1 < samples.size() && samples[i1].face == f) ++i1;
+      const Param& p = params[static_cast<size_t>(f)];
+      const Far::TopologyLevel& L0 = r->GetLevel(0);
+      Far::ConstIndexArray fv = L0.GetFaceVertices(f), fe = L0.GetFaceEdges(f);
+      std::vector<Node> nodes;
+      int level = 0;
+      if (p.type == Bfr::Parameterization::QUAD_SUBFACES) {
+        const int n = fv.size();
+        Far::ConstIndexArray cf = r->GetLevel(0).GetFaceChildFaces(f);
+        for (int c = 0; c < cf.size(); ++c) {
+          Far::ConstIndexArray cv = r->GetLevel(1).GetFaceVertices(cf[c]);
+          int k = -1;
+          for (int i = 0; i < n; ++i)
+            for (int j = 0; j < cv.size(); ++j)
+              if (cv[j] == L0.GetVertexChildVertex(fv[i])) k = i;
+          if (k < 0) throw std::runtime_error("uniform_limit: sub-face without a corner");
+          const double tu = p.tile[2 * k], tv = p.tile[2 * k + 1];
+          Node nd{cf[c], {}};
+          for (int j = 0; j < cv.size(); ++j) {
+            double u = tu, v = tv;
+            if (cv[j] == L0.GetEdgeChildVertex(fe[k])) u += 0.5;
+            else if (cv[j] == L0.GetFaceChildVertex(f)) u += 0.5, v += 0.5;
+            else if (cv[j] == L0.GetEdgeChildVertex(fe[(k + n - 1) % n])) v += 0.5;
+            nd.uv.push_back(u);
+            nd.uv.push_back(v);
+          }
+          nodes.push_back(nd);
+        }
+        level = 1;
+      } else {
+        static const double quad[8] = {0, 0, 1, 0, 1, 1, 0, 1}, tri[6] = {0, 0, 1, 0, 0, 1};
+        const double* c = p.type == Bfr::Parameterization::QUAD ? quad : tri;
+        nodes.push_back({f, std::vector<double>(c, c + 2 * fv.size())});
+      }
+      for (; level < kLocate; ++level) {
+        const Far::TopologyLevel& P = r->GetLevel(level);
+        const Far::TopologyLevel& C = r->GetLevel(level + 1);
+        std::vector<Node> next;
+        for (const Node& nd : nodes) {
+          Far::ConstIndexArray pv = P.GetFaceVertices(nd.face), pe = P.GetFaceEdges(nd.face);
+          const int n = pv.size();
+          std::vector<std::pair<int, std::pair<double, double>>> map;
+          double cu = 0, cv = 0;
+          for (int i = 0; i < n; ++i) {
+            const int j = (i + 1) % n;
+            map.push_back({P.GetVertexChildVertex(pv[i]), {nd.uv[2 * i], nd.uv[2 * i + 1]}});
+            map.push_back({P.GetEdgeChildVertex(pe[i]),
+                           {0.5 * (nd.uv[2 * i] + nd.uv[2 * j]), 0.5 * (nd.uv[2 * i + 1] + nd.uv[2 * j + 1])}});
+            cu += nd.uv[2 * i] / n;
+            cv += nd.uv[2 * i + 1] / n;
+          }
+          // Loop's split has no face child vertex (and no face-to-child-vertex map to ask).
+          if (r->GetSchemeType() != Sdc::SCHEME_LOOP) map.push_back({P.GetFaceChildVertex(nd.face), {cu, cv}});
+          Far::ConstIndexArray cf = P.GetFaceChildFaces(nd.face);
+          for (int c = 0; c < cf.size(); ++c) {
+            Far::ConstIndexArray cvx = C.GetFaceVertices(cf[c]);
+            Node ch{cf[c], {}};
+            for (int j = 0; j < cvx.size(); ++j) {
+              auto it = std::find_if(map.begin(), map.end(), [&](const auto& m) { return m.first == cvx[j]; });
+              if (it == map.end()) throw std::runtime_error("uniform_limit: child vertex of no parent component");
+              ch.uv.push_back(it->second.first);
+              ch.uv.push_back(it->second.second);
+            }
+            next.push_back(ch);
+          }
+        }
+        nodes.swap(next);
+      }
+      const Far::TopologyLevel& L3 = r->GetLevel(kLocate);
+      for (size_t i = i0; i < i1; ++i)
+        for (const Node& nd : nodes) {
+          Far::ConstIndexArray v = L3.GetFaceVertices(nd.face);
+          for (int j = 0; j < v.size(); ++j)
+            if (nd.uv[2 * j] == samples[i].u && nd.uv[2 * j + 1] == samples[i].v) at3[i] = v[j];
+        }
+      i0 = i1;
+    }
+    // Down to the last level; stop refining deeper once no sample vertex has semi-sharpness left.
+    const Far::TopologyLevel& last = r->GetLevel(levels);
+    auto semi = [](float s) { return s > 0.0f && s < Sdc::Crease::SHARPNESS_INFINITE; };
+    bool settled = true;
+    std::vector<int> at_last(samples.size(), -1);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      if (at3[i] < 0) throw std::runtime_error("uniform_limit: a sample is not a level-3 vertex");
+      int v = at3[i];
+      for (int l = kLocate; l < levels; ++l) v = r->GetLevel(l).GetVertexChildVertex(v);
+      at_last[i] = v;
+      if (semi(last.GetVertexSharpness(v))) settled = false;
+      Far::ConstIndexArray ve = last.GetVertexEdges(v);
+      for (int e = 0; e < ve.size(); ++e)
+        if (semi(last.GetEdgeSharpness(ve[e]))) settled = false;
+    }
+    if (!settled) continue;
+    std::vector<P3> pts(static_cast<size_t>(shape.vertex_count()));
+    for (size_t i = 0; i < pts.size(); ++i)
+      for (int k = 0; k < 3; ++k) pts[i].v[k] = shape.positions[3 * i + static_cast<size_t>(k)];
+    Far::PrimvarRefinerReal<double> pr(*r);
+    for (int l = 1; l <= levels; ++l) {
+      std::vector<P3> next(static_cast<size_t>(r->GetLevel(l).GetNumVertices()));
+      pr.Interpolate(l, pts, next);
+      pts.swap(next);
+    }
+    std::vector<P3> lim(pts.size());
+    pr.Limit(pts, lim);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const int v = at_last[i];
+      if (!last.IsVertexBoundary(v) && !last.IsVertexNonManifold(v) && last.GetVertexFaces(v).size() == 2) {
+        ++out.val2;
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) out.pos[3 * i + static_cast<size_t>(k)] = lim[static_cast<size_t>(v)].v[k];
+      out.valid[i] = 1;
+    }
+    out.level = levels;
+    return out;
+  }
+  throw std::runtime_error("uniform_limit: semi-sharp features left after 13 levels");
 }
 
 #ifdef KW_OSD_HAVE_KNOTWORK_SURFACE
@@ -343,6 +590,13 @@ uint32_t kw_param_of(Bfr::Parameterization::Type t) {
 }
 #endif
 
+// "%.3e", or "inf".
+std::string fmt_e(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3e", x);
+  return b;
+}
+
 void print_shape_header(const kwosd::Shape& s, double diag) {
   std::printf("%s: %s, %d vertices, %d faces, %zu creases, %zu corners, %zu holes, boundary %d, creasing %d, "
               "triangles %d; bounding-box diagonal %.6g\n",
@@ -390,7 +644,23 @@ int run_shape(const std::string& path) {
 
   std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
   BfrEval bfr(*refiner, shape.positions);
-  const std::vector<char> bug = val2_bug_faces(*refiner);
+  const std::vector<char> bug = val2_bug_faces(*refiner), chaikin = chaikin_sparse_faces(*refiner);
+  // On the faces of chaikin_sparse_faces the reference is OpenSubdiv's uniform refinement (positions
+  // only), computed once for all their samples.
+  std::vector<Param> chaikin_params(static_cast<size_t>(shape.face_count()));
+  std::vector<Sample> chaikin_samples;
+  for (int f = 0; f < shape.face_count(); ++f) {
+    if (!chaikin[static_cast<size_t>(f)] || bug[static_cast<size_t>(f)] || !bfr.has_limit(f)) continue;
+    chaikin_params[static_cast<size_t>(f)] =
+        param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f]));
+    face_samples(f, chaikin_params[static_cast<size_t>(f)], chaikin_samples);
+  }
+  UniformLimit chaikin_ref;
+  if (!chaikin_samples.empty()) chaikin_ref = uniform_limit(shape, chaikin_params, chaikin_samples);
+  size_t chaikin_next = 0;  // first sample of the next face in chaikin_samples
+  int chaikin_faces = 0;
+  size_t chaikin_n = 0, chaikin_noref = 0;
+  double chaikin_pos = 0;
 
   int limit_faces = 0, has_limit_mismatch = 0, param_mismatch = 0, bfr_failed = 0, kw_failed = 0;
   int excluded_faces = 0, regular_faces = 0, rotated_samples = 0;
@@ -431,7 +701,7 @@ int run_shape(const std::string& path) {
       note("face " + std::to_string(f) + ": Bfr InitVertexSurface failed");
       continue;
     }
-    const bool regular = !excluded && bfr.surface().IsRegular();
+    const bool regular = !excluded && !chaikin[static_cast<size_t>(f)] && bfr.surface().IsRegular();
     regular_faces += regular ? 1 : 0;
     Param p = param_of(excluded ? Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f])
                                 : bfr.surface().GetParameterization());
@@ -453,6 +723,35 @@ int run_shape(const std::string& path) {
     }
     fs.clear();
     face_samples(f, p, fs);
+    if (chaikin[static_cast<size_t>(f)]) {
+      // Positions against the uniform limit; derivatives not compared (no reference for them).
+      ++chaikin_faces;
+      size_t c0 = chaikin_next;
+      while (c0 < chaikin_samples.size() && chaikin_samples[c0].face != f) ++c0;
+      if ((st = kw_evaluate(kw, fs, 0, fs.size(), got, why)) != KW_STATUS_OK) {
+        ++kw_failed;
+        note("face " + std::to_string(f) + " (Chaikin, uniform reference): kw_subdiv_surface_evaluate failed: " + why);
+        over += fs.size();
+        continue;
+      }
+      double face_pos = 0;
+      for (size_t i = 0; i < fs.size(); ++i, ++c0) {
+        if (c0 >= chaikin_samples.size() || !chaikin_ref.valid[c0]) {
+          ++chaikin_noref;
+          continue;
+        }
+        const double e = diff3(&got[i * kValues], &chaikin_ref.pos[3 * c0]) / diag;
+        face_pos = std::max(face_pos, e);
+        if (!(e <= kTolPos)) ++over;
+        ++chaikin_n;
+      }
+      chaikin_next = c0;
+      chaikin_pos = std::max(chaikin_pos, face_pos);
+      if (!(face_pos <= kTolPos))
+        note("face " + std::to_string(f) + " (Chaikin, uniform reference): |knotwork - uniform limit| " +
+             fmt_e(face_pos));
+      continue;
+    }
     ref.assign(fs.size() * kValues, 0.0);
     for (size_t i = 0; i < fs.size(); ++i) {
       bfr.evaluate(fs[i].u, fs[i].v, &ref[i * kValues]);
@@ -515,6 +814,12 @@ int run_shape(const std::string& path) {
                 "fixed in 3.5.1/3.6.0): not compared (Bfr builds a wrong patch there and may crash); see "
                 "osd_bfr_350_val2_bug\n",
                 excluded_faces, excluded_samples);
+  if (chaikin_faces > 0)
+    std::printf("    %d faces (%zu samples) meet the condition of chaikin_sparse_faces (Chaikin creasing, where Bfr's sparse "
+                "refinement may miss OpenSubdiv's uniform-refinement limit; see osd_bfr_chaikin_sparse): positions compared with "
+                "uniform refinement to level %d + Far::PrimvarRefiner::Limit instead, max %.2e; derivatives not "
+                "compared; %zu samples without a reference (interior valence 2)\n",
+                chaikin_faces, chaikin_n, chaikin_ref.level, chaikin_pos, chaikin_noref);
   if (rotated_samples > 0)
     std::printf("    %d samples in rotated sub-triangles of Bfr's triangle quadtree: expected second derivatives are "
                 "Bfr's negated (OpenSubdiv bug, see rotated_d2_sign; confirmed per sample by finite differences of "
@@ -527,11 +832,13 @@ int run_shape(const std::string& path) {
       std::printf("      %-3s Bfr (%.12g, %.12g, %.12g)  knotwork (%.12g, %.12g, %.12g)\n", lbl[k], worst_bfr[3 * k],
                   worst_bfr[3 * k + 1], worst_bfr[3 * k + 2], worst_kw[3 * k], worst_kw[3 * k + 1], worst_kw[3 * k + 2]);
   }
-  std::printf("osd_bfr %-32s faces %5d limit %5d (regular %5d, irregular %5d, val2-bug excluded %d)  samples %7zu  "
+  std::printf("osd_bfr %-32s faces %5d limit %5d (regular %5d, irregular %5d, val2-bug excluded %d, chaikin-uniform %d "
+              "(%zu samples, pos %.2e))  samples %7zu  "
               "pos %.2e  d1 %.2e  d2 %.2e  worst face %d (%.4g, %.4g)  over tol: %zu samples, faces regular %d "
               "irregular %d  %s\n",
               shape.name.c_str(), shape.face_count(), limit_faces, regular_faces,
-              limit_faces - regular_faces - excluded_faces, excluded_faces, samples,
+              limit_faces - regular_faces - excluded_faces - chaikin_faces, excluded_faces, chaikin_faces, chaikin_n,
+              chaikin_pos, samples,
               max_err.pos, max_err.d1, max_err.d2, worst.face, worst.u, worst.v, over, bad_regular, bad_irregular,
               pass ? "PASS" : "FAIL");
   if (limit_faces == 0) std::printf("no face has a limit surface: nothing compared  FAIL\n");
@@ -549,13 +856,6 @@ int run_shape(const std::string& path) {
 __attribute__((noinline)) void clear_stack() {
   volatile unsigned char buf[1 << 18];
   for (size_t i = 0; i < sizeof buf; ++i) buf[i] = 0;
-}
-
-// "%.3e", or "inf".
-std::string fmt_e(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3e", x);
-  return b;
 }
 
 // Runs `work` in a forked child and returns its doubles through a pipe, so that a crash of
@@ -603,14 +903,6 @@ std::string in_child(const std::function<std::vector<double>()>& work, std::vect
   std::memcpy(out.data(), bytes.data(), out.size() * sizeof(double));
   return "";
 }
-
-struct P3 {
-  double v[3];
-  void Clear() { v[0] = v[1] = v[2] = 0; }
-  void AddWithWeight(const P3& s, double w) {
-    for (int k = 0; k < 3; ++k) v[k] += w * s.v[k];
-  }
-};
 
 // A mesh of my own that triggers the bug: a 3 x 2 grid of quads whose bottom-middle quad
 // (A, B, C, D) is split into (A, B, C, X) and (A, X, C, D) by an interior vertex X of valence 2,
@@ -877,6 +1169,141 @@ int run_val2bug(const std::vector<std::string>& paths) {
   return ok && any ? 0 : 1;
 }
 
+// ---------------------------------------------------------------------------------------------
+// osd_bfr chaikin
+
+// One mesh of the chaikin test: on every face with a limit surface (except those of the val2 bug),
+// Bfr's and knotwork's positions at the grid samples against the uniform-refinement limit.
+// Returns "" when: knotwork matches the uniform limit everywhere, Bfr does outside the faces of
+// chaikin_sparse_faces (so the rule misses no face and the reference is right). `*bfr_worst` gets
+// Bfr's worst deviation on the rule's faces.
+std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
+  const double diag = kwosd::bbox_diagonal(shape.positions, 3);
+  print_shape_header(shape, diag);
+  std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
+  const std::vector<char> rule = chaikin_sparse_faces(*refiner), bug = val2_bug_faces(*refiner);
+  BfrEval bfr(*refiner, shape.positions);
+  std::vector<Param> params(static_cast<size_t>(shape.face_count()));
+  std::vector<Sample> samples;
+  // Faces past Bfr's sharp isolation depth (condition (3)) are Bfr's approximation by design, not
+  // the uniform limit: left out (osd_bfr shape compares them with Bfr).
+  int deep = 0;
+  for (int f = 0; f < shape.face_count(); ++f) {
+    if (!bfr.has_limit(f) || bug[static_cast<size_t>(f)]) continue;
+    if (beyond_bfr_depth(refiner->GetLevel(0), f)) {
+      ++deep;
+      continue;
+    }
+    params[static_cast<size_t>(f)] = param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f]));
+    face_samples(f, params[static_cast<size_t>(f)], samples);
+  }
+  const UniformLimit uni = uniform_limit(shape, params, samples);
+  std::vector<double> bp(samples.size() * 3, std::numeric_limits<double>::quiet_NaN()), ev(kValues);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (i == 0 || samples[i].face != samples[i - 1].face)
+      if (!bfr.init(samples[i].face)) return "Bfr InitVertexSurface failed on face " + std::to_string(samples[i].face);
+    bfr.evaluate(samples[i].u, samples[i].v, ev.data());
+    std::copy(ev.begin(), ev.begin() + 3, bp.begin() + static_cast<std::ptrdiff_t>(3 * i));
+  }
+  std::vector<double> kp(samples.size() * 3, std::numeric_limits<double>::quiet_NaN());
+  std::string fail;
+#ifdef KW_OSD_HAVE_KNOTWORK_SURFACE
+  KwSurface kw;
+  std::string why;
+  if (kw_surface(shape, kw, why) != KW_STATUS_OK) return "kw_subdiv_surface_new failed: " + why;
+  std::vector<double> got;
+  if (kw_evaluate(kw, samples, 0, samples.size(), got, why) != KW_STATUS_OK)
+    return "kw_subdiv_surface_evaluate failed: " + why;
+  for (size_t i = 0; i < samples.size(); ++i) std::copy(&got[i * kValues], &got[i * kValues] + 3, &kp[3 * i]);
+#endif
+  // Per face: max |Bfr - uniform|, max |knotwork - uniform| / diag.
+  struct F {
+    double bfr = 0, kw = 0;
+    size_t n = 0;
+    Sample worst{-1, 0, 0};
+  };
+  std::vector<F> per(params.size());
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (!uni.valid[i]) continue;
+    F& x = per[static_cast<size_t>(samples[i].face)];
+    const double eb = diff3(&bp[3 * i], &uni.pos[3 * i]) / diag, ek = diff3(&kp[3 * i], &uni.pos[3 * i]) / diag;
+    if (eb > x.bfr || x.worst.face < 0) x.worst = samples[i];
+    x.bfr = std::max(x.bfr, eb);
+    x.kw = std::max(x.kw, ek);
+    ++x.n;
+  }
+  double bfr_rule = 0, kw_rule = 0, bfr_ctl = 0, kw_ctl = 0;
+  int nrule = 0, nctl = 0, ctl_bad = 0;
+  size_t srule = 0, sctl = 0;
+  Sample worst{-1, 0, 0};
+  for (size_t f = 0; f < per.size(); ++f) {
+    const F& x = per[f];
+    if (x.n == 0) continue;
+    if (rule[f]) {
+      ++nrule;
+      srule += x.n;
+      if (x.bfr > bfr_rule || worst.face < 0) worst = x.worst;
+      bfr_rule = std::max(bfr_rule, x.bfr);
+      kw_rule = std::max(kw_rule, x.kw);
+    } else {
+      ++nctl;
+      sctl += x.n;
+      bfr_ctl = std::max(bfr_ctl, x.bfr);
+      kw_ctl = std::max(kw_ctl, x.kw);
+      if (x.bfr > kTolPos) ++ctl_bad;
+    }
+    if (rule[f] || x.bfr > kTolPos || x.kw > kTolPos)
+      std::printf("  face %zu (%s): %zu samples, max |Bfr 3.5.0 - uniform| %.3e at (%g, %g), max |knotwork - uniform| "
+                  "%.3e\n",
+                  f, rule[f] ? "rule" : "NOT rule", x.n, x.bfr, x.worst.u, x.worst.v, x.kw);
+  }
+  if (worst.face >= 0) {
+    size_t i = 0;
+    while (i < samples.size() && !(samples[i].face == worst.face && samples[i].u == worst.u && samples[i].v == worst.v)) ++i;
+    std::printf("  worst: face %d (u, v) = (%g, %g): Bfr (%.12g, %.12g, %.12g), uniform level %d + Limit (%.12g, %.12g, "
+                "%.12g), knotwork (%.12g, %.12g, %.12g)\n",
+                worst.face, worst.u, worst.v, bp[3 * i], bp[3 * i + 1], bp[3 * i + 2], uni.level, uni.pos[3 * i],
+                uni.pos[3 * i + 1], uni.pos[3 * i + 2], kp[3 * i], kp[3 * i + 1], kp[3 * i + 2]);
+  }
+  std::printf("  rule faces %d (%zu samples): Bfr %.3e, knotwork %.3e; other faces %d (%zu samples): Bfr %.3e, "
+              "knotwork %.3e; samples at interior valence-2 vertices (no reference) %zu; uniform level %d; faces past Bfr's sharp "
+              "isolation depth (not compared) %d\n",
+              nrule, srule, bfr_rule, kw_rule, nctl, sctl, bfr_ctl, kw_ctl, uni.val2, uni.level, deep);
+  *bfr_worst = bfr_rule;
+  if (ctl_bad) fail += std::to_string(ctl_bad) + " faces outside the rule where Bfr misses the uniform limit; ";
+#ifdef KW_OSD_HAVE_KNOTWORK_SURFACE
+  if (!(kw_rule <= kTolPos)) fail += "knotwork misses the uniform limit on the rule's faces; ";
+  if (!(kw_ctl <= kTolPos)) fail += "knotwork misses the uniform limit outside the rule's faces; ";
+#endif
+  return fail;
+}
+
+int run_chaikin(const std::vector<std::string>& paths) {
+  std::printf("OpenSubdiv %d.%d.%d: Bfr::Surface with Chaikin creasing against OpenSubdiv's uniform refinement + "
+              "Far::PrimvarRefiner::Limit (positions at the osd_bfr grid samples, / bounding-box diagonal)\n",
+              OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
+  bool ok = true;
+  double worst = 0;
+  for (const std::string& p : paths) {
+    kwosd::Shape shape = kwosd::read_obj(p);
+    double w = 0;
+    std::string fail = chaikin_mesh_check(shape, &w);
+    worst = std::max(worst, w);
+    std::printf("  %s: %s\n", shape.name.c_str(), fail.empty() ? "as expected" : ("FAIL: " + fail).c_str());
+    ok = ok && fail.empty();
+  }
+  if (!(worst > 1e-6)) {
+    std::printf("  FAIL: Bfr matches the uniform limit on every rule face (max %.3e): no divergence to exclude?\n", worst);
+    ok = false;
+  }
+#ifndef KW_OSD_HAVE_KNOTWORK_SURFACE
+  std::printf("the installed knotwork.h has no kw_subdiv_surface_new: only Bfr was checked (skipped)\n");
+  return ok ? kSkip : 1;
+#endif
+  std::printf("osd_bfr_chaikin_sparse: %s\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -886,15 +1313,17 @@ int main(int argc, char** argv) {
   }
   const bool shape_mode = argc == 3 && std::strcmp(argv[1], "shape") == 0;
   const bool bug_mode = argc >= 2 && std::strcmp(argv[1], "val2bug") == 0;
-  if (!shape_mode && !bug_mode) {
-    std::fprintf(stderr, "usage: %s shape SHAPE.obj | val2bug [SHAPE.obj ...] | skip MESSAGE\n", argv[0]);
+  const bool chaikin_mode = argc >= 3 && std::strcmp(argv[1], "chaikin") == 0;
+  if (!shape_mode && !bug_mode && !chaikin_mode) {
+    std::fprintf(stderr, "usage: %s shape SHAPE.obj | val2bug [SHAPE.obj ...] | chaikin SHAPE.obj ... | skip MESSAGE\n", argv[0]);
     return 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep the log up to a crash
   auto t0 = std::chrono::steady_clock::now();
   int rc;
   try {
-    rc = shape_mode ? run_shape(argv[2]) : run_val2bug(std::vector<std::string>(argv + 2, argv + argc));
+    const std::vector<std::string> rest(argv + 2, argv + argc);
+    rc = shape_mode ? run_shape(argv[2]) : chaikin_mode ? run_chaikin(rest) : run_val2bug(rest);
   } catch (const std::exception& e) {
     std::printf("%s: error: %s  FAIL\n", argc > 2 ? argv[2] : argv[1], e.what());
     rc = 1;
