@@ -303,7 +303,10 @@ std::vector<char> chaikin_sparse_faces(const Far::TopologyRefiner& refiner) {
 // are right, so their central (at the domain's edges one-sided, second order) differences tell
 // the true second derivatives: true when those match Bfr's second derivatives negated and not
 // Bfr's own (the sample is then in a rotated sub-triangle). `val` holds Bfr's 18 values at `s`.
-bool rotated_d2_sign(const BfrEval& bfr, const Sample& s, const double* val, double diag) {
+// Where the second derivatives are too small for the differences to tell the two signs apart
+// (2 |d2| within their error), the sign is undecided and either is accepted.
+enum class D2Sign { Same, Flipped, Undecided };
+D2Sign rotated_d2_sign(const BfrEval& bfr, const Sample& s, const double* val, double diag) {
   // Small: across a junction of patches that are only C2 the differences are off by O(h) d3.
   const double h = 1e-6;
   // d/du and d/dv of (Du, Dv) by differences that stay in the unit triangle.
@@ -354,7 +357,9 @@ bool rotated_d2_sign(const BfrEval& bfr, const Sample& s, const double* val, dou
   // The differences are good to ~1e-6 relative (O(h) d3 at C2 junctions, rounding of 1e-16 / h);
   // the two candidates differ by 2 |d2|.
   const double tol = 1e-3 * mag + 1e-6 * diag;
-  return err_flip <= tol && err_same > 10 * tol;
+  if (err_flip <= tol && err_same > 10 * tol) return D2Sign::Flipped;
+  if (err_flip <= tol && err_same <= tol) return D2Sign::Undecided;
+  return D2Sign::Same;
 }
 
 struct P3 {
@@ -663,7 +668,7 @@ int run_shape(const std::string& path) {
   double chaikin_pos = 0;
 
   int limit_faces = 0, has_limit_mismatch = 0, param_mismatch = 0, bfr_failed = 0, kw_failed = 0;
-  int excluded_faces = 0, regular_faces = 0, rotated_samples = 0;
+  int excluded_faces = 0, regular_faces = 0, rotated_samples = 0, rotated_undecided = 0;
   size_t samples = 0, excluded_samples = 0, over = 0;
   Err max_err;
   double worst_ratio = -1;
@@ -753,11 +758,16 @@ int run_shape(const std::string& path) {
       continue;
     }
     ref.assign(fs.size() * kValues, 0.0);
+    std::vector<size_t> undecided;
     for (size_t i = 0; i < fs.size(); ++i) {
       bfr.evaluate(fs[i].u, fs[i].v, &ref[i * kValues]);
-      if (p.type == Bfr::Parameterization::TRI && !regular && rotated_d2_sign(bfr, fs[i], &ref[i * kValues], diag)) {
+      if (p.type != Bfr::Parameterization::TRI || regular) continue;
+      D2Sign sign = rotated_d2_sign(bfr, fs[i], &ref[i * kValues], diag);
+      if (sign == D2Sign::Flipped) {
         for (int k = 9; k < 18; ++k) ref[i * kValues + static_cast<size_t>(k)] = -ref[i * kValues + static_cast<size_t>(k)];
         ++rotated_samples;
+      } else if (sign == D2Sign::Undecided) {
+        undecided.push_back(i);
       }
     }
     if ((st = kw_evaluate(kw, fs, 0, fs.size(), got, why)) != KW_STATUS_OK) {
@@ -769,6 +779,20 @@ int run_shape(const std::string& path) {
       samples += fs.size();
       (regular ? bad_regular : bad_irregular)++;
       continue;
+    }
+    // Undecided signs: the second derivatives are at the differences' noise, so the sign
+    // nearer knotwork's is taken (either is consistent with Bfr's own first derivatives).
+    for (size_t i : undecided) {
+      double same = 0, flip = 0;
+      for (int k = 9; k < 18; ++k) {
+        const size_t j = i * kValues + static_cast<size_t>(k);
+        same = std::max(same, std::fabs(got[j] - ref[j]));
+        flip = std::max(flip, std::fabs(got[j] + ref[j]));
+      }
+      if (flip < same) {
+        for (int k = 9; k < 18; ++k) ref[i * kValues + static_cast<size_t>(k)] = -ref[i * kValues + static_cast<size_t>(k)];
+        ++rotated_undecided;
+      }
     }
     FaceReport fr{f, p.size, regular, Err(), fs[0]};
     double face_worst = -1;
@@ -820,6 +844,10 @@ int run_shape(const std::string& path) {
                 "uniform refinement to level %d + Far::PrimvarRefiner::Limit instead, max %.2e; derivatives not "
                 "compared; %zu samples without a reference (interior valence 2)\n",
                 chaikin_faces, chaikin_n, chaikin_ref.level, chaikin_pos, chaikin_noref);
+  if (rotated_undecided > 0)
+    std::printf("    %d samples with second derivatives too small for finite differences to tell their sign: "
+                "Bfr's negated values accepted (see rotated_d2_sign)\n",
+                rotated_undecided);
   if (rotated_samples > 0)
     std::printf("    %d samples in rotated sub-triangles of Bfr's triangle quadtree: expected second derivatives are "
                 "Bfr's negated (OpenSubdiv bug, see rotated_d2_sign; confirmed per sample by finite differences of "
