@@ -13,6 +13,7 @@
 
 use std::f64::consts::PI;
 
+use crate::error::Result;
 use crate::subdiv::bfr::source_patch::{irregular_source_patch, SourcePatch};
 use crate::subdiv::bfr::span::irregular_corner_spans;
 use crate::subdiv::bfr::tags::FarTag;
@@ -545,10 +546,14 @@ pub(crate) fn gregory_basis(s: f64, t: f64) -> [[f64; 20]; 6] {
 /// to their level vertices (weights of a vertex met twice are summed, as Bfr's stencil
 /// accumulation does). `tags` are the face's corner tags
 /// ([`crate::subdiv::bfr::tags::face_tags`]).
-pub(crate) fn gregory_patch(level: &Level, face: usize, tags: &[FarTag]) -> Vec<Vec<(Index, f64)>> {
+pub(crate) fn gregory_patch(
+    level: &Level,
+    face: usize,
+    tags: &[FarTag],
+) -> Result<Vec<Vec<(Index, f64)>>> {
     let spans = irregular_corner_spans(level, face, tags);
-    let (patch, points) = irregular_source_patch(level, face, &spans);
-    gregory_conversion(&patch)
+    let (patch, points) = irregular_source_patch(level, face, &spans)?;
+    Ok(gregory_conversion(&patch)
         .into_iter()
         .map(|row| {
             let mut out: Vec<(Index, f64)> = Vec::with_capacity(row.len());
@@ -561,7 +566,7 @@ pub(crate) fn gregory_patch(level: &Level, face: usize, tags: &[FarTag]) -> Vec<
             }
             out
         })
-        .collect()
+        .collect())
 }
 
 /// Small meshes with positions for the tests of this module and its neighbours.
@@ -729,7 +734,7 @@ mod tests {
     /// The 20 Gregory points of `face` of `level` from the level's points.
     fn patch_points(level: &Level, face: usize, pos: &[f64]) -> Vec<V3> {
         let tags = face_tags(level, face, 4, false);
-        let rows = gregory_patch(level, face, &tags);
+        let rows = gregory_patch(level, face, &tags).unwrap();
         assert_eq!(rows.len(), 20);
         rows.iter()
             .map(|row| {

@@ -13,6 +13,7 @@ use std::f64::consts::PI;
 use super::source_patch::{irregular_source_patch, SourcePatch};
 use super::span::irregular_corner_spans;
 use super::tags::FarTag;
+use crate::error::Result;
 use crate::subdiv::sdc::crease::{self, Rule};
 use crate::subdiv::sdc::mask::Mask;
 use crate::subdiv::sdc::options::{Options, Scheme};
@@ -874,10 +875,10 @@ pub(crate) fn gregory_tri_patch(
     level: &Level,
     face: usize,
     tags: &[FarTag],
-) -> Vec<Vec<(Index, f64)>> {
+) -> Result<Vec<Vec<(Index, f64)>>> {
     let spans = irregular_corner_spans(level, face, tags);
-    let (patch, points) = irregular_source_patch(level, face, &spans);
-    gregory_tri_conversion(&patch)
+    let (patch, points) = irregular_source_patch(level, face, &spans)?;
+    Ok(gregory_tri_conversion(&patch)
         .into_iter()
         .map(|row| {
             let mut out: Vec<(Index, f64)> = Vec::with_capacity(row.len());
@@ -890,7 +891,7 @@ pub(crate) fn gregory_tri_patch(
             }
             out
         })
-        .collect()
+        .collect())
 }
 
 #[cfg(test)]
@@ -1353,7 +1354,7 @@ mod tests {
     fn surface(level: &Level, face: usize, pos: &[f64], s: f64, t: f64) -> [[f64; 3]; 6] {
         let tags = face_tags(level, face, 3, false);
         if irregular(&tags) {
-            gregory_eval(&gregory_tri_patch(level, face, &tags), pos, s, t)
+            gregory_eval(&gregory_tri_patch(level, face, &tags).unwrap(), pos, s, t)
         } else {
             box_patch(level, face, pos, s, t)
         }
@@ -1392,7 +1393,10 @@ mod tests {
                 let level = r.level(levels).unwrap();
                 for f in 0..level.face_count() {
                     let tags = face_tags(level, f, 3, levels == 0);
-                    let ours = dense(&gregory_tri_patch(level, f, &tags), level.vertex_count);
+                    let ours = dense(
+                        &gregory_tri_patch(level, f, &tags).unwrap(),
+                        level.vertex_count,
+                    );
                     let (corners, points) = level_tri_corners(level, f);
                     let rows = gregory_tri_rows(&corners, points.len(), false);
                     let mut theirs = vec![vec![0.0; level.vertex_count]; 18];
@@ -1421,7 +1425,7 @@ mod tests {
         let (mut pos_err, mut d_err, mut forced) = (0.0f64, 0.0f64, 0.0f64);
         for f in 0..level.face_count() {
             let tags = face_tags(level, f, 3, true);
-            let rows = gregory_tri_patch(level, f, &tags);
+            let rows = gregory_tri_patch(level, f, &tags).unwrap();
             for i in 0..=8 {
                 for j in 0..=8 - i {
                     let (s, t) = (i as f64 / 8.0, j as f64 / 8.0);
@@ -1477,7 +1481,7 @@ mod tests {
                 let f = f as usize;
                 let tags = face_tags(level, f, 3, false);
                 assert!(irregular(&tags));
-                let rows = gregory_tri_patch(level, f, &tags);
+                let rows = gregory_tri_patch(level, f, &tags).unwrap();
                 let fv = level.face(f);
                 for (k, st) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)].into_iter().enumerate() {
                     let v = fv[k] as usize;

@@ -3,6 +3,7 @@
 //! the corner is on a boundary, sharp or a dart. Irregular (Gregory) patch points are
 //! computed from the rings of source points around each corner.
 
+use crate::error::{Error, Result};
 use crate::subdiv::bfr::span::CornerSpan;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::topo::{Index, Level};
@@ -51,13 +52,32 @@ pub(crate) struct SourcePatch {
     pub local_ring_offsets: [usize; 4],
 }
 
+impl SourceCorner {
+    /// Whether the corner's ring continues across the patch face's leading edge (towards
+    /// the next corner): always for an interior corner, for a bounded span unless the patch
+    /// face is the span's first face.
+    fn crosses_leading_edge(&self) -> bool {
+        !self.boundary || self.patch_face != 0
+    }
+
+    /// Whether the ring continues across the trailing edge (towards the previous corner).
+    fn crosses_trailing_edge(&self) -> bool {
+        !self.boundary || self.patch_face + 1 != self.num_faces
+    }
+}
+
 impl SourcePatch {
     /// Derives the sharing between neighbouring corners' rings, the ring sizes and the
     /// numbering of the source points from the corners' `num_faces`, `patch_face`,
     /// `boundary`, `sharp` and `dart` (`Far::SourcePatch::Finalize`). The corners' own
     /// vertices are source points 0..size; each corner then adds the points of its ring
-    /// not already contributed by its neighbours.
-    pub fn finalize(&mut self, size: usize) {
+    /// not already contributed by its neighbours. False when the corners cannot describe a
+    /// source patch (a face of other than 3 or 4 corners, or neighbours sharing more points
+    /// than a ring has).
+    pub fn finalize(&mut self, size: usize) -> bool {
+        if size != 3 && size != 4 {
+            return false;
+        }
         let quad = size == 4;
         let q = quad as usize;
         self.num_corners = size;
@@ -95,15 +115,19 @@ impl SourcePatch {
                     corner.shares_with_next = true;
                 }
                 let ring = corner.num_faces * (1 + q) + corner.boundary as usize;
-                let mut local = ring
-                    - (size - 1)
-                    - corner.shares_with_prev as usize
-                    - corner.shares_with_next as usize;
-                if corner.val2_adjacent {
-                    // A valence-2 interior neighbour repeats points of this ring.
-                    local -= prev_val2 as usize;
-                    local -= (next_val2 && quad) as usize;
-                }
+                let shared = (size - 1)
+                    + corner.shares_with_prev as usize
+                    + corner.shares_with_next as usize;
+                // A valence-2 interior neighbour repeats a point of this ring where the ring
+                // wraps into the neighbour's second face. Far applies this unconditionally;
+                // but a valence-2 dart's inf-sharp edge bounds this corner's span, and then
+                // the ring stops at that edge and repeats nothing (Far's ring then names a
+                // point past its source points; see `corner_ring_points`).
+                let repeated = (prev_val2 && corner.crosses_trailing_edge()) as usize
+                    + (next_val2 && quad && corner.crosses_leading_edge()) as usize;
+                let Some(local) = ring.checked_sub(shared + repeated) else {
+                    return false;
+                };
                 self.ring_sizes[c] = ring;
                 self.local_ring_sizes[c] = local;
             } else {
@@ -125,6 +149,7 @@ impl SourcePatch {
             self.max_ring_size = self.max_ring_size.max(self.ring_sizes[c]);
             self.num_source_points += self.local_ring_sizes[c];
         }
+        true
     }
 
     /// The source points of the one-ring of `corner` (`Far::SourcePatch::
@@ -150,11 +175,14 @@ impl SourcePatch {
             ring.push(c_opp);
         }
         ring.push(c_prev);
-        if cs[c_prev].val2_interior {
+        if cs[c_prev].val2_interior && cs[corner].crosses_trailing_edge() {
             ring.push(if quad { c_opp } else { c_next });
         }
         if cs[corner].shares_with_prev {
-            ring.push(self.local_ring_offsets[c_prev] + self.local_ring_sizes[c_prev] - 1);
+            // Offsets start after the corners, so this never underflows.
+            ring.push(
+                (self.local_ring_offsets[c_prev] + self.local_ring_sizes[c_prev]).saturating_sub(1),
+            );
         }
         let off = self.local_ring_offsets[corner];
         ring.extend(off..off + self.local_ring_sizes[corner]);
@@ -162,7 +190,7 @@ impl SourcePatch {
             if cs[corner].shares_with_next {
                 ring.push(self.local_ring_offsets[c_next]);
             }
-            if cs[c_next].val2_interior {
+            if cs[c_next].val2_interior && cs[corner].crosses_leading_edge() {
                 ring.push(c_opp);
             }
         } else if cs[corner].shares_with_next {
@@ -174,16 +202,12 @@ impl SourcePatch {
                 ring.push(self.local_ring_offsets[c_next]);
             }
         }
-        debug_assert_eq!(
-            ring.len(),
-            self.ring_sizes[corner],
-            "{self:?} corner {corner}"
-        );
 
         // Rotate so the ring starts at the first face of the span.
+        // (An inconsistent patch, whose ring is shorter, is left unrotated: the caller
+        // rejects it by the ring's size.)
         let pf = cs[corner].patch_face;
-        if pf != 0 {
-            let by = ring.len() - (1 + q) * pf;
+        if let Some(by) = ring.len().checked_sub((1 + q) * pf) {
             ring.rotate_left(by);
         }
         ring
@@ -195,13 +219,14 @@ impl SourcePatch {
 /// opposite vertex, per triangle the end of the leading edge, and the end of the last
 /// trailing edge unless the span is periodic. Non-manifold vertices are crossed face to
 /// face since their incident faces are not ordered.
-fn partial_ring(level: &Level, v: usize, span: &CornerSpan) -> Vec<Index> {
+/// `None` when the span does not lie among the vertex's faces.
+fn partial_ring(level: &Level, v: usize, span: &CornerSpan) -> Option<Vec<Index>> {
     let manifold = !level.vertex_tags[v].non_manifold;
     let v_faces = level.vertex_faces.get(v);
     let v_in = level.vertex_face_locals(v);
     let mut ring = Vec::new();
-    let mut next_face = v_faces[span.start_face];
-    let mut v_in_next = v_in[span.start_face] as usize;
+    let mut next_face = *v_faces.get(span.start_face)?;
+    let mut v_in_next = *v_in.get(span.start_face)? as usize;
     for i in 0..span.num_faces {
         let this_face = next_face as usize;
         let at = v_in_next;
@@ -221,11 +246,11 @@ fn partial_ring(level: &Level, v: usize, span: &CornerSpan) -> Vec<Index> {
             v_in_next = v_in[k] as usize;
         } else {
             let e = level.face_edges(this_face)[(at + sz - 1) % sz];
-            let faces = level.edge_faces.get(e as usize);
-            next_face = if faces[0] as usize == this_face {
-                faces[1]
-            } else {
-                faces[0]
+            // A span crosses only edges of two faces.
+            next_face = match level.edge_faces.get(e as usize) {
+                &[a, b] if a as usize == this_face => b,
+                &[a, _] => a,
+                _ => return None,
             };
             v_in_next = level
                 .face_edges(next_face as usize)
@@ -234,7 +259,7 @@ fn partial_ring(level: &Level, v: usize, span: &CornerSpan) -> Vec<Index> {
                 .unwrap_or(0);
         }
     }
-    ring
+    Some(ring)
 }
 
 /// The level vertices of the whole ring of a manifold vertex (`Vtr::Level::
@@ -263,13 +288,30 @@ fn full_ring(level: &Level, v: usize) -> Vec<Index> {
 /// source points (`Far::PatchBuilder::assembleIrregularSourcePatch` followed by
 /// `gatherIrregularSourcePoints`). `spans` come from
 /// [`crate::subdiv::bfr::span::irregular_corner_spans`].
+///
+/// Far asserts (and otherwise writes out of bounds) when the rings of the level and of the
+/// source patch disagree; here any such topology — which the span and source-patch rules
+/// are not known to produce — is reported as [`Error::Unsupported`], as is a face of other
+/// than 3 or 4 corners.
 pub(crate) fn irregular_source_patch(
     level: &Level,
     face: usize,
     spans: &[CornerSpan],
-) -> (SourcePatch, Vec<Index>) {
+) -> Result<(SourcePatch, Vec<Index>)> {
     let f_verts = level.face(face);
     let size = f_verts.len();
+    let unsupported = |what: &str| {
+        Error::Unsupported(format!(
+            "irregular patch of face {face} (valences {:?}): {what}",
+            f_verts
+                .iter()
+                .map(|&v| level.vertex_faces.count(v as usize))
+                .collect::<Vec<_>>()
+        ))
+    };
+    if !(3..=4).contains(&size) || spans.len() < size {
+        return Err(unsupported("not a triangle or quad with a span per corner"));
+    }
     let mut patch = SourcePatch::default();
     for (c, &v) in f_verts.iter().enumerate() {
         let v = v as usize;
@@ -291,25 +333,37 @@ pub(crate) fn irregular_source_patch(
         pc.sharp = spans[c].sharp;
         pc.dart = vt.rule == Rule::Dart && vt.inf_sharp_edges;
     }
-    patch.finalize(size);
+    if !patch.finalize(size) {
+        return Err(unsupported(
+            "corners share more points than their rings hold",
+        ));
+    }
 
     // Each corner's level ring and source-point ring correspond point for point; points
     // shared by two rings are simply assigned twice.
-    let mut points = vec![0 as Index; patch.num_source_points];
+    let mut points: Vec<Option<Index>> = vec![None; patch.num_source_points];
     for (c, &v) in f_verts.iter().enumerate() {
         let v = v as usize;
         let level_ring = if spans[c].is_assigned() {
-            partial_ring(level, v, &spans[c])
+            partial_ring(level, v, &spans[c]).ok_or_else(|| unsupported("span off the ring"))?
         } else {
             full_ring(level, v)
         };
         let patch_ring = patch.corner_ring_points(c);
-        debug_assert_eq!(level_ring.len(), patch_ring.len());
+        if patch_ring.len() != patch.ring_sizes[c] || patch_ring.len() != level_ring.len() {
+            return Err(unsupported("corner ring sizes disagree"));
+        }
         for (&p, &lv) in patch_ring.iter().zip(&level_ring) {
-            points[p] = lv;
+            *points
+                .get_mut(p)
+                .ok_or_else(|| unsupported("ring point past the source points"))? = Some(lv);
         }
     }
-    (patch, points)
+    let points = points
+        .into_iter()
+        .collect::<Option<Vec<Index>>>()
+        .ok_or_else(|| unsupported("source point in no corner's ring"))?;
+    Ok((patch, points))
 }
 
 #[cfg(test)]
@@ -336,14 +390,14 @@ mod tests {
             }
             let tags = face_tags(level, f, 4, false);
             let spans = irregular_corner_spans(level, f, &tags);
-            let (patch, points) = irregular_source_patch(level, f, &spans);
+            let (patch, points) = irregular_source_patch(level, f, &spans).unwrap();
             assert_eq!(points.len(), patch.num_source_points);
             let mut expected = BTreeSet::new();
             for c in 0..4 {
                 assert_eq!(points[c], fv[c], "face {f} corner {c}");
                 let v = fv[c] as usize;
                 let level_ring = if spans[c].is_assigned() {
-                    partial_ring(level, v, &spans[c])
+                    partial_ring(level, v, &spans[c]).unwrap()
                 } else {
                     full_ring(level, v)
                 };
@@ -387,6 +441,59 @@ mod tests {
         (pillow as usize..=2)
             .map(|l| check_level(r.level(l).unwrap(), l == 2 && !pillow))
             .sum()
+    }
+
+    /// A face's source patch and the level vertices of its source points.
+    fn source_patch_of(level: &Level, f: usize) -> (SourcePatch, Vec<Index>) {
+        let tags = face_tags(level, f, 4, false);
+        let spans = irregular_corner_spans(level, f, &tags);
+        irregular_source_patch(level, f, &spans).unwrap()
+    }
+
+    #[test]
+    fn a_valence_two_dart_bounds_the_rings_of_its_crease_neighbours() {
+        // The pillow with one inf-sharp edge: its ends are valence-2 darts, and from level 1
+        // on each dart's faces have a crease vertex (on the sharp edge) as a neighbouring
+        // corner, whose span stops at the dart's edge (catmark_ngons_creased's octagon has
+        // such a corner; Far's source patch there names a point past its source points).
+        let (mut d, p) = pillow();
+        sharpen_spokes(&mut d, &[1]);
+        let (r, _) = refine(&d, &p, Options::default(), 3);
+        let (mut next_side, mut prev_side) = (0, 0);
+        for l in 1..=3 {
+            let level = r.level(l).unwrap();
+            // (Regular faces diagonal to a dart repeat the dart's neighbours.)
+            check_level(level, false);
+            for f in 0..level.face_count() {
+                let (patch, points) = source_patch_of(level, f);
+                let cs = &patch.corners;
+                for c in 0..4 {
+                    let v = level.face(f)[c] as usize;
+                    if !(cs[c].val2_interior && cs[c].dart) {
+                        continue;
+                    }
+                    let (prev, next) = (&cs[(c + 3) % 4], &cs[(c + 1) % 4]);
+                    // The crease neighbour's span is the two faces on the dart's side of
+                    // the sharp edge; its ring is that of a boundary vertex of 2 faces.
+                    let crease = if next.boundary { next } else { prev };
+                    assert!(crease.boundary && crease.num_faces == 2, "{patch:?}");
+                    if next.boundary {
+                        assert_eq!(next.patch_face, 1);
+                        next_side += 1;
+                    } else {
+                        assert_eq!(prev.patch_face, 0);
+                        prev_side += 1;
+                    }
+                    // Once the rings are disjoint elsewhere (level 3), every source point
+                    // is a distinct vertex: no ring repeats a point across the sharp edge.
+                    if l == 3 {
+                        let distinct: BTreeSet<Index> = points.iter().copied().collect();
+                        assert_eq!(distinct.len(), points.len(), "level {l} face {f} dart {v}");
+                    }
+                }
+            }
+        }
+        assert!(next_side > 0 && prev_side > 0, "{next_side} {prev_side}");
     }
 
     #[test]
