@@ -247,9 +247,9 @@ fn partial_ring(level: &Level, v: usize, span: &CornerSpan) -> Option<Vec<Index>
         } else {
             let e = level.face_edges(this_face)[(at + sz - 1) % sz];
             // A span crosses only edges of two faces.
-            next_face = match level.edge_faces.get(e as usize) {
-                &[a, b] if a as usize == this_face => b,
-                &[a, _] => a,
+            next_face = match *level.edge_faces.get(e as usize) {
+                [a, b] if a as usize == this_face => b,
+                [a, _] => a,
                 _ => return None,
             };
             v_in_next = level

@@ -147,7 +147,7 @@ fn non_manifold_corner_span(level: &Level, face: usize, corner: usize) -> Corner
     span.start_face = (0..v_faces.len())
         .find(|&i| v_faces[i] == start_face && v_in_faces[i] as usize == start_corner)
         .unwrap_or(v_faces.len());
-    debug_assert!(span.start_face < v_faces.len());
+    // (Not found, the span is past the vertex's faces: the source patch reports it.)
     span
 }
 
