@@ -224,6 +224,9 @@ fn partial_ring(level: &Level, v: usize, span: &CornerSpan) -> Option<Vec<Index>
     let manifold = !level.vertex_tags[v].non_manifold;
     let v_faces = level.vertex_faces.get(v);
     let v_in = level.vertex_face_locals(v);
+    if span.num_faces > v_faces.len() || span.corner_in_span >= span.num_faces {
+        return None;
+    }
     let mut ring = Vec::new();
     let mut next_face = *v_faces.get(span.start_face)?;
     let mut v_in_next = *v_in.get(span.start_face)? as usize;
@@ -525,5 +528,44 @@ mod tests {
         sharpen_spokes(&mut d, &[3]);
         n += run(&d, &p, Options::default());
         assert!(n > 1000, "{n} faces checked");
+    }
+
+    #[test]
+    fn inconsistent_corner_topology_is_an_error_not_a_panic() {
+        let (d, p) = grid(3);
+        let (r, _) = refine(&d, &p, Options::default(), 1);
+        let level = r.level(1).unwrap();
+        let tags = face_tags(level, 0, 4, false);
+        let spans = irregular_corner_spans(level, 0, &tags);
+        assert!(irregular_source_patch(level, 0, &spans).is_ok());
+        // Too few spans; a span starting past the vertex's faces; one longer than the ring
+        // (its ring then disagrees with the source patch's).
+        assert!(irregular_source_patch(level, 0, &spans[..3]).is_err());
+        let mut bad = spans.clone();
+        bad[1] = CornerSpan {
+            num_faces: 2,
+            start_face: 9,
+            ..CornerSpan::default()
+        };
+        assert!(irregular_source_patch(level, 0, &bad).is_err());
+        bad[1] = CornerSpan {
+            num_faces: 7,
+            start_face: 0,
+            corner_in_span: 6,
+            ..CornerSpan::default()
+        };
+        assert!(irregular_source_patch(level, 0, &bad).is_err());
+        // Not a triangle or quad.
+        let d = TopologyDescriptor {
+            vertex_count: 5,
+            face_counts: vec![5],
+            face_vertices: vec![0, 1, 2, 3, 4],
+            ..Default::default()
+        };
+        let (r, _) = refine(&d, &[0.0; 15], Options::default(), 0);
+        let level = r.level(0).unwrap();
+        assert!(irregular_source_patch(level, 0, &[CornerSpan::default(); 5]).is_err());
+        let mut patch = SourcePatch::default();
+        assert!(!patch.finalize(5));
     }
 }
