@@ -744,7 +744,7 @@ impl CompatibleSurface {
                         bspline_patch(level, pts, w, f, mask, s, t)?
                     }
                     (4, false) => {
-                        let rows = gregory_patch(level, f, &tags)?;
+                        let rows = gregory_patch(level, f, &tags);
                         combine(pts, w, &rows, &gregory_basis(s, t))
                     }
                     (_, true) => {
@@ -760,7 +760,7 @@ impl CompatibleSurface {
                         combine(pts, w, &rows, &b)
                     }
                     (_, false) => {
-                        let rows = gregory_tri_patch(level, f, &tags)?;
+                        let rows = gregory_tri_patch(level, f, &tags);
                         combine(pts, w, &rows, &gregory_tri_basis(s, t))
                     }
                 };
