@@ -14,7 +14,7 @@
 use std::f64::consts::PI;
 
 use crate::error::Result;
-use crate::subdiv::bfr::source_patch::{irregular_source_patch, nan_patch_rows, SourcePatch};
+use crate::subdiv::bfr::source_patch::{irregular_source_patch, SourcePatch};
 use crate::subdiv::bfr::span::irregular_corner_spans;
 use crate::subdiv::bfr::tags::FarTag;
 use crate::subdiv::topo::{Index, Level};
@@ -546,7 +546,7 @@ pub(crate) fn gregory_basis(s: f64, t: f64) -> [[f64; 20]; 6] {
 /// to their level vertices (weights of a vertex met twice are summed, as Bfr's stencil
 /// accumulation does). `tags` are the face's corner tags
 /// ([`crate::subdiv::bfr::tags::face_tags`]).
-pub(crate) fn try_gregory_patch(
+pub(crate) fn gregory_patch(
     level: &Level,
     face: usize,
     tags: &[FarTag],
@@ -567,12 +567,6 @@ pub(crate) fn try_gregory_patch(
             out
         })
         .collect())
-}
-
-/// As [`try_gregory_patch`], for callers that cannot report an error: an unsupported corner
-/// topology (not known to occur) gives a patch that evaluates to NaN.
-pub(crate) fn gregory_patch(level: &Level, face: usize, tags: &[FarTag]) -> Vec<Vec<(Index, f64)>> {
-    try_gregory_patch(level, face, tags).unwrap_or_else(|_| nan_patch_rows(level, face, 20))
 }
 
 /// Small meshes with positions for the tests of this module and its neighbours.
@@ -740,7 +734,7 @@ mod tests {
     /// The 20 Gregory points of `face` of `level` from the level's points.
     fn patch_points(level: &Level, face: usize, pos: &[f64]) -> Vec<V3> {
         let tags = face_tags(level, face, 4, false);
-        let rows = try_gregory_patch(level, face, &tags).unwrap();
+        let rows = gregory_patch(level, face, &tags).unwrap();
         assert_eq!(rows.len(), 20);
         rows.iter()
             .map(|row| {

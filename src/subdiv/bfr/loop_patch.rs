@@ -10,7 +10,7 @@
 
 use std::f64::consts::PI;
 
-use super::source_patch::{irregular_source_patch, nan_patch_rows, SourcePatch};
+use super::source_patch::{irregular_source_patch, SourcePatch};
 use super::span::irregular_corner_spans;
 use super::tags::FarTag;
 use crate::error::Result;
@@ -871,7 +871,7 @@ pub(crate) fn gregory_tri_conversion(patch: &SourcePatch) -> Vec<Vec<(usize, f64
 /// the level's vertices: corner spans, source patch, conversion, and the source points
 /// mapped to their level vertices (weights of a vertex met twice summed). `tags` are the
 /// face's corner tags ([`crate::subdiv::bfr::tags::face_tags`]).
-pub(crate) fn try_gregory_tri_patch(
+pub(crate) fn gregory_tri_patch(
     level: &Level,
     face: usize,
     tags: &[FarTag],
@@ -892,16 +892,6 @@ pub(crate) fn try_gregory_tri_patch(
             out
         })
         .collect())
-}
-
-/// As [`try_gregory_tri_patch`], for callers that cannot report an error: an unsupported corner
-/// topology (not known to occur) gives a patch that evaluates to NaN.
-pub(crate) fn gregory_tri_patch(
-    level: &Level,
-    face: usize,
-    tags: &[FarTag],
-) -> Vec<Vec<(Index, f64)>> {
-    try_gregory_tri_patch(level, face, tags).unwrap_or_else(|_| nan_patch_rows(level, face, 18))
 }
 
 #[cfg(test)]
@@ -1364,12 +1354,7 @@ mod tests {
     fn surface(level: &Level, face: usize, pos: &[f64], s: f64, t: f64) -> [[f64; 3]; 6] {
         let tags = face_tags(level, face, 3, false);
         if irregular(&tags) {
-            gregory_eval(
-                &try_gregory_tri_patch(level, face, &tags).unwrap(),
-                pos,
-                s,
-                t,
-            )
+            gregory_eval(&gregory_tri_patch(level, face, &tags).unwrap(), pos, s, t)
         } else {
             box_patch(level, face, pos, s, t)
         }
@@ -1409,7 +1394,7 @@ mod tests {
                 for f in 0..level.face_count() {
                     let tags = face_tags(level, f, 3, levels == 0);
                     let ours = dense(
-                        &try_gregory_tri_patch(level, f, &tags).unwrap(),
+                        &gregory_tri_patch(level, f, &tags).unwrap(),
                         level.vertex_count,
                     );
                     let (corners, points) = level_tri_corners(level, f);
@@ -1440,7 +1425,7 @@ mod tests {
         let (mut pos_err, mut d_err, mut forced) = (0.0f64, 0.0f64, 0.0f64);
         for f in 0..level.face_count() {
             let tags = face_tags(level, f, 3, true);
-            let rows = try_gregory_tri_patch(level, f, &tags).unwrap();
+            let rows = gregory_tri_patch(level, f, &tags).unwrap();
             for i in 0..=8 {
                 for j in 0..=8 - i {
                     let (s, t) = (i as f64 / 8.0, j as f64 / 8.0);
@@ -1496,7 +1481,7 @@ mod tests {
                 let f = f as usize;
                 let tags = face_tags(level, f, 3, false);
                 assert!(irregular(&tags));
-                let rows = try_gregory_tri_patch(level, f, &tags).unwrap();
+                let rows = gregory_tri_patch(level, f, &tags).unwrap();
                 let fv = level.face(f);
                 for (k, st) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)].into_iter().enumerate() {
                     let v = fv[k] as usize;

@@ -369,12 +369,6 @@ pub(crate) fn irregular_source_patch(
     Ok((patch, points))
 }
 
-/// `n` patch rows of NaN weight on the face's first vertex: the patch of an unsupported
-/// source patch for callers that cannot report an error, so that it evaluates to NaN.
-pub(crate) fn nan_patch_rows(level: &Level, face: usize, n: usize) -> Vec<Vec<(Index, f64)>> {
-    vec![vec![(level.face(face)[0], f64::NAN)]; n]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

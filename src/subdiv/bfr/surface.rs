@@ -586,7 +586,7 @@ impl Walk<'_> {
                 || !FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth)
         };
         if leaf {
-            let patch = Patch::new(level, f, &tags, reg, regular);
+            let patch = Patch::new(level, f, &tags, reg, regular)?;
             for q in queries {
                 let parts = patch.evaluate(level, pts, w, f, q.s, q.t)?;
                 // A rotated sub-triangle runs against the base face's directions: its first
@@ -694,10 +694,10 @@ enum Patch {
 }
 
 impl Patch {
-    fn new(level: &Level, f: usize, tags: &[FarTag], reg: usize, regular: bool) -> Patch {
-        match (reg, regular) {
+    fn new(level: &Level, f: usize, tags: &[FarTag], reg: usize, regular: bool) -> Result<Patch> {
+        Ok(match (reg, regular) {
             (4, true) => Patch::BSpline(quad_boundary_mask(level, f, &FarTag::or(tags))),
-            (4, false) => Patch::Gregory(gregory_patch(level, f, tags)),
+            (4, false) => Patch::Gregory(gregory_patch(level, f, tags)?),
             (_, true) => {
                 let mask = tri_boundary_mask(level, f, tags);
                 let rows = tri_regular_patch_points(level, f, mask)
@@ -706,8 +706,8 @@ impl Patch {
                     .collect();
                 Patch::BoxSpline(mask, rows)
             }
-            (_, false) => Patch::Gregory(gregory_tri_patch(level, f, tags)),
-        }
+            (_, false) => Patch::Gregory(gregory_tri_patch(level, f, tags)?),
+        })
     }
 
     /// Position and derivatives in the face's own `(s, t)`.
