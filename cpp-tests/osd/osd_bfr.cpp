@@ -220,6 +220,66 @@ std::vector<char> val2_bug_faces(const Far::TopologyRefiner& refiner) {
   return out;
 }
 
+// The faces where Bfr (3.5.0, and 3.6.0: same code) can read outside its patch points: a corner
+// of the face is a manifold interior vertex of valence 2 with an infinitely sharp edge (a
+// valence-2 dart once nearby semi-sharp creases have decayed). Far::SourcePatch::Finalize and
+// GetCornerRingPoints (far/patchBuilder.cpp) assume the ring of the dart's neighbour across the
+// sharp edge wraps into the dart's second face and count a repeated point for it; but that
+// neighbour is a crease vertex whose ring stops at the sharp edge, so the next corner's ring names
+// a source point one past the last (knotwork panicked on the same index before it stopped
+// counting that point) and the corner patch takes an undefined value. Bfr's surface is then
+// discontinuous at the edge of that patch (tests/shapes/catmark_ngons_creased, face 6: a jump of
+// 0.15 between u = 0.12499 and 0.12501). On these faces a sample that disagrees is left out when
+// Bfr's position jumps across a patch boundary between the sample and the face's centre (a limit
+// surface is continuous; see bfr_jump_to_centre); osd_bfr_val2_dart_ring requires that this
+// happens on catmark_ngons_creased.
+std::vector<char> dart_val2_faces(const Far::TopologyRefiner& refiner) {
+  const Far::TopologyLevel& L = refiner.GetLevel(0);
+  std::vector<char> out(static_cast<size_t>(L.GetNumFaces()), 0);
+  if (refiner.GetSchemeType() == Sdc::SCHEME_BILINEAR) return out;
+  for (int f = 0; f < L.GetNumFaces(); ++f) {
+    Far::ConstIndexArray fv = L.GetFaceVertices(f);
+    for (int k = 0; k < fv.size(); ++k) {
+      const int v = fv[k];
+      if (L.IsVertexBoundary(v) || L.IsVertexNonManifold(v) || L.GetVertexFaces(v).size() != 2) continue;
+      Far::ConstIndexArray ve = L.GetVertexEdges(v);
+      for (int i = 0; i < ve.size(); ++i)
+        if (Sdc::Crease::IsInfinite(L.GetEdgeSharpness(ve[i]))) out[static_cast<size_t>(f)] = 1;
+    }
+  }
+  return out;
+}
+
+// The centre of the face holding `s` (of its sub-face for QUAD_SUBFACES).
+void centre_of(const Sample& s, const Param& p, double& cu, double& cv) {
+  cu = cv = 0.5;
+  if (p.type == Bfr::Parameterization::TRI) {
+    cu = cv = 1.0 / 3.0;
+  } else if (p.type == Bfr::Parameterization::QUAD_SUBFACES) {
+    cu = std::floor(s.u + 0.25) + 0.25;
+    cv = std::floor(s.v + 0.25) + 0.25;
+  }
+}
+
+// The largest jump of Bfr's position (/ diag) across the patch boundaries between `s` and the
+// centre of its (sub-)face: the patches of the quadtree meet at the dyadic fractions 2^-k of
+// the way to the centre, so the position just before and just after each is compared (a limit
+// surface is continuous; adjacent patches agree to rounding there).
+double bfr_jump_to_centre(const BfrEval& bfr, const Sample& s, const Param& p, double diag) {
+  double cu, cv;
+  centre_of(s, p, cu, cv);
+  double worst = 0, a[kValues], b[kValues];
+  for (int k = 1; k <= 12; ++k) {
+    const double l = std::ldexp(1.0, -k), e = 1e-7;
+    bfr.evaluate(s.u + (l - e) * (cu - s.u), s.v + (l - e) * (cv - s.v), a);
+    bfr.evaluate(s.u + (l + e) * (cu - s.u), s.v + (l + e) * (cv - s.v), b);
+    worst = std::max(worst, diff3(a, b) / diag);
+  }
+  return worst;
+}
+
+bool g_require_dart_ring = false;  // osd_bfr_val2_dart_ring: the exclusion must be exercised
+
 // The faces where Bfr 3.5.0 (and 3.6.0: same code) misses the limit of Chaikin creasing. Bfr
 // refines the face's control hull with Far::TopologyRefiner::RefineAdaptive restricted to the
 // face (PatchTreeBuilder), i.e. sparse levels. With Chaikin creasing
@@ -602,6 +662,13 @@ std::string fmt_e(double x) {
   return b;
 }
 
+// "%.6g".
+std::string fmt_g(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
 void print_shape_header(const kwosd::Shape& s, double diag) {
   std::printf("%s: %s, %d vertices, %d faces, %zu creases, %zu corners, %zu holes, boundary %d, creasing %d, "
               "triangles %d; bounding-box diagonal %.6g\n",
@@ -650,6 +717,8 @@ int run_shape(const std::string& path) {
   std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
   BfrEval bfr(*refiner, shape.positions);
   const std::vector<char> bug = val2_bug_faces(*refiner), chaikin = chaikin_sparse_faces(*refiner);
+  const std::vector<char> dart = dart_val2_faces(*refiner);
+  size_t dart_excluded = 0;
   // On the faces of chaikin_sparse_faces the reference is OpenSubdiv's uniform refinement (positions
   // only), computed once for all their samples.
   std::vector<Param> chaikin_params(static_cast<size_t>(shape.face_count()));
@@ -794,9 +863,27 @@ int run_shape(const std::string& path) {
         ++rotated_undecided;
       }
     }
+    // Valence-2 darts (dart_val2_faces): samples that disagree where Bfr's surface is
+    // discontinuous on the way to the face's centre (knotwork's is continuous: its own tests).
+    std::vector<char> skip(fs.size(), 0);
+    if (dart[static_cast<size_t>(f)]) {
+      for (size_t i = 0; i < fs.size(); ++i) {
+        if (sample_err(&got[i * kValues], &ref[i * kValues], diag).ok()) continue;
+        const double jump = bfr_jump_to_centre(bfr, fs[i], p, diag);
+        if (jump > 1e-4) {
+          skip[i] = 1;
+          ++dart_excluded;
+          note("face " + std::to_string(f) + " (" + fmt_g(fs[i].u) + ", " + fmt_g(fs[i].v) +
+               "): Bfr's surface jumps by " + fmt_e(jump) +
+               " of the diagonal between there and the face's centre (valence-2 dart ring, see dart_val2_faces): "
+               "not compared");
+        }
+      }
+    }
     FaceReport fr{f, p.size, regular, Err(), fs[0]};
     double face_worst = -1;
     for (size_t i = 0; i < fs.size(); ++i) {
+      if (skip[i]) continue;
       Err e = sample_err(&got[i * kValues], &ref[i * kValues], diag);
       fr.err.max_with(e);
       if (!e.ok()) ++over;
@@ -844,6 +931,14 @@ int run_shape(const std::string& path) {
                 "uniform refinement to level %d + Far::PrimvarRefiner::Limit instead, max %.2e; derivatives not "
                 "compared; %zu samples without a reference (interior valence 2)\n",
                 chaikin_faces, chaikin_n, chaikin_ref.level, chaikin_pos, chaikin_noref);
+  if (dart_excluded > 0)
+    std::printf("    %zu samples where Bfr's surface is discontinuous at a valence-2 dart corner (Far::SourcePatch "
+                "ring overflow, see dart_val2_faces): not compared\n",
+                dart_excluded);
+  if (g_require_dart_ring && dart_excluded == 0) {
+    std::printf("osd_bfr_val2_dart_ring: no sample showed the Bfr discontinuity  FAIL\n");
+    return 1;
+  }
   if (rotated_undecided > 0)
     std::printf("    %d samples with second derivatives too small for finite differences to tell their sign: "
                 "Bfr's negated values accepted (see rotated_d2_sign)\n",
@@ -1342,8 +1437,10 @@ int main(int argc, char** argv) {
   const bool shape_mode = argc == 3 && std::strcmp(argv[1], "shape") == 0;
   const bool bug_mode = argc >= 2 && std::strcmp(argv[1], "val2bug") == 0;
   const bool chaikin_mode = argc >= 3 && std::strcmp(argv[1], "chaikin") == 0;
-  if (!shape_mode && !bug_mode && !chaikin_mode) {
-    std::fprintf(stderr, "usage: %s shape SHAPE.obj | val2bug [SHAPE.obj ...] | chaikin SHAPE.obj ... | skip MESSAGE\n", argv[0]);
+  const bool dart_mode = argc == 3 && std::strcmp(argv[1], "dartring") == 0;
+  if (dart_mode) g_require_dart_ring = true;
+  if (!shape_mode && !bug_mode && !chaikin_mode && !dart_mode) {
+    std::fprintf(stderr, "usage: %s shape SHAPE.obj | dartring SHAPE.obj | val2bug [SHAPE.obj ...] | chaikin SHAPE.obj ... | skip MESSAGE\n", argv[0]);
     return 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep the log up to a crash
@@ -1351,7 +1448,7 @@ int main(int argc, char** argv) {
   int rc;
   try {
     const std::vector<std::string> rest(argv + 2, argv + argc);
-    rc = shape_mode ? run_shape(argv[2]) : chaikin_mode ? run_chaikin(rest) : run_val2bug(rest);
+    rc = (shape_mode || dart_mode) ? run_shape(argv[2]) : chaikin_mode ? run_chaikin(rest) : run_val2bug(rest);
   } catch (const std::exception& e) {
     std::printf("%s: error: %s  FAIL\n", argc > 2 ? argv[2] : argv[1], e.what());
     rc = 1;
