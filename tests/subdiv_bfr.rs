@@ -519,3 +519,31 @@ fn loop_exact_mode_equals_refined_limits_and_differs_from_the_end_caps() {
     let dev = mode_deviation(&d, Scheme::Loop, o, 3, &p, 5).unwrap();
     assert!(dev.iter().all(|&x| x < 1e-13), "{dev:?}");
 }
+
+#[test]
+fn interior_valence_two_vertices_take_their_true_limit_in_both_modes() {
+    // A pillow: two quads on the same four vertices, every vertex interior of valence 2.
+    // Refinement moves vertex 0 towards (4 v0 + 4 (v1 + v3) + 2 v2) / 14 (Catmull–Clark's
+    // general limit mask with n = 2); OpenSubdiv's limit mask, and `Refiner::limit` with it,
+    // keeps it in place.
+    let d = desc(4, &[[0, 1, 2, 3], [3, 2, 1, 0]]);
+    let p = vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.1, 1.2, 1.0, 0.0, 0.0, 0.9, 0.3];
+    let want: Vec<f64> = (0..3)
+        .map(|c| (4.0 * p[c] + 4.0 * (p[3 + c] + p[9 + c]) + 2.0 * p[6 + c]) / 14.0)
+        .collect();
+    let r = Refiner::try_new(&d, Scheme::Catmark, Options::default(), 10).unwrap();
+    let q = r.interpolate(10, 3, &p).unwrap();
+    let refined_gap = (0..3).fold(0.0f64, |m, c| m.max((q[c] - want[c]).abs()));
+    assert!(
+        refined_gap < 1e-5,
+        "level-10 vertex {:?} vs {want:?}",
+        &q[0..3]
+    );
+    for mode in [LimitMode::Compatible, LimitMode::Exact] {
+        let s =
+            LimitSurface::try_new(&d, Scheme::Catmark, Options::default(), mode, 3, &p).unwrap();
+        let at = s.evaluate(0, 0.0, 0.0).unwrap().p;
+        let gap = (0..3).fold(0.0f64, |m, c| m.max((at[c] - want[c]).abs()));
+        assert!(gap < 1e-14, "{mode:?}: {at:?} vs {want:?}");
+    }
+}

@@ -394,6 +394,49 @@ fn vertex_limit(rules: &Rules, level: &Level, pts: &[f64], vtx: usize, w: usize)
     }
 }
 
+/// The limit of a smooth interior vertex of valence 2 among quads, where OpenSubdiv's limit
+/// mask (and so `Refiner::limit`, which reproduces it) keeps the vertex where it is although
+/// refinement moves it: Catmull–Clark's general limit mask (n² v + 4 Σ e + Σ f) / (n (n + 5))
+/// with n = 2 (Halstead, Kass & DeRose 1993), which the refined positions converge to. `None`
+/// for other vertices.
+fn valence_two_limit(level: &Level, pts: &[f64], w: usize, vtx: usize) -> Option<LimitSample> {
+    let faces = level.vertex_faces.get(vtx);
+    let edges = level.vertex_edges.get(vtx);
+    if faces.len() != 2 || edges.len() != 2 {
+        return None;
+    }
+    let row = |x: usize| &pts[x * w..(x + 1) * w];
+    let mut p: Vec<f64> = row(vtx).iter().map(|x| 4.0 * x).collect();
+    for &e in edges {
+        let o = level.other_end(e as usize, vtx as Index) as usize;
+        for (d, x) in p.iter_mut().zip(row(o)) {
+            *d += 4.0 * x;
+        }
+    }
+    for (&g, &local) in faces.iter().zip(level.vertex_face_locals(vtx)) {
+        let fv = level.face(g as usize);
+        if fv.len() != 4 {
+            return None;
+        }
+        let o = fv[(local as usize + 2) % 4] as usize;
+        for (d, x) in p.iter_mut().zip(row(o)) {
+            *d += x;
+        }
+    }
+    for d in p.iter_mut() {
+        *d /= 14.0;
+    }
+    let nan = vec![f64::NAN; w];
+    Some(LimitSample {
+        p,
+        du: nan.clone(),
+        dv: nan.clone(),
+        duu: nan.clone(),
+        duv: nan.clone(),
+        dvv: nan,
+    })
+}
+
 /// The exact surface at vertex `vtx` of `level`, hit exactly by the evaluation: its limit
 /// position (NaN derivatives, which the parameterization does not define there) once that
 /// is final, else `None` to keep refining. It is not final while semi-sharp features at the
@@ -421,6 +464,11 @@ pub(crate) fn corner_limit(
         .all(|&g| level.face_vertices.count(g as usize) == reg);
     if !regular_faces || tag.semi_sharp || tag.semi_sharp_edges || ordinary {
         return Ok(None);
+    }
+    if reg == 4 && tag.rule == Rule::Smooth && !tag.boundary && !tag.non_manifold {
+        if let Some(sample) = valence_two_limit(level, pts, w, vtx) {
+            return Ok(Some(sample));
+        }
     }
     let sample = vertex_limit(rules, level, pts, vtx, w);
     if tag.rule != Rule::Dart {
