@@ -430,6 +430,23 @@ struct P3 {
   }
 };
 
+// The shape's positions interpolated through the uniform levels of `r` up to `levels` (OpenSubdiv's
+// Far::PrimvarRefiner), and their limits (Far::PrimvarRefiner::Limit) on that level.
+std::vector<P3> refined_limits(const kwosd::Shape& shape, const Far::TopologyRefiner& r, int levels) {
+  std::vector<P3> pts(static_cast<size_t>(shape.vertex_count()));
+  for (size_t i = 0; i < pts.size(); ++i)
+    for (int k = 0; k < 3; ++k) pts[i].v[k] = shape.positions[3 * i + static_cast<size_t>(k)];
+  Far::PrimvarRefinerReal<double> pr(r);
+  for (int l = 1; l <= levels; ++l) {
+    std::vector<P3> next(static_cast<size_t>(r.GetLevel(l).GetNumVertices()));
+    pr.Interpolate(l, pts, next);
+    pts.swap(next);
+  }
+  std::vector<P3> lim(pts.size());
+  pr.Limit(pts, lim);
+  return lim;
+}
+
 // Limit positions from OpenSubdiv's uniform refinement (Far::TopologyRefiner::RefineUniform on the
 // whole mesh, Far::PrimvarRefiner::Interpolate per level, Far::PrimvarRefiner::Limit on the last)
 // at the dyadic samples of face_samples: quads (i/4, j/4) and triangles (i/4, j/4) are vertices
@@ -563,17 +580,7 @@ UniformLimit uniform_limit(const kwosd::Shape& shape, const std::vector<Param>& 
         if (semi(last.GetEdgeSharpness(ve[e]))) settled = false;
     }
     if (!settled) continue;
-    std::vector<P3> pts(static_cast<size_t>(shape.vertex_count()));
-    for (size_t i = 0; i < pts.size(); ++i)
-      for (int k = 0; k < 3; ++k) pts[i].v[k] = shape.positions[3 * i + static_cast<size_t>(k)];
-    Far::PrimvarRefinerReal<double> pr(*r);
-    for (int l = 1; l <= levels; ++l) {
-      std::vector<P3> next(static_cast<size_t>(r->GetLevel(l).GetNumVertices()));
-      pr.Interpolate(l, pts, next);
-      pts.swap(next);
-    }
-    std::vector<P3> lim(pts.size());
-    pr.Limit(pts, lim);
+    std::vector<P3> lim = refined_limits(shape, *r, levels);
     for (size_t i = 0; i < samples.size(); ++i) {
       const int v = at_last[i];
       if (!last.IsVertexBoundary(v) && !last.IsVertexNonManifold(v) && last.GetVertexFaces(v).size() == 2) {
@@ -1090,17 +1097,7 @@ std::vector<std::vector<KnownPoint>> known_points(const kwosd::Shape& shape, con
   Far::TopologyRefiner::UniformOptions uo(levels);
   uo.fullTopologyInLastLevel = true;  // Limit() needs the last level's vertex-face relations
   r->RefineUniform(uo);
-  std::vector<P3> pts(static_cast<size_t>(shape.vertex_count()));
-  for (size_t i = 0; i < pts.size(); ++i)
-    for (int k = 0; k < 3; ++k) pts[i].v[k] = shape.positions[3 * i + static_cast<size_t>(k)];
-  Far::PrimvarRefinerReal<double> pr(*r);
-  for (int l = 1; l <= levels; ++l) {
-    std::vector<P3> next(static_cast<size_t>(r->GetLevel(l).GetNumVertices()));
-    pr.Interpolate(l, pts, next);
-    pts.swap(next);
-  }
-  std::vector<P3> lim(pts.size());
-  pr.Limit(pts, lim);
+  std::vector<P3> lim = refined_limits(shape, *r, levels);
   const Far::TopologyLevel& L = r->GetLevel(0);
   const Far::TopologyLevel& last = r->GetLevel(levels);
   std::vector<std::vector<KnownPoint>> out(static_cast<size_t>(shape.face_count()));

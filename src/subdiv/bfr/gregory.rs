@@ -14,7 +14,7 @@
 use std::f64::consts::PI;
 
 use crate::error::Result;
-use crate::subdiv::bfr::source_patch::{irregular_source_patch, SourcePatch};
+use crate::subdiv::bfr::source_patch::{irregular_source_patch, rows_over_level, SourcePatch};
 use crate::subdiv::bfr::span::irregular_corner_spans;
 use crate::subdiv::bfr::tags::FarTag;
 use crate::subdiv::topo::{Index, Level};
@@ -553,20 +553,7 @@ pub(crate) fn gregory_patch(
 ) -> Result<Vec<Vec<(Index, f64)>>> {
     let spans = irregular_corner_spans(level, face, tags);
     let (patch, points) = irregular_source_patch(level, face, &spans)?;
-    Ok(gregory_conversion(&patch)
-        .into_iter()
-        .map(|row| {
-            let mut out: Vec<(Index, f64)> = Vec::with_capacity(row.len());
-            for (i, w) in row {
-                let v = points[i];
-                match out.iter_mut().find(|(u, _)| *u == v) {
-                    Some(e) => e.1 += w,
-                    None => out.push((v, w)),
-                }
-            }
-            out
-        })
-        .collect())
+    Ok(rows_over_level(gregory_conversion(&patch), &points))
 }
 
 /// Small meshes with positions for the tests of this module and its neighbours.

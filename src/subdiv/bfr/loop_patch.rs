@@ -10,7 +10,7 @@
 
 use std::f64::consts::PI;
 
-use super::source_patch::{irregular_source_patch, SourcePatch};
+use super::source_patch::{irregular_source_patch, rows_over_level, SourcePatch};
 use super::span::irregular_corner_spans;
 use super::tags::FarTag;
 use crate::error::Result;
@@ -878,20 +878,7 @@ pub(crate) fn gregory_tri_patch(
 ) -> Result<Vec<Vec<(Index, f64)>>> {
     let spans = irregular_corner_spans(level, face, tags);
     let (patch, points) = irregular_source_patch(level, face, &spans)?;
-    Ok(gregory_tri_conversion(&patch)
-        .into_iter()
-        .map(|row| {
-            let mut out: Vec<(Index, f64)> = Vec::with_capacity(row.len());
-            for (i, w) in row {
-                let v = points[i];
-                match out.iter_mut().find(|(u, _)| *u == v) {
-                    Some(e) => e.1 += w,
-                    None => out.push((v, w)),
-                }
-            }
-            out
-        })
-        .collect())
+    Ok(rows_over_level(gregory_tri_conversion(&patch), &points))
 }
 
 #[cfg(test)]

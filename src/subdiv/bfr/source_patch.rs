@@ -369,6 +369,27 @@ pub(crate) fn irregular_source_patch(
     Ok((patch, points))
 }
 
+/// Patch-point rows over source points re-expressed over the level vertices `points` (one per
+/// source point); a vertex met twice has its weights summed, as Bfr's stencil accumulation does.
+pub(crate) fn rows_over_level(
+    rows: Vec<Vec<(usize, f64)>>,
+    points: &[Index],
+) -> Vec<Vec<(Index, f64)>> {
+    rows.into_iter()
+        .map(|row| {
+            let mut out: Vec<(Index, f64)> = Vec::with_capacity(row.len());
+            for (i, w) in row {
+                let v = points[i];
+                match out.iter_mut().find(|(u, _)| *u == v) {
+                    Some(e) => e.1 += w,
+                    None => out.push((v, w)),
+                }
+            }
+            out
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
