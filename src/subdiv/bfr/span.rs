@@ -202,3 +202,73 @@ pub(crate) fn irregular_corner_spans(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subdiv::bfr::gregory::meshes::*;
+    use crate::subdiv::bfr::tags::face_tags;
+    use crate::subdiv::{Options, TopologyDescriptor};
+
+    fn base(desc: &TopologyDescriptor) -> crate::subdiv::Refiner {
+        crate::subdiv::Refiner::try_new(desc, crate::subdiv::Scheme::Catmark, Options::default(), 1)
+            .unwrap()
+    }
+
+    #[test]
+    fn spans_stop_at_boundary_and_inf_sharp_edges() {
+        // Six faces around vertex 0 (corner 0 of every face), inf-sharp spokes 1 and 3:
+        // faces 0-1 lie between them, faces 2-5 on the other side.
+        let (mut d, _) = disk(6, false);
+        sharpen_spokes(&mut d, &[1, 3]);
+        let r = base(&d);
+        let level = r.level(0).unwrap();
+        for (f, n, at) in [(0, 2, 0), (1, 2, 1), (2, 4, 0), (4, 4, 2), (5, 4, 3)] {
+            assert_eq!(count_manifold_corner_span(level, f, 0), n, "face {f}");
+            assert_eq!(count_non_manifold_corner_span(level, f, 0), n, "face {f}");
+            let spans = irregular_corner_spans(level, f, &face_tags(level, f, 4, true));
+            let s = spans[0];
+            assert_eq!(
+                (s.num_faces, s.corner_in_span, s.periodic, s.sharp),
+                (n, at, false, false)
+            );
+            let faces = level.vertex_faces.get(0);
+            assert_eq!(faces[(s.start_face + at) % faces.len()] as usize, f);
+        }
+        // Without sharp edges the ring is whole and left unassigned.
+        let (d, _) = disk(6, false);
+        let r = base(&d);
+        let level = r.level(0).unwrap();
+        let spans = irregular_corner_spans(level, 2, &face_tags(level, 2, 4, true));
+        assert!(!spans[0].is_assigned() && !spans[0].sharp);
+        assert_eq!(count_manifold_corner_span(level, 2, 0), 6);
+    }
+
+    #[test]
+    fn non_manifold_spans_cross_faces_to_the_boundary() {
+        // Two half-disks of 3 and 2 faces sharing only vertex 0 (a bow-tie).
+        let (a, _) = disk(3, true);
+        let (b, _) = disk(2, true);
+        let shift = a.vertex_count - 1;
+        let mut d = a.clone();
+        d.vertex_count += b.vertex_count - 1;
+        d.face_counts.extend(&b.face_counts);
+        d.face_vertices.extend(
+            b.face_vertices
+                .iter()
+                .map(|&v| if v == 0 { 0 } else { v + shift }),
+        );
+        let r = base(&d);
+        let level = r.level(0).unwrap();
+        assert!(level.vertex_tags[0].non_manifold);
+        for (f, n) in [(0, 3), (1, 3), (2, 3), (3, 2), (4, 2)] {
+            assert_eq!(count_non_manifold_corner_span(level, f, 0), n, "face {f}");
+            let spans = irregular_corner_spans(level, f, &face_tags(level, f, 4, true));
+            assert_eq!(spans[0].num_faces, n);
+            assert!(!spans[0].periodic);
+            // The span starts at the face whose leading edge is a boundary spoke.
+            let first = level.vertex_faces.get(0)[spans[0].start_face] as usize;
+            assert_eq!(first, if f < 3 { 0 } else { 3 });
+        }
+    }
+}
