@@ -1426,6 +1426,58 @@ int run_chaikin(const std::vector<std::string>& paths) {
 
 }  // namespace
 
+// osd_bfr bench: the time to evaluate every sample of a shape's grid (position and both
+// derivative orders), Bfr (factory + a Surface per face + Evaluate per sample, as a Bfr user
+// would) beside knotwork (kw_subdiv_surface_new + one kw_subdiv_surface_evaluate call over all
+// samples, threads as RAYON_NUM_THREADS allows), best of `reps`. Not a test: BENCHMARKS.md.
+int run_bench(const std::string& path, int reps) {
+#ifndef KW_OSD_HAVE_KNOTWORK_SURFACE
+  std::printf("the installed knotwork.h has no kw_subdiv_surface_new (skipped)\n");
+  return kSkip;
+#else
+  kwosd::Shape shape = kwosd::read_obj(path);
+  std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
+  std::vector<Sample> fs;
+  {
+    BfrEval probe(*refiner, shape.positions);
+    for (int f = 0; f < shape.face_count(); ++f)
+      if (probe.has_limit(f))
+        face_samples(f, param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f])), fs);
+  }
+  using clock = std::chrono::steady_clock;
+  double best_bfr = 1e300, best_kw = 1e300, sink = 0;
+  std::vector<double> out(kValues), got;
+  for (int r = 0; r < reps; ++r) {
+    auto t0 = clock::now();
+    BfrEval bfr(*refiner, shape.positions);
+    int current = -1;
+    for (const Sample& x : fs) {
+      if (x.face != current) {
+        if (!bfr.init(x.face)) continue;
+        current = x.face;
+      }
+      bfr.evaluate(x.u, x.v, out.data());
+      sink += out[0];
+    }
+    best_bfr = std::min(best_bfr, std::chrono::duration<double>(clock::now() - t0).count());
+    t0 = clock::now();
+    KwSurface kw;
+    std::string why;
+    if (kw_surface(shape, kw, why) != KW_STATUS_OK || kw_evaluate(kw, fs, 0, fs.size(), got, why) != KW_STATUS_OK) {
+      std::printf("%s: knotwork failed: %s\n", shape.name.c_str(), why.c_str());
+      return 1;
+    }
+    sink += got[0];
+    best_kw = std::min(best_kw, std::chrono::duration<double>(clock::now() - t0).count());
+  }
+  std::printf("bench %-28s samples %7zu  Bfr %8.2f ms (%6.2f us/sample)  knotwork %8.2f ms (%6.2f us/sample)  "
+              "knotwork/Bfr time %.2f  [%g]\n",
+              shape.name.c_str(), fs.size(), 1e3 * best_bfr, 1e6 * best_bfr / fs.size(), 1e3 * best_kw,
+              1e6 * best_kw / fs.size(), best_kw / best_bfr, sink == 0 ? 0.0 : 1.0);
+  return 0;
+#endif
+}
+
 int main(int argc, char** argv) {
   if (argc == 3 && std::strcmp(argv[1], "skip") == 0) {
     std::printf("%s\n", argv[2]);
@@ -1435,9 +1487,10 @@ int main(int argc, char** argv) {
   const bool bug_mode = argc >= 2 && std::strcmp(argv[1], "val2bug") == 0;
   const bool chaikin_mode = argc >= 3 && std::strcmp(argv[1], "chaikin") == 0;
   const bool dart_mode = argc == 3 && std::strcmp(argv[1], "dartring") == 0;
+  if (argc >= 3 && std::strcmp(argv[1], "bench") == 0) return run_bench(argv[2], argc > 3 ? std::atoi(argv[3]) : 3);
   if (dart_mode) g_require_dart_ring = true;
   if (!shape_mode && !bug_mode && !chaikin_mode && !dart_mode) {
-    std::fprintf(stderr, "usage: %s shape SHAPE.obj | dartring SHAPE.obj | val2bug [SHAPE.obj ...] | chaikin SHAPE.obj ... | skip MESSAGE\n", argv[0]);
+    std::fprintf(stderr, "usage: %s shape SHAPE.obj | dartring SHAPE.obj | bench SHAPE.obj [REPS] | val2bug [SHAPE.obj ...] | chaikin SHAPE.obj ... | skip MESSAGE\n", argv[0]);
     return 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep the log up to a crash
