@@ -16,7 +16,9 @@
 //! define there, are NaN.
 
 use crate::error::{Error, Result};
-use crate::subdiv::bfr::surface::{bspline_patch, face_parameterization, Parameterization};
+use crate::subdiv::bfr::surface::{
+    bspline_eval, bspline_points, face_parameterization, Parameterization,
+};
 use crate::subdiv::primvar::{limit_terms, LimitKind, Work};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::{self, Rule};
@@ -343,8 +345,12 @@ impl ExactSurface {
             Patch::Boundary => 1 << rot,
             Patch::Corner => (1 << rot) | (1 << ((rot + 3) % 4)),
         };
-        let [p, mut du, mut dv, mut duu, mut duv, mut dvv] =
-            bspline_patch(level, pts, self.width, f, mask, s, t).ok()?;
+        let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = bspline_eval(
+            &bspline_points(level, pts, self.width, f, mask).ok()?,
+            self.width,
+            s,
+            t,
+        );
         for x in du.iter_mut().chain(dv.iter_mut()) {
             *x *= scale;
         }

@@ -14,7 +14,9 @@
 use std::f64::consts::PI;
 
 use crate::error::Result;
-use crate::subdiv::bfr::source_patch::{irregular_source_patch, rows_over_level, SourcePatch};
+use crate::subdiv::bfr::source_patch::{
+    face_points, irregular_source_patch, rows_over_level, FacePoints, SourcePatch,
+};
 use crate::subdiv::bfr::span::irregular_corner_spans;
 use crate::subdiv::bfr::tags::FarTag;
 use crate::subdiv::topo::{Index, Level};
@@ -156,12 +158,7 @@ struct Corner {
     sharp: bool,
     regular: bool,
     val2_interior: bool,
-    ep_on_boundary: bool,
-    em_on_boundary: bool,
-    fp_regular: bool,
-    fm_regular: bool,
-    fp_copied: bool,
-    fm_copied: bool,
+    face: FacePoints,
     valence: usize,
     num_faces: usize,
     face_in_ring: usize,
@@ -189,31 +186,15 @@ fn corners_of(patch: &SourcePatch) -> [Corner; 4] {
         };
         corner.ring = patch.corner_ring_points(c);
     }
-    for c in 0..4 {
-        let next_regular = cs[(c + 1) & 3].regular;
-        let prev_regular = cs[(c + 3) & 3].regular;
-        let corner = &mut cs[c];
-        corner.fp_regular = corner.regular && next_regular;
-        corner.fm_regular = corner.regular && prev_regular;
-        if corner.boundary {
-            corner.ep_on_boundary = corner.face_in_ring == 0;
-            corner.em_on_boundary = corner.face_in_ring + 1 == corner.num_faces;
-            if corner.num_faces > 1 {
-                // A face point beside a boundary edge has no face across it: it equals
-                // the other face point of the corner.
-                if corner.ep_on_boundary {
-                    corner.fp_regular = corner.fm_regular;
-                    corner.fp_copied = !corner.fp_regular;
-                }
-                if corner.em_on_boundary {
-                    corner.fm_regular = corner.fp_regular;
-                    corner.fm_copied = !corner.fm_regular;
-                }
-            } else {
-                corner.fp_regular = true;
-                corner.fm_regular = true;
-            }
-        }
+    let regular = cs.each_ref().map(|c| c.regular);
+    let boundary = cs.each_ref().map(|c| c.boundary);
+    let in_ring = cs.each_ref().map(|c| c.face_in_ring);
+    let faces = cs.each_ref().map(|c| c.num_faces);
+    for (corner, f) in cs
+        .iter_mut()
+        .zip(face_points(&regular, &boundary, &in_ring, &faces))
+    {
+        corner.face = f;
     }
     cs
 }
@@ -257,7 +238,7 @@ fn regular_edge_points(c: usize, corner: &Corner) -> [Row; 3] {
         ];
         [p, ep, em]
     } else {
-        let i_boundary = if corner.ep_on_boundary { 0 } else { 4 };
+        let i_boundary = if corner.face.ep_on_boundary { 0 } else { 4 };
         let p = vec![(c, 2.0 / 3.0), (r[0], 1.0 / 6.0), (r[4], 1.0 / 6.0)];
         let on_boundary = vec![(c, 2.0 / 3.0), (r[i_boundary], 1.0 / 3.0)];
         let inside = vec![
@@ -268,7 +249,7 @@ fn regular_edge_points(c: usize, corner: &Corner) -> [Row; 3] {
             (r[1], 1.0 / 18.0),
             (r[3], 1.0 / 18.0),
         ];
-        if corner.ep_on_boundary {
+        if corner.face.ep_on_boundary {
             [p, on_boundary, inside]
         } else {
             [p, inside, on_boundary]
@@ -310,12 +291,12 @@ fn irregular_edge_points(c: usize, corner: &Corner) -> [Row; 3] {
                 .collect()
         };
         let prow = vec![(c, p[0]), (p1, p[1]), (pn, p[last])];
-        let eprow = if corner.ep_on_boundary {
+        let eprow = if corner.face.ep_on_boundary {
             vec![(c, ep[0]), (p1, ep[1])]
         } else {
             full(&ep)
         };
-        let emrow = if corner.em_on_boundary {
+        let emrow = if corner.face.em_on_boundary {
             vec![(c, em[0]), (pn, em[last])]
         } else {
             full(&em)
@@ -411,13 +392,13 @@ pub(crate) fn gregory_conversion(patch: &SourcePatch) -> Vec<Vec<(usize, f64)>> 
                 (opp, 1.0 / 9.0),
             ]
         };
-        if corner.fp_regular {
+        if corner.face.fp_regular {
             rows[5 * c + 3] = regular();
         }
-        if corner.fm_regular {
+        if corner.face.fm_regular {
             rows[5 * c + 4] = regular();
         }
-        if !corner.fp_regular && !corner.fp_copied {
+        if !corner.face.fp_regular && !corner.face.fp_copied {
             rows[5 * c + 3] = irregular_face_point(
                 width,
                 corner,
@@ -429,7 +410,7 @@ pub(crate) fn gregory_conversion(patch: &SourcePatch) -> Vec<Vec<(usize, f64)>> 
                 1.0,
             );
         }
-        if !corner.fm_regular && !corner.fm_copied {
+        if !corner.face.fm_regular && !corner.face.fm_copied {
             rows[5 * c + 4] = irregular_face_point(
                 width,
                 corner,
@@ -441,10 +422,10 @@ pub(crate) fn gregory_conversion(patch: &SourcePatch) -> Vec<Vec<(usize, f64)>> 
                 -1.0,
             );
         }
-        if corner.fp_copied {
+        if corner.face.fp_copied {
             rows[5 * c + 3] = rows[5 * c + 4].clone();
         }
-        if corner.fm_copied {
+        if corner.face.fm_copied {
             rows[5 * c + 4] = rows[5 * c + 3].clone();
         }
     }

@@ -10,7 +10,9 @@
 
 use std::f64::consts::PI;
 
-use super::source_patch::{irregular_source_patch, rows_over_level, SourcePatch};
+use super::source_patch::{
+    face_points, irregular_source_patch, rows_over_level, FacePoints, SourcePatch,
+};
 use super::span::irregular_corner_spans;
 use super::tags::FarTag;
 use crate::error::Result;
@@ -494,12 +496,7 @@ struct CornerClass {
     valence: usize,
     regular: bool,
     cos_face_angle: f64,
-    ep_on_boundary: bool,
-    em_on_boundary: bool,
-    fp_regular: bool,
-    fm_regular: bool,
-    fp_copied: bool,
-    fm_copied: bool,
+    face: FacePoints,
 }
 
 fn classify(corners: &[TriCorner; 3], force_irregular: bool) -> [CornerClass; 3] {
@@ -514,31 +511,15 @@ fn classify(corners: &[TriCorner; 3], force_irregular: bool) -> [CornerClass; 3]
             (full / k.num_faces as f64).cos()
         };
     }
-    for i in 0..3 {
-        let (next, prev) = (cl[(i + 1) % 3].regular, cl[(i + 2) % 3].regular);
-        let k = &corners[i];
-        let c = &mut cl[i];
-        c.fp_regular = c.regular && next;
-        c.fm_regular = c.regular && prev;
-        if k.boundary {
-            c.ep_on_boundary = k.face_in_ring == 0;
-            c.em_on_boundary = k.face_in_ring + 1 == k.num_faces;
-            if k.num_faces > 1 {
-                // A face point next to a boundary edge has no partner across it: it is
-                // shared with the other one (copied unless regular).
-                if c.ep_on_boundary {
-                    c.fp_regular = c.fm_regular;
-                    c.fp_copied = !c.fp_regular;
-                }
-                if c.em_on_boundary {
-                    c.fm_regular = c.fp_regular;
-                    c.fm_copied = !c.fm_regular;
-                }
-            } else {
-                c.fp_regular = true;
-                c.fm_regular = true;
-            }
-        }
+    let regular = cl.map(|c| c.regular);
+    let boundary = corners.each_ref().map(|k| k.boundary);
+    let in_ring = corners.each_ref().map(|k| k.face_in_ring);
+    let faces = corners.each_ref().map(|k| k.num_faces);
+    for (c, f) in cl
+        .iter_mut()
+        .zip(face_points(&regular, &boundary, &in_ring, &faces))
+    {
+        c.face = f;
     }
     cl
 }
@@ -670,23 +651,23 @@ fn gregory_tri_rows(corners: &[TriCorner; 3], n: usize, force_irregular: bool) -
             p[c] += 2.0 / 3.0;
             p[r[0]] += 1.0 / 6.0;
             p[r[3]] += 1.0 / 6.0;
-            if cl[c].ep_on_boundary {
+            if cl[c].face.ep_on_boundary {
                 ep[c] += 2.0 / 3.0;
                 ep[r[0]] += 1.0 / 3.0;
             } else {
                 ep[c] += 0.5;
                 ep[r[1]] += 1.0 / 6.0;
                 ep[r[2]] += 1.0 / 6.0;
-                ep[r[if cl[c].em_on_boundary { 3 } else { 0 }]] += 1.0 / 6.0;
+                ep[r[if cl[c].face.em_on_boundary { 3 } else { 0 }]] += 1.0 / 6.0;
             }
-            if cl[c].em_on_boundary {
+            if cl[c].face.em_on_boundary {
                 em[c] += 2.0 / 3.0;
                 em[r[3]] += 1.0 / 3.0;
             } else {
                 em[c] += 0.5;
                 em[r[1]] += 1.0 / 6.0;
                 em[r[2]] += 1.0 / 6.0;
-                em[r[if cl[c].ep_on_boundary { 0 } else { 3 }]] += 1.0 / 6.0;
+                em[r[if cl[c].face.ep_on_boundary { 0 } else { 3 }]] += 1.0 / 6.0;
             }
         } else if k.sharp {
             // Far approximates the tangents at sharp corners by the face's edges.
@@ -727,7 +708,10 @@ fn gregory_tri_rows(corners: &[TriCorner; 3], n: usize, force_irregular: bool) -
         let k = &corners[c];
         let r = &k.ring;
         let (next, prev) = ((c + 1) % 3, (c + 2) % 3);
-        for (is_fm, regular) in [(false, cl[c].fp_regular), (true, cl[c].fm_regular)] {
+        for (is_fm, regular) in [
+            (false, cl[c].face.fp_regular),
+            (true, cl[c].face.fm_regular),
+        ] {
             if !regular {
                 continue;
             }
@@ -736,12 +720,12 @@ fn gregory_tri_rows(corners: &[TriCorner; 3], n: usize, force_irregular: bool) -
                 f[c] += 0.5;
                 f[next] += 0.25;
                 f[prev] += 0.25;
-            } else if cl[c].ep_on_boundary {
+            } else if cl[c].face.ep_on_boundary {
                 f[c] += 11.0 / 24.0;
                 f[r[0]] += 7.0 / 24.0;
                 f[r[1]] += 5.0 / 24.0;
                 f[r[2]] += 1.0 / 24.0;
-            } else if cl[c].em_on_boundary {
+            } else if cl[c].face.em_on_boundary {
                 f[c] += 11.0 / 24.0;
                 f[r[3]] += 7.0 / 24.0;
                 f[r[2]] += 5.0 / 24.0;
@@ -784,9 +768,9 @@ fn gregory_tri_rows(corners: &[TriCorner; 3], n: usize, force_irregular: bool) -
             f[k.ring[(edge + 1) % val]] += sign * r_scale;
             f
         };
-        let fp = (!cl[c].fp_regular && !cl[c].fp_copied)
+        let fp = (!cl[c].face.fp_regular && !cl[c].face.fp_copied)
             .then(|| face_point(k.face_in_ring, next, 5 * c + 1, 5 * next + 2, 1.0));
-        let fm = (!cl[c].fm_regular && !cl[c].fm_copied).then(|| {
+        let fm = (!cl[c].face.fm_regular && !cl[c].face.fm_copied).then(|| {
             let edge = (k.face_in_ring + 1) % cl[c].valence;
             face_point(edge, prev, 5 * c + 2, 5 * prev + 1, -1.0)
         });
@@ -796,10 +780,10 @@ fn gregory_tri_rows(corners: &[TriCorner; 3], n: usize, force_irregular: bool) -
         if let Some(f) = fm {
             rows[5 * c + 4] = f;
         }
-        if cl[c].fp_copied {
+        if cl[c].face.fp_copied {
             rows[5 * c + 3] = rows[5 * c + 4].clone();
         }
-        if cl[c].fm_copied {
+        if cl[c].face.fm_copied {
             rows[5 * c + 4] = rows[5 * c + 3].clone();
         }
     }
@@ -807,8 +791,8 @@ fn gregory_tri_rows(corners: &[TriCorner; 3], n: usize, force_irregular: bool) -
     // Quartic mid-edge points of edges 0, 1, 2 (corner e to e + 1).
     for e in 0..3 {
         let (c0, c1) = (&cl[e], &cl[(e + 1) % 3]);
-        let boundary_edge = c0.ep_on_boundary && c1.em_on_boundary;
-        let dart_edge = c0.ep_on_boundary != c1.em_on_boundary;
+        let boundary_edge = c0.face.ep_on_boundary && c1.face.em_on_boundary;
+        let dart_edge = c0.face.ep_on_boundary != c1.face.em_on_boundary;
         let mut m = vec![0.0; n];
         if boundary_edge {
             m[e] += 0.5;

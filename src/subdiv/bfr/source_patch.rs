@@ -369,6 +369,65 @@ pub(crate) fn irregular_source_patch(
     Ok((patch, points))
 }
 
+/// How a Gregory patch's corner forms its two face points and edge points, from the corners'
+/// regularity and where the patch face lies in each span (`GregoryConverter::Initialize`
+/// and `GregoryTriConverter::Initialize`, shared by quads and triangles).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct FacePoints {
+    /// The leading edge point lies on the span's boundary.
+    pub ep_on_boundary: bool,
+    /// The trailing edge point lies on the span's boundary.
+    pub em_on_boundary: bool,
+    /// The leading face point takes the regular (B-spline) rule.
+    pub fp_regular: bool,
+    /// The trailing face point takes the regular rule.
+    pub fm_regular: bool,
+    /// The leading face point copies the trailing one (no face across the boundary).
+    pub fp_copied: bool,
+    /// The trailing face point copies the leading one.
+    pub fm_copied: bool,
+}
+
+/// The [`FacePoints`] of each corner: `regular[c]` whether corner `c` is regular, and for
+/// its span whether it is bounded, where the patch face lies in it and how many faces it has.
+pub(crate) fn face_points(
+    regular: &[bool],
+    boundary: &[bool],
+    face_in_ring: &[usize],
+    num_faces: &[usize],
+) -> Vec<FacePoints> {
+    let n = regular.len();
+    (0..n)
+        .map(|c| {
+            let mut f = FacePoints {
+                fp_regular: regular[c] && regular[(c + 1) % n],
+                fm_regular: regular[c] && regular[(c + n - 1) % n],
+                ..FacePoints::default()
+            };
+            if boundary[c] {
+                f.ep_on_boundary = face_in_ring[c] == 0;
+                f.em_on_boundary = face_in_ring[c] + 1 == num_faces[c];
+                if num_faces[c] > 1 {
+                    // A face point beside a boundary edge has no face across it: it equals
+                    // the corner's other face point (copied unless regular).
+                    if f.ep_on_boundary {
+                        f.fp_regular = f.fm_regular;
+                        f.fp_copied = !f.fp_regular;
+                    }
+                    if f.em_on_boundary {
+                        f.fm_regular = f.fp_regular;
+                        f.fm_copied = !f.fm_regular;
+                    }
+                } else {
+                    f.fp_regular = true;
+                    f.fm_regular = true;
+                }
+            }
+            f
+        })
+        .collect()
+}
+
 /// Patch-point rows over source points re-expressed over the level vertices `points` (one per
 /// source point); a vertex met twice has its weights summed, as Bfr's stencil accumulation does.
 pub(crate) fn rows_over_level(

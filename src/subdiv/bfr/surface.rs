@@ -342,18 +342,16 @@ fn quad_boundary_mask(level: &Level, f: usize, comp: &FarTag) -> u32 {
         .sum()
 }
 
-/// The bicubic B-spline patch of quad `f` with boundary mask `mask`: edges in the mask
-/// take the cubic B-spline end condition, i.e. phantom points `2 P1 - P2` beyond them
-/// (what `boundBasisBSpline` folds into the weights).
-pub(crate) fn bspline_patch(
+/// The 16 control values (`w` each) of the bicubic B-spline patch of quad `f` with boundary
+/// mask `mask`: edges in the mask take the cubic B-spline end condition, i.e. phantom points
+/// `2 P1 - P2` beyond them (what `boundBasisBSpline` folds into the weights).
+pub(crate) fn bspline_points(
     level: &Level,
     pts: &[f64],
     w: usize,
     f: usize,
     mask: u32,
-    s: f64,
-    t: f64,
-) -> Result<[Vec<f64>; 6]> {
+) -> Result<Vec<f64>> {
     let c = level.face(f);
     let missing = || Error::InvalidArgument(format!("regular patch of face {f}: point missing"));
     // grid[row][col]: rows along v, columns along u; the face is rows/cols 1..=2.
@@ -424,6 +422,13 @@ pub(crate) fn bspline_patch(
             phantom([r, 3], [r, 2], [r, 1]);
         }
     }
+    Ok(cp)
+}
+
+/// The bicubic B-spline of the 16 control values `cp` (`width` each, row after row along v;
+/// from [`bspline_points`]) at `(s, t)`: position and the five derivatives.
+pub(crate) fn bspline_eval(cp: &[f64], w: usize, s: f64, t: f64) -> [Vec<f64>; 6] {
+    let at = |r: usize, col: usize| (4 * r + col) * w;
     let (bu, bv) = (basis(s), basis(t));
     let eval = |du: usize, dv: usize| -> Vec<f64> {
         let mut out = vec![0.0; w];
@@ -437,14 +442,14 @@ pub(crate) fn bspline_patch(
         }
         out
     };
-    Ok([
+    [
         eval(0, 0),
         eval(1, 0),
         eval(0, 1),
         eval(2, 0),
         eval(1, 1),
         eval(0, 2),
-    ])
+    ]
 }
 
 /// The weighted sums `Σ basis[k][i] · Σ_(x, c) c · pts[x]` over the patch points `rows`
@@ -586,9 +591,9 @@ impl Walk<'_> {
                 || !FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth)
         };
         if leaf {
-            let patch = Patch::new(level, f, &tags, reg, regular)?;
+            let patch = Patch::new(level, pts, w, f, &tags, reg, regular)?;
             for q in queries {
-                let parts = patch.evaluate(level, pts, w, f, q.s, q.t)?;
+                let parts = patch.evaluate(pts, w, q.s, q.t);
                 // A rotated sub-triangle runs against the base face's directions: its first
                 // derivatives change sign, its second ones do not (OpenSubdiv negates those
                 // too, see `EvaluatePatchBasis`; the chain rule keeps them).
@@ -685,18 +690,33 @@ impl Walk<'_> {
 
 /// A leaf of the patch tree, built once for all the queries it holds.
 enum Patch {
-    /// A bicubic B-spline with its boundary mask.
-    BSpline(u32),
+    /// A bicubic B-spline: its 16 control values (phantom points beyond the boundary mask
+    /// included).
+    BSpline(Vec<f64>),
     /// A quartic box spline (Loop) with its boundary mask and its 12 points.
     BoxSpline(u32, Vec<Vec<(Index, f64)>>),
-    /// A Gregory quad (20 points) or triangle (18), each a combination of level vertices.
+    /// A Gregory quad: 20 points, each a combination of level vertices.
     Gregory(Vec<Vec<(Index, f64)>>),
+    /// A Gregory triangle: 18 points, as above.
+    GregoryTri(Vec<Vec<(Index, f64)>>),
 }
 
 impl Patch {
-    fn new(level: &Level, f: usize, tags: &[FarTag], reg: usize, regular: bool) -> Result<Patch> {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        level: &Level,
+        pts: &[f64],
+        w: usize,
+        f: usize,
+        tags: &[FarTag],
+        reg: usize,
+        regular: bool,
+    ) -> Result<Patch> {
         Ok(match (reg, regular) {
-            (4, true) => Patch::BSpline(quad_boundary_mask(level, f, &FarTag::or(tags))),
+            (4, true) => {
+                let mask = quad_boundary_mask(level, f, &FarTag::or(tags));
+                Patch::BSpline(bspline_points(level, pts, w, f, mask)?)
+            }
             (4, false) => Patch::Gregory(gregory_patch(level, f, tags)?),
             (_, true) => {
                 let mask = tri_boundary_mask(level, f, tags);
@@ -706,22 +726,14 @@ impl Patch {
                     .collect();
                 Patch::BoxSpline(mask, rows)
             }
-            (_, false) => Patch::Gregory(gregory_tri_patch(level, f, tags)?),
+            (_, false) => Patch::GregoryTri(gregory_tri_patch(level, f, tags)?),
         })
     }
 
     /// Position and derivatives in the face's own `(s, t)`.
-    fn evaluate(
-        &self,
-        level: &Level,
-        pts: &[f64],
-        w: usize,
-        f: usize,
-        s: f64,
-        t: f64,
-    ) -> Result<[Vec<f64>; 6]> {
-        Ok(match self {
-            Patch::BSpline(mask) => bspline_patch(level, pts, w, f, *mask, s, t)?,
+    fn evaluate(&self, pts: &[f64], w: usize, s: f64, t: f64) -> [Vec<f64>; 6] {
+        match self {
+            Patch::BSpline(cp) => bspline_eval(cp, w, s, t),
             Patch::BoxSpline(mask, rows) => {
                 let mut b = box_spline_basis(s, t);
                 if *mask != 0 {
@@ -729,9 +741,9 @@ impl Patch {
                 }
                 combine(pts, w, rows, &b)
             }
-            Patch::Gregory(rows) if rows.len() == 20 => combine(pts, w, rows, &gregory_basis(s, t)),
-            Patch::Gregory(rows) => combine(pts, w, rows, &gregory_tri_basis(s, t)),
-        })
+            Patch::Gregory(rows) => combine(pts, w, rows, &gregory_basis(s, t)),
+            Patch::GregoryTri(rows) => combine(pts, w, rows, &gregory_tri_basis(s, t)),
+        }
     }
 }
 
