@@ -111,22 +111,21 @@ impl Parameterization {
                 return Err(bad(t));
             }
         }
+        // The offending parameter: the one outside the face's range (else, for a triangle,
+        // their sum).
         let (k, s, t) = self
             .sub_face(u, v)
+            .filter(|&(_, s, t)| (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t))
             .ok_or_else(|| bad(if (0.0..=end).contains(&u) { v } else { u }))?;
-        for x in [s, t] {
-            if !(0.0..=1.0).contains(&x) {
-                return Err(bad(if (0.0..=1.0).contains(&s) { v } else { u }));
-            }
-        }
         if *self == Parameterization::Triangle && s + t > 1.0 {
             return Err(bad(u + v));
         }
         Ok((k, s, t))
     }
 
-    /// The sub-face holding `(u, v)` and the sub-face's own coordinates in `[0, 1]²`
-    /// (`convertCoordToSubFace`, normalized), or `None` outside every sub-face.
+    /// The sub-face holding `(u, v)` and the coordinates relative to it
+    /// (`convertCoordToSubFace`, normalized; in `[0, 1]²` when inside it), or `None` beyond
+    /// the grid of sub-faces.
     fn sub_face(&self, u: f64, v: f64) -> Option<(usize, f64, f64)> {
         let Parameterization::QuadSubFaces { faces, udim } = *self else {
             return Some((0, u, v));
@@ -145,7 +144,7 @@ impl Parameterization {
         };
         let (tu, s) = split(u);
         let (tv, t) = split(v);
-        if !(0.0..=1.0).contains(&s) || !(0.0..=1.0).contains(&t) || tu < 0.0 || tv < 0.0 {
+        if tu < 0.0 || tv < 0.0 {
             return None;
         }
         let (tu, tv) = (tu as usize, tv as usize);
