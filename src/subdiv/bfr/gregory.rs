@@ -15,9 +15,8 @@ use std::f64::consts::PI;
 
 use crate::error::Result;
 use crate::subdiv::bfr::source_patch::{
-    face_points, irregular_source_patch, rows_over_level, FacePoints, SourcePatch,
+    face_points, irregular_patch_rows, FacePoints, SourcePatch,
 };
-use crate::subdiv::bfr::span::irregular_corner_spans;
 use crate::subdiv::bfr::tags::FarTag;
 use crate::subdiv::topo::{Index, Level};
 
@@ -532,9 +531,7 @@ pub(crate) fn gregory_patch(
     face: usize,
     tags: &[FarTag],
 ) -> Result<Vec<Vec<(Index, f64)>>> {
-    let spans = irregular_corner_spans(level, face, tags);
-    let (patch, points) = irregular_source_patch(level, face, &spans)?;
-    Ok(rows_over_level(gregory_conversion(&patch), &points))
+    irregular_patch_rows(level, face, tags, gregory_conversion)
 }
 
 /// Small meshes with positions for the tests of this module and its neighbours.

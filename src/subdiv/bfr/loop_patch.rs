@@ -10,10 +10,7 @@
 
 use std::f64::consts::PI;
 
-use super::source_patch::{
-    face_points, irregular_source_patch, rows_over_level, FacePoints, SourcePatch,
-};
-use super::span::irregular_corner_spans;
+use super::source_patch::{face_points, irregular_patch_rows, FacePoints, SourcePatch};
 use super::tags::FarTag;
 use crate::error::Result;
 use crate::subdiv::sdc::crease::{self, Rule};
@@ -860,9 +857,7 @@ pub(crate) fn gregory_tri_patch(
     face: usize,
     tags: &[FarTag],
 ) -> Result<Vec<Vec<(Index, f64)>>> {
-    let spans = irregular_corner_spans(level, face, tags);
-    let (patch, points) = irregular_source_patch(level, face, &spans)?;
-    Ok(rows_over_level(gregory_tri_conversion(&patch), &points))
+    irregular_patch_rows(level, face, tags, gregory_tri_conversion)
 }
 
 #[cfg(test)]

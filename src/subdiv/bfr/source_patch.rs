@@ -4,7 +4,8 @@
 //! computed from the rings of source points around each corner.
 
 use crate::error::{Error, Result};
-use crate::subdiv::bfr::span::CornerSpan;
+use crate::subdiv::bfr::span::{irregular_corner_spans, CornerSpan};
+use crate::subdiv::bfr::tags::FarTag;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::topo::{Index, Level};
 
@@ -428,12 +429,24 @@ pub(crate) fn face_points(
         .collect()
 }
 
+/// The points of the irregular patch of `face` of `level` as sparse rows over the level's
+/// vertices: its corner spans (`tags`: the face's corner tags), source patch, the patch
+/// points from `convert` (a Gregory converter) and the source points mapped to their level
+/// vertices.
+pub(crate) fn irregular_patch_rows(
+    level: &Level,
+    face: usize,
+    tags: &[FarTag],
+    convert: impl Fn(&SourcePatch) -> Vec<Vec<(usize, f64)>>,
+) -> Result<Vec<Vec<(Index, f64)>>> {
+    let spans = irregular_corner_spans(level, face, tags);
+    let (patch, points) = irregular_source_patch(level, face, &spans)?;
+    Ok(rows_over_level(convert(&patch), &points))
+}
+
 /// Patch-point rows over source points re-expressed over the level vertices `points` (one per
 /// source point); a vertex met twice has its weights summed, as Bfr's stencil accumulation does.
-pub(crate) fn rows_over_level(
-    rows: Vec<Vec<(usize, f64)>>,
-    points: &[Index],
-) -> Vec<Vec<(Index, f64)>> {
+fn rows_over_level(rows: Vec<Vec<(usize, f64)>>, points: &[Index]) -> Vec<Vec<(Index, f64)>> {
     rows.into_iter()
         .map(|row| {
             let mut out: Vec<(Index, f64)> = Vec::with_capacity(row.len());
