@@ -68,8 +68,10 @@ fn main() {
         .collect();
     let faces: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(100_000);
     let max_level: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(3);
-    // Optional third argument: only `stencils` (for profiling the table build).
+    // Optional third argument: only `stencils` (for profiling the table build), or only
+    // `refine` (topology and interpolation, for profiling those).
     let only_stencils = args.get(2).is_some_and(|a| a == "stencils");
+    let only_refine = args.get(2).is_some_and(|a| a == "refine");
     let threads = std::env::var("RAYON_NUM_THREADS").unwrap_or_else(|_| "default".into());
     println!("threads: {threads}; best of 3 (best of 2 above 10M output vertices)");
     println!(
@@ -93,6 +95,15 @@ fn main() {
                 continue;
             }
             let n = r.level(level).unwrap().vertex_count;
+            if only_refine {
+                let (t, _) = best_of(3, || r.interpolate(level, 3, &points).unwrap());
+                println!(
+                    "{scheme:?} L{level}: try_new {:.1} ms, interpolate {:.1} ms",
+                    t_new * 1e3,
+                    t * 1e3
+                );
+                continue;
+            }
             let reps = if n > 10_000_000 { 2 } else { 3 };
             let (t_interp, out) = best_of(reps, || r.interpolate(level, 3, &points).unwrap());
             let (t_st, st) = best_of(reps, || r.stencils(level).unwrap());

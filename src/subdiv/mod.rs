@@ -11,6 +11,7 @@ pub mod limit_surface;
 pub mod primvar;
 pub mod refine;
 pub mod refiner;
+pub(crate) mod rows;
 pub mod schemes;
 pub mod sdc;
 pub mod stencil;

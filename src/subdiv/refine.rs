@@ -7,6 +7,7 @@
 //! (quad split only), then of edges; child edges of faces, then of edges; child faces in
 //! parent-face order, one per corner (quad split) or four per triangle.
 
+use crate::subdiv::rows::{self, for_rows, for_rows2};
 use crate::subdiv::sdc::crease::{self, is_sharp, vertex_rule, Crease, Rule};
 use crate::subdiv::sdc::options::Options;
 use crate::subdiv::topo::{EdgeTag, Index, Level, Relation, VertexTag};
@@ -99,8 +100,9 @@ impl ChildMap {
 }
 
 /// Refines `parent` once, returning the child level and the numbering. Without `full` the
-/// child holds only its faces, tags and sharpness — all that interpolating data into it
-/// needs (OpenSubdiv likewise skips the full topology of the last level by default).
+/// child holds only its faces, holes, vertex tags and vertex sharpness — all that
+/// interpolating data into it needs (OpenSubdiv likewise skips the full topology of the last
+/// level by default); its edges are only counted.
 pub fn refine_level(
     parent: &Level,
     split: Split,
@@ -121,66 +123,95 @@ pub fn refine_level(
     if full && split == Split::Triangles {
         child.populate_local_indices();
     }
-    propagate_tags(parent, &mut child, &map);
-    subdivide_sharpness(parent, &mut child, &map, Crease::new(options.creasing));
+    let creasing = Crease::new(options.creasing);
+    child_face_holes(parent, &mut child, &map);
+    if full {
+        child_edge_tags(parent, &mut child, &map, creasing);
+    } else {
+        child.unbuilt_edges = map.child_edges();
+    }
+    child_vertex_tags(parent, &mut child, &map, creasing);
     (child, map)
+}
+
+/// The start of each parent edge's child-edge incidences: the `2 * count` entries of its two
+/// halves, after `before` entries of edges inside faces.
+#[inline]
+fn half_edge_faces_start(p: &Level, before: usize, e: usize) -> usize {
+    before + 2 * p.edge_faces.offsets[e] as usize
 }
 
 /// The child topology of the quad split.
 fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
     let nf = p.face_count();
     let ne = p.edge_count();
+    let nv = p.vertex_count;
     let nv_c = m.child_vertices();
-    let face_child = |f: usize, j: usize| p.face_vertices.offsets[f] as usize + j;
-    let face_child_edge = |f: usize, j: usize| p.face_vertices.offsets[f] as usize + j;
+    let corners = m.parent_corners;
+    let off = &p.face_vertices.offsets;
+    let first = |f: usize| off[f] as usize;
 
-    // Faces and their edges.
-    let mut face_vertices = Relation::with_counts(std::iter::repeat_n(4, m.parent_corners));
-    let mut face_edges = vec![0 as Index; 4 * m.parent_corners];
-    for f in 0..nf {
-        let fv = p.face(f);
-        let fe = p.face_edges(f);
-        let n = fv.len();
-        let cv_face = m.face_child_vertex(f) as Index;
-        for j in 0..n {
-            let jp = if j > 0 { j - 1 } else { n - 1 };
-            let c = face_child(f, j);
-            let verts = [
-                m.vertex_child(fv[j] as usize) as Index,
-                m.edge_child_vertex(fe[j] as usize) as Index,
-                cv_face,
-                m.edge_child_vertex(fe[jp] as usize) as Index,
-            ];
-            // Which child of each parent edge touches corner j.
-            let prev = p.edge_vertices[fe[jp] as usize];
-            let next = p.edge_vertices[fe[j] as usize];
-            // (A degenerate edge's first child precedes the corner's second.)
-            let in_prev = if prev[0] != prev[1] {
-                (prev[0] != fv[j]) as usize
-            } else {
-                1
-            };
-            let in_next = if next[0] != next[1] {
-                (next[0] != fv[j]) as usize
-            } else {
-                0
-            };
-            let edges = [
-                m.edge_child_edge(fe[j] as usize, in_next) as Index,
-                face_child_edge(f, j) as Index,
-                face_child_edge(f, jp) as Index,
-                m.edge_child_edge(fe[jp] as usize, in_prev) as Index,
-            ];
-            // A quad's children are rotated so child j keeps the parent vertex at corner j.
-            let rot = if n == 4 { j } else { 0 };
-            let dst = face_vertices.get_mut(c);
-            for k in 0..4 {
-                dst[(rot + k) % 4] = verts[k];
-                face_edges[4 * c + (rot + k) % 4] = edges[k];
+    // Faces and their edges: the children of face f are faces first(f)..first(f + 1).
+    let mut face_vertices = Relation::uniform(4, corners);
+    let mut face_edges = if full {
+        vec![0 as Index; 4 * corners]
+    } else {
+        Vec::new()
+    };
+    for_rows2(
+        0..nf,
+        |f| 4 * first(f),
+        &mut face_vertices.members,
+        &mut face_edges,
+        |f, fv_out, fe_out| {
+            let fv = p.face(f);
+            let fe = p.face_edges(f);
+            let n = fv.len();
+            let cv_face = m.face_child_vertex(f) as Index;
+            for j in 0..n {
+                let jp = if j > 0 { j - 1 } else { n - 1 };
+                let verts = [
+                    m.vertex_child(fv[j] as usize) as Index,
+                    m.edge_child_vertex(fe[j] as usize) as Index,
+                    cv_face,
+                    m.edge_child_vertex(fe[jp] as usize) as Index,
+                ];
+                // A quad's children are rotated so child j keeps the parent vertex at
+                // corner j.
+                let rot = if n == 4 { j } else { 0 };
+                for k in 0..4 {
+                    fv_out[4 * j + (rot + k) % 4] = verts[k];
+                }
+                if fe_out.is_empty() {
+                    continue;
+                }
+                // Which child of each parent edge touches corner j (a degenerate edge's
+                // first child precedes the corner's second).
+                let prev = p.edge_vertices[fe[jp] as usize];
+                let next = p.edge_vertices[fe[j] as usize];
+                let in_prev = if prev[0] != prev[1] {
+                    (prev[0] != fv[j]) as usize
+                } else {
+                    1
+                };
+                let in_next = if next[0] != next[1] {
+                    (next[0] != fv[j]) as usize
+                } else {
+                    0
+                };
+                let c0 = first(f);
+                let edges = [
+                    m.edge_child_edge(fe[j] as usize, in_next) as Index,
+                    (c0 + j) as Index,
+                    (c0 + jp) as Index,
+                    m.edge_child_edge(fe[jp] as usize, in_prev) as Index,
+                ];
+                for k in 0..4 {
+                    fe_out[4 * j + (rot + k) % 4] = edges[k];
+                }
             }
-        }
-    }
-
+        },
+    );
     if !full {
         return Level {
             vertex_count: nv_c,
@@ -188,131 +219,222 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
             ..Level::default()
         };
     }
-    // Edges: those inside faces (face centre to edge midpoint), then the halves of edges.
-    let ne_c = m.parent_corners + 2 * ne;
-    let mut edge_vertices = vec![[0 as Index; 2]; ne_c];
-    let mut edge_face_counts = vec![0usize; ne_c];
-    for f in 0..nf {
-        let fe = p.face_edges(f);
-        for (j, &e) in fe.iter().enumerate() {
-            let ce = face_child_edge(f, j);
-            edge_vertices[ce] = [
-                m.face_child_vertex(f) as Index,
-                m.edge_child_vertex(e as usize) as Index,
-            ];
-            edge_face_counts[ce] = 2;
-        }
-    }
-    for e in 0..ne {
-        let ev = p.edge_vertices[e];
-        for (k, &end) in ev.iter().enumerate() {
-            let ce = m.edge_child_edge(e, k);
-            edge_vertices[ce] = [m.edge_child_vertex(e) as Index, end];
-            edge_face_counts[ce] = p.edge_faces.count(e);
-        }
-    }
-    let mut edge_faces = Relation::with_counts(edge_face_counts);
-    let mut ef_local = vec![0 as Index; edge_faces.members.len()];
-    for f in 0..nf {
-        let n = p.face_vertices.count(f);
-        for j in 0..n {
-            let jn = (j + 1) % n;
-            let a = edge_faces.offsets[face_child_edge(f, j)] as usize;
-            edge_faces.members[a] = face_child(f, j) as Index;
-            edge_faces.members[a + 1] = face_child(f, jn) as Index;
-            ef_local[a] = if n == 4 { jn as Index } else { 1 };
-            ef_local[a + 1] = if n == 4 { ((jn + 2) & 3) as Index } else { 2 };
-        }
-    }
-    fill_half_edge_faces(p, m, &mut edge_faces, &mut ef_local);
 
-    // Vertex incidences.
-    let (mut vf_counts, mut ve_counts) = vertex_child_counts(p, nv_c);
-    for f in 0..nf {
-        let n = p.face_vertices.count(f);
-        vf_counts[m.face_child_vertex(f)] = n;
-        ve_counts[m.face_child_vertex(f)] = n;
-    }
-    for e in 0..ne {
-        let nfe = p.edge_faces.count(e);
-        vf_counts[m.edge_child_vertex(e)] = 2 * nfe;
-        ve_counts[m.edge_child_vertex(e)] = 2 + nfe;
-    }
-    let mut vertex_faces = Relation::with_counts(vf_counts);
-    let mut vertex_edges = Relation::with_counts(ve_counts);
-    // Local indices are set with the incidences (as OpenSubdiv's refinement sets them)
-    // rather than searched for afterwards.
-    let mut vf_local = vec![0 as Index; vertex_faces.members.len()];
-    let mut ve_local = vec![0 as Index; vertex_edges.members.len()];
-    for v in 0..p.vertex_count {
-        let faces = p.vertex_faces.get(v);
-        let a = vertex_faces.offsets[v] as usize;
-        for (i, (&pf, &vin)) in faces.iter().zip(p.vertex_face_locals(v)).enumerate() {
-            let (pf, vin) = (pf as usize, vin as usize);
-            vertex_faces.members[a + i] = face_child(pf, vin) as Index;
-            vf_local[a + i] = if p.face_vertices.count(pf) == 4 {
-                vin as Index
-            } else {
-                0
-            };
-        }
-        let edges = p.vertex_edges.get(v);
-        let a = vertex_edges.offsets[v] as usize;
-        for (i, (&pe, &k)) in edges.iter().zip(p.vertex_edge_locals(v)).enumerate() {
-            vertex_edges.members[a + i] = m.edge_child_edge(pe as usize, k as usize) as Index;
-            ve_local[a + i] = 1;
-        }
-    }
-    for f in 0..nf {
-        let n = p.face_vertices.count(f);
-        let cv = m.face_child_vertex(f);
-        let (af, ae) = (
-            vertex_faces.offsets[cv] as usize,
-            vertex_edges.offsets[cv] as usize,
+    // Edges: those inside faces (face centre to edge midpoint, numbered like the child
+    // faces), then the two halves of every parent edge.
+    let ne_c = m.child_edges();
+    let mut edge_vertices = vec![[0 as Index; 2]; ne_c];
+    {
+        let (inner, halves) = edge_vertices.split_at_mut(corners);
+        for_rows(0..nf, first, inner, |f, out| {
+            let cf = m.face_child_vertex(f) as Index;
+            for (o, &e) in out.iter_mut().zip(p.face_edges(f)) {
+                *o = [cf, m.edge_child_vertex(e as usize) as Index];
+            }
+        });
+        for_rows(
+            0..ne,
+            |e| 2 * e,
+            halves,
+            |e, out| {
+                let cv = m.edge_child_vertex(e) as Index;
+                let ev = p.edge_vertices[e];
+                out[0] = [cv, ev[0]];
+                out[1] = [cv, ev[1]];
+            },
         );
-        for j in 0..n {
-            vertex_faces.members[af + j] = face_child(f, j) as Index;
-            vf_local[af + j] = if n == 4 { ((j + 2) & 3) as Index } else { 2 };
-            let lead = if j > 0 { j - 1 } else { n - 1 };
-            vertex_edges.members[ae + j] = face_child_edge(f, lead) as Index;
-        }
     }
-    for e in 0..ne {
-        let cv = m.edge_child_vertex(e);
-        let ev = p.edge_vertices[e];
-        let pfaces = p.edge_faces.get(e);
-        let af = vertex_faces.offsets[cv] as usize;
-        for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
-            let (pf, ein) = (pf as usize, ein as usize);
-            let n = p.face_vertices.count(pf);
-            let next = (ein + 1) % n;
-            vertex_faces.members[af + 2 * i] = face_child(pf, next) as Index;
-            vf_local[af + 2 * i] = if n == 4 { ein as Index } else { 3 };
-            vertex_faces.members[af + 2 * i + 1] = face_child(pf, ein) as Index;
-            vf_local[af + 2 * i + 1] = if n == 4 { next as Index } else { 1 };
-        }
-        let ae = vertex_edges.offsets[cv] as usize;
-        let count = vertex_edges.count(cv);
-        let dst = &mut vertex_edges.members[ae..ae + count];
-        let loc = &mut ve_local[ae..ae + count];
-        dst[0] = m.edge_child_edge(e, 0) as Index;
-        dst[1] = m.edge_child_edge(e, 1) as Index;
-        for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
-            let (pf, ein) = (pf as usize, ein as usize);
-            dst[2 + i] = face_child_edge(pf, ein) as Index;
-            loc[2 + i] = 1;
-            if i == 0 {
-                // Order the first three as a fan: the half leaving in the first face, the
-                // edge into it, the other half.
-                if ev[0] != ev[1] && p.face(pf)[ein] == ev[0] {
-                    dst.swap(0, 1);
-                    loc.swap(0, 1);
-                }
-                dst.swap(1, 2);
-                loc.swap(1, 2);
+    // Edge-faces: two for an inner edge, the parent's count for a half.
+    let edge_faces_offsets = rows::collect(ne_c + 1, |ce| {
+        if ce <= corners {
+            (2 * ce) as Index
+        } else {
+            let (e, k) = ((ce - corners) / 2, (ce - corners) % 2);
+            {
+                let start = half_edge_faces_start(p, 2 * corners, e);
+                (if k == 0 {
+                    start
+                } else {
+                    start + p.edge_faces.count(e)
+                }) as Index
             }
         }
+    });
+    let total = edge_faces_offsets[ne_c] as usize;
+    let mut edge_faces = Relation {
+        offsets: edge_faces_offsets,
+        members: vec![0; total],
+    };
+    let mut ef_local = vec![0 as Index; total];
+    {
+        let (inner, halves) = edge_faces.members.split_at_mut(2 * corners);
+        let (inner_l, halves_l) = ef_local.split_at_mut(2 * corners);
+        for_rows2(
+            0..nf,
+            |f| 2 * first(f),
+            inner,
+            inner_l,
+            |f, out, loc| {
+                let n = p.face_vertices.count(f);
+                let c0 = first(f);
+                for j in 0..n {
+                    let jn = (j + 1) % n;
+                    out[2 * j] = (c0 + j) as Index;
+                    out[2 * j + 1] = (c0 + jn) as Index;
+                    loc[2 * j] = if n == 4 { jn as Index } else { 1 };
+                    loc[2 * j + 1] = if n == 4 { ((jn + 2) & 3) as Index } else { 2 };
+                }
+            },
+        );
+        fill_half_edge_faces(p, m, halves, halves_l);
     }
+
+    // Vertex incidences, in three blocks: children of vertices, of faces, of edges.
+    let (pvf, pve) = (&p.vertex_faces.offsets, &p.vertex_edges.offsets);
+    let (vf_base, ve_base) = (pvf[nv] as usize, pve[nv] as usize);
+    let vf_start = |cv: usize| -> usize {
+        if cv <= nv {
+            pvf[cv] as usize
+        } else if cv <= nv + nf {
+            vf_base + first(cv - nv)
+        } else {
+            half_edge_faces_start(p, vf_base + corners, cv - nv - nf)
+        }
+    };
+    let ve_start = |cv: usize| -> usize {
+        if cv <= nv {
+            pve[cv] as usize
+        } else if cv <= nv + nf {
+            ve_base + first(cv - nv)
+        } else {
+            let e = cv - nv - nf;
+            ve_base + corners + 2 * e + p.edge_faces.offsets[e] as usize
+        }
+    };
+    let mut vertex_faces = Relation {
+        offsets: rows::collect(nv_c + 1, |cv| vf_start(cv) as Index),
+        members: Vec::new(),
+    };
+    let mut vertex_edges = Relation {
+        offsets: rows::collect(nv_c + 1, |cv| ve_start(cv) as Index),
+        members: Vec::new(),
+    };
+    let (nvf, nve) = (vf_start(nv_c), ve_start(nv_c));
+    vertex_faces.members = vec![0; nvf];
+    vertex_edges.members = vec![0; nve];
+    // Local indices are set with the incidences (as OpenSubdiv's refinement sets them)
+    // rather than searched for afterwards.
+    let mut vf_local = vec![0 as Index; nvf];
+    let mut ve_local = vec![0 as Index; nve];
+    let (vf_v, vf_rest) = vertex_faces.members.split_at_mut(vf_base);
+    let (vf_f, vf_e) = vf_rest.split_at_mut(corners);
+    let (vfl_v, vfl_rest) = vf_local.split_at_mut(vf_base);
+    let (vfl_f, vfl_e) = vfl_rest.split_at_mut(corners);
+    for_rows2(
+        0..nv,
+        |v| pvf[v] as usize,
+        vf_v,
+        vfl_v,
+        |v, out, loc| {
+            let faces = p.vertex_faces.get(v);
+            for (i, (&pf, &vin)) in faces.iter().zip(p.vertex_face_locals(v)).enumerate() {
+                let (pf, vin) = (pf as usize, vin as usize);
+                out[i] = (first(pf) + vin) as Index;
+                loc[i] = if p.face_vertices.count(pf) == 4 {
+                    vin as Index
+                } else {
+                    0
+                };
+            }
+        },
+    );
+    for_rows2(0..nf, first, vf_f, vfl_f, |f, out, loc| {
+        let n = out.len();
+        for j in 0..n {
+            out[j] = (first(f) + j) as Index;
+            loc[j] = if n == 4 { ((j + 2) & 3) as Index } else { 2 };
+        }
+    });
+    for_rows2(
+        0..ne,
+        |e| 2 * p.edge_faces.offsets[e] as usize,
+        vf_e,
+        vfl_e,
+        |e, out, loc| {
+            for (i, (&pf, &ein)) in p
+                .edge_faces
+                .get(e)
+                .iter()
+                .zip(p.edge_face_locals(e))
+                .enumerate()
+            {
+                let (pf, ein) = (pf as usize, ein as usize);
+                let n = p.face_vertices.count(pf);
+                let next = (ein + 1) % n;
+                out[2 * i] = (first(pf) + next) as Index;
+                loc[2 * i] = if n == 4 { ein as Index } else { 3 };
+                out[2 * i + 1] = (first(pf) + ein) as Index;
+                loc[2 * i + 1] = if n == 4 { next as Index } else { 1 };
+            }
+        },
+    );
+    let (ve_v, ve_rest) = vertex_edges.members.split_at_mut(ve_base);
+    let (ve_f, ve_e) = ve_rest.split_at_mut(corners);
+    let (vel_v, vel_rest) = ve_local.split_at_mut(ve_base);
+    let (vel_f, vel_e) = vel_rest.split_at_mut(corners);
+    for_rows2(
+        0..nv,
+        |v| pve[v] as usize,
+        ve_v,
+        vel_v,
+        |v, out, loc| {
+            for (i, (&pe, &k)) in p
+                .vertex_edges
+                .get(v)
+                .iter()
+                .zip(p.vertex_edge_locals(v))
+                .enumerate()
+            {
+                out[i] = m.edge_child_edge(pe as usize, k as usize) as Index;
+                loc[i] = 1;
+            }
+        },
+    );
+    for_rows(0..nf, first, ve_f, |f, out| {
+        let n = out.len();
+        for (j, o) in out.iter_mut().enumerate() {
+            let lead = if j > 0 { j - 1 } else { n - 1 };
+            *o = (first(f) + lead) as Index;
+        }
+    });
+    vel_f.fill(0);
+    for_rows2(
+        0..ne,
+        |e| 2 * e + p.edge_faces.offsets[e] as usize,
+        ve_e,
+        vel_e,
+        |e, dst, loc| {
+            let ev = p.edge_vertices[e];
+            dst[0] = m.edge_child_edge(e, 0) as Index;
+            dst[1] = m.edge_child_edge(e, 1) as Index;
+            let pfaces = p.edge_faces.get(e);
+            for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
+                let (pf, ein) = (pf as usize, ein as usize);
+                dst[2 + i] = (first(pf) + ein) as Index;
+                loc[2 + i] = 1;
+                if i == 0 {
+                    // Order the first three as a fan: the half leaving in the first face,
+                    // the edge into it, the other half.
+                    if ev[0] != ev[1] && p.face(pf)[ein] == ev[0] {
+                        dst.swap(0, 1);
+                        loc.swap(0, 1);
+                    }
+                    dst.swap(1, 2);
+                    loc.swap(1, 2);
+                }
+            }
+        },
+    );
 
     Level {
         vertex_count: nv_c,
@@ -332,48 +454,60 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
 fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
     let nf = p.face_count();
     let ne = p.edge_count();
+    let nv = p.vertex_count;
     let nv_c = m.child_vertices();
     let ev_of = |e: Index| m.edge_child_vertex(e as usize) as Index;
     let fce = |f: usize, j: usize| (3 * f + j) as Index;
 
-    let mut face_vertices = Relation::with_counts(std::iter::repeat_n(3, 4 * nf));
-    let mut face_edges = vec![0 as Index; 12 * nf];
-    let mut edge_vertices = vec![[0 as Index; 2]; 3 * nf + 2 * ne];
-    for f in 0..nf {
-        let fv = p.face(f);
-        let fe = p.face_edges(f);
-        let e = [ev_of(fe[0]), ev_of(fe[1]), ev_of(fe[2])];
-        let v = [fv[0], fv[1], fv[2]];
-        let tris = [
-            [v[0], e[0], e[2]],
-            [e[0], v[1], e[1]],
-            [e[2], e[1], v[2]],
-            [e[1], e[2], e[0]],
-        ];
-        // Each parent edge's halves in the face's direction of travel.
-        let mut halves = [[0 as Index; 2]; 3];
-        for i in 0..3 {
-            let pev = p.edge_vertices[fe[i] as usize];
-            let rev = (pev[0] != pev[1] && fv[i] != pev[0]) as usize;
-            halves[i] = [
-                m.edge_child_edge(fe[i] as usize, rev) as Index,
-                m.edge_child_edge(fe[i] as usize, 1 - rev) as Index,
+    let mut face_vertices = Relation::uniform(3, 4 * nf);
+    let mut face_edges = if full {
+        vec![0 as Index; 12 * nf]
+    } else {
+        Vec::new()
+    };
+    for_rows2(
+        0..nf,
+        |f| 12 * f,
+        &mut face_vertices.members,
+        &mut face_edges,
+        |f, fv_out, fe_out| {
+            let fv = p.face(f);
+            let fe = p.face_edges(f);
+            let e = [ev_of(fe[0]), ev_of(fe[1]), ev_of(fe[2])];
+            let v = [fv[0], fv[1], fv[2]];
+            let tris = [
+                [v[0], e[0], e[2]],
+                [e[0], v[1], e[1]],
+                [e[2], e[1], v[2]],
+                [e[1], e[2], e[0]],
             ];
-        }
-        let edges = [
-            [halves[0][0], fce(f, 0), halves[2][1]],
-            [halves[0][1], halves[1][0], fce(f, 1)],
-            [fce(f, 2), halves[1][1], halves[2][0]],
-            [fce(f, 2), fce(f, 0), fce(f, 1)],
-        ];
-        for c in 0..4 {
-            face_vertices.get_mut(4 * f + c).copy_from_slice(&tris[c]);
-            face_edges[12 * f + 3 * c..12 * f + 3 * c + 3].copy_from_slice(&edges[c]);
-        }
-        edge_vertices[3 * f] = [e[0], e[2]];
-        edge_vertices[3 * f + 1] = [e[1], e[0]];
-        edge_vertices[3 * f + 2] = [e[2], e[1]];
-    }
+            for c in 0..4 {
+                fv_out[3 * c..3 * c + 3].copy_from_slice(&tris[c]);
+            }
+            if fe_out.is_empty() {
+                return;
+            }
+            // Each parent edge's halves in the face's direction of travel.
+            let mut halves = [[0 as Index; 2]; 3];
+            for i in 0..3 {
+                let pev = p.edge_vertices[fe[i] as usize];
+                let rev = (pev[0] != pev[1] && fv[i] != pev[0]) as usize;
+                halves[i] = [
+                    m.edge_child_edge(fe[i] as usize, rev) as Index,
+                    m.edge_child_edge(fe[i] as usize, 1 - rev) as Index,
+                ];
+            }
+            let edges = [
+                [halves[0][0], fce(f, 0), halves[2][1]],
+                [halves[0][1], halves[1][0], fce(f, 1)],
+                [fce(f, 2), halves[1][1], halves[2][0]],
+                [fce(f, 2), fce(f, 0), fce(f, 1)],
+            ];
+            for c in 0..4 {
+                fe_out[3 * c..3 * c + 3].copy_from_slice(&edges[c]);
+            }
+        },
+    );
     if !full {
         return Level {
             vertex_count: nv_c,
@@ -381,81 +515,168 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
             ..Level::default()
         };
     }
-    let mut edge_face_counts = vec![2usize; 3 * nf + 2 * ne];
-    for e in 0..ne {
-        let ev = p.edge_vertices[e];
-        for (k, &end) in ev.iter().enumerate() {
-            let ce = m.edge_child_edge(e, k);
-            edge_vertices[ce] = [ev_of(e as Index), end];
-            edge_face_counts[ce] = p.edge_faces.count(e);
-        }
+    let ne_c = m.child_edges();
+    let mut edge_vertices = vec![[0 as Index; 2]; ne_c];
+    {
+        let (inner, halves) = edge_vertices.split_at_mut(3 * nf);
+        for_rows(
+            0..nf,
+            |f| 3 * f,
+            inner,
+            |f, out| {
+                let fe = p.face_edges(f);
+                let e = [ev_of(fe[0]), ev_of(fe[1]), ev_of(fe[2])];
+                out.copy_from_slice(&[[e[0], e[2]], [e[1], e[0]], [e[2], e[1]]]);
+            },
+        );
+        for_rows(
+            0..ne,
+            |e| 2 * e,
+            halves,
+            |e, out| {
+                let ev = p.edge_vertices[e];
+                out[0] = [ev_of(e as Index), ev[0]];
+                out[1] = [ev_of(e as Index), ev[1]];
+            },
+        );
     }
-    let mut edge_faces = Relation::with_counts(edge_face_counts);
-    for f in 0..nf {
-        for j in 0..3 {
-            let dst = edge_faces.get_mut(3 * f + j);
-            dst[0] = (4 * f + j) as Index;
-            dst[1] = (4 * f + 3) as Index;
-        }
-    }
-    fill_half_edge_faces(p, m, &mut edge_faces, &mut []);
-    let (mut vf_counts, mut ve_counts) = vertex_child_counts(p, nv_c);
-    for e in 0..ne {
-        let nfe = p.edge_faces.count(e);
-        vf_counts[m.edge_child_vertex(e)] = 3 * nfe;
-        ve_counts[m.edge_child_vertex(e)] = 2 + 2 * nfe;
-    }
-    let mut vertex_faces = Relation::with_counts(vf_counts);
-    let mut vertex_edges = Relation::with_counts(ve_counts);
-    for v in 0..p.vertex_count {
-        let dst = vertex_faces.get_mut(v);
-        for ((d, &pf), &vin) in dst
-            .iter_mut()
-            .zip(p.vertex_faces.get(v))
-            .zip(p.vertex_face_locals(v))
-        {
-            *d = (4 * pf as usize + vin as usize) as Index;
-        }
-        let dst = vertex_edges.get_mut(v);
-        for ((d, &pe), &k) in dst
-            .iter_mut()
-            .zip(p.vertex_edges.get(v))
-            .zip(p.vertex_edge_locals(v))
-        {
-            *d = m.edge_child_edge(pe as usize, k as usize) as Index;
-        }
-    }
-    for e in 0..ne {
-        let cv = m.edge_child_vertex(e);
-        let ev = p.edge_vertices[e];
-        let pfaces = p.edge_faces.get(e);
-        let fdst = vertex_faces.get_mut(cv);
-        for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
-            let (pf, ein) = (pf as usize, ein as usize);
-            fdst[3 * i] = (4 * pf + (ein + 1) % 3) as Index;
-            fdst[3 * i + 1] = (4 * pf + 3) as Index;
-            fdst[3 * i + 2] = (4 * pf + ein) as Index;
-        }
-        let edst = vertex_edges.get_mut(cv);
-        let mut k = 0;
-        let mut half1 = 0;
-        for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
-            let (pf, ein) = (pf as usize, ein as usize);
-            if i == 0 {
-                let rev = (ev[0] != ev[1] && p.face(pf)[ein] != ev[0]) as usize;
-                edst[k] = m.edge_child_edge(e, 1 - rev) as Index;
-                k += 1;
-                half1 = m.edge_child_edge(e, rev) as Index;
-            }
-            edst[k] = fce(pf, (ein + 1) % 3);
-            edst[k + 1] = fce(pf, ein);
-            k += 2;
-            if i == 0 {
-                edst[k] = half1;
-                k += 1;
+    let inner = 3 * nf;
+    let edge_faces_offsets = rows::collect(ne_c + 1, |ce| {
+        if ce <= inner {
+            (2 * ce) as Index
+        } else {
+            let (e, k) = ((ce - inner) / 2, (ce - inner) % 2);
+            {
+                let start = half_edge_faces_start(p, 2 * inner, e);
+                (if k == 0 {
+                    start
+                } else {
+                    start + p.edge_faces.count(e)
+                }) as Index
             }
         }
+    });
+    let total = edge_faces_offsets[ne_c] as usize;
+    let mut edge_faces = Relation {
+        offsets: edge_faces_offsets,
+        members: vec![0; total],
+    };
+    {
+        let (inner_m, halves) = edge_faces.members.split_at_mut(2 * inner);
+        for_rows(
+            0..nf,
+            |f| 6 * f,
+            inner_m,
+            |f, out| {
+                for j in 0..3 {
+                    out[2 * j] = (4 * f + j) as Index;
+                    out[2 * j + 1] = (4 * f + 3) as Index;
+                }
+            },
+        );
+        fill_half_edge_faces(p, m, halves, &mut []);
     }
+    let (pvf, pve) = (&p.vertex_faces.offsets, &p.vertex_edges.offsets);
+    let (vf_base, ve_base) = (pvf[nv] as usize, pve[nv] as usize);
+    let vf_start = |cv: usize| -> usize {
+        if cv <= nv {
+            pvf[cv] as usize
+        } else {
+            vf_base + 3 * p.edge_faces.offsets[cv - nv] as usize
+        }
+    };
+    let ve_start = |cv: usize| -> usize {
+        if cv <= nv {
+            pve[cv] as usize
+        } else {
+            let e = cv - nv;
+            ve_base + 2 * e + 2 * p.edge_faces.offsets[e] as usize
+        }
+    };
+    let mut vertex_faces = Relation {
+        offsets: rows::collect(nv_c + 1, |cv| vf_start(cv) as Index),
+        members: vec![0; vf_start(nv_c)],
+    };
+    let mut vertex_edges = Relation {
+        offsets: rows::collect(nv_c + 1, |cv| ve_start(cv) as Index),
+        members: vec![0; ve_start(nv_c)],
+    };
+    let (vf_v, vf_e) = vertex_faces.members.split_at_mut(vf_base);
+    for_rows(
+        0..nv,
+        |v| pvf[v] as usize,
+        vf_v,
+        |v, out| {
+            for ((d, &pf), &vin) in out
+                .iter_mut()
+                .zip(p.vertex_faces.get(v))
+                .zip(p.vertex_face_locals(v))
+            {
+                *d = (4 * pf as usize + vin as usize) as Index;
+            }
+        },
+    );
+    for_rows(
+        0..ne,
+        |e| 3 * p.edge_faces.offsets[e] as usize,
+        vf_e,
+        |e, out| {
+            for (i, (&pf, &ein)) in p
+                .edge_faces
+                .get(e)
+                .iter()
+                .zip(p.edge_face_locals(e))
+                .enumerate()
+            {
+                let (pf, ein) = (pf as usize, ein as usize);
+                out[3 * i] = (4 * pf + (ein + 1) % 3) as Index;
+                out[3 * i + 1] = (4 * pf + 3) as Index;
+                out[3 * i + 2] = (4 * pf + ein) as Index;
+            }
+        },
+    );
+    let (ve_v, ve_e) = vertex_edges.members.split_at_mut(ve_base);
+    for_rows(
+        0..nv,
+        |v| pve[v] as usize,
+        ve_v,
+        |v, out| {
+            for ((d, &pe), &k) in out
+                .iter_mut()
+                .zip(p.vertex_edges.get(v))
+                .zip(p.vertex_edge_locals(v))
+            {
+                *d = m.edge_child_edge(pe as usize, k as usize) as Index;
+            }
+        },
+    );
+    for_rows(
+        0..ne,
+        |e| 2 * e + 2 * p.edge_faces.offsets[e] as usize,
+        ve_e,
+        |e, edst| {
+            let ev = p.edge_vertices[e];
+            let mut k = 0;
+            let mut half1 = 0;
+            let pfaces = p.edge_faces.get(e);
+            for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
+                let (pf, ein) = (pf as usize, ein as usize);
+                if i == 0 {
+                    let rev = (ev[0] != ev[1] && p.face(pf)[ein] != ev[0]) as usize;
+                    edst[k] = m.edge_child_edge(e, 1 - rev) as Index;
+                    k += 1;
+                    half1 = m.edge_child_edge(e, rev) as Index;
+                }
+                edst[k] = fce(pf, (ein + 1) % 3);
+                edst[k + 1] = fce(pf, ein);
+                k += 2;
+                if i == 0 {
+                    edst[k] = half1;
+                    k += 1;
+                }
+            }
+        },
+    );
     Level {
         vertex_count: nv_c,
         face_vertices,
@@ -468,77 +689,155 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
     }
 }
 
-/// Incidence counts of the child vertices, those of vertex children (the same as their
-/// parents') filled in.
-fn vertex_child_counts(p: &Level, child_vertices: usize) -> (Vec<usize>, Vec<usize>) {
-    let mut faces = vec![0usize; child_vertices];
-    let mut edges = vec![0usize; child_vertices];
-    for v in 0..p.vertex_count {
-        faces[v] = p.vertex_faces.count(v);
-        edges[v] = p.vertex_edges.count(v);
-    }
-    (faces, edges)
-}
-
 /// The faces of each half of each parent edge: in every parent face of the edge, the child
-/// face at the corner the half touches.
-/// With `locals` sized like the edge-faces, also their local indices (the quad split's
-/// layout; the triangle split's are computed afterwards).
-fn fill_half_edge_faces(p: &Level, m: &ChildMap, edge_faces: &mut Relation, locals: &mut [Index]) {
-    for e in 0..p.edge_count() {
-        let ev = p.edge_vertices[e];
-        for k in 0..2 {
-            let ce = m.edge_child_edge(e, k);
-            let incident = p.edge_faces.get(e).iter().zip(p.edge_face_locals(e));
-            for (i, (&pf, &ein)) in incident.enumerate() {
-                let (pf, ein) = (pf as usize, ein as usize);
-                let n = p.face_vertices.count(pf);
-                // A degenerate edge's halves follow the edge's own order.
-                let child_of_edge = if ev[0] == ev[1] {
-                    k
-                } else {
-                    (p.face(pf)[ein] != ev[k]) as usize
-                };
-                let a = edge_faces.offsets[ce] as usize + i;
-                edge_faces.members[a] =
-                    m.face_child_face(p, pf, (ein + child_of_edge) % n) as Index;
-                if let Some(l) = locals.get_mut(a) {
-                    *l = if n == 4 {
-                        ein as Index
-                    } else if child_of_edge == 1 {
-                        3
+/// face at the corner the half touches. `members` (and `locals`, when not empty: the quad
+/// split's local indices) hold the halves' incidences, parent edge after parent edge.
+fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: &mut [Index]) {
+    for_rows2(
+        0..p.edge_count(),
+        |e| 2 * p.edge_faces.offsets[e] as usize,
+        members,
+        locals,
+        |e, out, loc| {
+            let ev = p.edge_vertices[e];
+            let count = p.edge_faces.count(e);
+            for k in 0..2 {
+                let incident = p.edge_faces.get(e).iter().zip(p.edge_face_locals(e));
+                for (i, (&pf, &ein)) in incident.enumerate() {
+                    let (pf, ein) = (pf as usize, ein as usize);
+                    let n = p.face_vertices.count(pf);
+                    // A degenerate edge's halves follow the edge's own order.
+                    let child_of_edge = if ev[0] == ev[1] {
+                        k
                     } else {
-                        0
+                        (p.face(pf)[ein] != ev[k]) as usize
                     };
+                    let a = k * count + i;
+                    out[a] = m.face_child_face(p, pf, (ein + child_of_edge) % n) as Index;
+                    if !loc.is_empty() {
+                        loc[a] = if n == 4 {
+                            ein as Index
+                        } else if child_of_edge == 1 {
+                            3
+                        } else {
+                            0
+                        };
+                    }
                 }
             }
-        }
-    }
+        },
+    );
 }
 
-/// Copies tags to the children (OpenSubdiv's `propagateComponentTags`).
-fn propagate_tags(p: &Level, c: &mut Level, m: &ChildMap) {
+/// Holes are inherited by the child faces (OpenSubdiv's `propagateComponentTags`).
+fn child_face_holes(p: &Level, c: &mut Level, m: &ChildMap) {
     c.face_holes = match m.split {
-        Split::Quads => (0..p.face_count())
-            .flat_map(|f| std::iter::repeat_n(p.face_holes[f], p.face_vertices.count(f)))
-            .collect(),
-        Split::Triangles => p
-            .face_holes
-            .iter()
-            .flat_map(|&h| std::iter::repeat_n(h, 4))
-            .collect(),
-    };
-    c.edge_tags = vec![EdgeTag::default(); m.child_edges()];
-    for e in 0..p.edge_count() {
-        for k in 0..2 {
-            c.edge_tags[m.edge_child_edge(e, k)] = p.edge_tags[e];
+        Split::Quads => {
+            let off = &p.face_vertices.offsets;
+            let mut holes = vec![false; m.parent_corners];
+            for_rows(
+                0..p.face_count(),
+                |f| off[f] as usize,
+                &mut holes,
+                |f, out| out.fill(p.face_holes[f]),
+            );
+            holes
         }
+        Split::Triangles => rows::collect(4 * p.face_count(), |cf| p.face_holes[cf / 4]),
+    };
+}
+
+/// The sharpness of half `k` (at the edge's end `k`) of parent edge `e`: decayed by the
+/// creasing method (OpenSubdiv's `subdivideSharpnessValues`).
+fn half_edge_sharpness(p: &Level, e: usize, k: usize, creasing: Crease) -> f32 {
+    let tag = p.edge_tags[e];
+    if tag.inf_sharp {
+        return crease::INFINITE;
     }
-    c.vertex_tags = vec![VertexTag::default(); c.vertex_count];
-    c.vertex_tags[..p.vertex_count].copy_from_slice(&p.vertex_tags);
-    for e in 0..p.edge_count() {
+    if !tag.semi_sharp {
+        return crease::SMOOTH;
+    }
+    let ps = p.edge_sharpness[e];
+    if creasing.is_uniform() {
+        return crease::decrement(ps);
+    }
+    let pv = p.edge_vertices[e][k] as usize;
+    let around: Vec<f32> = p
+        .vertex_edges
+        .get(pv)
+        .iter()
+        .map(|&x| p.edge_sharpness[x as usize])
+        .collect();
+    creasing.subdivide_edge_at_vertex(ps, &around)
+}
+
+/// The tag of half `k` of parent edge `e`: the parent's, no longer semi-sharp once its
+/// sharpness has decayed.
+#[inline]
+fn half_edge_tag(p: &Level, e: usize, k: usize, creasing: Crease) -> EdgeTag {
+    let mut tag = p.edge_tags[e];
+    if tag.semi_sharp && !tag.inf_sharp && !is_sharp(half_edge_sharpness(p, e, k, creasing)) {
+        tag.semi_sharp = false;
+    }
+    tag
+}
+
+/// Tags and sharpness of the child edges: inner edges are smooth, halves inherit from their
+/// parent (OpenSubdiv's `propagateComponentTags` and `subdivideSharpnessValues`).
+fn child_edge_tags(p: &Level, c: &mut Level, m: &ChildMap, creasing: Crease) {
+    let inner = m.child_edges() - 2 * p.edge_count();
+    let half = |ce: usize| ((ce - inner) / 2, (ce - inner) % 2);
+    c.edge_tags = rows::collect(m.child_edges(), |ce| {
+        if ce < inner {
+            EdgeTag::default()
+        } else {
+            let (e, k) = half(ce);
+            half_edge_tag(p, e, k, creasing)
+        }
+    });
+    c.edge_sharpness = rows::collect(m.child_edges(), |ce| {
+        if ce < inner {
+            crease::SMOOTH
+        } else {
+            let (e, k) = half(ce);
+            half_edge_sharpness(p, e, k, creasing)
+        }
+    });
+}
+
+/// The tag of child vertex `cv`: inherited from its parent vertex (sharpness decayed) or
+/// edge, smooth for face children, with the rule reclassified where incident features
+/// decayed.
+fn child_vertex_tag(p: &Level, m: &ChildMap, creasing: Crease, cv: usize) -> VertexTag {
+    let nv = p.vertex_count;
+    let first_edge = m.first_edge_vertex();
+    if cv < nv {
+        let pt = p.vertex_tags[cv];
+        let mut tag = pt;
+        if tag.semi_sharp && !tag.inf_sharp && !is_sharp(child_vertex_sharpness(p, cv)) {
+            tag.semi_sharp = false;
+        }
+        let decayed = pt.semi_sharp && !tag.semi_sharp;
+        if pt.semi_sharp_edges || decayed {
+            let (mut inf, mut semi) = (0, 0);
+            // The child edges at the vertex's child: each parent edge's half at its end.
+            for (&e, &k) in p.vertex_edges.get(cv).iter().zip(p.vertex_edge_locals(cv)) {
+                let t = half_edge_tag(p, e as usize, k as usize, creasing);
+                inf += t.inf_sharp as usize;
+                semi += t.semi_sharp as usize;
+            }
+            tag.semi_sharp_edges = semi > 0;
+            if !tag.semi_sharp && !tag.inf_sharp {
+                tag.rule = vertex_rule(0.0, inf + semi);
+            }
+        }
+        tag
+    } else if cv < first_edge {
+        VertexTag::default()
+    } else {
+        let e = cv - first_edge;
         let t = p.edge_tags[e];
-        c.vertex_tags[m.edge_child_vertex(e)] = VertexTag {
+        let mut tag = VertexTag {
             rule: if t.semi_sharp || t.inf_sharp {
                 Rule::Crease
             } else {
@@ -551,94 +850,38 @@ fn propagate_tags(p: &Level, c: &mut Level, m: &ChildMap) {
             semi_sharp_edges: t.semi_sharp,
             inf_sharp_edges: t.inf_sharp,
         };
+        if t.semi_sharp {
+            let count = (0..2)
+                .filter(|&k| half_edge_tag(p, e, k, creasing).semi_sharp)
+                .count();
+            tag.semi_sharp_edges = count > 0;
+            tag.rule = vertex_rule(0.0, count);
+        }
+        tag
     }
 }
 
-/// Decays edge and vertex sharpness and reclassifies the rules of vertices whose features
-/// decayed (OpenSubdiv's `subdivideSharpnessValues`).
-fn subdivide_sharpness(p: &Level, c: &mut Level, m: &ChildMap, creasing: Crease) {
-    c.edge_sharpness = vec![crease::SMOOTH; m.child_edges()];
-    let mut around = Vec::new();
-    for e in 0..p.edge_count() {
-        let ps = p.edge_sharpness[e];
-        for k in 0..2 {
-            let ce = m.edge_child_edge(e, k);
-            let tag = &mut c.edge_tags[ce];
-            if tag.inf_sharp {
-                c.edge_sharpness[ce] = crease::INFINITE;
-            } else if tag.semi_sharp {
-                let s = if creasing.is_uniform() {
-                    crease::decrement(ps)
-                } else {
-                    let pv = p.edge_vertices[e][k] as usize;
-                    around.clear();
-                    around.extend(
-                        p.vertex_edges
-                            .get(pv)
-                            .iter()
-                            .map(|&x| p.edge_sharpness[x as usize]),
-                    );
-                    creasing.subdivide_edge_at_vertex(ps, &around)
-                };
-                c.edge_sharpness[ce] = s;
-                if !is_sharp(s) {
-                    tag.semi_sharp = false;
-                }
-            }
-        }
+/// The sharpness of child vertex `cv`: a parent vertex's decayed by one, else smooth.
+#[inline]
+fn child_vertex_sharpness(p: &Level, cv: usize) -> f32 {
+    if cv >= p.vertex_count {
+        return crease::SMOOTH;
     }
-    c.vertex_sharpness = vec![crease::SMOOTH; c.vertex_count];
-    for v in 0..p.vertex_count {
-        let tag = &mut c.vertex_tags[v];
-        if tag.inf_sharp {
-            c.vertex_sharpness[v] = crease::INFINITE;
-        } else if tag.semi_sharp {
-            let s = crease::decrement(p.vertex_sharpness[v]);
-            c.vertex_sharpness[v] = s;
-            if !is_sharp(s) {
-                tag.semi_sharp = false;
-            }
-        }
+    let tag = p.vertex_tags[cv];
+    if tag.inf_sharp {
+        crease::INFINITE
+    } else if tag.semi_sharp {
+        crease::decrement(p.vertex_sharpness[cv])
+    } else {
+        crease::SMOOTH
     }
-    for e in 0..p.edge_count() {
-        let cv = m.edge_child_vertex(e);
-        if !c.vertex_tags[cv].semi_sharp_edges {
-            continue;
-        }
-        let count = (0..2)
-            .filter(|&k| c.edge_tags[m.edge_child_edge(e, k)].semi_sharp)
-            .count();
-        let tag = &mut c.vertex_tags[cv];
-        tag.semi_sharp_edges = count > 0;
-        tag.rule = vertex_rule(0.0, count);
-    }
-    for v in 0..p.vertex_count {
-        let pt = p.vertex_tags[v];
-        if !pt.semi_sharp && !pt.semi_sharp_edges {
-            continue;
-        }
-        let decayed = pt.semi_sharp && !c.vertex_tags[v].semi_sharp;
-        if pt.semi_sharp_edges || decayed {
-            let (mut inf, mut semi) = (0, 0);
-            // The child edges at the vertex's child: each parent edge's half at its end.
-            let halves = p
-                .vertex_edges
-                .get(v)
-                .iter()
-                .zip(p.vertex_edge_locals(v))
-                .map(|(&e, &k)| m.edge_child_edge(e as usize, k as usize));
-            for ce in halves {
-                let t = c.edge_tags[ce];
-                inf += t.inf_sharp as usize;
-                semi += t.semi_sharp as usize;
-            }
-            let tag = &mut c.vertex_tags[v];
-            tag.semi_sharp_edges = semi > 0;
-            if !tag.semi_sharp && !tag.inf_sharp {
-                tag.rule = vertex_rule(0.0, inf + semi);
-            }
-        }
-    }
+}
+
+/// Tags and sharpness of all child vertices.
+fn child_vertex_tags(p: &Level, c: &mut Level, m: &ChildMap, creasing: Crease) {
+    let n = c.vertex_count;
+    c.vertex_tags = rows::collect(n, |cv| child_vertex_tag(p, m, creasing, cv));
+    c.vertex_sharpness = rows::collect(n, |cv| child_vertex_sharpness(p, cv));
 }
 
 #[cfg(test)]

@@ -97,6 +97,14 @@ impl Relation {
         self.len() == 0
     }
 
+    /// A relation of `len` components of `size` members each, members zero.
+    pub fn uniform(size: usize, len: usize) -> Self {
+        Relation {
+            offsets: crate::subdiv::rows::collect(len + 1, |i| (size * i) as Index),
+            members: vec![0; size * len],
+        }
+    }
+
     /// A relation with the given member counts, members zero.
     pub fn with_counts(counts: impl IntoIterator<Item = usize>) -> Self {
         let mut offsets = vec![0 as Index];
@@ -145,6 +153,9 @@ pub struct Level {
     pub vertex_tags: Vec<VertexTag>,
     /// Faces that are holes.
     pub face_holes: Vec<bool>,
+    /// The number of edges of a level whose edges were counted but not built (the last
+    /// level of a refinement, which holds only faces and vertex tags).
+    pub unbuilt_edges: usize,
 }
 
 impl Level {
@@ -155,10 +166,12 @@ impl Level {
 
     /// Number of edges (also of a level holding only faces and tags).
     pub fn edge_count(&self) -> usize {
-        if self.edge_vertices.is_empty() {
+        if !self.edge_vertices.is_empty() {
+            self.edge_vertices.len()
+        } else if !self.edge_tags.is_empty() {
             self.edge_tags.len()
         } else {
-            self.edge_vertices.len()
+            self.unbuilt_edges
         }
     }
 

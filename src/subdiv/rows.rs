@@ -1,0 +1,86 @@
+//! Parallel writes into the rows of flat arrays: the refinement of a level writes, for each
+//! parent component, a contiguous run of child entries (the child faces of a face, the
+//! incidences of a child vertex), so the runs of consecutive components can be filled by
+//! separate tasks without sharing anything. Fresh memory faults in on first write, and those
+//! faults, which dominate the refinement of large meshes, then also run in parallel.
+
+use std::ops::Range;
+
+#[cfg(feature = "parallel")]
+use rayon::prelude::*;
+
+/// Components per task.
+const CHUNK: usize = 2048;
+
+/// For every component `r` in `rows`, runs `f(r, a_row, b_row)` where `a_row` is
+/// `a[start(r)..start(r + 1)]` and `b_row` the same range of `b` (or empty when `b` is
+/// empty). `start` must be non-decreasing over `rows.start..=rows.end`, and the two
+/// slices must start at `start(rows.start)` (they hold exactly the rows given).
+pub fn for_rows2<A: Send, B: Send>(
+    rows: Range<usize>,
+    start: impl Fn(usize) -> usize + Sync,
+    a: &mut [A],
+    b: &mut [B],
+    f: impl Fn(usize, &mut [A], &mut [B]) + Sync,
+) {
+    let with_b = !b.is_empty();
+    let run = |chunk: Range<usize>, a: &mut [A], b: &mut [B]| {
+        let first = start(chunk.start);
+        for r in chunk {
+            let (s, e) = (start(r) - first, start(r + 1) - first);
+            if with_b {
+                f(r, &mut a[s..e], &mut b[s..e]);
+            } else {
+                f(r, &mut a[s..e], &mut []);
+            }
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        if rows.len() > CHUNK {
+            let mut parts = Vec::with_capacity(rows.len().div_ceil(CHUNK));
+            let (mut a, mut b) = (a, b);
+            let mut r = rows.start;
+            while r < rows.end {
+                let next = (r + CHUNK).min(rows.end);
+                let len = start(next) - start(r);
+                let (ha, ta) = std::mem::take(&mut a).split_at_mut(len);
+                let (hb, tb) = if with_b {
+                    std::mem::take(&mut b).split_at_mut(len)
+                } else {
+                    (&mut [][..], &mut [][..])
+                };
+                parts.push((r..next, ha, hb));
+                a = ta;
+                b = tb;
+                r = next;
+            }
+            parts
+                .into_par_iter()
+                .for_each(|(chunk, a, b)| run(chunk, a, b));
+            return;
+        }
+    }
+    run(rows, a, b);
+}
+
+/// [`for_rows2`] for one array.
+pub fn for_rows<A: Send>(
+    rows: Range<usize>,
+    start: impl Fn(usize) -> usize + Sync,
+    a: &mut [A],
+    f: impl Fn(usize, &mut [A]) + Sync,
+) {
+    for_rows2(rows, start, a, &mut [] as &mut [u8], |r, a, _| f(r, a));
+}
+
+/// `(0..n).map(f)` collected into a vector, in parallel chunks.
+pub fn collect<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+    #[cfg(feature = "parallel")]
+    {
+        if n > CHUNK {
+            return (0..n).into_par_iter().with_min_len(CHUNK).map(f).collect();
+        }
+    }
+    (0..n).map(f).collect()
+}
