@@ -551,17 +551,14 @@ pub unsafe extern "C" fn kw_subdiv_refiner_interpolate(
     out: *mut f64,
     out_len: usize,
 ) -> kw_status {
-    // SAFETY: forwarded caller contract.
-    unsafe {
-        data_op(
-            refiner,
-            (base_values, base_len, "base_values"),
-            out,
-            out_len,
-            |r| Ok(r.level_faces(level)?.vertex_count.saturating_mul(width)),
-            |r, base| r.interpolate(level, width, base),
-        )
-    }
+    // SAFETY: caller contract. The values go straight into `out` (no copy); on any error
+    // nothing has been written.
+    guard(|| unsafe {
+        let r = shared(refiner)?;
+        let input = slice(base_values, base_len, "base_values")?;
+        let dst = slice_mut(out, out_len, "out")?;
+        r.interpolate_into(level, width, input, dst)
+    })
 }
 
 /// Limit positions of the last level's vertices from that level's vertex data (`values`,

@@ -297,35 +297,112 @@ pub fn interpolate(
     src: &[f64],
     dst: &mut [f64],
 ) {
-    let row = |v: usize| &src[v * width..(v + 1) * width];
-    let (vert_part, face_part, edge_part) = split_child(parent, map, width, dst);
-
-    // Face points: centroids.
-    for_rows(face_part, width, |f, out, _| {
-        out.fill(0.0);
-        face_point_terms(parent, f, |v, w| add(out, row(v), w));
-    });
-    let face_part: &[f64] = face_part;
-    let source_row = |s: Source| match s {
-        Source::Vertex(v) => row(v),
-        Source::FacePoint(f) => &face_part[f * width..(f + 1) * width],
+    // The common widths get kernels whose row length is known at compile time.
+    let step = Step {
+        rules,
+        parent,
+        child,
+        map,
     };
+    match width {
+        1 => step.run::<1>(width, src, dst),
+        2 => step.run::<2>(width, src, dst),
+        3 => step.run::<3>(width, src, dst),
+        4 => step.run::<4>(width, src, dst),
+        _ => step.run::<0>(width, src, dst),
+    }
+}
 
-    // Edge points.
-    for_rows(edge_part, width, |e, out, work| {
-        out.fill(0.0);
-        edge_point_terms(rules, parent, child, map, e, work, |s, w| {
-            add(out, source_row(s), w)
-        });
-    });
+/// One refinement step of vertex data.
+struct Step<'a> {
+    rules: &'a Rules,
+    parent: &'a Level,
+    child: &'a Level,
+    map: &'a ChildMap,
+}
 
-    // Vertex points.
-    for_rows(vert_part, width, |v, out, work| {
-        out.fill(0.0);
-        vertex_point_terms(rules, parent, child, map, v, work, |s, w| {
-            add(out, source_row(s), w)
+/// A weighted sum of source rows being formed for one output row. For a width `W` known at
+/// compile time the sum is kept in registers and stored once, so the loads of the source
+/// rows (mostly cache misses on large meshes) overlap instead of queueing behind the stores
+/// of a running sum; with `W` = 0 it is summed in the output row itself.
+struct Sum<'o, const W: usize> {
+    out: &'o mut [f64],
+    acc: [f64; W],
+}
+
+impl<'o, const W: usize> Sum<'o, W> {
+    #[inline(always)]
+    fn new(out: &'o mut [f64]) -> Self {
+        if W == 0 {
+            out.fill(0.0);
+        }
+        Sum {
+            out,
+            acc: [0.0; W],
+        }
+    }
+
+    #[inline(always)]
+    fn add(&mut self, src: &[f64], w: f64) {
+        if W == 0 {
+            add(self.out, src, w);
+        } else {
+            let src = &src[..W];
+            for k in 0..W {
+                self.acc[k] += w * src[k];
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn finish(self) {
+        if W > 0 {
+            self.out[..W].copy_from_slice(&self.acc);
+        }
+    }
+}
+
+impl Step<'_> {
+    fn run<const W: usize>(&self, width: usize, src: &[f64], dst: &mut [f64]) {
+        let Step {
+            rules,
+            parent,
+            child,
+            map,
+        } = *self;
+        let row = |v: usize| &src[v * width..(v + 1) * width];
+        let (vert_part, face_part, edge_part) = split_child(parent, map, width, dst);
+
+        // Face points: centroids.
+        for_rows(face_part, width, |f, out, _| {
+            let mut sum = Sum::<W>::new(out);
+            face_point_terms(parent, f, |v, w| sum.add(row(v), w));
+            sum.finish();
         });
-    });
+        let face_part: &[f64] = face_part;
+        let source_row = |s: Source| match s {
+            Source::Vertex(v) => row(v),
+            Source::FacePoint(f) => &face_part[f * width..(f + 1) * width],
+        };
+
+        // Edge points.
+        for_rows(edge_part, width, |e, out, work| {
+            let mut sum = Sum::<W>::new(out);
+            edge_point_terms(rules, parent, child, map, e, work, |s, w| {
+                sum.add(source_row(s), w)
+            });
+            sum.finish();
+        });
+
+        // Vertex points.
+        for_rows(vert_part, width, |v, out, work| {
+            let mut sum = Sum::<W>::new(out);
+            vertex_point_terms(rules, parent, child, map, v, work, |s, w| {
+                sum.add(source_row(s), w)
+            });
+            sum.finish();
+        });
+    }
 }
 
 /// Limit positions (and, when given, the two tangents) of the vertices of `level` from its

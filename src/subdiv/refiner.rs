@@ -304,7 +304,9 @@ impl Refiner {
         self.check_values(0, width, base)?;
         let mut all = vec![base.to_vec()];
         for l in 0..self.max_level() {
-            let next = self.vertex_step(l, width, &all[l])?;
+            let n = crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
+            let mut next = crate::limits::try_zeroed(n)?;
+            self.vertex_step(l, width, &all[l], &mut next);
             all.push(next);
         }
         Ok(all)
@@ -314,18 +316,50 @@ impl Refiner {
     /// held at a time).
     pub fn interpolate(&self, level: usize, width: usize, base: &[f64]) -> Result<Vec<f64>> {
         self.check_values(0, width, base)?;
-        self.level_faces(level)?;
-        let mut current = base.to_vec();
-        for l in 0..level {
-            current = self.vertex_step(l, width, &current)?;
+        let n = crate::limits::checked_len(self.level_faces(level)?.vertex_count, width, "vertex data")?;
+        let mut out = crate::limits::try_zeroed(n)?;
+        self.interpolate_into(level, width, base, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Refiner::interpolate`] into a caller's buffer of at least vertex count × `width`
+    /// values of `level` (the rest is left alone): the last step writes there directly, so
+    /// a buffer reused across calls costs no fresh memory.
+    ///
+    /// Errors: those of [`Refiner::interpolate`], and [`Error::BufferTooSmall`] before
+    /// anything is written.
+    pub fn interpolate_into(
+        &self,
+        level: usize,
+        width: usize,
+        base: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.check_values(0, width, base)?;
+        let n = crate::limits::checked_len(self.level_faces(level)?.vertex_count, width, "vertex data")?;
+        crate::limits::ensure_room(out.len(), n)?;
+        let out = &mut out[..n];
+        if level == 0 {
+            out.copy_from_slice(base);
+            return Ok(());
         }
-        Ok(current)
+        let mut current: Option<Vec<f64>> = None;
+        for l in 0..level {
+            let src = current.as_deref().unwrap_or(base);
+            if l + 1 == level {
+                self.vertex_step(l, width, src, out);
+            } else {
+                let n = crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
+                let mut next = crate::limits::try_zeroed(n)?;
+                self.vertex_step(l, width, src, &mut next);
+                current = Some(next);
+            }
+        }
+        Ok(())
     }
 
     /// One refinement step of vertex data from level `l` to `l + 1`.
-    fn vertex_step(&self, l: usize, width: usize, src: &[f64]) -> Result<Vec<f64>> {
-        let n = crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
-        let mut dst = crate::limits::try_zeroed(n)?;
+    fn vertex_step(&self, l: usize, width: usize, src: &[f64], dst: &mut [f64]) {
         primvar::interpolate(
             &self.rules,
             &self.levels[l],
@@ -333,9 +367,8 @@ impl Refiner {
             &self.maps[l],
             width,
             src,
-            &mut dst,
+            dst,
         );
-        Ok(dst)
     }
 
     /// Varying data (`width` values per base vertex) interpolated bilinearly to `level` (as

@@ -338,33 +338,49 @@ impl Level {
     pub fn complete_from_face_vertices(&mut self) {
         let nv = self.vertex_count;
         let nf = self.face_count();
-        self.face_edges = vec![0; self.face_vertex_total()];
-        self.edge_vertices.clear();
-        // Dynamic incidences, compressed below.
-        let mut vert_edges: Vec<Vec<Index>> = vec![Vec::new(); nv];
-        let mut vert_faces: Vec<Vec<Index>> = vec![Vec::new(); nv];
-        let mut edge_faces: Vec<Vec<Index>> = Vec::new();
+        let nc = self.face_vertex_total();
+        self.face_edges = vec![0; nc];
+        self.edge_vertices = Vec::with_capacity(nc);
+        // Vertex-faces in face order: a counting sort of the corners by vertex.
+        let fvm = &self.face_vertices.members;
+        let mut vf_offsets = vec![0 as Index; nv + 1];
+        for &v in fvm {
+            vf_offsets[v as usize + 1] += 1;
+        }
+        for v in 0..nv {
+            vf_offsets[v + 1] += vf_offsets[v];
+        }
+        // Each corner at a vertex brings at most two edges to it, so a vertex's edges fit in
+        // twice its face count of slots while they are being found.
+        let mut ve_slots = vec![0 as Index; 2 * nc];
+        let mut ve_len = vec![0 as Index; nv];
+        let mut edge_face_count: Vec<Index> = Vec::with_capacity(nc);
+        let mut edge_last_face: Vec<Index> = Vec::with_capacity(nc);
         let mut non_manifold_edges: Vec<usize> = Vec::new();
         for f in 0..nf {
             let start = self.face_vertices.offsets[f] as usize;
             let n = self.face_vertices.count(f);
             for j in 0..n {
-                let v0 = self.face_vertices.members[start + j];
-                let v1 = self.face_vertices.members[start + (j + 1) % n];
+                let v0 = fvm[start + j];
+                let v1 = fvm[start + (j + 1) % n];
                 // A repeated vertex gives a degenerate edge of its own, always non-manifold.
                 let found = if v0 == v1 {
                     non_manifold_edges.push(self.edge_vertices.len());
                     None
                 } else {
-                    vert_edges[v0 as usize].iter().copied().find(|&e| {
-                        let [a, b] = self.edge_vertices[e as usize];
-                        (a == v0 && b == v1) || (a == v1 && b == v0)
-                    })
+                    let s0 = 2 * vf_offsets[v0 as usize] as usize;
+                    ve_slots[s0..s0 + ve_len[v0 as usize] as usize]
+                        .iter()
+                        .copied()
+                        .find(|&e| {
+                            let [a, b] = self.edge_vertices[e as usize];
+                            (a == v0 && b == v1) || (a == v1 && b == v0)
+                        })
                 };
                 // A face using an edge twice (possible next to a degenerate edge) gets a
                 // second edge; both are non-manifold.
                 let found = match found {
-                    Some(e) if edge_faces[e as usize].last() == Some(&(f as Index)) => {
+                    Some(e) if edge_last_face[e as usize] == f as Index => {
                         non_manifold_edges.push(e as usize);
                         non_manifold_edges.push(self.edge_vertices.len());
                         None
@@ -373,8 +389,9 @@ impl Level {
                 };
                 let e = match found {
                     Some(e) => {
-                        let faces = &edge_faces[e as usize];
-                        if faces.len() > 1 || self.edge_vertices[e as usize][0] == v0 {
+                        if edge_face_count[e as usize] > 1
+                            || self.edge_vertices[e as usize][0] == v0
+                        {
                             non_manifold_edges.push(e as usize);
                         }
                         e
@@ -382,20 +399,66 @@ impl Level {
                     None => {
                         let e = self.edge_vertices.len() as Index;
                         self.edge_vertices.push([v0, v1]);
-                        edge_faces.push(Vec::new());
-                        vert_edges[v0 as usize].push(e);
-                        vert_edges[v1 as usize].push(e);
+                        edge_face_count.push(0);
+                        edge_last_face.push(Index::MAX);
+                        for v in [v0, v1] {
+                            let slot = 2 * vf_offsets[v as usize] as usize + ve_len[v as usize] as usize;
+                            ve_slots[slot] = e;
+                            ve_len[v as usize] += 1;
+                        }
                         e
                     }
                 };
-                edge_faces[e as usize].push(f as Index);
-                vert_faces[v0 as usize].push(f as Index);
+                edge_face_count[e as usize] += 1;
+                edge_last_face[e as usize] = f as Index;
                 self.face_edges[start + j] = e;
             }
         }
-        self.edge_faces = compress(&edge_faces);
-        self.vertex_faces = compress(&vert_faces);
-        self.vertex_edges = compress(&vert_edges);
+        // The incidences, in the order they were met (faces in order, corners in order).
+        let ne = self.edge_vertices.len();
+        let mut ef_offsets = vec![0 as Index; ne + 1];
+        for e in 0..ne {
+            ef_offsets[e + 1] = ef_offsets[e] + edge_face_count[e];
+        }
+        let mut ef_members = vec![0 as Index; ef_offsets[ne] as usize];
+        let mut vf_members = vec![0 as Index; nc];
+        let mut ef_cursor: Vec<Index> = ef_offsets[..ne].to_vec();
+        let mut vf_cursor: Vec<Index> = vf_offsets[..nv].to_vec();
+        for f in 0..nf {
+            let (a, b) = (
+                self.face_vertices.offsets[f] as usize,
+                self.face_vertices.offsets[f + 1] as usize,
+            );
+            for c in a..b {
+                let e = self.face_edges[c] as usize;
+                ef_members[ef_cursor[e] as usize] = f as Index;
+                ef_cursor[e] += 1;
+                let v = fvm[c] as usize;
+                vf_members[vf_cursor[v] as usize] = f as Index;
+                vf_cursor[v] += 1;
+            }
+        }
+        let mut ve_offsets = vec![0 as Index; nv + 1];
+        for v in 0..nv {
+            ve_offsets[v + 1] = ve_offsets[v] + ve_len[v];
+        }
+        let mut ve_members = Vec::with_capacity(ve_offsets[nv] as usize);
+        for v in 0..nv {
+            let s0 = 2 * vf_offsets[v] as usize;
+            ve_members.extend_from_slice(&ve_slots[s0..s0 + ve_len[v] as usize]);
+        }
+        self.edge_faces = Relation {
+            offsets: ef_offsets,
+            members: ef_members,
+        };
+        self.vertex_faces = Relation {
+            offsets: vf_offsets,
+            members: vf_members,
+        };
+        self.vertex_edges = Relation {
+            offsets: ve_offsets,
+            members: ve_members,
+        };
         let ne = self.edge_count();
         self.edge_tags = vec![EdgeTag::default(); ne];
         self.vertex_tags = vec![VertexTag::default(); nv];
@@ -493,15 +556,4 @@ impl Level {
         self.vertex_edges.get_mut(v).copy_from_slice(&oe);
         true
     }
-}
-
-fn compress(lists: &[Vec<Index>]) -> Relation {
-    let mut offsets = Vec::with_capacity(lists.len() + 1);
-    let mut members = Vec::with_capacity(lists.iter().map(Vec::len).sum());
-    offsets.push(0);
-    for l in lists {
-        members.extend_from_slice(l);
-        offsets.push(members.len() as Index);
-    }
-    Relation { offsets, members }
 }
