@@ -421,6 +421,18 @@ fn bad_input_has_its_own_error() {
         err(&x, Scheme::Catmark),
         Error::RepeatedFaceVertex { face: 0, vertex: 0 }
     ));
+    // Positions within a face are 16-bit (OpenSubdiv's limit): 65535 vertices at most.
+    let big = |n: usize| TopologyDescriptor {
+        vertex_count: n,
+        face_counts: vec![n],
+        face_vertices: (0..n).collect(),
+        ..TopologyDescriptor::default()
+    };
+    assert!(matches!(
+        err(&big(65536), Scheme::Bilinear),
+        Error::SizeOverflow { .. }
+    ));
+    assert!(Refiner::try_new(&big(3000), Scheme::Bilinear, opts, 1).is_ok());
     // A consecutive repeat is a degenerate edge, refined as OpenSubdiv does.
     let x = desc(3, &[&[0, 1, 1, 2]]);
     assert!(Refiner::try_new(&x, Scheme::Catmark, opts, 1).is_ok());

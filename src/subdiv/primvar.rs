@@ -336,10 +336,7 @@ impl<'o, const W: usize> Sum<'o, W> {
         if W == 0 {
             out.fill(0.0);
         }
-        Sum {
-            out,
-            acc: [0.0; W],
-        }
+        Sum { out, acc: [0.0; W] }
     }
 
     #[inline(always)]

@@ -10,7 +10,7 @@
 use crate::subdiv::rows::{self, for_rows, for_rows2};
 use crate::subdiv::sdc::crease::{self, is_sharp, vertex_rule, Crease, Rule};
 use crate::subdiv::sdc::options::Options;
-use crate::subdiv::topo::{EdgeTag, Index, Level, Relation, VertexTag};
+use crate::subdiv::topo::{EdgeTag, Index, Level, LocalIndex, Relation, VertexTag};
 
 /// How faces split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -265,7 +265,7 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         offsets: edge_faces_offsets,
         members: vec![0; total],
     };
-    let mut ef_local = vec![0 as Index; total];
+    let mut ef_local = vec![0 as LocalIndex; total];
     {
         let (inner, halves) = edge_faces.members.split_at_mut(2 * corners);
         let (inner_l, halves_l) = ef_local.split_at_mut(2 * corners);
@@ -281,8 +281,12 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
                     let jn = (j + 1) % n;
                     out[2 * j] = (c0 + j) as Index;
                     out[2 * j + 1] = (c0 + jn) as Index;
-                    loc[2 * j] = if n == 4 { jn as Index } else { 1 };
-                    loc[2 * j + 1] = if n == 4 { ((jn + 2) & 3) as Index } else { 2 };
+                    loc[2 * j] = if n == 4 { jn as LocalIndex } else { 1 };
+                    loc[2 * j + 1] = if n == 4 {
+                        ((jn + 2) & 3) as LocalIndex
+                    } else {
+                        2
+                    };
                 }
             },
         );
@@ -324,8 +328,8 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
     vertex_edges.members = vec![0; nve];
     // Local indices are set with the incidences (as OpenSubdiv's refinement sets them)
     // rather than searched for afterwards.
-    let mut vf_local = vec![0 as Index; nvf];
-    let mut ve_local = vec![0 as Index; nve];
+    let mut vf_local = vec![0 as LocalIndex; nvf];
+    let mut ve_local = vec![0u8; nve];
     let (vf_v, vf_rest) = vertex_faces.members.split_at_mut(vf_base);
     let (vf_f, vf_e) = vf_rest.split_at_mut(corners);
     let (vfl_v, vfl_rest) = vf_local.split_at_mut(vf_base);
@@ -341,7 +345,7 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
                 let (pf, vin) = (pf as usize, vin as usize);
                 out[i] = (first(pf) + vin) as Index;
                 loc[i] = if p.face_vertices.count(pf) == 4 {
-                    vin as Index
+                    vin as LocalIndex
                 } else {
                     0
                 };
@@ -352,7 +356,11 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         let n = out.len();
         for j in 0..n {
             out[j] = (first(f) + j) as Index;
-            loc[j] = if n == 4 { ((j + 2) & 3) as Index } else { 2 };
+            loc[j] = if n == 4 {
+                ((j + 2) & 3) as LocalIndex
+            } else {
+                2
+            };
         }
     });
     for_rows2(
@@ -372,9 +380,9 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
                 let n = p.face_vertices.count(pf);
                 let next = (ein + 1) % n;
                 out[2 * i] = (first(pf) + next) as Index;
-                loc[2 * i] = if n == 4 { ein as Index } else { 3 };
+                loc[2 * i] = if n == 4 { ein as LocalIndex } else { 3 };
                 out[2 * i + 1] = (first(pf) + ein) as Index;
-                loc[2 * i + 1] = if n == 4 { next as Index } else { 1 };
+                loc[2 * i + 1] = if n == 4 { next as LocalIndex } else { 1 };
             }
         },
     );
@@ -692,7 +700,7 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
 /// The faces of each half of each parent edge: in every parent face of the edge, the child
 /// face at the corner the half touches. `members` (and `locals`, when not empty: the quad
 /// split's local indices) hold the halves' incidences, parent edge after parent edge.
-fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: &mut [Index]) {
+fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: &mut [LocalIndex]) {
     for_rows2(
         0..p.edge_count(),
         |e| 2 * p.edge_faces.offsets[e] as usize,
@@ -716,7 +724,7 @@ fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: 
                     out[a] = m.face_child_face(p, pf, (ein + child_of_edge) % n) as Index;
                     if !loc.is_empty() {
                         loc[a] = if n == 4 {
-                            ein as Index
+                            ein as LocalIndex
                         } else if child_of_edge == 1 {
                             3
                         } else {

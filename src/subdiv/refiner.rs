@@ -304,7 +304,8 @@ impl Refiner {
         self.check_values(0, width, base)?;
         let mut all = vec![base.to_vec()];
         for l in 0..self.max_level() {
-            let n = crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
+            let n =
+                crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
             let mut next = crate::limits::try_zeroed(n)?;
             self.vertex_step(l, width, &all[l], &mut next);
             all.push(next);
@@ -316,7 +317,11 @@ impl Refiner {
     /// held at a time).
     pub fn interpolate(&self, level: usize, width: usize, base: &[f64]) -> Result<Vec<f64>> {
         self.check_values(0, width, base)?;
-        let n = crate::limits::checked_len(self.level_faces(level)?.vertex_count, width, "vertex data")?;
+        let n = crate::limits::checked_len(
+            self.level_faces(level)?.vertex_count,
+            width,
+            "vertex data",
+        )?;
         let mut out = crate::limits::try_zeroed(n)?;
         self.interpolate_into(level, width, base, &mut out)?;
         Ok(out)
@@ -336,7 +341,11 @@ impl Refiner {
         out: &mut [f64],
     ) -> Result<()> {
         self.check_values(0, width, base)?;
-        let n = crate::limits::checked_len(self.level_faces(level)?.vertex_count, width, "vertex data")?;
+        let n = crate::limits::checked_len(
+            self.level_faces(level)?.vertex_count,
+            width,
+            "vertex data",
+        )?;
         crate::limits::ensure_room(out.len(), n)?;
         let out = &mut out[..n];
         if level == 0 {
@@ -349,7 +358,11 @@ impl Refiner {
             if l + 1 == level {
                 self.vertex_step(l, width, src, out);
             } else {
-                let n = crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
+                let n = crate::limits::checked_len(
+                    self.levels[l + 1].vertex_count,
+                    width,
+                    "vertex data",
+                )?;
                 let mut next = crate::limits::try_zeroed(n)?;
                 self.vertex_step(l, width, src, &mut next);
                 current = Some(next);

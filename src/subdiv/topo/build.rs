@@ -3,7 +3,7 @@
 //! sharpening of boundary and non-manifold features.
 
 use super::descriptor::TopologyDescriptor;
-use super::level::{Index, Level, Relation};
+use super::level::{Index, Level, Relation, MAX_FACE_SIZE};
 use crate::error::{Error, Result};
 use crate::subdiv::sdc::crease::{self, is_infinite, is_semi_sharp, is_sharp};
 use crate::subdiv::sdc::options::{Options, Scheme, VtxBoundaryInterpolation};
@@ -40,6 +40,12 @@ pub fn base_level(desc: &TopologyDescriptor, scheme: Scheme, options: Options) -
     for (f, &n) in desc.face_counts.iter().enumerate() {
         if n < 3 {
             return Err(Error::FaceTooSmall { face: f, size: n });
+        }
+        // Positions within a face are 16-bit, as in OpenSubdiv.
+        if n > MAX_FACE_SIZE {
+            return Err(Error::SizeOverflow {
+                what: "a face of more than 65535 vertices",
+            });
         }
         if scheme == Scheme::Loop && n != 3 {
             return Err(Error::NonTriangleFace {

@@ -9,6 +9,13 @@ use crate::subdiv::sdc::crease::Rule;
 /// Index type of all topology arrays.
 pub type Index = u32;
 
+/// Position of a component within a face (as OpenSubdiv's `LocalIndex`, 16 bits): faces have
+/// at most [`MAX_FACE_SIZE`] vertices.
+pub type LocalIndex = u16;
+
+/// The most vertices a face may have (OpenSubdiv's `VALENCE_LIMIT`).
+pub const MAX_FACE_SIZE: usize = LocalIndex::MAX as usize;
+
 /// Tags of an edge.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct EdgeTag {
@@ -138,11 +145,11 @@ pub struct Level {
     /// Vertex → incident edges (ordered around manifold vertices).
     pub vertex_edges: Relation,
     /// Position of each vertex-face's vertex in that face (parallel to `vertex_faces`).
-    pub vertex_face_local: Vec<Index>,
+    pub vertex_face_local: Vec<LocalIndex>,
     /// 0 or 1: which end of each vertex-edge the vertex is (parallel to `vertex_edges`).
-    pub vertex_edge_local: Vec<Index>,
+    pub vertex_edge_local: Vec<u8>,
     /// Position of each edge-face's edge in that face (parallel to `edge_faces`).
-    pub edge_face_local: Vec<Index>,
+    pub edge_face_local: Vec<LocalIndex>,
     /// Edge sharpness.
     pub edge_sharpness: Vec<f32>,
     /// Vertex sharpness.
@@ -204,7 +211,7 @@ impl Level {
 
     /// The positions of vertex `v` in its incident faces.
     #[inline]
-    pub fn vertex_face_locals(&self, v: usize) -> &[Index] {
+    pub fn vertex_face_locals(&self, v: usize) -> &[LocalIndex] {
         let (a, b) = (
             self.vertex_faces.offsets[v] as usize,
             self.vertex_faces.offsets[v + 1] as usize,
@@ -214,7 +221,7 @@ impl Level {
 
     /// Which end (0 or 1) vertex `v` is of each of its incident edges.
     #[inline]
-    pub fn vertex_edge_locals(&self, v: usize) -> &[Index] {
+    pub fn vertex_edge_locals(&self, v: usize) -> &[u8] {
         let (a, b) = (
             self.vertex_edges.offsets[v] as usize,
             self.vertex_edges.offsets[v + 1] as usize,
@@ -224,7 +231,7 @@ impl Level {
 
     /// The positions of edge `e` in its incident faces.
     #[inline]
-    pub fn edge_face_locals(&self, e: usize) -> &[Index] {
+    pub fn edge_face_locals(&self, e: usize) -> &[LocalIndex] {
         let (a, b) = (
             self.edge_faces.offsets[e] as usize,
             self.edge_faces.offsets[e + 1] as usize,
@@ -255,7 +262,7 @@ impl Level {
     /// twice lists it twice, and the occurrences are matched in order (OpenSubdiv's
     /// `populateLocalIndices`).
     pub fn populate_local_indices(&mut self) {
-        let mut vfl = vec![0 as Index; self.vertex_faces.members.len()];
+        let mut vfl = vec![0 as LocalIndex; self.vertex_faces.members.len()];
         for v in 0..self.vertex_count {
             let a = self.vertex_faces.offsets[v] as usize;
             let faces = self.vertex_faces.get(v);
@@ -271,24 +278,24 @@ impl Level {
                     .iter()
                     .position(|&x| x == v as Index)
                     .map_or(0, |p| p + from);
-                vfl[a + i] = pos as Index;
+                vfl[a + i] = pos as LocalIndex;
                 last = f;
             }
         }
-        let mut vel = vec![0 as Index; self.vertex_edges.members.len()];
+        let mut vel = vec![0u8; self.vertex_edges.members.len()];
         for v in 0..self.vertex_count {
             let a = self.vertex_edges.offsets[v] as usize;
             let edges = self.vertex_edges.get(v);
             for (i, &e) in edges.iter().enumerate() {
                 let [e0, e1] = self.edge_vertices[e as usize];
                 vel[a + i] = if e0 != e1 {
-                    (v as Index == e1) as Index
+                    (v as Index == e1) as u8
                 } else {
-                    (i > 0 && edges[i - 1] == e) as Index
+                    (i > 0 && edges[i - 1] == e) as u8
                 };
             }
         }
-        let mut efl = vec![0 as Index; self.edge_faces.members.len()];
+        let mut efl = vec![0 as LocalIndex; self.edge_faces.members.len()];
         for e in 0..self.edge_count() {
             let a = self.edge_faces.offsets[e] as usize;
             let faces = self.edge_faces.get(e);
@@ -304,7 +311,7 @@ impl Level {
                     .iter()
                     .position(|&x| x == e as Index)
                     .map_or(0, |p| p + from);
-                efl[a + i] = pos as Index;
+                efl[a + i] = pos as LocalIndex;
                 last = f;
             }
         }
@@ -402,7 +409,8 @@ impl Level {
                         edge_face_count.push(0);
                         edge_last_face.push(Index::MAX);
                         for v in [v0, v1] {
-                            let slot = 2 * vf_offsets[v as usize] as usize + ve_len[v as usize] as usize;
+                            let slot =
+                                2 * vf_offsets[v as usize] as usize + ve_len[v as usize] as usize;
                             ve_slots[slot] = e;
                             ve_len[v as usize] += 1;
                         }

@@ -6,4 +6,4 @@ pub mod descriptor;
 mod fvar_check;
 pub mod level;
 
-pub use level::{EdgeTag, Index, Level, Relation, VertexTag};
+pub use level::{EdgeTag, Index, Level, LocalIndex, Relation, VertexTag, MAX_FACE_SIZE};
