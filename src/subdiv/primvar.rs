@@ -344,9 +344,8 @@ impl<'o, const W: usize> Sum<'o, W> {
         if W == 0 {
             add(self.out, src, w);
         } else {
-            let src = &src[..W];
-            for k in 0..W {
-                self.acc[k] += w * src[k];
+            for (a, s) in self.acc.iter_mut().zip(&src[..W]) {
+                *a += w * s;
             }
         }
     }

@@ -437,11 +437,10 @@ impl Level {
                 self.face_vertices.offsets[f] as usize,
                 self.face_vertices.offsets[f + 1] as usize,
             );
-            for c in a..b {
-                let e = self.face_edges[c] as usize;
+            for (&e, &v) in self.face_edges[a..b].iter().zip(&fvm[a..b]) {
+                let (e, v) = (e as usize, v as usize);
                 ef_members[ef_cursor[e] as usize] = f as Index;
                 ef_cursor[e] += 1;
-                let v = fvm[c] as usize;
                 vf_members[vf_cursor[v] as usize] = f as Index;
                 vf_cursor[v] += 1;
             }
