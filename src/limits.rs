@@ -59,15 +59,16 @@ pub fn ensure_room(provided: usize, needed: usize) -> Result<()> {
     Ok(())
 }
 
-/// A zeroed `Vec<f64>` of length `n`, reporting allocation failure as an error.
+/// A zeroed `Vec<f64>` of length `n`, reporting a size beyond the machine's memory (or an
+/// allocation failure) as an error. The zeroes come from a zeroed allocation, not a pass of
+/// writes, so fresh pages fault in where the values are first written (in parallel, for the
+/// callers that fill them in parallel).
 pub fn try_zeroed(n: usize) -> Result<Vec<f64>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n)
-        .map_err(|_| Error::AllocationFailed {
-            bytes: n.saturating_mul(std::mem::size_of::<f64>()),
-        })?;
-    v.resize(n, 0.0);
-    Ok(v)
+    let bytes = n.saturating_mul(std::mem::size_of::<f64>());
+    if bytes > memory_budget(isize::MAX as usize) {
+        return Err(Error::AllocationFailed { bytes });
+    }
+    Ok(vec![0.0; n])
 }
 
 /// The memory a single result may take: the machine's physical memory where it can be read
