@@ -8,6 +8,7 @@
 #                                [--max-level-large 2] [--reps 3] [--out BENCHMARKS.md]
 #   --max-level-large N  highest level for meshes of 1M faces or more (level 3 of a 1M-quad
 #                        mesh is 64M faces: more memory than this machine can spare)
+#   --jobs "refine stencils apply"  which jobs to run (default all three)
 #   --thp                run every case with GLIBC_TUNABLES=glibc.malloc.hugetlb=1 (malloc asks
 #                        for transparent huge pages, so fresh memory faults in 2 MiB at a time)
 #                        and write the section "Subdivision vs OpenSubdiv, huge pages" instead
@@ -15,6 +16,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build=1 sizes="100000 1000000" levels="1 2 3" max_large=2 reps=3 out="$root/BENCHMARKS.md" thp=0
+jobs="refine stencils apply"
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0 ;;
@@ -24,6 +26,7 @@ while [ $# -gt 0 ]; do
     --reps) reps="$2"; shift ;;
     --out) out="$2"; shift ;;
     --thp) thp=1 ;;
+    --jobs) jobs="$2"; shift ;;
     *) echo "unknown argument $1" >&2; exit 2 ;;
   esac
   shift
@@ -58,7 +61,7 @@ for scheme in catmark loop; do
       if [ "$faces" -ge 1000000 ] && [ "$level" -gt "$max_large" ]; then continue; fi
       r="$reps"
       if [ "$faces" -ge 1000000 ]; then r=2; fi
-      for job in refine stencils apply; do
+      for job in $jobs; do
         run 1 "$job" osd "$scheme" "$faces" "$level"
         run 1 "$job" kw "$scheme" "$faces" "$level"
         run 2 "$job" kw "$scheme" "$faces" "$level"
@@ -114,6 +117,8 @@ s += ["Output of the two libraries is compared bit for bit by `osd_bench --quick
       "identical. `test_osd_stencils` checks the tables entry by entry on tori, a creased and holed",
       "cube and bilinear meshes.", ""]
 for job in ("refine", "stencils", "apply"):
+    if not any(k[3] == job for k in rows):
+        continue
     s += [f"### {titles[job]}", ""]
     head = "| scheme | faces | level | out verts | OpenSubdiv ms | knotwork 1T ms | knotwork 2T ms | OSD Mvert/s | kw 1T Mvert/s | kw 2T Mvert/s | speed-up 1T | speed-up 2T | peak MiB OSD / kw 1T / kw 2T |"
     if job == "apply":
@@ -140,7 +145,10 @@ for job in ("refine", "stencils", "apply"):
     s.append("")
 if skipped:
     s += ["Skipped cases: " + "; ".join(skipped) + ".", ""]
-text = open(out).read()
+try:
+    text = open(out).read()
+except FileNotFoundError:
+    text = ""
 m = re.search(r"^## " + re.escape(title) + r"\n.*?(?=^## |\Z)", text, re.S | re.M)
 section = "\n".join(s)
 if m:

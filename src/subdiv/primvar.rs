@@ -10,8 +10,8 @@
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
-use crate::subdiv::refine::{ChildMap, Split};
-use crate::subdiv::sdc::crease::Rule;
+use crate::subdiv::refine::{self, ChildMap, Split};
+use crate::subdiv::sdc::crease::{Crease, Rule};
 use crate::subdiv::sdc::mask::Mask;
 use crate::subdiv::sdc::options::{Scheme, TriangleSubdivision};
 use crate::subdiv::sdc::scheme::{EdgeHood, Rules, Scratch, VertexHood};
@@ -84,6 +84,28 @@ fn add(row: &mut [f64], src: &[f64], w: f64) {
     }
 }
 
+/// The rule of child vertex `cv`: stored in a complete child level, derived from the parent
+/// for a level of faces only.
+#[inline]
+fn child_rule(rules: &Rules, parent: &Level, child: &Level, map: &ChildMap, cv: usize) -> Rule {
+    match child.vertex_tags.get(cv) {
+        Some(t) => t.rule,
+        None => {
+            let creasing = Crease::new(rules.options.creasing);
+            refine::child_vertex_tag(parent, map, creasing, cv).rule
+        }
+    }
+}
+
+/// The sharpness of child vertex `cv`, stored or derived as in [`child_rule`].
+#[inline]
+fn child_sharpness(parent: &Level, child: &Level, cv: usize) -> f32 {
+    match child.vertex_sharpness.get(cv) {
+        Some(&s) => s,
+        None => refine::child_vertex_sharpness(parent, cv),
+    }
+}
+
 /// The mask of the child point of parent face `f`: its centroid, over parent vertices.
 #[inline]
 pub(crate) fn face_point_terms(parent: &Level, f: usize, mut emit: impl FnMut(usize, f64)) {
@@ -144,7 +166,7 @@ pub(crate) fn edge_point_terms(
     } else {
         Rule::Smooth
     };
-    let child_rule = child.vertex_tags[map.edge_child_vertex(e)].rule;
+    let child_rule = child_rule(rules, parent, child, map, map.edge_child_vertex(e));
     let hood = EdgeHood {
         sharpness,
         face_sizes: &work.sizes,
@@ -208,9 +230,9 @@ pub(crate) fn vertex_point_terms(
         face_count: parent.vertex_faces.count(v),
         sharpness: parent.vertex_sharpness[v],
         edge_sharpness: &work.sharp,
-        child_sharpness: child.vertex_sharpness[map.vertex_child(v)],
+        child_sharpness: child_sharpness(parent, child, map.vertex_child(v)),
     };
-    let child_rule = child.vertex_tags[map.vertex_child(v)].rule;
+    let child_rule = child_rule(rules, parent, child, map, map.vertex_child(v));
     rules.vertex_vertex_mask(
         hood,
         parent_rule,

@@ -100,9 +100,9 @@ impl ChildMap {
 }
 
 /// Refines `parent` once, returning the child level and the numbering. Without `full` the
-/// child holds only its faces, holes, vertex tags and vertex sharpness — all that
-/// interpolating data into it needs (OpenSubdiv likewise skips the full topology of the last
-/// level by default); its edges are only counted.
+/// child holds only its faces and holes — all that interpolating data into it needs
+/// (OpenSubdiv likewise skips the full topology of the last level by default); its edges are
+/// only counted, and its vertex tags are derived from the parent where needed.
 pub fn refine_level(
     parent: &Level,
     split: Split,
@@ -127,10 +127,12 @@ pub fn refine_level(
     child_face_holes(parent, &mut child, &map);
     if full {
         child_edge_tags(parent, &mut child, &map, creasing);
+        child_vertex_tags(parent, &mut child, &map, creasing);
     } else {
+        // Interpolation derives the few child tags it reads from the parent
+        // (`child_vertex_tag`), so a level of faces only stores none.
         child.unbuilt_edges = map.child_edges();
     }
-    child_vertex_tags(parent, &mut child, &map, creasing);
     (child, map)
 }
 
@@ -816,7 +818,7 @@ fn child_edge_tags(p: &Level, c: &mut Level, m: &ChildMap, creasing: Crease) {
 /// The tag of child vertex `cv`: inherited from its parent vertex (sharpness decayed) or
 /// edge, smooth for face children, with the rule reclassified where incident features
 /// decayed.
-fn child_vertex_tag(p: &Level, m: &ChildMap, creasing: Crease, cv: usize) -> VertexTag {
+pub(crate) fn child_vertex_tag(p: &Level, m: &ChildMap, creasing: Crease, cv: usize) -> VertexTag {
     let nv = p.vertex_count;
     let first_edge = m.first_edge_vertex();
     if cv < nv {
@@ -871,7 +873,7 @@ fn child_vertex_tag(p: &Level, m: &ChildMap, creasing: Crease, cv: usize) -> Ver
 
 /// The sharpness of child vertex `cv`: a parent vertex's decayed by one, else smooth.
 #[inline]
-fn child_vertex_sharpness(p: &Level, cv: usize) -> f32 {
+pub(crate) fn child_vertex_sharpness(p: &Level, cv: usize) -> f32 {
     if cv >= p.vertex_count {
         return crease::SMOOTH;
     }

@@ -60,7 +60,7 @@ fn check_data(n: usize, width: usize, values: &[f64], what: &'static str) -> Res
 pub struct Refiner {
     pub(crate) rules: Rules,
     split: Split,
-    /// Every level; the last holds only faces, tags and sharpness unless face-varying data
+    /// Every level; the last holds only faces and holes unless face-varying data
     /// needed more ([`Refiner::level`] completes it on first use).
     pub(crate) levels: Vec<Level>,
     last_complete: std::sync::OnceLock<Level>,
@@ -263,9 +263,9 @@ impl Refiner {
         }))
     }
 
-    /// A level as stored: its faces, holes, tags, sharpness and counts, always; edges and
-    /// incidences too below the last level. Cheaper than [`Refiner::level`] for reading
-    /// back faces.
+    /// A level as stored: its faces, holes and counts, always; edges, incidences, tags and
+    /// sharpness too below the last level (and at the last when face-varying channels
+    /// needed them). Cheaper than [`Refiner::level`] for reading back faces.
     pub fn level_faces(&self, level: usize) -> Result<&Level> {
         self.levels.get(level).ok_or(Error::IndexOutOfRange {
             index: level,
