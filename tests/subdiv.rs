@@ -592,3 +592,92 @@ fn varying_data_is_bilinear_and_face_data_is_inherited() {
         .collect();
     assert_eq!(per_face, expected);
 }
+
+/// A creased cube: semi-sharp and infinitely sharp edges and a semi-sharp corner, so that
+/// rules change from level to level.
+fn creased_cube() -> (TopologyDescriptor, Vec<f64>) {
+    let (mut d, p) = cube();
+    for (v0, v1, s) in [(0, 1, 1.5), (1, 3, 2.25), (3, 2, 0.5), (4, 5, 10.0)] {
+        d.creases.push(EdgeCrease {
+            v0,
+            v1,
+            sharpness: s,
+        });
+    }
+    d.corners.push(VertexCorner {
+        vertex: 6,
+        sharpness: 1.75,
+    });
+    (d, p)
+}
+
+#[test]
+fn the_last_level_derives_the_tags_a_stored_level_holds() {
+    // Refined to level L, the last level stores no vertex tags and interpolation derives
+    // them from level L - 1; refined to L + 1, level L is complete and stores them. The
+    // data at level L must be the same doubles either way.
+    let (d, p) = creased_cube();
+    for creasing in [CreasingMethod::Uniform, CreasingMethod::Chaikin] {
+        for scheme in [Scheme::Catmark, Scheme::Bilinear] {
+            let opts = Options {
+                creasing,
+                ..Options::default()
+            };
+            for level in 1..=3 {
+                let last = Refiner::try_new(&d, scheme, opts, level).unwrap();
+                let inner = Refiner::try_new(&d, scheme, opts, level + 1).unwrap();
+                assert_eq!(
+                    last.interpolate(level, 3, &p).unwrap(),
+                    inner.interpolate(level, 3, &p).unwrap(),
+                    "{scheme:?} {creasing:?} level {level}"
+                );
+                assert_eq!(
+                    last.stencils(level).unwrap().apply(3, &p).unwrap(),
+                    inner.stencils(level).unwrap().apply(3, &p).unwrap()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn interpolation_into_a_buffer_and_every_width_agree() {
+    let (d, p) = creased_cube();
+    let r = Refiner::try_new(&d, Scheme::Catmark, Options::default(), 2).unwrap();
+    let n = r.level_faces(2).unwrap().vertex_count;
+    // Widths 1 to 4 have kernels of their own, wider data the general one: every width
+    // must give, per component, the doubles of width 1.
+    let components: Vec<Vec<f64>> = (0..6)
+        .map(|k| {
+            let base: Vec<f64> = (0..8).map(|v| p[3 * v + k % 3] * (k + 1) as f64).collect();
+            r.interpolate(2, 1, &base).unwrap()
+        })
+        .collect();
+    for width in 1..=6 {
+        let base: Vec<f64> = (0..8)
+            .flat_map(|v| (0..width).map(move |k| (v, k)))
+            .map(|(v, k)| p[3 * v + k % 3] * (k + 1) as f64)
+            .collect();
+        let all = r.interpolate(2, width, &base).unwrap();
+        for (i, row) in all.chunks(width).enumerate() {
+            for (k, &x) in row.iter().enumerate() {
+                assert_eq!(x, components[k][i], "width {width}");
+            }
+        }
+        // Into a longer buffer: the same values, the tail untouched.
+        let mut buf = vec![7.0; n * width + 5];
+        r.interpolate_into(2, width, &base, &mut buf).unwrap();
+        assert_eq!(&buf[..n * width], &all[..]);
+        assert!(buf[n * width..].iter().all(|&x| x == 7.0));
+    }
+    // Level 0 is a copy; a short buffer is an error and nothing is written.
+    let mut buf = vec![0.0; 24];
+    r.interpolate_into(0, 3, &p, &mut buf).unwrap();
+    assert_eq!(buf, p);
+    let mut short = vec![7.0; 3 * n - 1];
+    assert!(matches!(
+        r.interpolate_into(2, 3, &p, &mut short).unwrap_err(),
+        Error::BufferTooSmall { .. }
+    ));
+    assert!(short.iter().all(|&x| x == 7.0));
+}
