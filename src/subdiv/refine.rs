@@ -234,39 +234,11 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
                 *o = [cf, m.edge_child_vertex(e as usize) as Index];
             }
         });
-        for_rows(
-            0..ne,
-            |e| 2 * e,
-            halves,
-            |e, out| {
-                let cv = m.edge_child_vertex(e) as Index;
-                let ev = p.edge_vertices[e];
-                out[0] = [cv, ev[0]];
-                out[1] = [cv, ev[1]];
-            },
-        );
+        half_edge_vertices(p, m, halves);
     }
     // Edge-faces: two for an inner edge, the parent's count for a half.
-    let edge_faces_offsets = rows::collect(ne_c + 1, |ce| {
-        if ce <= corners {
-            (2 * ce) as Index
-        } else {
-            let (e, k) = ((ce - corners) / 2, (ce - corners) % 2);
-            {
-                let start = half_edge_faces_start(p, 2 * corners, e);
-                (if k == 0 {
-                    start
-                } else {
-                    start + p.edge_faces.count(e)
-                }) as Index
-            }
-        }
-    });
-    let total = edge_faces_offsets[ne_c] as usize;
-    let mut edge_faces = Relation {
-        offsets: edge_faces_offsets,
-        members: vec![0; total],
-    };
+    let mut edge_faces = child_edge_faces(p, corners, ne_c);
+    let total = edge_faces.members.len();
     let mut ef_local = vec![0 as LocalIndex; total];
     {
         let (inner, halves) = edge_faces.members.split_at_mut(2 * corners);
@@ -371,14 +343,7 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         vf_e,
         vfl_e,
         |e, out, loc| {
-            for (i, (&pf, &ein)) in p
-                .edge_faces
-                .get(e)
-                .iter()
-                .zip(p.edge_face_locals(e))
-                .enumerate()
-            {
-                let (pf, ein) = (pf as usize, ein as usize);
+            for (i, (pf, ein)) in p.edge_faces_at(e).enumerate() {
                 let n = p.face_vertices.count(pf);
                 let next = (ein + 1) % n;
                 out[2 * i] = (first(pf) + next) as Index;
@@ -392,24 +357,9 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
     let (ve_f, ve_e) = ve_rest.split_at_mut(corners);
     let (vel_v, vel_rest) = ve_local.split_at_mut(ve_base);
     let (vel_f, vel_e) = vel_rest.split_at_mut(corners);
-    for_rows2(
-        0..nv,
-        |v| pve[v] as usize,
-        ve_v,
-        vel_v,
-        |v, out, loc| {
-            for (i, (&pe, &k)) in p
-                .vertex_edges
-                .get(v)
-                .iter()
-                .zip(p.vertex_edge_locals(v))
-                .enumerate()
-            {
-                out[i] = m.edge_child_edge(pe as usize, k as usize) as Index;
-                loc[i] = 1;
-            }
-        },
-    );
+    vertex_child_edges(p, m, ve_v);
+    // Each such child edge is the half at the parent vertex: its end 1.
+    vel_v.fill(1);
     for_rows(0..nf, first, ve_f, |f, out| {
         let n = out.len();
         for (j, o) in out.iter_mut().enumerate() {
@@ -427,9 +377,7 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
             let ev = p.edge_vertices[e];
             dst[0] = m.edge_child_edge(e, 0) as Index;
             dst[1] = m.edge_child_edge(e, 1) as Index;
-            let pfaces = p.edge_faces.get(e);
-            for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
-                let (pf, ein) = (pf as usize, ein as usize);
+            for (i, (pf, ein)) in p.edge_faces_at(e).enumerate() {
                 dst[2 + i] = (first(pf) + ein) as Index;
                 loc[2 + i] = 1;
                 if i == 0 {
@@ -539,38 +487,10 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
                 out.copy_from_slice(&[[e[0], e[2]], [e[1], e[0]], [e[2], e[1]]]);
             },
         );
-        for_rows(
-            0..ne,
-            |e| 2 * e,
-            halves,
-            |e, out| {
-                let ev = p.edge_vertices[e];
-                out[0] = [ev_of(e as Index), ev[0]];
-                out[1] = [ev_of(e as Index), ev[1]];
-            },
-        );
+        half_edge_vertices(p, m, halves);
     }
     let inner = 3 * nf;
-    let edge_faces_offsets = rows::collect(ne_c + 1, |ce| {
-        if ce <= inner {
-            (2 * ce) as Index
-        } else {
-            let (e, k) = ((ce - inner) / 2, (ce - inner) % 2);
-            {
-                let start = half_edge_faces_start(p, 2 * inner, e);
-                (if k == 0 {
-                    start
-                } else {
-                    start + p.edge_faces.count(e)
-                }) as Index
-            }
-        }
-    });
-    let total = edge_faces_offsets[ne_c] as usize;
-    let mut edge_faces = Relation {
-        offsets: edge_faces_offsets,
-        members: vec![0; total],
-    };
+    let mut edge_faces = child_edge_faces(p, inner, ne_c);
     {
         let (inner_m, halves) = edge_faces.members.split_at_mut(2 * inner);
         for_rows(
@@ -631,14 +551,7 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         |e| 3 * p.edge_faces.offsets[e] as usize,
         vf_e,
         |e, out| {
-            for (i, (&pf, &ein)) in p
-                .edge_faces
-                .get(e)
-                .iter()
-                .zip(p.edge_face_locals(e))
-                .enumerate()
-            {
-                let (pf, ein) = (pf as usize, ein as usize);
+            for (i, (pf, ein)) in p.edge_faces_at(e).enumerate() {
                 out[3 * i] = (4 * pf + (ein + 1) % 3) as Index;
                 out[3 * i + 1] = (4 * pf + 3) as Index;
                 out[3 * i + 2] = (4 * pf + ein) as Index;
@@ -646,20 +559,7 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         },
     );
     let (ve_v, ve_e) = vertex_edges.members.split_at_mut(ve_base);
-    for_rows(
-        0..nv,
-        |v| pve[v] as usize,
-        ve_v,
-        |v, out| {
-            for ((d, &pe), &k) in out
-                .iter_mut()
-                .zip(p.vertex_edges.get(v))
-                .zip(p.vertex_edge_locals(v))
-            {
-                *d = m.edge_child_edge(pe as usize, k as usize) as Index;
-            }
-        },
-    );
+    vertex_child_edges(p, m, ve_v);
     for_rows(
         0..ne,
         |e| 2 * e + 2 * p.edge_faces.offsets[e] as usize,
@@ -668,9 +568,7 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
             let ev = p.edge_vertices[e];
             let mut k = 0;
             let mut half1 = 0;
-            let pfaces = p.edge_faces.get(e);
-            for (i, (&pf, &ein)) in pfaces.iter().zip(p.edge_face_locals(e)).enumerate() {
-                let (pf, ein) = (pf as usize, ein as usize);
+            for (i, (pf, ein)) in p.edge_faces_at(e).enumerate() {
                 if i == 0 {
                     let rev = (ev[0] != ev[1] && p.face(pf)[ein] != ev[0]) as usize;
                     edst[k] = m.edge_child_edge(e, 1 - rev) as Index;
@@ -699,6 +597,63 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
     }
 }
 
+/// The edge-faces relation of the child edges, members zero: two faces for each of the
+/// `inner` edges inside parent faces, then the parent edge's count for each half.
+fn child_edge_faces(p: &Level, inner: usize, child_edges: usize) -> Relation {
+    let offsets = rows::collect(child_edges + 1, |ce| {
+        if ce <= inner {
+            return (2 * ce) as Index;
+        }
+        let (e, k) = ((ce - inner) / 2, (ce - inner) % 2);
+        let start = half_edge_faces_start(p, 2 * inner, e);
+        (if k == 0 {
+            start
+        } else {
+            start + p.edge_faces.count(e)
+        }) as Index
+    });
+    let total = offsets[child_edges] as usize;
+    Relation {
+        offsets,
+        members: vec![0; total],
+    }
+}
+
+/// The vertices of the halves of every parent edge: the edge's child vertex and each end.
+fn half_edge_vertices(p: &Level, m: &ChildMap, halves: &mut [[Index; 2]]) {
+    for_rows(
+        0..p.edge_count(),
+        |e| 2 * e,
+        halves,
+        |e, out| {
+            let cv = m.edge_child_vertex(e) as Index;
+            let ev = p.edge_vertices[e];
+            out[0] = [cv, ev[0]];
+            out[1] = [cv, ev[1]];
+        },
+    );
+}
+
+/// The edges at the children of parent vertices: the half of each incident parent edge at
+/// the vertex, in the parent's order.
+fn vertex_child_edges(p: &Level, m: &ChildMap, members: &mut [Index]) {
+    let offsets = &p.vertex_edges.offsets;
+    for_rows(
+        0..p.vertex_count,
+        |v| offsets[v] as usize,
+        members,
+        |v, out| {
+            for ((d, &pe), &k) in out
+                .iter_mut()
+                .zip(p.vertex_edges.get(v))
+                .zip(p.vertex_edge_locals(v))
+            {
+                *d = m.edge_child_edge(pe as usize, k as usize) as Index;
+            }
+        },
+    );
+}
+
 /// The faces of each half of each parent edge: in every parent face of the edge, the child
 /// face at the corner the half touches. `members` (and `locals`, when not empty: the quad
 /// split's local indices) hold the halves' incidences, parent edge after parent edge.
@@ -712,9 +667,7 @@ fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: 
             let ev = p.edge_vertices[e];
             let count = p.edge_faces.count(e);
             for k in 0..2 {
-                let incident = p.edge_faces.get(e).iter().zip(p.edge_face_locals(e));
-                for (i, (&pf, &ein)) in incident.enumerate() {
-                    let (pf, ein) = (pf as usize, ein as usize);
+                for (i, (pf, ein)) in p.edge_faces_at(e).enumerate() {
                     let n = p.face_vertices.count(pf);
                     // A degenerate edge's halves follow the edge's own order.
                     let child_of_edge = if ev[0] == ev[1] {

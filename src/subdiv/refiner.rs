@@ -316,12 +316,7 @@ impl Refiner {
     /// Vertex data interpolated from the base level to `level` (only two levels' data are
     /// held at a time).
     pub fn interpolate(&self, level: usize, width: usize, base: &[f64]) -> Result<Vec<f64>> {
-        self.check_values(0, width, base)?;
-        let n = crate::limits::checked_len(
-            self.level_faces(level)?.vertex_count,
-            width,
-            "vertex data",
-        )?;
+        let n = self.vertex_data_len(level, width, base)?;
         let mut out = crate::limits::try_zeroed(n)?;
         self.interpolate_into(level, width, base, &mut out)?;
         Ok(out)
@@ -340,12 +335,7 @@ impl Refiner {
         base: &[f64],
         out: &mut [f64],
     ) -> Result<()> {
-        self.check_values(0, width, base)?;
-        let n = crate::limits::checked_len(
-            self.level_faces(level)?.vertex_count,
-            width,
-            "vertex data",
-        )?;
+        let n = self.vertex_data_len(level, width, base)?;
         crate::limits::ensure_room(out.len(), n)?;
         let out = &mut out[..n];
         if level == 0 {
@@ -369,6 +359,14 @@ impl Refiner {
             }
         }
         Ok(())
+    }
+
+    /// The number of values of `width` per vertex at `level`, after checking `base` (data at
+    /// the base level).
+    fn vertex_data_len(&self, level: usize, width: usize, base: &[f64]) -> Result<usize> {
+        self.check_values(0, width, base)?;
+        let n = self.level_faces(level)?.vertex_count;
+        crate::limits::checked_len(n, width, "vertex data")
     }
 
     /// One refinement step of vertex data from level `l` to `l + 1`.

@@ -239,6 +239,16 @@ impl Level {
         &self.edge_face_local[a..b]
     }
 
+    /// The faces of edge `e` with the edge's position in each, as indices.
+    #[inline]
+    pub fn edge_faces_at(&self, e: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.edge_faces
+            .get(e)
+            .iter()
+            .zip(self.edge_face_locals(e))
+            .map(|(&f, &l)| (f as usize, l as usize))
+    }
+
     /// Whether edge `e` joins a vertex to itself (a face repeating a vertex consecutively).
     #[inline]
     pub fn is_degenerate_edge(&self, e: usize) -> bool {
