@@ -245,45 +245,59 @@ impl Groups {
     }
 }
 
-/// Concatenates groups of rows into one table, checking that entry counts fit `u32`. Each
-/// part is released once copied, so the peak is not the parts plus the whole table.
+/// Concatenates groups of rows into one table, checking that entry counts fit `u32`. The
+/// parts are copied by parallel tasks into their places (so the table's fresh pages fault in
+/// on every core), and each part is released once copied, so the peak is not the parts plus
+/// the whole table.
 fn concat(control_vertices: usize, groups: Vec<Rows>) -> Result<StencilTable> {
-    let parts = || groups.iter().flat_map(|g| &g.parts);
     let rows: usize = groups.iter().map(|g| g.len).sum();
-    let total: usize = parts().map(|p| p.indices.len()).sum();
+    let parts: Vec<Part> = groups.into_iter().flat_map(|g| g.parts).collect();
+    let total: usize = parts.iter().map(|p| p.indices.len()).sum();
     if total > u32::MAX as usize {
         return Err(Error::SizeOverflow {
             what: "stencil table",
         });
     }
+    let bytes = (rows + 1)
+        .saturating_mul(4)
+        .saturating_add(total.saturating_mul(12));
+    if bytes > crate::limits::memory_budget(isize::MAX as usize) {
+        return Err(Error::AllocationFailed { bytes });
+    }
     let mut table = StencilTable {
         control_vertices,
-        offsets: Vec::new(),
-        indices: Vec::new(),
-        weights: Vec::new(),
+        offsets: vec![0; rows + 1],
+        indices: vec![0; total],
+        weights: vec![0.0; total],
     };
-    let alloc = |bytes| Error::AllocationFailed { bytes };
-    table
-        .offsets
-        .try_reserve_exact(rows + 1)
-        .map_err(|_| alloc((rows + 1).saturating_mul(4)))?;
-    table
-        .indices
-        .try_reserve_exact(total)
-        .map_err(|_| alloc(total.saturating_mul(4)))?;
-    table
-        .weights
-        .try_reserve_exact(total)
-        .map_err(|_| alloc(total.saturating_mul(8)))?;
-    table.offsets.push(0);
-    for p in groups.into_iter().flat_map(|g| g.parts) {
-        let base = table.indices.len() as u32;
-        table
-            .offsets
-            .extend(p.offsets[1..].iter().map(|&o| base + o));
-        table.indices.extend_from_slice(&p.indices);
-        table.weights.extend_from_slice(&p.weights);
+    // Each part's destination: its rows' offsets and its entries.
+    let mut jobs = Vec::with_capacity(parts.len());
+    let (mut offsets, mut indices, mut weights) = (
+        &mut table.offsets[1..],
+        &mut table.indices[..],
+        &mut table.weights[..],
+    );
+    let mut base = 0u32;
+    for p in parts {
+        let (r, e) = (p.offsets.len() - 1, p.indices.len());
+        let (o, o_rest) = std::mem::take(&mut offsets).split_at_mut(r);
+        let (i, i_rest) = std::mem::take(&mut indices).split_at_mut(e);
+        let (w, w_rest) = std::mem::take(&mut weights).split_at_mut(e);
+        (offsets, indices, weights) = (o_rest, i_rest, w_rest);
+        jobs.push((p, base, o, i, w));
+        base += e as u32;
     }
+    let copy = |(p, base, o, i, w): (Part, u32, &mut [u32], &mut [u32], &mut [f64])| {
+        for (d, &s) in o.iter_mut().zip(&p.offsets[1..]) {
+            *d = base + s;
+        }
+        i.copy_from_slice(&p.indices);
+        w.copy_from_slice(&p.weights);
+    };
+    #[cfg(feature = "parallel")]
+    jobs.into_par_iter().for_each(copy);
+    #[cfg(not(feature = "parallel"))]
+    jobs.into_iter().for_each(copy);
     Ok(table)
 }
 
