@@ -8,7 +8,8 @@
 #                                [--max-level-large 2] [--reps 3] [--out BENCHMARKS.md]
 #   --max-level-large N  highest level for meshes of 1M faces or more (level 3 of a 1M-quad
 #                        mesh is 64M faces: more memory than this machine can spare)
-#   --jobs "refine stencils apply"  which jobs to run (default all three)
+#   --jobs "refine stencils apply"  which jobs to run (default all three; the section written
+#                        holds only their tables, so use --out for a partial run)
 #   --thp                run every case with GLIBC_TUNABLES=glibc.malloc.hugetlb=1 (malloc asks
 #                        for transparent huge pages, so fresh memory faults in 2 MiB at a time)
 #                        and write the section "Subdivision vs OpenSubdiv, huge pages" instead
