@@ -10,6 +10,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 /// Components per task.
+#[cfg(feature = "parallel")]
 const CHUNK: usize = 2048;
 
 /// For every component `r` in `rows`, runs `f(r, a_row, b_row)` where `a_row` is
