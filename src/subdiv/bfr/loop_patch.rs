@@ -127,57 +127,52 @@ fn reflect(w: &mut [f64; 12], p: usize, a: usize, b: usize, c: usize) {
 /// around boundary vertices are extrapolated linearly from the points present
 /// (`boundBasisBoxSplineTri`), in Far's order of application.
 fn bound_weights(e_bits: u32, v_bits: u32, w: &mut [f64; 12]) {
-    let e = |i: u32| e_bits & (1 << i) != 0;
-    if e(0) {
-        if e(2) {
-            reflect(w, 0, 4, 4, 8);
-        } else {
-            reflect(w, 0, 4, 3, 7);
-        }
-        reflect(w, 1, 4, 5, 8);
-        if e(1) {
-            reflect(w, 2, 5, 5, 8);
-        } else {
-            reflect(w, 2, 5, 6, 9);
+    // Per boundary edge i, the reflections (phantom, a, b, c) of its three phantom points:
+    // the first when the previous edge (i + 2) is a boundary too, else the second; the
+    // middle one; the fourth when the next edge (i + 1) is a boundary too, else the fifth.
+    const EDGES: [[[usize; 4]; 5]; 3] = [
+        [
+            [0, 4, 4, 8],
+            [0, 4, 3, 7],
+            [1, 4, 5, 8],
+            [2, 5, 5, 8],
+            [2, 5, 6, 9],
+        ],
+        [
+            [6, 5, 5, 4],
+            [6, 5, 2, 1],
+            [9, 5, 8, 4],
+            [11, 8, 8, 4],
+            [11, 8, 10, 7],
+        ],
+        [
+            [10, 8, 8, 5],
+            [10, 8, 11, 9],
+            [7, 8, 4, 5],
+            [3, 4, 4, 5],
+            [3, 4, 0, 1],
+        ],
+    ];
+    // Per boundary vertex, the reflections of its two phantom points.
+    const VERTICES: [[[usize; 4]; 2]; 3] = [
+        [[3, 4, 7, 8], [0, 4, 1, 5]],
+        [[2, 5, 1, 4], [6, 5, 9, 8]],
+        [[11, 8, 9, 5], [10, 8, 7, 4]],
+    ];
+    let e = |i: usize| e_bits & (1 << i) != 0;
+    let mut apply = |[p, a, b, c]: [usize; 4]| reflect(w, p, a, b, c);
+    for (i, r) in EDGES.iter().enumerate() {
+        if e(i) {
+            apply(if e((i + 2) % 3) { r[0] } else { r[1] });
+            apply(r[2]);
+            apply(if e((i + 1) % 3) { r[3] } else { r[4] });
         }
     }
-    if e(1) {
-        if e(0) {
-            reflect(w, 6, 5, 5, 4);
-        } else {
-            reflect(w, 6, 5, 2, 1);
+    for (i, r) in VERTICES.iter().enumerate() {
+        if v_bits & (1 << i) != 0 {
+            apply(r[0]);
+            apply(r[1]);
         }
-        reflect(w, 9, 5, 8, 4);
-        if e(2) {
-            reflect(w, 11, 8, 8, 4);
-        } else {
-            reflect(w, 11, 8, 10, 7);
-        }
-    }
-    if e(2) {
-        if e(1) {
-            reflect(w, 10, 8, 8, 5);
-        } else {
-            reflect(w, 10, 8, 11, 9);
-        }
-        reflect(w, 7, 8, 4, 5);
-        if e(0) {
-            reflect(w, 3, 4, 4, 5);
-        } else {
-            reflect(w, 3, 4, 0, 1);
-        }
-    }
-    if v_bits & 1 != 0 {
-        reflect(w, 3, 4, 7, 8);
-        reflect(w, 0, 4, 1, 5);
-    }
-    if v_bits & 2 != 0 {
-        reflect(w, 2, 5, 1, 4);
-        reflect(w, 6, 5, 9, 8);
-    }
-    if v_bits & 4 != 0 {
-        reflect(w, 11, 8, 9, 5);
-        reflect(w, 10, 8, 7, 4);
     }
 }
 
