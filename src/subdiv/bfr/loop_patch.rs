@@ -516,29 +516,32 @@ fn classify(corners: &[TriCorner; 3], force_irregular: bool) -> [CornerClass; 3]
     cl
 }
 
+/// Loop's limit position and two tangent masks at a vertex of `face_count` faces whose edges
+/// have `sharp` sharpness, under `rule`, each flattened to [vertex, edge 0, edge 1, …].
+fn limit_masks(face_count: usize, sharp: &[f32], rule: Rule) -> [Vec<f64>; 3] {
+    let rules = Rules::new(Scheme::Loop, Options::default());
+    let hood = VertexHood {
+        face_count,
+        sharpness: 0.0,
+        edge_sharpness: sharp,
+        child_sharpness: 0.0,
+    };
+    let (mut pm, mut t1, mut t2) = (Mask::default(), Mask::default(), Mask::default());
+    rules.limit_mask(hood, rule, &mut pm);
+    rules.limit_tangent_masks(hood, rule, &mut t1, &mut t2);
+    [&pm, &t1, &t2].map(|m| {
+        let mut w = vec![m.vertex[0]];
+        w.extend_from_slice(&m.edge);
+        w
+    })
+}
+
 /// Loop limit masks of a smooth interior vertex of `valence` (`LoopLimits::
 /// ComputeInteriorPointWeights`): the position, and the points one third of the way along
 /// the limit tangent towards ring edges `face_in_ring` (Ep) and `face_in_ring + 1` (Em),
 /// scaled by the subdominant eigenvalue as in Far. Index 0 is the vertex, 1.. the ring.
 fn interior_point_weights(valence: usize, face_in_ring: usize) -> [Vec<f64>; 3] {
-    let rules = Rules::new(Scheme::Loop, Options::default());
-    let sharp = vec![crease::SMOOTH; valence];
-    let hood = VertexHood {
-        face_count: valence,
-        sharpness: 0.0,
-        edge_sharpness: &sharp,
-        child_sharpness: 0.0,
-    };
-    let (mut pm, mut t1, mut t2) = (Mask::default(), Mask::default(), Mask::default());
-    rules.limit_mask(hood, Rule::Smooth, &mut pm);
-    rules.limit_tangent_masks(hood, Rule::Smooth, &mut t1, &mut t2);
-    let flat = |m: &Mask| {
-        let mut w = vec![m.vertex[0]];
-        w.extend_from_slice(&m.edge);
-        w
-    };
-    let p = flat(&pm);
-    let t = flat(&t1);
+    let [p, t, _] = limit_masks(valence, &vec![crease::SMOOTH; valence], Rule::Smooth);
     let theta = 2.0 * PI / valence as f64;
     let scale = (3.0 + 2.0 * theta.cos()) / (6.0 * valence as f64);
     let along: Vec<f64> = p.iter().zip(&t).map(|(a, b)| a + b * scale).collect();
@@ -560,26 +563,10 @@ fn interior_point_weights(valence: usize, face_in_ring: usize) -> [Vec<f64>; 3] 
 /// edge two thirds vertex plus one third of that edge's end, otherwise the position moved
 /// along the limit tangents combined for the direction of the ring edge.
 fn boundary_point_weights(valence: usize, face_in_ring: usize) -> [Vec<f64>; 3] {
-    let rules = Rules::new(Scheme::Loop, Options::default());
     let mut sharp = vec![crease::SMOOTH; valence];
     sharp[0] = crease::INFINITE;
     sharp[valence - 1] = crease::INFINITE;
-    let hood = VertexHood {
-        face_count: valence - 1,
-        sharpness: 0.0,
-        edge_sharpness: &sharp,
-        child_sharpness: 0.0,
-    };
-    let (mut pm, mut t1, mut t2) = (Mask::default(), Mask::default(), Mask::default());
-    rules.limit_mask(hood, Rule::Crease, &mut pm);
-    rules.limit_tangent_masks(hood, Rule::Crease, &mut t1, &mut t2);
-    let flat = |m: &Mask| {
-        let mut w = vec![m.vertex[0]];
-        w.extend_from_slice(&m.edge);
-        w
-    };
-    let p = flat(&pm);
-    let t2 = flat(&t2);
+    let [p, _, t2] = limit_masks(valence - 1, &sharp, Rule::Crease);
     let face_angle = PI / (valence - 1) as f64;
     let toward = |edge: usize, on_boundary: bool, boundary_end: usize| {
         let mut w = vec![0.0; valence + 1];
