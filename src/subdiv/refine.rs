@@ -738,8 +738,13 @@ fn half_edge_sharpness(p: &Level, e: usize, k: usize, creasing: Crease) -> f32 {
 /// sharpness has decayed.
 #[inline]
 fn half_edge_tag(p: &Level, e: usize, k: usize, creasing: Crease) -> EdgeTag {
-    let mut tag = p.edge_tags[e];
-    if tag.semi_sharp && !tag.inf_sharp && !is_sharp(half_edge_sharpness(p, e, k, creasing)) {
+    decayed(p.edge_tags[e], half_edge_sharpness(p, e, k, creasing))
+}
+
+/// A parent edge's tag on a half of sharpness `s`: no longer semi-sharp once it decayed.
+#[inline]
+fn decayed(mut tag: EdgeTag, s: f32) -> EdgeTag {
+    if tag.semi_sharp && !tag.inf_sharp && !is_sharp(s) {
         tag.semi_sharp = false;
     }
     tag
@@ -750,20 +755,21 @@ fn half_edge_tag(p: &Level, e: usize, k: usize, creasing: Crease) -> EdgeTag {
 fn child_edge_tags(p: &Level, c: &mut Level, m: &ChildMap, creasing: Crease) {
     let inner = m.child_edges() - 2 * p.edge_count();
     let half = |ce: usize| ((ce - inner) / 2, (ce - inner) % 2);
-    c.edge_tags = rows::collect(m.child_edges(), |ce| {
-        if ce < inner {
-            EdgeTag::default()
-        } else {
-            let (e, k) = half(ce);
-            half_edge_tag(p, e, k, creasing)
-        }
-    });
     c.edge_sharpness = rows::collect(m.child_edges(), |ce| {
         if ce < inner {
             crease::SMOOTH
         } else {
             let (e, k) = half(ce);
             half_edge_sharpness(p, e, k, creasing)
+        }
+    });
+    // The tags from the sharpness just decayed (not decayed again per tag).
+    let sharpness = &c.edge_sharpness;
+    c.edge_tags = rows::collect(m.child_edges(), |ce| {
+        if ce < inner {
+            EdgeTag::default()
+        } else {
+            decayed(p.edge_tags[half(ce).0], sharpness[ce])
         }
     });
 }

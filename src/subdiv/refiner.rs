@@ -304,10 +304,7 @@ impl Refiner {
         self.check_values(0, width, base)?;
         let mut all = vec![base.to_vec()];
         for l in 0..self.max_level() {
-            let n =
-                crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
-            let mut next = crate::limits::try_zeroed(n)?;
-            self.vertex_step(l, width, &all[l], &mut next);
+            let next = self.vertex_step_new(l, width, &all[l])?;
             all.push(next);
         }
         Ok(all)
@@ -348,14 +345,7 @@ impl Refiner {
             if l + 1 == level {
                 self.vertex_step(l, width, src, out);
             } else {
-                let n = crate::limits::checked_len(
-                    self.levels[l + 1].vertex_count,
-                    width,
-                    "vertex data",
-                )?;
-                let mut next = crate::limits::try_zeroed(n)?;
-                self.vertex_step(l, width, src, &mut next);
-                current = Some(next);
+                current = Some(self.vertex_step_new(l, width, src)?);
             }
         }
         Ok(())
@@ -367,6 +357,14 @@ impl Refiner {
         self.check_values(0, width, base)?;
         let n = self.level_faces(level)?.vertex_count;
         crate::limits::checked_len(n, width, "vertex data")
+    }
+
+    /// [`Refiner::vertex_step`] into a new buffer.
+    fn vertex_step_new(&self, l: usize, width: usize, src: &[f64]) -> Result<Vec<f64>> {
+        let n = crate::limits::checked_len(self.levels[l + 1].vertex_count, width, "vertex data")?;
+        let mut next = crate::limits::try_zeroed(n)?;
+        self.vertex_step(l, width, src, &mut next);
+        Ok(next)
     }
 
     /// One refinement step of vertex data from level `l` to `l + 1`.
