@@ -3,15 +3,16 @@
 //! Raising a degree-`p` spline by `t` keeps its distinct knots and adds `t` to every
 //! multiplicity. Control point `i` of the result is its degree-`q = p + t` blossom at the knots
 //! `ũ_{i+1..=i+q}`, and the degree-`q` blossom of a degree-`p` polynomial is the average of its
-//! degree-`p` blossom over the `binom(q, p)` choices of `p` of the `q` arguments (Ramshaw 1989;
-//! the degree-raising formula of Cohen, Lyche & Schumaker 1985). Because every knot strictly
+//! degree-`p` blossom over the `binom(q, p)` choices of `p` of the `q` arguments (Ramshaw 1989,
+//! blossoming; cf. Cohen, Lyche & Schumaker 1985 for splines). Because every knot strictly
 //! inside that window appears there `t` times more often than in the input, each choice still
 //! contains every such knot at least as often as the input does, so it is a run of `p`
 //! consecutive knots of a refinement of the input vector: its blossom is a control point of
 //! the curve after knot insertion (Boehm), a convex combination of the input points. The whole
 //! result is thus built from convex combinations only — unlike The NURBS Book's A5.9, whose
-//! knot-removal step extrapolates where the knots are unevenly spaced and loses digits at high
-//! degrees.
+//! knot-removal step extrapolates where the knots are unevenly spaced and loses digits (all of
+//! them at degree 15 with knot gaps varying a hundredfold), so that it needed a corrective
+//! solve; here none is needed.
 
 use crate::basis::KnotVector;
 use crate::curve::NurbsCurve;
