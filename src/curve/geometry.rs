@@ -101,6 +101,45 @@ impl Neumaier {
     }
 }
 
+/// A piece `[a, b]` of a knot interval in local coordinates (`0..=1` over the interval), with
+/// the complements `a1 = 1 - a` and `b1 = 1 - b` kept on their own: bisection from `[0, 1]`
+/// makes all four exact dyadic numbers, so the quadrature nodes are as precise near the
+/// interval's right end as near its left.
+#[derive(Clone, Copy)]
+struct Piece {
+    a: f64,
+    a1: f64,
+    b: f64,
+    b1: f64,
+}
+
+impl Piece {
+    /// Its width, from whichever end keeps more precision.
+    fn width(&self) -> f64 {
+        if self.a <= self.b1 {
+            self.b - self.a
+        } else {
+            self.a1 - self.b1
+        }
+    }
+
+    fn halves(&self) -> (Piece, Piece) {
+        let (m, m1) = (0.5 * (self.a + self.b), 0.5 * (self.a1 + self.b1));
+        (
+            Piece { b: m, b1: m1, ..*self },
+            Piece { a: m, a1: m1, ..*self },
+        )
+    }
+}
+
+/// The 15-point Kronrod and embedded 7-point Gauss values on a piece, and the spread (largest
+/// minus smallest) of the 15 speed values.
+struct Rule {
+    kronrod: f64,
+    gauss: f64,
+    spread: f64,
+}
+
 /// Outcome of [`NurbsCurve::newton_on_length`].
 pub(crate) enum LengthSearch {
     /// A parameter whose length is within the accepted distance (or the bracket collapsed).
@@ -142,16 +181,19 @@ impl NurbsCurve {
         Ok(s * h)
     }
 
-    /// The embedded 7-point Gauss / 15-point Kronrod pair on `[a, b]` inside interval `j`:
-    /// `(K15, G7)` from the same 15 speed values.
-    fn k15(&self, j: usize, a: f64, b: f64) -> Result<(f64, f64)> {
-        let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
-        let mut ts = [m; 15];
+    /// The embedded 7-point Gauss / 15-point Kronrod pair on `piece` of interval `j`, from the
+    /// same 15 speed values, in local coordinates (multiply by the interval's width for a
+    /// length).
+    fn k15(&self, j: usize, piece: &Piece) -> Result<Rule> {
+        let Piece { a, a1, b, b1 } = *piece;
+        let (m, m1, h) = (0.5 * (a + b), 0.5 * (a1 + b1), 0.5 * piece.width());
+        let mut nodes = [(m, m1); 15];
         for (k, x) in K15_X[..7].iter().enumerate() {
-            ts[2 * k] = (m - h * x).max(a);
-            ts[2 * k + 1] = (m + h * x).min(b);
+            let d = h * x;
+            nodes[2 * k] = ((m - d).max(a), (m1 + d).min(a1));
+            nodes[2 * k + 1] = ((m + d).min(b), (m1 - d).max(b1));
         }
-        let f = self.speeds(j, &ts)?;
+        let f = self.speeds(j, &nodes)?;
         let (mut kr, mut ga) = (K15_W[7] * f[14], G7_W[3] * f[14]);
         for k in 0..7 {
             let pair = f[2 * k] + f[2 * k + 1];
@@ -160,74 +202,103 @@ impl NurbsCurve {
                 ga += G7_W[k / 2] * pair;
             }
         }
-        Ok((kr * h, ga * h))
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        Ok(Rule {
+            kronrod: kr * h,
+            gauss: ga * h,
+            spread: hi - lo,
+        })
     }
 
-    /// Speeds at `N` parameters of interval `j` (one dispatch to the table for all of them).
-    fn speeds<const N: usize>(&self, j: usize, ts: &[f64; N]) -> Result<[f64; N]> {
-        if let Some(v) = self.speeds_fast(j, ts) {
+    /// Speeds at `N` points of interval `j` given by local coordinates (one dispatch to the
+    /// table for all of them).
+    fn speeds<const N: usize>(&self, j: usize, local: &[(f64, f64); N]) -> Result<[f64; N]> {
+        if let Some(v) = self.speeds_fast(j, local) {
             return Ok(v);
         }
+        let br = self.knots().breakpoints();
+        let (u0, u1) = (br[j], br[j + 1]);
         let mut out = [0.0; N];
-        for (o, &t) in out.iter_mut().zip(ts) {
-            *o = self.speed(Some(j), t)?;
+        for (o, &(x, x1)) in out.iter_mut().zip(local) {
+            // From the nearer end, so the parameter is as precise as the local coordinate.
+            let t = if x <= x1 { u0 + x * (u1 - u0) } else { u1 - x1 * (u1 - u0) };
+            *o = self.speed(Some(j), t.clamp(u0, u1))?;
         }
         Ok(out)
     }
 
-    /// Adaptive Gauss–Kronrod on `[a, b]` (Piessens et al., QUADPACK `qag` without the global
-    /// priority queue): a piece is accepted when its 15-point Kronrod and embedded 7-point
-    /// Gauss values agree to the piece's share of `tol`, and the Kronrod value, far more
-    /// accurate than the 7-point one whose error the difference estimates, is returned.
-    /// Otherwise the piece is bisected and each half gets half the share. Explicit stack,
-    /// depth-first, so the pieces are summed left to right.
+    /// Adaptive Gauss–Kronrod on `piece` of interval `j` (Piessens et al., QUADPACK `qag`
+    /// without the global priority queue), in local coordinates, to the absolute tolerance
+    /// `tol` (in local units: a length divided by the interval's width); adds the pieces'
+    /// values, times `width`, to `sum`.
+    ///
+    /// A piece is accepted at once when its 15-point Kronrod and embedded 7-point Gauss values
+    /// agree to `tol`. Otherwise it is bisected, and the Kronrod values of the halves are
+    /// accepted when their sum agrees with the whole's to the piece's share of `tol`: that
+    /// difference measures the error of the whole's Kronrod value, and on an analytic
+    /// integrand the halves' error is smaller by about 2^-24 (the rule is exact to degree
+    /// 23), so the test is far sharper than Kronrod against Gauss on the halves themselves,
+    /// which measures the error of the 7-point rule. Explicit stack, depth-first, so the
+    /// pieces are summed left to right.
     fn length_adaptive(
         &self,
         j: usize,
-        a: f64,
-        b: f64,
+        piece: Piece,
+        width: f64,
         tol: f64,
         sum: &mut Neumaier,
     ) -> Result<()> {
-        // The mean speed over the whole knot interval (the scale of the rounding errors of the
-        // speed values), from the first estimate.
-        let mut speed = f64::NAN;
-        // (a, b, tol, relative disagreement of the parent (infinite at the top), depth)
-        let mut stack: Vec<(f64, f64, f64, f64, u32)> = Vec::new();
-        let mut cur = (a, b, tol, f64::INFINITY, 0u32);
+        let whole = self.k15(j, &piece)?;
+        // The mean speed over the piece at the top: the scale of the rounding errors of the
+        // speed values.
+        let speed = whole.kronrod.abs() / piece.width();
+        // Below the rounding floor no subdivision can help; without it a tolerance finer than
+        // double precision would bisect down to MAX_DEPTH everywhere. The speed values carry
+        // absolute errors of a few ulps of the typical speed, also where the speed itself is
+        // near 0 (a near-cusp), so the floor scales with the mean speed, not with this
+        // piece's value.
+        let floor = |value: f64, piece: &Piece| {
+            64.0 * f64::EPSILON * (value.abs() + speed * piece.width())
+        };
+        if (whole.kronrod - whole.gauss).abs() <= tol.max(floor(whole.kronrod, &piece)) {
+            sum.add(whole.kronrod * width);
+            return Ok(());
+        }
+        // (piece, its Kronrod value, tol, relative disagreement one level up, depth)
+        let mut stack: Vec<(Piece, f64, f64, f64, u32)> = Vec::new();
+        let mut cur = (piece, whole.kronrod, tol, f64::INFINITY, 0u32);
         loop {
-            let (a, b, tol, parent, depth) = cur;
-            let (kr, ga) = self.k15(j, a, b)?;
-            let diff = (kr - ga).abs();
-            if depth == 0 {
-                speed = kr.abs() / (b - a);
-            }
-            // Below the rounding floor no subdivision can help; without the floor a tolerance
-            // finer than double precision would bisect down to MAX_DEPTH everywhere. The speed
-            // values carry absolute errors of a few ulps of the interval's typical speed, also
-            // where the speed itself is near 0 (a near-cusp), so the floor scales with the mean
-            // speed over the knot interval, not with this piece's value.
-            let floor = 64.0 * f64::EPSILON * (kr.abs() + speed * (b - a));
-            // Rounding noise. The speed itself carries rounding errors larger than the floor
-            // above where the control points nearly cancel in C'; the disagreement then stays
-            // at the same relative size however far the piece is bisected, while on an
-            // analytic integrand it shrinks by about 2^14 per level (error of the 7-point rule
-            // ~ h^14). A relative disagreement below 1e-12 that did not at least halve since
-            // the parent level is taken as that noise: bisecting further would only multiply
-            // the work without improving the value. A genuine kink (zero speed) keeps
-            // relative disagreements far above 1e-12 and is still bisected.
-            let rel = diff / kr.abs();
-            if diff <= tol.max(floor) || depth >= MAX_DEPTH || (rel <= 1e-12 && rel > 0.5 * parent)
+            let (piece, whole, tol, parent, depth) = cur;
+            let (lp, rp) = piece.halves();
+            let (left, right) = (self.k15(j, &lp)?, self.k15(j, &rp)?);
+            let halves = left.kronrod + right.kronrod;
+            let diff = (whole - halves).abs();
+            let rel = diff / halves.abs();
+            // Rounding noise: the nodes carry the rounding of their local coordinates, which
+            // moves a value by up to the speed's spread over the piece times that rounding;
+            // and the speed itself carries rounding errors larger than the floor where the
+            // control points nearly cancel in C'. Either way the disagreement then stays at
+            // the same relative size however far the piece is bisected, while on an analytic
+            // integrand it shrinks by about 2^24 per level: a disagreement within that noise
+            // (or below 1e-12 relative) that did not at least halve since the level above is
+            // taken as noise, since bisecting further would only multiply the work. A genuine
+            // kink (zero speed) keeps relative disagreements far above it and is bisected.
+            let nodes = f64::EPSILON * piece.b.max(0.5) * (left.spread + right.spread);
+            if diff <= tol.max(floor(halves, &piece))
+                || depth >= MAX_DEPTH
+                || (diff <= nodes.max(1e-12 * halves.abs()) && rel > 0.5 * parent)
             {
-                sum.add(kr);
+                sum.add(left.kronrod * width);
+                sum.add(right.kronrod * width);
                 match stack.pop() {
                     Some(next) => cur = next,
                     None => return Ok(()),
                 }
             } else {
-                let m = 0.5 * (a + b);
-                stack.push((m, b, 0.5 * tol, rel, depth + 1));
-                cur = (a, m, 0.5 * tol, rel, depth + 1);
+                stack.push((rp, right.kronrod, 0.5 * tol, rel, depth + 1));
+                cur = (lp, left.kronrod, 0.5 * tol, rel, depth + 1);
             }
         }
     }
@@ -256,10 +327,20 @@ impl NurbsCurve {
             if w[0] >= hi {
                 break;
             }
-            let (a, b) = (w[0].max(lo), w[1].min(hi));
+            let (u0, u1) = (w[0], w[1]);
+            let (a, b) = (u0.max(lo), u1.min(hi));
             if a < b {
+                let width = u1 - u0;
+                let inv = 1.0 / width;
+                // Local coordinates of [a, b], each with its complement from its own end.
+                let piece = Piece {
+                    a: (a - u0) * inv,
+                    a1: (u1 - a) * inv,
+                    b: (b - u0) * inv,
+                    b1: (u1 - b) * inv,
+                };
                 let share = tol * (b - a) / (hi - lo);
-                self.length_adaptive(j, a, b, share, &mut total)?;
+                self.length_adaptive(j, piece, width, share * inv, &mut total)?;
             }
         }
         Ok(total.value())
@@ -366,32 +447,26 @@ impl NurbsCurve {
             });
         }
         self.knots().check_parameter(t)?;
-        self.curvature_in_domain(t)
+        let mut k = 0.0;
+        self.curvatures_in_domain(&[t], std::slice::from_mut(&mut k))?;
+        Ok(k)
     }
 
-    /// [`NurbsCurve::curvature`] for a parameter known to be in the domain of a curve of
-    /// dimension at most 3.
-    #[inline]
-    fn curvature_in_domain(&self, t: f64) -> Result<f64> {
-        if let Some([(a, w), (a1, w1), (a2, w2)]) = self.hders_fast::<3>(None, t) {
-            // Homogeneous form: with X = w A' - w' A and Y = w A'' - w'' A, C' = X / w² and
-            // C' × C'' = X × Y / w⁴ (the term of C'' along C' drops out of the cross product),
-            // so κ = w² |X × Y| / |X|³. No quotient-rule C'' whose rounding the cross product
-            // would then amplify near inflections.
-            let x = a1 * w - a * w1;
-            let y = a2 * w - a * w2;
-            let (xx, cc) = (x.length_squared(), x.cross(y).length_squared());
-            let k = if xx == 0.0 || cc <= 1e-28 * xx * y.length_squared() {
-                0.0
-            } else {
-                w * w * (cc / (xx * xx * xx)).sqrt()
-            };
-            if k.is_finite() {
-                return Ok(k);
+    /// [`NurbsCurve::curvature`] at parameters known to be in the domain of a curve of
+    /// dimension at most 3: the table kernel, and the basis-function derivatives from the
+    /// first parameter it cannot do onwards (and back to the kernel after that one).
+    fn curvatures_in_domain(&self, mut ts: &[f64], mut out: &mut [f64]) -> Result<()> {
+        while !ts.is_empty() {
+            let done = self.curvatures_fast(ts, out);
+            if done < ts.len() {
+                let [_, d1, d2, _] = self.derivs3(ts[done])?;
+                out[done] = curvature_of(d1, d2);
             }
+            let next = (done + 1).min(ts.len());
+            ts = &ts[next..];
+            out = &mut out[next..];
         }
-        let [_, d1, d2, _] = self.derivs3(t)?;
-        Ok(curvature_of(d1, d2))
+        Ok(())
     }
 
     /// Curvature at every parameter of `ts` into `out[..ts.len()]`. All parameters are checked
@@ -414,12 +489,7 @@ impl NurbsCurve {
         if let Some(&t) = ts.iter().find(|&&t| !self.knots().contains(t)) {
             self.knots().check_parameter(t)?;
         }
-        let run = |tc: &[f64], oc: &mut [f64]| -> Result<()> {
-            for (t, o) in tc.iter().zip(oc) {
-                *o = self.curvature_in_domain(*t)?;
-            }
-            Ok(())
-        };
+        let run = |tc: &[f64], oc: &mut [f64]| self.curvatures_in_domain(tc, oc);
         #[cfg(feature = "parallel")]
         if ts.len() >= PARALLEL_THRESHOLD {
             use rayon::prelude::*;

@@ -4,6 +4,7 @@ pub mod approx;
 pub mod bezier;
 pub mod blossom;
 pub mod conic;
+mod curvature;
 pub mod fit;
 pub mod flow;
 pub mod frenet;

@@ -15,7 +15,7 @@
 //! [`KnotVector::find_span`]). Parameters outside the domain, and NaN, are errors, never clamped.
 
 use super::blossom::de_boor;
-use super::segments::{BezierSegments, DerivativeSegments, SEGMENT_MAX_DEGREE};
+use super::segments::{BezierSegments, DerivativeSegments, Powers, SEGMENT_MAX_DEGREE};
 use crate::basis::bspline::ders_basis_funs;
 use std::sync::OnceLock;
 
@@ -208,7 +208,7 @@ impl NurbsCurve {
     /// The Bezier table, built on first use. `None` above [`SEGMENT_MAX_DEGREE`], or when the
     /// table would not be finite (homogeneous values within a factor 10 of the double range)
     /// or could not be allocated: those curves evaluate by de Boor.
-    fn segments(&self) -> Option<&BezierSegments> {
+    pub(super) fn segments(&self) -> Option<&BezierSegments> {
         self.segments
             .get_or_init(|| {
                 (self.degree() <= SEGMENT_MAX_DEGREE)
@@ -238,7 +238,7 @@ impl NurbsCurve {
     }
 
     /// The derivative table, built on first use; `None` as for [`NurbsCurve::segments`].
-    fn dsegments(&self) -> Option<&DerivativeSegments> {
+    pub(super) fn dsegments(&self) -> Option<&DerivativeSegments> {
         self.dsegments
             .get_or_init(|| {
                 (self.degree() <= SEGMENT_MAX_DEGREE && self.moderate_weights())
@@ -472,17 +472,24 @@ impl NurbsCurve {
         out.iter().all(|v| v.is_finite()).then_some(out)
     }
 
-    /// Speeds `|C'(t)|` at `N` parameters of interval `j` through the Bezier table, with one
-    /// dispatch on dimension and degree for all of them (the quadrature's inner loop). `None`
-    /// as for [`NurbsCurve::ders_fast`], or if a speed is not finite. Every `t` must lie in
-    /// interval `j`'s closure.
-    pub(crate) fn speeds_fast<const N: usize>(&self, j: usize, ts: &[f64; N]) -> Option<[f64; N]> {
+    /// Speeds `|C'(t)|` at `N` parameters of interval `j` given by their local coordinates
+    /// `(s, 1 - s)` in the interval (each in `[0, 1]`, the second computed on its own so that
+    /// it keeps its relative precision near the interval's end), through the Bezier table,
+    /// with one dispatch on dimension and degree for all of them (the quadrature's inner
+    /// loop). Local coordinates rather than parameters: a parameter far from 0 carries a
+    /// rounding of `ulp(t)`, which on a short piece of an interval is a large part of its
+    /// width. `None` as for [`NurbsCurve::ders_fast`], or if a speed is not finite.
+    pub(crate) fn speeds_fast<const N: usize>(
+        &self,
+        j: usize,
+        local: &[(f64, f64); N],
+    ) -> Option<[f64; N]> {
         let seg = self.segments()?;
         let dseg = self.dsegments()?;
         let out = match self.dim {
-            1 => self.speeds_fast_s::<2, N>(seg, dseg, j, ts),
-            2 => self.speeds_fast_s::<3, N>(seg, dseg, j, ts),
-            3 => self.speeds_fast_s::<4, N>(seg, dseg, j, ts),
+            1 => self.speeds_fast_s::<2, N>(seg, dseg, j, local),
+            2 => self.speeds_fast_s::<3, N>(seg, dseg, j, local),
+            3 => self.speeds_fast_s::<4, N>(seg, dseg, j, local),
             _ => return None,
         };
         out.iter().all(|v| v.is_finite()).then_some(out)
@@ -494,18 +501,18 @@ impl NurbsCurve {
         seg: &BezierSegments,
         dseg: &DerivativeSegments,
         j: usize,
-        ts: &[f64; N],
+        local: &[(f64, f64); N],
     ) -> [f64; N] {
         macro_rules! run {
             ($p1:literal) => {{
                 let mut out = [0.0; N];
-                for (o, &t) in out.iter_mut().zip(ts) {
-                    debug_assert!(self.knots.contains(t));
-                    let d = dseg.eval::<S, $p1, 2>(j, t)[1];
+                for (o, &(x, x1)) in out.iter_mut().zip(local) {
+                    let pw = Powers::<$p1>::local(x, x1);
+                    let d = dseg.eval_at::<S, $p1, 2>(j, &pw)[1];
                     let mut ss = 0.0;
                     if self.rational {
                         // Quotient rule as in `ders_fast`: C' = (A' - C w') / w.
-                        let h = seg.eval::<S, $p1>(j, t);
+                        let h = seg.eval_at::<S, $p1>(j, &pw);
                         let inv = 1.0 / h[S - 1];
                         for c in 0..S - 1 {
                             let v = (d[c] - h[c] * inv * d[S - 1]) * inv;
@@ -563,8 +570,9 @@ impl NurbsCurve {
     ) -> [(DVec3, f64); D] {
         macro_rules! rows {
             ($p1:literal) => {{
-                let mut h = dseg.eval::<S, $p1, D>(j, t);
-                h[0] = seg.eval::<S, $p1>(j, t);
+                let pw = seg.powers::<$p1>(j, t);
+                let mut h = dseg.eval_at::<S, $p1, D>(j, &pw);
+                h[0] = seg.eval_at::<S, $p1>(j, &pw);
                 h
             }};
         }

@@ -91,30 +91,61 @@ impl BezierSegments {
     /// non-negative factors, so the Bernstein weights carry only a few ulps of relative error.
     #[inline(always)]
     pub fn eval<const S: usize, const P1: usize>(&self, seg: usize, t: f64) -> [f64; S] {
-        let b = &self.blocks[seg * self.block..seg * self.block + 3 + P1 * S];
-        // Both local coordinates from their own knot difference: `1 - s` would lose the
-        // relative precision of the small one near a span end, which large weight ratios then
-        // amplify (up to 1e-10 of the curve size with weights 1e-3..1e3).
-        let s = (t - b[0]) * b[2];
-        let s1 = (b[1] - t) * b[2];
-        // B_k(s) / binomial(p, k) = s^k (1 - s)^(p - k), from two power tables.
-        let mut ps = [1.0f64; P1];
-        let mut ps1 = [1.0f64; P1];
-        for k in 1..P1 {
-            ps[k] = ps[k - 1] * s;
-            ps1[k] = ps1[k - 1] * s1;
-        }
-        let mut bern = [0.0f64; P1];
-        for (k, bk) in bern.iter_mut().enumerate() {
-            *bk = ps[k] * ps1[P1 - 1 - k];
-        }
+        self.eval_at::<S, P1>(seg, &self.powers::<P1>(seg, t))
+    }
+
+    /// The local coordinates of `t` in interval `seg` and their powers, shared by this table
+    /// and a [`DerivativeSegments`] of the same curve (both store the same span ends).
+    #[inline(always)]
+    pub fn powers<const P1: usize>(&self, seg: usize, t: f64) -> Powers<P1> {
+        let b = &self.blocks[seg * self.block..seg * self.block + 3];
+        Powers::new(t, b[0], b[1], b[2])
+    }
+
+    /// [`BezierSegments::eval`] from the powers of the local coordinates.
+    #[inline(always)]
+    pub fn eval_at<const S: usize, const P1: usize>(&self, seg: usize, pw: &Powers<P1>) -> [f64; S] {
+        let b = &self.blocks[seg * self.block + 3..][..P1 * S];
         let mut acc = [0.0f64; S];
-        for (bk, h) in bern.iter().zip(b[3..].chunks_exact(S)) {
-            for c in 0..S {
-                acc[c] += bk * h[c];
+        // B_k(s) / binomial(p, k) = s^k (1 - s)^(p - k). Zipped rather than indexed, so the
+        // kernel carries no bounds checks.
+        for ((h, sk), s1k) in b.chunks_exact(S).zip(&pw.s).zip(pw.s1.iter().rev()) {
+            let bk = sk * s1k;
+            for (a, x) in acc.iter_mut().zip(h) {
+                *a += bk * x;
             }
         }
         acc
+    }
+}
+
+/// Powers `s^k` and `(1 - s)^k`, `k < P1`, of the local coordinates of a parameter in its span.
+pub struct Powers<const P1: usize> {
+    s: [f64; P1],
+    s1: [f64; P1],
+}
+
+impl<const P1: usize> Powers<P1> {
+    /// From `t`, the span ends `u0 < u1` and `inv = 1 / (u1 - u0)`. Both local coordinates
+    /// come from their own knot difference: `1 - s` would lose the relative precision of the
+    /// small one near a span end, which large weight ratios then amplify (up to 1e-10 of the
+    /// curve size with weights 1e-3..1e3).
+    #[inline(always)]
+    fn new(t: f64, u0: f64, u1: f64, inv: f64) -> Self {
+        Self::local((t - u0) * inv, (u1 - t) * inv)
+    }
+
+    /// From the local coordinates `x = s` and `x1 = 1 - s`, each computed by the caller with
+    /// its own relative precision.
+    #[inline(always)]
+    pub fn local(x: f64, x1: f64) -> Self {
+        let mut s = [1.0f64; P1];
+        let mut s1 = [1.0f64; P1];
+        for k in 1..P1 {
+            s[k] = s[k - 1] * x;
+            s1[k] = s1[k - 1] * x1;
+        }
+        Powers { s, s1 }
     }
 }
 
@@ -197,31 +228,49 @@ impl DerivativeSegments {
         seg: usize,
         t: f64,
     ) -> [[f64; S]; D] {
+        let b = &self.blocks[seg * self.block..seg * self.block + 3];
+        self.eval_at::<S, P1, D>(seg, &Powers::new(t, b[0], b[1], b[2]))
+    }
+
+    /// [`DerivativeSegments::eval`] from the powers of the local coordinates (the same as
+    /// [`BezierSegments::powers`] gives for the curve's point table).
+    #[inline(always)]
+    pub fn eval_at<const S: usize, const P1: usize, const D: usize>(
+        &self,
+        seg: usize,
+        pw: &Powers<P1>,
+    ) -> [[f64; S]; D] {
         let p = P1 - 1;
-        let b = &self.blocks[seg * self.block..(seg + 1) * self.block];
-        let s = (t - b[0]) * b[2];
-        let s1 = (b[1] - t) * b[2];
-        let mut ps = [1.0f64; P1];
-        let mut ps1 = [1.0f64; P1];
-        for k in 1..P1 {
-            ps[k] = ps[k - 1] * s;
-            ps1[k] = ps1[k - 1] * s1;
-        }
+        let b = &self.blocks[seg * self.block + 3..][..(2 * p - 1) * S];
+        let (q, r) = b.split_at(p * S);
         let mut out = [[0.0f64; S]; D];
+        // Zipped rather than indexed, so the kernel carries no bounds checks: the weight of
+        // q_k is binomial(p - 1, k) s^k (1 - s)^(p - 1 - k), that of r_k likewise for p - 2.
         if D >= 2 {
-            for k in 0..p {
-                let w = BINOM[p - 1][k] * ps[k] * ps1[p - 1 - k];
-                for c in 0..S {
-                    out[1][c] += w * b[3 + k * S + c];
+            let binom = &BINOM[p - 1];
+            for (((h, sk), s1k), c) in q
+                .chunks_exact(S)
+                .zip(&pw.s)
+                .zip(pw.s1[..p].iter().rev())
+                .zip(binom)
+            {
+                let w = c * sk * s1k;
+                for (o, x) in out[1].iter_mut().zip(h) {
+                    *o += w * x;
                 }
             }
         }
         if D >= 3 && p >= 2 {
-            let base = 3 + p * S;
-            for k in 0..p - 1 {
-                let w = BINOM[p - 2][k] * ps[k] * ps1[p - 2 - k];
-                for c in 0..S {
-                    out[2][c] += w * b[base + k * S + c];
+            let binom = &BINOM[p - 2];
+            for (((h, sk), s1k), c) in r
+                .chunks_exact(S)
+                .zip(&pw.s)
+                .zip(pw.s1[..p - 1].iter().rev())
+                .zip(binom)
+            {
+                let w = c * sk * s1k;
+                for (o, x) in out[2].iter_mut().zip(h) {
+                    *o += w * x;
                 }
             }
         }
