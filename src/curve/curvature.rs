@@ -29,8 +29,8 @@ fn homogeneous_curvature<const S: usize>(rows: &[[f64; S]; 3], rational: bool) -
     // One sum carries any NaN or infinity of the inputs (a sum of finite values that
     // overflows only sends the parameter to the slower path, which is also correct).
     let mut all = w + w1 + w2;
-    for c in 0..S - 1 {
-        all += (rows[0][c] + rows[1][c]) + rows[2][c];
+    for ((a, a1), a2) in rows[0][..S - 1].iter().zip(&rows[1]).zip(&rows[2]) {
+        all += (a + a1) + a2;
     }
     if !all.is_finite() {
         return None;

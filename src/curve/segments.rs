@@ -104,7 +104,11 @@ impl BezierSegments {
 
     /// [`BezierSegments::eval`] from the powers of the local coordinates.
     #[inline(always)]
-    pub fn eval_at<const S: usize, const P1: usize>(&self, seg: usize, pw: &Powers<P1>) -> [f64; S] {
+    pub fn eval_at<const S: usize, const P1: usize>(
+        &self,
+        seg: usize,
+        pw: &Powers<P1>,
+    ) -> [f64; S] {
         let b = &self.blocks[seg * self.block + 3..][..P1 * S];
         let mut acc = [0.0f64; S];
         // B_k(s) / binomial(p, k) = s^k (1 - s)^(p - k). Zipped rather than indexed, so the
