@@ -823,7 +823,8 @@ enum kw_status kw_nurbs_curve_remove_knot(const struct kw_nurbs_curve *curve,
                                           size_t *removed,
                                           double *error);
 
-// Raises the degree by `times` (The NURBS Book A5.9). Unclamped curves are clamped first;
+// Raises the degree by `times` (blossom averaging over knot-inserted control points: convex
+// combinations only, no knot removal). Unclamped curves are clamped first;
 // the curve over its domain is unchanged. Errors: a resulting degree above 25.
 //
 // # Safety

@@ -102,7 +102,8 @@ pub unsafe extern "C" fn kw_nurbs_curve_remove_knot(
     })
 }
 
-/// Raises the degree by `times` (The NURBS Book A5.9). Unclamped curves are clamped first;
+/// Raises the degree by `times` (blossom averaging over knot-inserted control points: convex
+/// combinations only, no knot removal). Unclamped curves are clamped first;
 /// the curve over its domain is unchanged. Errors: a resulting degree above 25.
 ///
 /// # Safety
