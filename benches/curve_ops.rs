@@ -57,6 +57,9 @@ fn main() {
     println!("| 1000 single insertions (Boehm) | {:.3} |", t * 1e3);
     std::hint::black_box(r);
     let (t, r) = best_of(10, || c.elevate_degree(2).unwrap());
-    println!("| degree elevation by 2 (blossom averaging) | {:.3} |", t * 1e3);
+    println!(
+        "| degree elevation by 2 (blossom averaging) | {:.3} |",
+        t * 1e3
+    );
     std::hint::black_box(r);
 }

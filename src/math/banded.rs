@@ -98,49 +98,6 @@ impl BandedLu {
     }
 }
 
-impl BandedLu {
-    /// [`BandedLu::solve`] for right-hand sides of a compile-time width `S`, in place: the same
-    /// operations in the same order (so the same result), with the points moved as arrays.
-    pub fn solve_points<const S: usize>(&self, r: &mut [[f64; S]]) {
-        let (bw, m, w) = (self.bw, self.m, 2 * self.bw + 1);
-        debug_assert_eq!(r.len(), m);
-        for k in 1..m {
-            let row = &self.band[k * w..(k + 1) * w];
-            let lo = k.saturating_sub(bw);
-            let (done, rest) = r.split_at_mut(k);
-            let mut rk = rest[0];
-            for (col, y) in (lo..k).zip(&done[lo..k]) {
-                let f = row[col + bw - k];
-                if f != 0.0 {
-                    for c in 0..S {
-                        rk[c] -= f * y[c];
-                    }
-                }
-            }
-            rest[0] = rk;
-        }
-        for k in (0..m).rev() {
-            let row = &self.band[k * w..(k + 1) * w];
-            let (head, tail) = r.split_at_mut(k + 1);
-            let mut rk = head[k];
-            let hi = (k + bw + 1).min(m);
-            for (f, y) in row[bw + 1..bw + 1 + (hi - k - 1)]
-                .iter()
-                .zip(&tail[..hi - k - 1])
-            {
-                for c in 0..S {
-                    rk[c] -= f * y[c];
-                }
-            }
-            let piv = row[bw];
-            for x in rk.iter_mut() {
-                *x /= piv;
-            }
-            head[k] = rk;
-        }
-    }
-}
-
 /// Linear least squares `min |A x - b|` for a tall matrix whose rows each hold at most
 /// `bw + 1` consecutive nonzeros, by Givens rotations applied row by row into an upper
 /// triangular band `R` of width `bw + 1` (the sequential scheme of Dierckx's FITPACK).
@@ -228,10 +185,10 @@ impl BandedLeastSquares {
 mod tests {
     use super::*;
 
-    /// `solve_points` is `solve` on arrays: bit-identical results, here on a diagonally
-    /// dominant band of half-width 3 with three right-hand sides and a known solution.
+    /// A diagonally dominant band of half-width 3 with three right-hand sides and a known
+    /// solution.
     #[test]
-    fn solve_points_matches_solve() {
+    fn banded_solve_recovers_a_known_solution() {
         let (m, bw) = (40usize, 3usize);
         let mut a = BandedLu::zeros(m, bw);
         let entry = |k: usize, j: usize| {
@@ -263,10 +220,7 @@ mod tests {
             .collect();
         let lu = a.factor().unwrap();
         let flat = lu.solve(b.concat(), 3);
-        let mut pts = b.clone();
-        lu.solve_points(&mut pts);
-        assert_eq!(pts.concat(), flat);
-        for (s, e) in pts.concat().iter().zip(x.concat()) {
+        for (s, e) in flat.iter().zip(x.concat()) {
             assert!((s - e).abs() <= 1e-12 * (1.0 + e.abs()), "{s} vs {e}");
         }
     }
