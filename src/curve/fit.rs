@@ -13,6 +13,9 @@ use crate::error::{Error, Result};
 use crate::limits::{check_dimension, point_count, MAX_CONTROL_POINTS, MAX_DEGREE};
 use crate::math::banded::BandedLu;
 
+mod collocation;
+use collocation::{Failure, Solution};
+
 /// How parameters are assigned to the points to interpolate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Parameterization {
@@ -78,33 +81,81 @@ pub fn parameters_for_degree(
         Parameterization::ChordLength => false,
         Parameterization::Centripetal => true,
     };
-    let mut steps = Vec::with_capacity(n - 1);
-    for k in 1..n {
-        let d = points[(k - 1) * dim..k * dim]
-            .iter()
-            .zip(&points[k * dim..(k + 1) * dim])
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt();
-        if d.is_nan() || d <= 0.0 {
-            return Err(Error::CoincidentPoints {
-                first: k - 1,
-                second: k,
-            });
-        }
-        // `powf` is the slowest step of the whole fit; both exponents have exact shortcuts.
-        steps.push(if centripetal { d.sqrt() } else { d });
+    let steps = match dim {
+        1 => steps::<1>(points, centripetal),
+        2 => steps::<2>(points, centripetal),
+        3 => steps::<3>(points, centripetal),
+        4 => steps::<4>(points, centripetal),
+        _ => steps_any(points, dim, centripetal),
+    };
+    // A step that is NaN or not positive (coinciding points) fails; found after the loop so
+    // that the loop has no exit.
+    if steps.iter().fold(false, |bad, d| bad | !(*d > 0.0)) {
+        let k = 1 + steps.iter().position(|d| !(*d > 0.0)).unwrap_or(0);
+        return Err(Error::CoincidentPoints {
+            first: k - 1,
+            second: k,
+        });
     }
-    let total: f64 = steps.iter().sum();
+    // Running sums, then one division each (a separate loop, which vectorises); the total is
+    // the last running sum, the same additions in the same order.
     let mut t = Vec::with_capacity(n);
     let mut acc = 0.0;
     t.push(0.0);
     for s in &steps[..n - 2] {
         acc += s;
-        t.push(acc / total);
+        t.push(acc);
+    }
+    let total = acc + steps[n - 2];
+    for x in &mut t[1..] {
+        *x /= total;
     }
     t.push(1.0);
     Ok(t)
+}
+
+/// `|Q_k - Q_{k-1}|` (or its square root, for centripetal parameters) for `k = 1 .. n`, for
+/// points of `D` coordinates; the coordinates summed in order.
+fn steps<const D: usize>(points: &[f64], centripetal: bool) -> Vec<f64> {
+    let mut steps: Vec<f64> = points
+        .chunks_exact(D)
+        .zip(points[D..].chunks_exact(D))
+        .map(|(a, b)| {
+            let mut s = -0.0;
+            for c in 0..D {
+                s += (a[c] - b[c]) * (a[c] - b[c]);
+            }
+            s.sqrt()
+        })
+        .collect();
+    // `powf` is the slowest step of the whole fit; both exponents have exact shortcuts.
+    if centripetal {
+        for d in &mut steps {
+            *d = d.sqrt();
+        }
+    }
+    steps
+}
+
+/// [`steps`] for any dimension.
+fn steps_any(points: &[f64], dim: usize, centripetal: bool) -> Vec<f64> {
+    points
+        .chunks_exact(dim)
+        .zip(points[dim..].chunks_exact(dim))
+        .map(|(a, b)| {
+            let d = a
+                .iter()
+                .zip(b)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt();
+            if centripetal {
+                d.sqrt()
+            } else {
+                d
+            }
+        })
+        .collect()
 }
 
 /// Clamped uniform knots in `[0, 1]` for `n` control points of `degree`.
@@ -200,6 +251,19 @@ pub(crate) fn check_points(
     Ok(n)
 }
 
+/// [`collocation::solve`] with the cubic case compiled for its degree.
+fn solve_collocation<const D: usize>(
+    knots: &[f64],
+    p: usize,
+    t: &[f64],
+    points: &[f64],
+) -> std::result::Result<Solution, Failure> {
+    match p {
+        3 => collocation::solve::<4, 8, D>(knots, p, t, points),
+        _ => collocation::solve::<0, { 2 * ORDER_MAX }, D>(knots, p, t, points),
+    }
+}
+
 /// Fails with [`Error::IllConditioned`] unless `curve` passes within
 /// [`INTERPOLATION_TOLERANCE`] of the point set's size through every point at its parameter.
 /// A nearly singular system (Schoenberg–Whitney barely met) solves without complaint but
@@ -260,7 +324,8 @@ pub fn interpolate(
     } else {
         knots
     };
-    let mut u = vec![0.0; p + 1];
+    let mut u = Vec::with_capacity(n + p + 1);
+    u.resize(p + 1, 0.0);
     for j in 1..n - p {
         u.push(match knots {
             KnotPlacement::Average => t[j..j + p].iter().sum::<f64>() / p as f64,
@@ -269,44 +334,22 @@ pub fn interpolate(
     }
     u.extend(std::iter::repeat_n(1.0, p + 1));
     let kv = KnotVector::try_new(p, u)?;
-    let mut a = BandedLu::zeros(n, p);
-    // The collocation rows are kept: the residual of the solved system is the miss of the
-    // curve at the parameters, so checking it needs no curve evaluation.
-    let mut rows = vec![0.0; n * (p + 1)];
-    let mut first = vec![0usize; n];
-    let mut nb = [0.0; ORDER_MAX];
-    for (k, &tk) in t.iter().enumerate() {
-        let span = kv.find_span(tk);
-        basis_funs(kv.as_slice(), span, tk, p, &mut nb);
-        if !a.set_row(k, span - p, &nb[..=p]) {
-            return Err(Error::IllConditioned {
-                what: "the knots violate the Schoenberg–Whitney conditions (use averaged knots)"
-                    .into(),
-            });
-        }
-        rows[k * (p + 1)..(k + 1) * (p + 1)].copy_from_slice(&nb[..=p]);
-        first[k] = span - p;
-    }
-    let lu = a.factor().ok_or_else(|| Error::IllConditioned {
-        what: "the interpolation system is singular for these knots and parameters".into(),
+    let solved = match dim {
+        1 => solve_collocation::<1>(kv.as_slice(), p, &t, points),
+        2 => solve_collocation::<2>(kv.as_slice(), p, &t, points),
+        3 => solve_collocation::<3>(kv.as_slice(), p, &t, points),
+        _ => solve_collocation::<4>(kv.as_slice(), p, &t, points),
+    };
+    let Solution { hpoints, miss } = solved.map_err(|failure| match failure {
+        Failure::OutsideBand => Error::IllConditioned {
+            what: "the knots violate the Schoenberg–Whitney conditions (use averaged knots)".into(),
+        },
+        Failure::Singular => Error::IllConditioned {
+            what: "the interpolation system is singular for these knots and parameters".into(),
+        },
     })?;
-    let ctrl = lu.solve(points.to_vec(), dim);
-    let mut miss = 0.0f64;
-    for (k, row) in rows.chunks_exact(p + 1).enumerate() {
-        for c in 0..dim {
-            let at: f64 = row
-                .iter()
-                .enumerate()
-                .map(|(j, b)| b * ctrl[(first[k] + j) * dim + c])
-                .sum();
-            miss = miss.max((at - points[k * dim + c]).abs());
-        }
-    }
+    // The residual of the solved system is the miss of the curve at the parameters.
     check_miss(miss, points, dim, "use averaged knots")?;
-    let hpoints = ctrl
-        .chunks_exact(dim)
-        .flat_map(|q| q.iter().copied().chain([1.0]))
-        .collect();
     NurbsCurve::from_parts(dim, kv, hpoints, false)
 }
 
@@ -432,15 +475,37 @@ pub fn interpolate_tangents(
 pub const INTERPOLATION_TOLERANCE: f64 = 1e-9;
 
 fn bounding_box(points: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut lo = vec![f64::INFINITY; dim];
-    let mut hi = vec![f64::NEG_INFINITY; dim];
-    for q in points.chunks_exact(dim) {
-        for c in 0..dim {
-            lo[c] = lo[c].min(q[c]);
-            hi[c] = hi[c].max(q[c]);
+    match dim {
+        1 => bounding_box_of::<1>(points),
+        2 => bounding_box_of::<2>(points),
+        3 => bounding_box_of::<3>(points),
+        4 => bounding_box_of::<4>(points),
+        _ => {
+            let mut lo = vec![f64::INFINITY; dim];
+            let mut hi = vec![f64::NEG_INFINITY; dim];
+            for q in points.chunks_exact(dim) {
+                for c in 0..dim {
+                    lo[c] = lo[c].min(q[c]);
+                    hi[c] = hi[c].max(q[c]);
+                }
+            }
+            (lo, hi)
         }
     }
-    (lo, hi)
+}
+
+/// [`bounding_box`] of points of `D` coordinates, which are finite (checked by the callers):
+/// plain comparisons then give `f64::min` and `f64::max` and compile to vector instructions.
+fn bounding_box_of<const D: usize>(points: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut lo = [f64::INFINITY; D];
+    let mut hi = [f64::NEG_INFINITY; D];
+    for q in points.chunks_exact(D) {
+        for c in 0..D {
+            lo[c] = if q[c] < lo[c] { q[c] } else { lo[c] };
+            hi[c] = if q[c] > hi[c] { q[c] } else { hi[c] };
+        }
+    }
+    (lo.to_vec(), hi.to_vec())
 }
 
 #[cfg(test)]

@@ -1,0 +1,216 @@
+//! The collocation solve of global interpolation (The NURBS Book A9.1) in three sweeps over
+//! the points, storing `p + 1` values per row besides the basis rows.
+//!
+//! Row `k` of the collocation matrix `A_kj = N_{j,p}(t_k)` is nonzero only in columns
+//! `f_k ..= f_k + p` (`f_k` = span − p), and the Schoenberg–Whitney conditions put the
+//! diagonal among them, so the matrix has `p` sub- and super-diagonals. Gaussian elimination
+//! without pivoting (stable for this totally positive matrix, de Boor & Pinkus 1977) keeps the
+//! band: row `k` of `U` lies in columns `k ..= k + p`, and eliminating row by row (Doolittle
+//! order) with the forward substitution of the right-hand side fused in uses each multiplier
+//! of `L` at once, so `L` is never stored. Each entry receives the same updates in the same
+//! order as in [`crate::math::banded::BandedLu`]'s factorisation followed by its solve, so the
+//! control points are those of that solver, bit for bit.
+//!
+//! The sweeps: (1) spans (no search: the conditions leave `p + 1` candidates) and the basis
+//! rows (A2.2), kept for the residual; (2) elimination and forward substitution, written
+//! straight into the homogeneous control points of the result; (3) back substitution, and the
+//! residual `A P − Q` of each row as soon as its control points are known.
+
+/// Why the collocation system was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Failure {
+    /// Some parameter `t_k` lies outside the support of the diagonal basis function `N_{k,p}`
+    /// (the Schoenberg–Whitney conditions fail): the row leaves the band.
+    OutsideBand,
+    /// A zero or non-finite pivot.
+    Singular,
+}
+
+/// The solved system: homogeneous control points (stride `D + 1`, weights 1) and the largest
+/// coordinate miss `|(A P)_k − Q_k|` over the points.
+pub(super) struct Solution {
+    pub hpoints: Vec<f64>,
+    pub miss: f64,
+}
+
+/// Solves `Σ_j N_{j,p}(t_k) P_j = Q_k` for the `n = t.len()` control points of `knots`
+/// (clamped, `n + p + 1` values) and the points `Q` (`n * D` coordinates).
+///
+/// `ORDER` is `p + 1` when the degree is fixed at compile time (the loops then unroll), or 0
+/// for the degree `p` given at run time; both run the same code. `CAP >= 2 p + 1` sizes the
+/// scratch rows (zeroing them costs as much as using them when the degree is small).
+pub(super) fn solve<const ORDER: usize, const CAP: usize, const D: usize>(
+    knots: &[f64],
+    p: usize,
+    t: &[f64],
+    points: &[f64],
+) -> Result<Solution, Failure> {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    assert!(CAP > 2 * p && (ORDER == 0 || ORDER == p + 1) && D < 5);
+    let n = t.len();
+    debug_assert!(n > p && knots.len() == n + p + 1 && points.len() == n * D);
+    let rows = basis_rows::<ORDER, CAP>(knots, p, t)?;
+    let (up, mut hpoints) = eliminate::<ORDER, CAP, D>(p, &rows, points)?;
+    let miss = back_substitute::<ORDER, D>(p, &rows, &up, points, &mut hpoints);
+    Ok(Solution { hpoints, miss })
+}
+
+/// The collocation matrix by rows: row `k` holds `N_{f_k + j, p}(t_k)` for `j = 0 ..= p`.
+struct Rows {
+    values: Vec<f64>,
+    first: Vec<u32>,
+}
+
+/// (1) The basis rows.
+///
+/// The span is the largest `i` in `p..n` with `u_i <= t` (`KnotVector::find_span`'s
+/// convention; at `t = u_n` the last span, non-empty for a valid clamped vector). Column k
+/// must lie among the row's columns span - p ..= span, so the span can only be one of
+/// `lo ..= hi` below: it is found by counting the knots of that window at or below `t` (the
+/// knots are sorted), without a data-dependent branch, and the knots just outside the window
+/// tell whether the conditions fail.
+#[inline(never)]
+fn basis_rows<const ORDER: usize, const CAP: usize>(
+    u: &[f64],
+    p: usize,
+    t: &[f64],
+) -> Result<Rows, Failure> {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    let (n, w) = (t.len(), p + 1);
+    let mut values = Vec::with_capacity(n * w);
+    let mut first = Vec::with_capacity(n);
+    for (k, &tk) in t.iter().enumerate() {
+        let (lo, hi) = (k.max(p), (k + p).min(n - 1));
+        if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
+            return Err(Failure::OutsideBand);
+        }
+        let span = lo + u[lo + 1..=hi].iter().map(|&x| (x <= tk) as usize).sum::<usize>();
+        values.extend_from_slice(&basis_row::<ORDER, CAP>(u, span, tk, p)[..w]);
+        first.push((span - p) as u32);
+    }
+    Ok(Rows { values, first })
+}
+
+/// (2) Elimination and forward substitution, row by row. Returns the rows of `U` (row k in
+/// columns `k ..= k + p`) and the forward-substituted right-hand sides, stored as the
+/// homogeneous points of the result (stride `D + 1`, weight 1).
+///
+/// `a` holds row r in columns `r - p ..= r + p` (the band). Row r is zero left of `f_r` (and
+/// stays so: no pivot before it has a nonzero there), so its pivots are the rows `f_r .. r`.
+#[inline(never)]
+fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
+    p: usize,
+    rows: &Rows,
+    points: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>), Failure> {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    let (n, w, s) = (rows.first.len(), p + 1, D + 1);
+    let mut up = Vec::with_capacity(n * w);
+    let mut hp: Vec<f64> = Vec::with_capacity(n * s);
+    for (r, (row, &f)) in rows.values.chunks_exact(w).zip(&rows.first).enumerate() {
+        let f = f as usize;
+        let mut a = [0.0; CAP];
+        let o = f + p - r;
+        a[o..o + w].copy_from_slice(row);
+        let mut y = [0.0; 5];
+        y[..D].copy_from_slice(&points[r * D..(r + 1) * D]);
+        for k in f..r {
+            let c = k + p - r;
+            let pivot_row = &up[k * w..(k + 1) * w];
+            let m = a[c] / pivot_row[0];
+            if m != 0.0 {
+                for (x, v) in a[c + 1..c + w].iter_mut().zip(&pivot_row[1..]) {
+                    *x -= m * v;
+                }
+                for (yc, v) in y[..D].iter_mut().zip(&hp[k * s..k * s + D]) {
+                    *yc -= m * v;
+                }
+            }
+        }
+        let piv = a[p];
+        if piv == 0.0 || !piv.is_finite() {
+            return Err(Failure::Singular);
+        }
+        up.extend_from_slice(&a[p..p + w]);
+        y[D] = 1.0;
+        hp.extend_from_slice(&y[..s]);
+    }
+    Ok((up, hp))
+}
+
+/// (3) Back substitution in place in `hp`, returning the largest coordinate miss of the rows:
+/// row r's residual is taken once `P_{f_r} … P_{f_r + p}` are known, i.e. when the sweep
+/// reaches column `f_r`, while they are still in cache.
+#[inline(never)]
+fn back_substitute<const ORDER: usize, const D: usize>(
+    p: usize,
+    rows: &Rows,
+    up: &[f64],
+    points: &[f64],
+    hp: &mut [f64],
+) -> f64 {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    let (n, w, s) = (rows.first.len(), p + 1, D + 1);
+    let mut miss = 0.0f64;
+    let mut next = n;
+    for k in (0..n).rev() {
+        let urow = &up[k * w..(k + 1) * w];
+        let (head, tail) = hp.split_at_mut((k + 1) * s);
+        let xk = &mut head[k * s..k * s + D];
+        let hi = p.min(n - 1 - k);
+        for (v, xj) in urow[1..=hi].iter().zip(tail.chunks_exact(s)) {
+            for (x, y) in xk.iter_mut().zip(&xj[..D]) {
+                *x -= v * y;
+            }
+        }
+        let piv = urow[0];
+        for x in xk.iter_mut() {
+            *x /= piv;
+        }
+        while next > 0 && rows.first[next - 1] as usize >= k {
+            next -= 1;
+            let f = rows.first[next] as usize;
+            let row = &rows.values[next * w..(next + 1) * w];
+            let q = &points[next * D..(next + 1) * D];
+            for (c, &qc) in q.iter().enumerate() {
+                let at: f64 = row
+                    .iter()
+                    .enumerate()
+                    .map(|(j, b)| b * hp[(f + j) * s + c])
+                    .sum();
+                miss = miss.max((at - qc).abs());
+            }
+        }
+    }
+    miss
+}
+
+/// The `p + 1` nonzero basis functions at `t` in `span` (The NURBS Book A2.2, the same
+/// operations as [`crate::basis::bspline::basis_funs`]), with the degree fixed at compile time
+/// when `ORDER > 0`.
+#[inline(always)]
+fn basis_row<const ORDER: usize, const CAP: usize>(
+    u: &[f64],
+    span: usize,
+    t: f64,
+    p: usize,
+) -> [f64; CAP] {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    let mut left = [0.0f64; CAP];
+    let mut right = [0.0f64; CAP];
+    let mut row = [0.0f64; CAP];
+    row[0] = 1.0;
+    // Half-open ranges: `1..=p` keeps the loops from unrolling for a fixed degree.
+    for j in 1..p + 1 {
+        left[j] = t - u[span + 1 - j];
+        right[j] = u[span + j] - t;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let temp = row[r] / (right[r + 1] + left[j - r]);
+            row[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        row[j] = saved;
+    }
+    row
+}
