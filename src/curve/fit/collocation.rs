@@ -95,8 +95,11 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
 /// columns `k ..= k + p`) and the forward-substituted right-hand sides, stored as the
 /// homogeneous points of the result (stride `D + 1`, weight 1).
 ///
-/// `a` holds row r in columns `r - p ..= r + p` (the band). Row r is zero left of `f_r` (and
-/// stays so: no pivot before it has a nonzero there), so its pivots are the rows `f_r .. r`.
+/// `a` holds row r in columns `r - p ..= r + p` (the band), eliminated by the rows
+/// `r - p .. r` in turn. Row r is zero left of `f_r`, where the multipliers are zero and the
+/// updates change nothing; running them all keeps every index fixed (so that `a` lives in
+/// registers for a fixed degree) and the loop free of data-dependent branches. Rows before
+/// the first are stood in for by unit rows with zero right-hand sides.
 #[inline(never)]
 fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     p: usize,
@@ -107,24 +110,28 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     let (n, w, s) = (rows.first.len(), p + 1, D + 1);
     let mut up = Vec::with_capacity(n * w);
     let mut hp: Vec<f64> = Vec::with_capacity(n * s);
+    let mut unit = [0.0; CAP];
+    unit[0] = 1.0;
+    let zero = [0.0; 4];
     for (r, (row, &f)) in rows.values.chunks_exact(w).zip(&rows.first).enumerate() {
-        let f = f as usize;
+        let mut band = [0.0; CAP];
+        let o = f as usize + p - r;
+        band[o..o + w].copy_from_slice(row);
         let mut a = [0.0; CAP];
-        let o = f + p - r;
-        a[o..o + w].copy_from_slice(row);
+        a[..2 * p + 1].copy_from_slice(&band[..2 * p + 1]);
         let mut y = [0.0; 5];
         y[..D].copy_from_slice(&points[r * D..(r + 1) * D]);
-        for k in f..r {
-            let c = k + p - r;
-            let pivot_row = &up[k * w..(k + 1) * w];
-            let m = a[c] / pivot_row[0];
-            if m != 0.0 {
-                for (x, v) in a[c + 1..c + w].iter_mut().zip(&pivot_row[1..]) {
-                    *x -= m * v;
-                }
-                for (yc, v) in y[..D].iter_mut().zip(&hp[k * s..k * s + D]) {
-                    *yc -= m * v;
-                }
+        for i in 0..p {
+            let (pivot_row, yk) = match (r + i).checked_sub(p) {
+                Some(k) => (&up[k * w..(k + 1) * w], &hp[k * s..k * s + D]),
+                None => (&unit[..w], &zero[..D]),
+            };
+            let m = a[i] / pivot_row[0];
+            for (x, v) in a[i + 1..i + w].iter_mut().zip(&pivot_row[1..]) {
+                *x -= m * v;
+            }
+            for (yc, v) in y[..D].iter_mut().zip(yk) {
+                *yc -= m * v;
             }
         }
         let piv = a[p];
