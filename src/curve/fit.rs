@@ -97,19 +97,18 @@ pub fn parameters_for_degree(
             second: k,
         });
     }
-    // Running sums, then one division each (a separate loop, which vectorises); the total is
-    // the last running sum, the same additions in the same order.
-    let mut t = Vec::with_capacity(n);
+    // Running sums in place, then one division each (a loop of its own, which vectorises);
+    // the total is the last running sum, the same additions in the same order.
+    let mut steps = steps;
     let mut acc = 0.0;
+    for s in &mut steps {
+        acc += *s;
+        *s = acc;
+    }
+    let total = acc;
+    let mut t = Vec::with_capacity(n);
     t.push(0.0);
-    for s in &steps[..n - 2] {
-        acc += s;
-        t.push(acc);
-    }
-    let total = acc + steps[n - 2];
-    for x in &mut t[1..] {
-        *x /= total;
-    }
+    t.extend(steps[..n - 2].iter().map(|s| s / total));
     t.push(1.0);
     Ok(t)
 }
@@ -125,10 +124,14 @@ fn steps<const D: usize>(points: &[f64], centripetal: bool) -> Vec<f64> {
             for c in 0..D {
                 s += (a[c] - b[c]) * (a[c] - b[c]);
             }
-            s.sqrt()
+            s
         })
         .collect();
-    // `powf` is the slowest step of the whole fit; both exponents have exact shortcuts.
+    // The square roots in loops of their own, which vectorise. `powf` would be the slowest
+    // step of the whole fit; both exponents have exact shortcuts.
+    for d in &mut steps {
+        *d = d.sqrt();
+    }
     if centripetal {
         for d in &mut steps {
             *d = d.sqrt();
@@ -241,12 +244,16 @@ pub(crate) fn check_points(
             found: n,
         });
     }
-    if let Some((index, &value)) = points.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(Error::NonFinite {
-            kind: crate::error::InputKind::Point,
-            index,
-            value,
-        });
+    // One vectorisable scan (NaN and infinities fail `|v| <= MAX`); the search for the first
+    // offender only when it fails.
+    if !points.iter().fold(true, |ok, v| ok & (v.abs() <= f64::MAX)) {
+        if let Some((index, &value)) = points.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                kind: crate::error::InputKind::Point,
+                index,
+                value,
+            });
+        }
     }
     Ok(n)
 }
@@ -326,11 +333,15 @@ pub fn interpolate(
     };
     let mut u = Vec::with_capacity(n + p + 1);
     u.resize(p + 1, 0.0);
-    for j in 1..n - p {
-        u.push(match knots {
-            KnotPlacement::Average => t[j..j + p].iter().sum::<f64>() / p as f64,
-            KnotPlacement::Uniform => j as f64 / (n - p) as f64,
-        });
+    match knots {
+        KnotPlacement::Average => {
+            // The sums, then the divisions in a loop of their own (it vectorises).
+            u.extend(t[1..n - 1].windows(p).map(|w| w.iter().sum::<f64>()));
+            for x in &mut u[p + 1..] {
+                *x /= p as f64;
+            }
+        }
+        KnotPlacement::Uniform => u.extend((1..n - p).map(|j| j as f64 / (n - p) as f64)),
     }
     u.extend(std::iter::repeat_n(1.0, p + 1));
     let kv = KnotVector::try_new(p, u)?;
