@@ -79,14 +79,43 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
     let (n, w) = (t.len(), p + 1);
     let mut values = Vec::with_capacity(n * w);
     let mut first = Vec::with_capacity(n);
-    for (k, &tk) in t.iter().enumerate() {
-        let (lo, hi) = (k.max(p), (k + p).min(n - 1));
-        if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
-            return Err(Failure::OutsideBand);
+    const B: usize = 128;
+    let mut inv = vec![0.0; p * (B + 2 * p)];
+    for k0 in (0..n).step_by(B) {
+        let k1 = (k0 + B).min(n);
+        let base = k0.saturating_sub(p - 1);
+        let len = k1 - k0 + 2 * p;
+        for d in 1..p + 1 {
+            let tab = &mut inv[(d - 1) * (B + 2 * p)..][..len];
+            for (x, (a, b)) in tab.iter_mut().zip(u[base + d..].iter().zip(&u[base..])) {
+                *x = 1.0 / (a - b);
+            }
         }
-        let span = lo + u[lo + 1..=hi].iter().map(|&x| (x <= tk) as usize).sum::<usize>();
-        values.extend_from_slice(&basis_row::<ORDER, CAP>(u, span, tk, p)[..w]);
-        first.push((span - p) as u32);
+        for (k, &tk) in (k0..k1).zip(&t[k0..k1]) {
+            let (lo, hi) = (k.max(p), (k + p).min(n - 1));
+            if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
+                return Err(Failure::OutsideBand);
+            }
+            let span = lo + u[lo + 1..=hi].iter().map(|&x| (x <= tk) as usize).sum::<usize>();
+            let mut left = [0.0f64; CAP];
+            let mut right = [0.0f64; CAP];
+            let mut row = [0.0f64; CAP];
+            row[0] = 1.0;
+            for j in 1..p + 1 {
+                left[j] = tk - u[span + 1 - j];
+                right[j] = u[span + j] - tk;
+                let tab = &inv[(j - 1) * (B + 2 * p)..];
+                let mut saved = 0.0;
+                for r in 0..j {
+                    let temp = row[r] * tab[span + r + 1 - j - base];
+                    row[r] = saved + right[r + 1] * temp;
+                    saved = left[j - r] * temp;
+                }
+                row[j] = saved;
+            }
+            values.extend_from_slice(&row[..w]);
+            first.push((span - p) as u32);
+        }
     }
     Ok(Rows { values, first })
 }
