@@ -120,9 +120,11 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
     Ok(Rows { values, first })
 }
 
-/// (2) Elimination and forward substitution, row by row. Returns the rows of `U` (row k in
-/// columns `k ..= k + p`) and the forward-substituted right-hand sides, stored as the
-/// homogeneous points of the result (stride `D + 1`, weight 1).
+/// (2) Elimination and forward substitution, row by row, in the `L D Ũ` form: row k of `U`
+/// is kept divided by its pivot (`Ũ`, unit diagonal, columns `k ..= k + p`), and so is the
+/// forward-substituted right-hand side `ỹ_k`, stored as the homogeneous point k of the
+/// result (stride `D + 1`, weight 1). A multiplier `a_rk / u_kk` times row k of `U` is then
+/// `a_rk` times row k of `Ũ`: one reciprocal per row, the only division of the solve.
 ///
 /// `a` holds row r in columns `r - p ..= r + p` (the band), eliminated by the rows
 /// `r - p .. r` in turn. Row r is zero left of `f_r`, where the multipliers are zero and the
@@ -155,7 +157,7 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
                 Some(k) => (&up[k * w..(k + 1) * w], &hp[k * s..k * s + D]),
                 None => (&unit[..w], &zero[..D]),
             };
-            let m = a[i] / pivot_row[0];
+            let m = a[i];
             for (x, v) in a[i + 1..i + w].iter_mut().zip(&pivot_row[1..]) {
                 *x -= m * v;
             }
@@ -167,16 +169,25 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
         if piv == 0.0 || !piv.is_finite() {
             return Err(Failure::Singular);
         }
+        let inv = 1.0 / piv;
+        a[p] = 1.0;
+        for x in &mut a[p + 1..p + w] {
+            *x *= inv;
+        }
         up.extend_from_slice(&a[p..p + w]);
+        for yc in &mut y[..D] {
+            *yc *= inv;
+        }
         y[D] = 1.0;
         hp.extend_from_slice(&y[..s]);
     }
     Ok((up, hp))
 }
 
-/// (3) Back substitution in place in `hp`, returning the largest coordinate miss of the rows:
-/// row r's residual is taken once `P_{f_r} … P_{f_r + p}` are known, i.e. when the sweep
-/// reaches column `f_r`, while they are still in cache.
+/// (3) Back substitution in place in `hp` (`P_k = ỹ_k − Σ_j ũ_kj P_j`, the farthest column
+/// first so that the latest `P_{k+1}` enters last), returning the largest coordinate miss of
+/// the rows: row r's residual is taken once `P_{f_r} … P_{f_r + p}` are known, i.e. when the
+/// sweep reaches column `f_r`, while they are still in cache.
 #[inline(never)]
 fn back_substitute<const ORDER: usize, const D: usize>(
     p: usize,
@@ -194,14 +205,10 @@ fn back_substitute<const ORDER: usize, const D: usize>(
         let (head, tail) = hp.split_at_mut((k + 1) * s);
         let xk = &mut head[k * s..k * s + D];
         let hi = p.min(n - 1 - k);
-        for (v, xj) in urow[1..=hi].iter().zip(tail.chunks_exact(s)) {
+        for (v, xj) in urow[1..=hi].iter().zip(tail.chunks_exact(s)).rev() {
             for (x, y) in xk.iter_mut().zip(&xj[..D]) {
                 *x -= v * y;
             }
-        }
-        let piv = urow[0];
-        for x in xk.iter_mut() {
-            *x /= piv;
         }
         while next > 0 && rows.first[next - 1] as usize >= k {
             next -= 1;
