@@ -186,8 +186,8 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
 
 /// (3) Back substitution in place in `hp` (`P_k = ỹ_k − Σ_j ũ_kj P_j`, the farthest column
 /// first so that the latest `P_{k+1}` enters last), returning the largest coordinate miss of
-/// the rows: row r's residual is taken once `P_{f_r} … P_{f_r + p}` are known, i.e. when the
-/// sweep reaches column `f_r`, while they are still in cache.
+/// the rows. Row r's residual needs `P_{f_r} … P_{f_r + p}`, known once the sweep has passed
+/// column `f_r >= r - p`: it is taken for row `k + p` after `P_k`, while they are in cache.
 #[inline(never)]
 fn back_substitute<const ORDER: usize, const D: usize>(
     p: usize,
@@ -199,7 +199,6 @@ fn back_substitute<const ORDER: usize, const D: usize>(
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (n, w, s) = (rows.first.len(), p + 1, D + 1);
     let mut miss = 0.0f64;
-    let mut next = n;
     for k in (0..n).rev() {
         let urow = &up[k * w..(k + 1) * w];
         let (head, tail) = hp.split_at_mut((k + 1) * s);
@@ -210,20 +209,41 @@ fn back_substitute<const ORDER: usize, const D: usize>(
                 *x -= v * y;
             }
         }
-        while next > 0 && rows.first[next - 1] as usize >= k {
-            next -= 1;
-            let f = rows.first[next] as usize;
-            let row = &rows.values[next * w..(next + 1) * w];
-            let q = &points[next * D..(next + 1) * D];
-            for (c, &qc) in q.iter().enumerate() {
-                let at: f64 = row
-                    .iter()
-                    .enumerate()
-                    .map(|(j, b)| b * hp[(f + j) * s + c])
-                    .sum();
-                miss = miss.max((at - qc).abs());
-            }
+        if k + p < n {
+            miss = row_miss::<ORDER, D>(p, rows, hp, points, k + p, miss);
         }
+    }
+    for r in 0..p.min(n) {
+        miss = row_miss::<ORDER, D>(p, rows, hp, points, r, miss);
+    }
+    miss
+}
+
+/// `max(miss, |(A P)_r - Q_r|)` over the coordinates, the products summed in column order;
+/// a NaN is ignored as by `f64::max` (a non-finite control point fails later, as a result).
+#[inline(always)]
+fn row_miss<const ORDER: usize, const D: usize>(
+    p: usize,
+    rows: &Rows,
+    hp: &[f64],
+    points: &[f64],
+    r: usize,
+    miss: f64,
+) -> f64 {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    let (w, s) = (p + 1, D + 1);
+    let f = rows.first[r] as usize;
+    let mut at = [-0.0; 4];
+    let x = &hp[f * s..(f + w) * s];
+    for (b, xj) in rows.values[r * w..(r + 1) * w].iter().zip(x.chunks_exact(s)) {
+        for c in 0..D {
+            at[c] += b * xj[c];
+        }
+    }
+    let mut miss = miss;
+    for c in 0..D {
+        let d = (at[c] - points[r * D + c]).abs();
+        miss = if d > miss { d } else { miss };
     }
     miss
 }
