@@ -141,9 +141,8 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     let (n, w, s) = (rows.first.len(), p + 1, D + 1);
     let mut up = Vec::with_capacity(n * w);
     let mut hp: Vec<f64> = Vec::with_capacity(n * s);
-    let mut unit = [0.0; CAP];
-    unit[0] = 1.0;
-    let zero = [0.0; 4];
+    // The pivot rows of the first p rows: stand-ins, then the rows made so far.
+    let (mut pre_u, mut pre_y) = (vec![0.0; p * w], vec![0.0; p * s]);
     for (r, (row, &f)) in rows.values.chunks_exact(w).zip(&rows.first).enumerate() {
         let mut band = [0.0; CAP];
         let o = f as usize + p - r;
@@ -152,18 +151,18 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
         a[..2 * p + 1].copy_from_slice(&band[..2 * p + 1]);
         let mut y = [0.0; 5];
         y[..D].copy_from_slice(&points[r * D..(r + 1) * D]);
-        for i in 0..p {
-            let (pivot_row, yk) = match (r + i).checked_sub(p) {
-                Some(k) => (&up[k * w..(k + 1) * w], &hp[k * s..k * s + D]),
-                None => (&unit[..w], &zero[..D]),
-            };
-            let m = a[i];
-            for (x, v) in a[i + 1..i + w].iter_mut().zip(&pivot_row[1..]) {
-                *x -= m * v;
+        if r >= p {
+            let (pu, py) = (&up[(r - p) * w..r * w], &hp[(r - p) * s..r * s]);
+            eliminate_row::<ORDER, CAP, D>(p, &mut a, &mut y, pu, py);
+        } else {
+            for (i, c) in pre_u.chunks_exact_mut(w).take(p - r).enumerate() {
+                c.fill(0.0);
+                c[0] = 1.0;
+                pre_y[i * s..(i + 1) * s].fill(0.0);
             }
-            for (yc, v) in y[..D].iter_mut().zip(yk) {
-                *yc -= m * v;
-            }
+            pre_u[(p - r) * w..].copy_from_slice(&up);
+            pre_y[(p - r) * s..].copy_from_slice(&hp);
+            eliminate_row::<ORDER, CAP, D>(p, &mut a, &mut y, &pre_u, &pre_y);
         }
         let piv = a[p];
         if piv == 0.0 || !piv.is_finite() {
@@ -182,6 +181,33 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
         hp.extend_from_slice(&y[..s]);
     }
     Ok((up, hp))
+}
+
+/// Eliminates columns `r - p .. r` of the band row `a` (and updates its right-hand side `y`)
+/// with the `p` rows of `Ũ` before it (`pivots`, `p + 1` values each) and their `ỹ` (`ys`,
+/// `D + 1` values each).
+#[inline(always)]
+fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize>(
+    p: usize,
+    a: &mut [f64; CAP],
+    y: &mut [f64; 5],
+    pivots: &[f64],
+    ys: &[f64],
+) {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    let (w, s) = (p + 1, D + 1);
+    let (pivots, ys) = (&pivots[..p * w], &ys[..p * s]);
+    for i in 0..p {
+        let m = a[i];
+        let urow = &pivots[i * w..(i + 1) * w];
+        for j in 1..w {
+            a[i + j] -= m * urow[j];
+        }
+        let yk = &ys[i * s..i * s + D];
+        for c in 0..D {
+            y[c] -= m * yk[c];
+        }
+    }
 }
 
 /// (3) Back substitution in place in `hp` (`P_k = ỹ_k − Σ_j ũ_kj P_j`, the farthest column
