@@ -96,7 +96,10 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
             if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
                 return Err(Failure::OutsideBand);
             }
-            let span = lo + u[lo + 1..=hi].iter().map(|&x| (x <= tk) as usize).sum::<usize>();
+            // Counted over a window of fixed length p: past `hi` lie knots above t (else the
+            // check above failed) or, at the end, the clamped end values, cut off by `min`.
+            let count = u[lo + 1..lo + 1 + p].iter().map(|&x| (x <= tk) as usize).sum::<usize>();
+            let span = (lo + count).min(hi);
             let mut left = [0.0f64; CAP];
             let mut right = [0.0f64; CAP];
             let mut row = [0.0f64; CAP];
