@@ -228,24 +228,42 @@ fn back_substitute<const ORDER: usize, const D: usize>(
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (n, w, s) = (rows.first.len(), p + 1, D + 1);
     let mut miss = 0.0f64;
-    for k in (0..n).rev() {
-        let urow = &up[k * w..(k + 1) * w];
-        let (head, tail) = hp.split_at_mut((k + 1) * s);
-        let xk = &mut head[k * s..k * s + D];
-        let hi = p.min(n - 1 - k);
-        for (v, xj) in urow[1..=hi].iter().zip(tail.chunks_exact(s)).rev() {
-            for (x, y) in xk.iter_mut().zip(&xj[..D]) {
-                *x -= v * y;
-            }
-        }
-        if k + p < n {
-            miss = row_miss::<ORDER, D>(p, rows, hp, points, k + p, miss);
-        }
+    let tail = n.saturating_sub(p);
+    // The last rows have fewer than p columns right of the diagonal.
+    for k in (tail..n).rev() {
+        back_row::<ORDER, D>(p, n - 1 - k, k, up, hp);
+    }
+    for k in (0..tail).rev() {
+        back_row::<ORDER, D>(p, p, k, up, hp);
+        miss = row_miss::<ORDER, D>(p, rows, hp, points, k + p, miss);
     }
     for r in 0..p.min(n) {
         miss = row_miss::<ORDER, D>(p, rows, hp, points, r, miss);
     }
     miss
+}
+
+/// `P_k = ỹ_k − Σ_{j = 1 ..= hi} ũ_{k,k+j} P_{k+j}`, the farthest column first, in place.
+#[inline(always)]
+fn back_row<const ORDER: usize, const D: usize>(
+    p: usize,
+    hi: usize,
+    k: usize,
+    up: &[f64],
+    hp: &mut [f64],
+) {
+    let p = if ORDER == 0 { p } else { ORDER - 1 };
+    let (w, s) = (p + 1, D + 1);
+    let urow = &up[k * w..(k + 1) * w];
+    let win = &mut hp[k * s..(k + hi + 1) * s];
+    let mut x = [0.0; 4];
+    x[..D].copy_from_slice(&win[..D]);
+    for j in (1..hi + 1).rev() {
+        for c in 0..D {
+            x[c] -= urow[j] * win[j * s + c];
+        }
+    }
+    win[..D].copy_from_slice(&x[..D]);
 }
 
 /// `max(miss, |(A P)_r - Q_r|)` over the coordinates, the products summed in column order;
