@@ -142,55 +142,65 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
 ) -> Result<(Vec<f64>, Vec<f64>), Failure> {
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (n, w, s) = (rows.first.len(), p + 1, D + 1);
-    let mut up = Vec::with_capacity(n * w);
-    let mut hp: Vec<f64> = Vec::with_capacity(n * s);
+    // Filled by row (zeroing first costs less than growing them row by row).
+    let mut up = vec![0.0; n * w];
+    let mut hp = vec![0.0; n * s];
     // The pivot rows of the first p rows: stand-ins, then the rows made so far.
     let (mut pre_u, mut pre_y) = (vec![0.0; p * w], vec![0.0; p * s]);
-    for (r, (row, &f)) in rows.values.chunks_exact(w).zip(&rows.first).enumerate() {
+    for r in 0..n {
+        let (row, f) = (&rows.values[r * w..(r + 1) * w], rows.first[r] as usize);
         let mut band = [0.0; CAP];
-        let o = f as usize + p - r;
+        let o = f + p - r;
         band[o..o + w].copy_from_slice(row);
         let mut a = [0.0; CAP];
         a[..2 * p + 1].copy_from_slice(&band[..2 * p + 1]);
         let mut y = [0.0; 5];
         y[..D].copy_from_slice(&points[r * D..(r + 1) * D]);
+        let (u_done, u_rest) = up.split_at_mut(r * w);
+        let (y_done, y_rest) = hp.split_at_mut(r * s);
         if r >= p {
-            let (pu, py) = (&up[(r - p) * w..r * w], &hp[(r - p) * s..r * s]);
-            eliminate_row::<ORDER, CAP, D>(p, &mut a, &mut y, pu, py);
+            let (pu, py) = (&u_done[(r - p) * w..], &y_done[(r - p) * s..]);
+            // Column r - p is zero unless f_r = r - p (rare for averaged knots, which put
+            // t_r past u_{r+1}): its elimination is then skipped.
+            if o == 0 {
+                eliminate_row::<ORDER, CAP, D, 0>(p, &mut a, &mut y, pu, py);
+            } else {
+                eliminate_row::<ORDER, CAP, D, 1>(p, &mut a, &mut y, pu, py);
+            }
         } else {
             for (i, c) in pre_u.chunks_exact_mut(w).take(p - r).enumerate() {
                 c.fill(0.0);
                 c[0] = 1.0;
                 pre_y[i * s..(i + 1) * s].fill(0.0);
             }
-            pre_u[(p - r) * w..].copy_from_slice(&up);
-            pre_y[(p - r) * s..].copy_from_slice(&hp);
-            eliminate_row::<ORDER, CAP, D>(p, &mut a, &mut y, &pre_u, &pre_y);
+            pre_u[(p - r) * w..].copy_from_slice(u_done);
+            pre_y[(p - r) * s..].copy_from_slice(y_done);
+            eliminate_row::<ORDER, CAP, D, 0>(p, &mut a, &mut y, &pre_u, &pre_y);
         }
         let piv = a[p];
         if piv == 0.0 || !piv.is_finite() {
             return Err(Failure::Singular);
         }
         let inv = 1.0 / piv;
-        a[p] = 1.0;
-        for x in &mut a[p + 1..p + w] {
-            *x *= inv;
+        let urow = &mut u_rest[..w];
+        urow[0] = 1.0;
+        for (x, v) in urow[1..].iter_mut().zip(&a[p + 1..p + w]) {
+            *x = v * inv;
         }
-        up.extend_from_slice(&a[p..p + w]);
-        for yc in &mut y[..D] {
-            *yc *= inv;
+        let yrow = &mut y_rest[..s];
+        for (x, v) in yrow[..D].iter_mut().zip(&y[..D]) {
+            *x = v * inv;
         }
-        y[D] = 1.0;
-        hp.extend_from_slice(&y[..s]);
+        yrow[D] = 1.0;
     }
     Ok((up, hp))
 }
 
-/// Eliminates columns `r - p .. r` of the band row `a` (and updates its right-hand side `y`)
-/// with the `p` rows of `Ũ` before it (`pivots`, `p + 1` values each) and their `ỹ` (`ys`,
-/// `D + 1` values each).
+/// Eliminates columns `r - p + START .. r` of the band row `a` (and updates its right-hand
+/// side `y`) with the `p` rows of `Ũ` before it (`pivots`, `p + 1` values each) and their `ỹ`
+/// (`ys`, `D + 1` values each).
 #[inline(always)]
-fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize>(
+fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize, const START: usize>(
     p: usize,
     a: &mut [f64; CAP],
     y: &mut [f64; 5],
@@ -200,7 +210,7 @@ fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize>(
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (w, s) = (p + 1, D + 1);
     let (pivots, ys) = (&pivots[..p * w], &ys[..p * s]);
-    for i in 0..p {
+    for i in START..p {
         let m = a[i];
         let urow = &pivots[i * w..(i + 1) * w];
         for j in 1..w {
