@@ -77,47 +77,61 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
 ) -> Result<Rows, Failure> {
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (n, w) = (t.len(), p + 1);
-    let mut values = Vec::with_capacity(n * w);
-    let mut first = Vec::with_capacity(n);
+    let mut values = vec![0.0; n * w];
+    let mut first = vec![0u32; n];
     const B: usize = 128;
-    let mut inv = vec![0.0; p * (B + 2 * p)];
+    let stride = B + 2 * p;
+    let mut inv = vec![0.0; p * stride];
     for k0 in (0..n).step_by(B) {
         let k1 = (k0 + B).min(n);
         let base = k0.saturating_sub(p - 1);
         let len = k1 - k0 + 2 * p;
         for d in 1..p + 1 {
-            let tab = &mut inv[(d - 1) * (B + 2 * p)..][..len];
+            let tab = &mut inv[(d - 1) * stride..][..len];
             for (x, (a, b)) in tab.iter_mut().zip(u[base + d..].iter().zip(&u[base..])) {
                 *x = 1.0 / (a - b);
             }
         }
-        for (k, &tk) in (k0..k1).zip(&t[k0..k1]) {
-            let (lo, hi) = (k.max(p), (k + p).min(n - 1));
-            if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
-                return Err(Failure::OutsideBand);
-            }
-            // Counted over a window of fixed length p: past `hi` lie knots above t (else the
-            // check above failed) or, at the end, the clamped end values, cut off by `min`.
-            let count = u[lo + 1..lo + 1 + p].iter().map(|&x| (x <= tk) as usize).sum::<usize>();
-            let span = (lo + count).min(hi);
+        let out = values[k0 * w..k1 * w].chunks_exact_mut(w);
+        let spans = first[k0..k1].iter_mut();
+        for (k, ((out, f), &tk)) in (k0..).zip(out.zip(spans).zip(&t[k0..k1])) {
+            let span = if k >= p && k + p < n {
+                // The window u_k ..= u_{k+p+1} decides (the usual case, without clamping).
+                let win = &u[k..k + p + 2];
+                if (win[0] > tk) | (win[p + 1] <= tk) {
+                    return Err(Failure::OutsideBand);
+                }
+                k + win[1..p + 1].iter().map(|&x| (x <= tk) as usize).sum::<usize>()
+            } else {
+                let (lo, hi) = (k.max(p), (k + p).min(n - 1));
+                if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
+                    return Err(Failure::OutsideBand);
+                }
+                // Past `hi` lie knots above t (else the check above failed) or, at the end,
+                // the clamped end values, cut off by `min`.
+                let count = u[lo + 1..lo + 1 + p].iter().map(|&x| (x <= tk) as usize);
+                (lo + count.sum::<usize>()).min(hi)
+            };
+            *f = (span - p) as u32;
+            // uu[i] = u_{span + 1 - p + i}, the 2p knots A2.2 reads.
+            let uu = &u[span + 1 - p..span + 1 + p];
             let mut left = [0.0f64; CAP];
             let mut right = [0.0f64; CAP];
             let mut row = [0.0f64; CAP];
             row[0] = 1.0;
             for j in 1..p + 1 {
-                left[j] = tk - u[span + 1 - j];
-                right[j] = u[span + j] - tk;
-                let tab = &inv[(j - 1) * (B + 2 * p)..];
+                left[j] = tk - uu[p - j];
+                right[j] = uu[p - 1 + j] - tk;
+                let tab = &inv[(j - 1) * stride + span + 1 - j - base..][..j];
                 let mut saved = 0.0;
                 for r in 0..j {
-                    let temp = row[r] * tab[span + r + 1 - j - base];
+                    let temp = row[r] * tab[r];
                     row[r] = saved + right[r + 1] * temp;
                     saved = left[j - r] * temp;
                 }
                 row[j] = saved;
             }
-            values.extend_from_slice(&row[..w]);
-            first.push((span - p) as u32);
+            out.copy_from_slice(&row[..w]);
         }
     }
     Ok(Rows { values, first })
