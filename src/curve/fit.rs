@@ -258,6 +258,17 @@ pub(crate) fn check_points(
     Ok(n)
 }
 
+/// The sums of `P` consecutive values, in order (as `Iterator::sum`), for a fixed `P`.
+fn window_sums<const P: usize>(t: &[f64]) -> impl Iterator<Item = f64> + '_ {
+    t.windows(P).map(|w| {
+        let mut s = -0.0;
+        for x in &w[..P] {
+            s += x;
+        }
+        s
+    })
+}
+
 /// [`collocation::solve`] with the cubic case compiled for its degree.
 fn solve_collocation<const D: usize>(
     knots: &[f64],
@@ -336,7 +347,12 @@ pub fn interpolate(
     match knots {
         KnotPlacement::Average => {
             // The sums, then the divisions in a loop of their own (it vectorises).
-            u.extend(t[1..n - 1].windows(p).map(|w| w.iter().sum::<f64>()));
+            let t = &t[1..n - 1];
+            match p {
+                2 => u.extend(window_sums::<2>(t)),
+                3 => u.extend(window_sums::<3>(t)),
+                _ => u.extend(t.windows(p).map(|w| w.iter().sum::<f64>())),
+            }
             for x in &mut u[p + 1..] {
                 *x /= p as f64;
             }
