@@ -163,23 +163,23 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     let (mut pre_u, mut pre_y) = (vec![0.0; p * w], vec![0.0; p * s]);
     for r in 0..n {
         let (row, f) = (&rows.values[r * w..(r + 1) * w], rows.first[r] as usize);
-        let mut band = [0.0; CAP];
+        // Row r sits in columns r - p + o ..= r + o of the band; the columns left of it need
+        // no elimination.
         let o = f + p - r;
-        band[o..o + w].copy_from_slice(row);
-        let mut a = [0.0; CAP];
-        a[..2 * p + 1].copy_from_slice(&band[..2 * p + 1]);
         let mut y = [0.0; 5];
         y[..D].copy_from_slice(&points[r * D..(r + 1) * D]);
         let (u_done, u_rest) = up.split_at_mut(r * w);
         let (y_done, y_rest) = hp.split_at_mut(r * s);
-        if r >= p {
+        let a = if r >= p {
             let (pu, py) = (&u_done[(r - p) * w..], &y_done[(r - p) * s..]);
-            // Column r - p is zero unless f_r = r - p (rare for averaged knots, which put
-            // t_r past u_{r+1}): its elimination is then skipped.
-            if o == 0 {
-                eliminate_row::<ORDER, CAP, D, 0>(p, &mut a, &mut y, pu, py);
-            } else {
-                eliminate_row::<ORDER, CAP, D, 1>(p, &mut a, &mut y, pu, py);
+            // A literal `o` per arm: for the fixed cubic the row's place and its pivots are
+            // then compile-time constants (o is 1 or 2 nearly always).
+            match (ORDER, o) {
+                (4, 0) => eliminate_row::<ORDER, CAP, D>(p, 0, row, &mut y, pu, py),
+                (4, 1) => eliminate_row::<ORDER, CAP, D>(p, 1, row, &mut y, pu, py),
+                (4, 2) => eliminate_row::<ORDER, CAP, D>(p, 2, row, &mut y, pu, py),
+                (4, 3) => eliminate_row::<ORDER, CAP, D>(p, 3, row, &mut y, pu, py),
+                _ => eliminate_row::<ORDER, CAP, D>(p, o, row, &mut y, pu, py),
             }
         } else {
             for (i, c) in pre_u.chunks_exact_mut(w).take(p - r).enumerate() {
@@ -189,8 +189,8 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
             }
             pre_u[(p - r) * w..].copy_from_slice(u_done);
             pre_y[(p - r) * s..].copy_from_slice(y_done);
-            eliminate_row::<ORDER, CAP, D, 0>(p, &mut a, &mut y, &pre_u, &pre_y);
-        }
+            eliminate_row::<ORDER, CAP, D>(p, o, row, &mut y, &pre_u, &pre_y)
+        };
         let piv = a[p];
         if piv == 0.0 || !piv.is_finite() {
             return Err(Failure::Singular);
@@ -210,21 +210,25 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     Ok((up, hp))
 }
 
-/// Eliminates columns `r - p + START .. r` of the band row `a` (and updates its right-hand
-/// side `y`) with the `p` rows of `Ũ` before it (`pivots`, `p + 1` values each) and their `ỹ`
-/// (`ys`, `D + 1` values each).
+/// Row r of the band (`row` placed at offset `o`, i.e. in columns `r - p + o ..= r + o`),
+/// with columns `r - p + o .. r` eliminated by the `p` rows of `Ũ` before it (`pivots`,
+/// `p + 1` values each); its right-hand side `y` updated with their `ỹ` (`ys`, `D + 1`
+/// values each).
 #[inline(always)]
-fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize, const START: usize>(
+fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize>(
     p: usize,
-    a: &mut [f64; CAP],
+    o: usize,
+    row: &[f64],
     y: &mut [f64; 5],
     pivots: &[f64],
     ys: &[f64],
-) {
+) -> [f64; CAP] {
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (w, s) = (p + 1, D + 1);
+    let mut a = [0.0; CAP];
+    a[o..o + w].copy_from_slice(&row[..w]);
     let (pivots, ys) = (&pivots[..p * w], &ys[..p * s]);
-    for i in START..p {
+    for i in o..p {
         let m = a[i];
         let urow = &pivots[i * w..(i + 1) * w];
         for j in 1..w {
@@ -235,6 +239,7 @@ fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize, const STA
             y[c] -= m * yk[c];
         }
     }
+    a
 }
 
 /// (3) Back substitution in place in `hp` (`P_k = ỹ_k − Σ_j ũ_kj P_j`, the farthest column
@@ -250,7 +255,7 @@ fn back_substitute<const ORDER: usize, const D: usize>(
     hp: &mut [f64],
 ) -> f64 {
     let p = if ORDER == 0 { p } else { ORDER - 1 };
-    let (n, w, s) = (rows.first.len(), p + 1, D + 1);
+    let n = rows.first.len();
     let mut miss = 0.0f64;
     let tail = n.saturating_sub(p);
     // The last rows have fewer than p columns right of the diagonal.
@@ -319,32 +324,3 @@ fn row_miss<const ORDER: usize, const D: usize>(
     miss
 }
 
-/// The `p + 1` nonzero basis functions at `t` in `span` (The NURBS Book A2.2, the same
-/// operations as [`crate::basis::bspline::basis_funs`]), with the degree fixed at compile time
-/// when `ORDER > 0`.
-#[inline(always)]
-fn basis_row<const ORDER: usize, const CAP: usize>(
-    u: &[f64],
-    span: usize,
-    t: f64,
-    p: usize,
-) -> [f64; CAP] {
-    let p = if ORDER == 0 { p } else { ORDER - 1 };
-    let mut left = [0.0f64; CAP];
-    let mut right = [0.0f64; CAP];
-    let mut row = [0.0f64; CAP];
-    row[0] = 1.0;
-    // Half-open ranges: `1..=p` keeps the loops from unrolling for a fixed degree.
-    for j in 1..p + 1 {
-        left[j] = t - u[span + 1 - j];
-        right[j] = u[span + j] - t;
-        let mut saved = 0.0;
-        for r in 0..j {
-            let temp = row[r] / (right[r + 1] + left[j - r]);
-            row[r] = saved + right[r + 1] * temp;
-            saved = left[j - r] * temp;
-        }
-        row[j] = saved;
-    }
-    row
-}
