@@ -119,13 +119,14 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
             let mut right = [0.0f64; CAP];
             let mut row = [0.0f64; CAP];
             row[0] = 1.0;
+            // inv_j[span + 1 - j + r - base], r < j, at tabs[(j - 1) * stride + p - j + r].
+            let tabs = &inv[span + 1 - p - base..][..(p - 1) * stride + p];
             for j in 1..p + 1 {
                 left[j] = tk - uu[p - j];
                 right[j] = uu[p - 1 + j] - tk;
-                let tab = &inv[(j - 1) * stride + span + 1 - j - base..][..j];
                 let mut saved = 0.0;
                 for r in 0..j {
-                    let temp = row[r] * tab[r];
+                    let temp = row[r] * tabs[(j - 1) * stride + p - j + r];
                     row[r] = saved + right[r + 1] * temp;
                     saved = left[j - r] * temp;
                 }
@@ -191,8 +192,9 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
             pre_y[(p - r) * s..].copy_from_slice(y_done);
             eliminate_row::<ORDER, CAP, D>(p, o, row, &mut y, &pre_u, &pre_y)
         };
+        // Zero, infinite or NaN: `|piv| <= MAX` fails for the last two.
         let piv = a[p];
-        if piv == 0.0 || !piv.is_finite() {
+        if !((piv != 0.0) & (piv.abs() <= f64::MAX)) {
             return Err(Failure::Singular);
         }
         let inv = 1.0 / piv;
