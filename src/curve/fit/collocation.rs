@@ -92,9 +92,8 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
                 *x = 1.0 / (a - b);
             }
         }
-        let out = values[k0 * w..k1 * w].chunks_exact_mut(w);
-        let spans = first[k0..k1].iter_mut();
-        for (k, ((out, f), &tk)) in (k0..).zip(out.zip(spans).zip(&t[k0..k1])) {
+        for k in k0..k1 {
+            let tk = t[k];
             let span = if k >= p && k + p < n {
                 // The window u_k ..= u_{k+p+1} decides (the usual case, without clamping).
                 let win = &u[k..k + p + 2];
@@ -112,7 +111,7 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
                 let count = u[lo + 1..lo + 1 + p].iter().map(|&x| (x <= tk) as usize);
                 (lo + count.sum::<usize>()).min(hi)
             };
-            *f = (span - p) as u32;
+            first[k] = (span - p) as u32;
             // uu[i] = u_{span + 1 - p + i}, the 2p knots A2.2 reads.
             let uu = &u[span + 1 - p..span + 1 + p];
             let mut left = [0.0f64; CAP];
@@ -132,7 +131,7 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
                 }
                 row[j] = saved;
             }
-            out.copy_from_slice(&row[..w]);
+            values[k * w..(k + 1) * w].copy_from_slice(&row[..w]);
         }
     }
     Ok(Rows { values, first })
