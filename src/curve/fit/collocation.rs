@@ -100,7 +100,10 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
                 if (win[0] > tk) | (win[p + 1] <= tk) {
                     return Err(Failure::OutsideBand);
                 }
-                k + win[1..p + 1].iter().map(|&x| (x <= tk) as usize).sum::<usize>()
+                k + win[1..p + 1]
+                    .iter()
+                    .map(|&x| (x <= tk) as usize)
+                    .sum::<usize>()
             } else {
                 let (lo, hi) = (k.max(p), (k + p).min(n - 1));
                 if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
@@ -312,7 +315,10 @@ fn row_miss<const ORDER: usize, const D: usize>(
     let f = rows.first[r] as usize;
     let mut at = [-0.0; 4];
     let x = &hp[f * s..(f + w) * s];
-    for (b, xj) in rows.values[r * w..(r + 1) * w].iter().zip(x.chunks_exact(s)) {
+    for (b, xj) in rows.values[r * w..(r + 1) * w]
+        .iter()
+        .zip(x.chunks_exact(s))
+    {
         for c in 0..D {
             at[c] += b * xj[c];
         }
@@ -324,4 +330,3 @@ fn row_miss<const ORDER: usize, const D: usize>(
     }
     miss
 }
-
