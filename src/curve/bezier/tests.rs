@@ -3,17 +3,7 @@
 use super::basis_change::{bezier_to_power, horner, power_to_bezier};
 use super::*;
 
-/// Deterministic pseudo-random numbers in `[0, 1)` (splitmix64).
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use crate::math::test_rng::Rng;
 
 fn random_curve(rng: &mut Rng, dim: usize, degree: usize, rational: bool) -> BezierCurve {
     let pts: Vec<f64> = (0..(degree + 1) * dim)

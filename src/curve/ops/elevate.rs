@@ -435,20 +435,7 @@ mod tests {
     use crate::curve::bezier::BezierCurve;
     use crate::curve::NurbsCurve;
 
-    /// Deterministic pseudo-random numbers in `[0, 1)` (splitmix64).
-    struct Rng(u64);
-    impl Rng {
-        fn f(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn below(&mut self, n: usize) -> usize {
-            ((self.f() * n as f64) as usize).min(n - 1)
-        }
-    }
+    use crate::math::test_rng::Rng;
 
     /// A random curve of degree `p`: knot gaps log-uniform over three orders of magnitude,
     /// about a third of the interior knots repeated (up to multiplicity `p`), clamped or not,
