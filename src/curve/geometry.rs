@@ -331,7 +331,10 @@ impl NurbsCurve {
     /// interval), the tolerance shared in proportion to the interval lengths, the pieces
     /// summed with compensation. A tolerance below the rounding of the speed values (about
     /// 1e-14 of the length) is met only down to that floor: pieces whose estimates agree to 64
-    /// ulps, or to 1e-12 without improving under bisection, are accepted.
+    /// ulps, or to 1e-12 without improving under bisection, are accepted. Curves without the
+    /// derivative table (degree above 5, dimension 4, weights more than 100 apart) evaluate
+    /// their speeds at parameters, whose rounding far from 0 (`ulp(t)`, 1.2e-10 at 1e6) then
+    /// bounds the accuracy per knot interval by about that rounding times the speed.
     pub fn arc_length_between(&self, t0: f64, t1: f64, tol: f64) -> Result<f64> {
         if !(tol > 0.0 && tol.is_finite()) {
             return Err(Error::InvalidTolerance { value: tol });
@@ -715,8 +718,12 @@ mod tests {
         let r = 3.0;
         let c =
             NurbsCurve::circle(DVec3::new(0.5, 2.0, -1.0), DVec3::new(1.0, -0.2, 0.4), r).unwrap();
-        for start in [0.0, 1e6, -3e7] {
-            let far = c.reparameterize(start, start + 1.0).unwrap();
+        // Degree 7 has no Bezier table: the speeds come from the basis functions, at
+        // parameters rebuilt from the local coordinates, so only near the origin is that path
+        // as precise (see `arc_length_between`).
+        let high = c.elevate_degree(5).unwrap();
+        for (curve, start) in [(&c, 0.0), (&c, 1e6), (&c, -3e7), (&high, 0.0)] {
+            let far = curve.reparameterize(start, start + 1.0).unwrap();
             for tol in [1e-8, 1e-10, 1e-12] {
                 let l = far.arc_length(tol).unwrap();
                 assert!((l - TAU * r).abs() <= tol, "start {start}, tol {tol}: {l}");
