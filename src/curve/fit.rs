@@ -269,7 +269,8 @@ fn window_sums<const P: usize>(t: &[f64]) -> impl Iterator<Item = f64> + '_ {
     })
 }
 
-/// [`collocation::solve`] with the cubic case compiled for its degree.
+/// [`collocation::solve`] with degrees 1 to 3 compiled for their degree, and scratch rows
+/// sized for the degree.
 fn solve_collocation<const D: usize>(
     knots: &[f64],
     p: usize,
@@ -277,7 +278,10 @@ fn solve_collocation<const D: usize>(
     points: &[f64],
 ) -> std::result::Result<Solution, Failure> {
     match p {
+        1 => collocation::solve::<2, 4, D>(knots, p, t, points),
+        2 => collocation::solve::<3, 8, D>(knots, p, t, points),
         3 => collocation::solve::<4, 8, D>(knots, p, t, points),
+        4..=7 => collocation::solve::<0, 16, D>(knots, p, t, points),
         _ => collocation::solve::<0, { 2 * ORDER_MAX }, D>(knots, p, t, points),
     }
 }

@@ -1,20 +1,21 @@
-//! The collocation solve of global interpolation (The NURBS Book A9.1) in three sweeps over
-//! the points, storing `p + 1` values per row besides the basis rows.
+//! The collocation solve of global interpolation (The NURBS Book A9.1, eq. 9.5) in three
+//! sweeps over the rows, storing `p + 1` basis values and `p` entries of `U` per row.
 //!
 //! Row `k` of the collocation matrix `A_kj = N_{j,p}(t_k)` is nonzero only in columns
 //! `f_k ..= f_k + p` (`f_k` = span − p), and the Schoenberg–Whitney conditions put the
 //! diagonal among them, so the matrix has `p` sub- and super-diagonals. Gaussian elimination
 //! without pivoting (stable for this totally positive matrix, de Boor & Pinkus 1977) keeps the
-//! band: row `k` of `U` lies in columns `k ..= k + p`, and eliminating row by row (Doolittle
-//! order) with the forward substitution of the right-hand side fused in uses each multiplier
-//! of `L` at once, so `L` is never stored. Each entry receives the same updates in the same
-//! order as in [`crate::math::banded::BandedLu`]'s factorisation followed by its solve, so the
-//! control points are those of that solver, bit for bit.
+//! band. It runs row by row (Doolittle order) in the `L D Ũ` form, with the forward
+//! substitution of the right-hand side fused in: the multipliers of `L` are used at once and
+//! never stored, and one reciprocal per row is the only division of the solve. The result is
+//! that of [`crate::math::banded::BandedLu`] (the same eliminations in the same order) to
+//! rounding.
 //!
 //! The sweeps: (1) spans (no search: the conditions leave `p + 1` candidates) and the basis
-//! rows (A2.2), kept for the residual; (2) elimination and forward substitution, written
-//! straight into the homogeneous control points of the result; (3) back substitution, and the
-//! residual `A P − Q` of each row as soon as its control points are known.
+//! rows (A2.2 with reciprocal knot differences), kept for the residual; (2) elimination and
+//! forward substitution, written straight into the homogeneous control points of the result;
+//! (3) back substitution, and the residual `A P − Q` of each row once its control points are
+//! known (the check that the interpolant passes through the points).
 
 /// Why the collocation system was refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -36,9 +37,10 @@ pub(super) struct Solution {
 /// Solves `Σ_j N_{j,p}(t_k) P_j = Q_k` for the `n = t.len()` control points of `knots`
 /// (clamped, `n + p + 1` values) and the points `Q` (`n * D` coordinates).
 ///
-/// `ORDER` is `p + 1` when the degree is fixed at compile time (the loops then unroll), or 0
-/// for the degree `p` given at run time; both run the same code. `CAP >= 2 p + 1` sizes the
-/// scratch rows (zeroing them costs as much as using them when the degree is small).
+/// `ORDER` is `p + 1` when the degree is fixed at compile time (the loops then unroll and the
+/// scratch rows live in registers), or 0 for the degree `p` given at run time; both run the
+/// same code. `CAP >= 2 p + 1` sizes the scratch rows (zeroing them costs as much as using
+/// them when the degree is small).
 pub(super) fn solve<const ORDER: usize, const CAP: usize, const D: usize>(
     knots: &[f64],
     p: usize,
@@ -61,14 +63,19 @@ struct Rows {
     first: Vec<u32>,
 }
 
-/// (1) The basis rows.
+/// (1) The basis rows, or [`Failure::OutsideBand`].
 ///
-/// The span is the largest `i` in `p..n` with `u_i <= t` (`KnotVector::find_span`'s
+/// **Spans.** The span is the largest `i` in `p..n` with `u_i <= t` (`KnotVector::find_span`'s
 /// convention; at `t = u_n` the last span, non-empty for a valid clamped vector). Column k
-/// must lie among the row's columns span - p ..= span, so the span can only be one of
+/// must lie among the row's columns `span - p ..= span`, so the span can only be one of
 /// `lo ..= hi` below: it is found by counting the knots of that window at or below `t` (the
 /// knots are sorted), without a data-dependent branch, and the knots just outside the window
 /// tell whether the conditions fail.
+///
+/// **Rows** (A2.2, the triangular scheme of `basis::bspline::basis_funs`). Its denominators
+/// `(u_{i+d} - t) + (t - u_i)` are the knot differences `u_{i+d} - u_i` (positive wherever
+/// A2.2 reads them, as they contain the non-empty span); their reciprocals are taken for a
+/// block of rows at a time, in loops that vectorise, which leaves the rows without divisions.
 #[inline(never)]
 fn basis_rows<const ORDER: usize, const CAP: usize>(
     u: &[f64],
@@ -137,17 +144,14 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
     Ok(Rows { values, first })
 }
 
-/// (2) Elimination and forward substitution, row by row, in the `L D Ũ` form: row k of `U`
-/// is kept divided by its pivot (`Ũ`, unit diagonal, columns `k ..= k + p`), and so is the
-/// forward-substituted right-hand side `ỹ_k`, stored as the homogeneous point k of the
-/// result (stride `D + 1`, weight 1). A multiplier `a_rk / u_kk` times row k of `U` is then
-/// `a_rk` times row k of `Ũ`: one reciprocal per row, the only division of the solve.
+/// (2) Elimination and forward substitution, row by row, in the `L D Ũ` form, or
+/// [`Failure::Singular`]: row k of `U` is kept divided by its pivot (`Ũ`, unit diagonal, the
+/// `p` entries right of it stored), and so is the forward-substituted right-hand side `ỹ_k`,
+/// stored as the homogeneous point k of the result (stride `D + 1`, weight 1). A multiplier
+/// `a_rk / u_kk` times row k of `U` is then `a_rk` times row k of `Ũ`.
 ///
-/// `a` holds row r in columns `r - p ..= r + p` (the band), eliminated by the rows
-/// `r - p .. r` in turn. Row r is zero left of `f_r`, where the multipliers are zero and the
-/// updates change nothing; running them all keeps every index fixed (so that `a` lives in
-/// registers for a fixed degree) and the loop free of data-dependent branches. Rows before
-/// the first are stood in for by unit rows with zero right-hand sides.
+/// Row r, placed in the band's columns `r - p ..= r + p`, is eliminated by the rows before it
+/// from its first column `f_r` on (it is zero left of it).
 #[inline(never)]
 fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     p: usize,
@@ -157,10 +161,10 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (n, w, s) = (rows.first.len(), p + 1, D + 1);
     // Filled by row (zeroing first costs less than growing them row by row).
-    let mut up = vec![0.0; n * w];
+    let mut up = vec![0.0; n * p];
     let mut hp = vec![0.0; n * s];
-    // The pivot rows of the first p rows: stand-ins, then the rows made so far.
-    let (mut pre_u, mut pre_y) = (vec![0.0; p * w], vec![0.0; p * s]);
+    // The pivot rows of the first p rows.
+    let (mut pre_u, mut pre_y) = (vec![0.0; p * p], vec![0.0; p * s]);
     for r in 0..n {
         let (row, f) = (&rows.values[r * w..(r + 1) * w], rows.first[r] as usize);
         // Row r sits in columns r - p + o ..= r + o of the band; the columns left of it need
@@ -168,26 +172,23 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
         let o = f + p - r;
         let mut y = [0.0; 5];
         y[..D].copy_from_slice(&points[r * D..(r + 1) * D]);
-        let (u_done, u_rest) = up.split_at_mut(r * w);
+        let (u_done, u_rest) = up.split_at_mut(r * p);
         let (y_done, y_rest) = hp.split_at_mut(r * s);
         let a = if r >= p {
-            let (pu, py) = (&u_done[(r - p) * w..], &y_done[(r - p) * s..]);
-            // A literal `o` per arm: for the fixed cubic the row's place and its pivots are
-            // then compile-time constants (o is 1 or 2 nearly always).
-            match (ORDER, o) {
-                (4, 0) => eliminate_row::<ORDER, CAP, D>(p, 0, row, &mut y, pu, py),
-                (4, 1) => eliminate_row::<ORDER, CAP, D>(p, 1, row, &mut y, pu, py),
-                (4, 2) => eliminate_row::<ORDER, CAP, D>(p, 2, row, &mut y, pu, py),
-                (4, 3) => eliminate_row::<ORDER, CAP, D>(p, 3, row, &mut y, pu, py),
+            let (pu, py) = (&u_done[(r - p) * p..], &y_done[(r - p) * s..]);
+            // A literal `o` per arm: for a fixed degree the row's place and its pivots are
+            // then compile-time constants (for cubics o is 1 or 2 nearly always).
+            match (ORDER > 0, o) {
+                (true, 0) => eliminate_row::<ORDER, CAP, D>(p, 0, row, &mut y, pu, py),
+                (true, 1) => eliminate_row::<ORDER, CAP, D>(p, 1, row, &mut y, pu, py),
+                (true, 2) => eliminate_row::<ORDER, CAP, D>(p, 2, row, &mut y, pu, py),
+                (true, 3) => eliminate_row::<ORDER, CAP, D>(p, 3, row, &mut y, pu, py),
                 _ => eliminate_row::<ORDER, CAP, D>(p, o, row, &mut y, pu, py),
             }
         } else {
-            for (i, c) in pre_u.chunks_exact_mut(w).take(p - r).enumerate() {
-                c.fill(0.0);
-                c[0] = 1.0;
-                pre_y[i * s..(i + 1) * s].fill(0.0);
-            }
-            pre_u[(p - r) * w..].copy_from_slice(u_done);
+            // Only r rows exist: they go last, and the slots before them are never read
+            // (o >= p - r there, since f_r >= 0).
+            pre_u[(p - r) * p..].copy_from_slice(u_done);
             pre_y[(p - r) * s..].copy_from_slice(y_done);
             eliminate_row::<ORDER, CAP, D>(p, o, row, &mut y, &pre_u, &pre_y)
         };
@@ -197,9 +198,7 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
             return Err(Failure::Singular);
         }
         let inv = 1.0 / piv;
-        let urow = &mut u_rest[..w];
-        urow[0] = 1.0;
-        for (x, v) in urow[1..].iter_mut().zip(&a[p + 1..p + w]) {
+        for (x, v) in u_rest[..p].iter_mut().zip(&a[p + 1..p + w]) {
             *x = v * inv;
         }
         let yrow = &mut y_rest[..s];
@@ -228,12 +227,12 @@ fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize>(
     let (w, s) = (p + 1, D + 1);
     let mut a = [0.0; CAP];
     a[o..o + w].copy_from_slice(&row[..w]);
-    let (pivots, ys) = (&pivots[..p * w], &ys[..p * s]);
+    let (pivots, ys) = (&pivots[..p * p], &ys[..p * s]);
     for i in o..p {
         let m = a[i];
-        let urow = &pivots[i * w..(i + 1) * w];
+        let urow = &pivots[i * p..(i + 1) * p];
         for j in 1..w {
-            a[i + j] -= m * urow[j];
+            a[i + j] -= m * urow[j - 1];
         }
         let yk = &ys[i * s..i * s + D];
         for c in 0..D {
@@ -283,14 +282,14 @@ fn back_row<const ORDER: usize, const D: usize>(
     hp: &mut [f64],
 ) {
     let p = if ORDER == 0 { p } else { ORDER - 1 };
-    let (w, s) = (p + 1, D + 1);
-    let urow = &up[k * w..(k + 1) * w];
+    let s = D + 1;
+    let urow = &up[k * p..(k + 1) * p];
     let win = &mut hp[k * s..(k + hi + 1) * s];
     let mut x = [0.0; 4];
     x[..D].copy_from_slice(&win[..D]);
     for j in (1..hi + 1).rev() {
         for c in 0..D {
-            x[c] -= urow[j] * win[j * s + c];
+            x[c] -= urow[j - 1] * win[j * s + c];
         }
     }
     win[..D].copy_from_slice(&x[..D]);
