@@ -525,8 +525,9 @@ fn bounding_box(points: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
     }
 }
 
-/// [`bounding_box`] of points of `D` coordinates, which are finite (checked by the callers):
-/// plain comparisons then give `f64::min` and `f64::max` and compile to vector instructions.
+/// [`bounding_box`] of points of `D` coordinates, by plain comparisons: they agree with
+/// `f64::min` and `f64::max` here (a NaN never replaces a bound) and compile to vector
+/// instructions.
 fn bounding_box_of<const D: usize>(points: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let mut lo = [f64::INFINITY; D];
     let mut hi = [f64::NEG_INFINITY; D];

@@ -107,7 +107,10 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
                 if (win[0] > tk) | (win[p + 1] <= tk) {
                     return Err(Failure::OutsideBand);
                 }
-                k + win[1..p + 1].iter().map(|&x| (x <= tk) as usize).sum::<usize>()
+                k + win[1..p + 1]
+                    .iter()
+                    .map(|&x| (x <= tk) as usize)
+                    .sum::<usize>()
             } else {
                 let (lo, hi) = (k.max(p), (k + p).min(n - 1));
                 if u[lo] > tk || (hi + 1 < n && u[hi + 1] <= tk) {
@@ -311,7 +314,10 @@ fn row_miss<const ORDER: usize, const D: usize>(
     let f = rows.first[r] as usize;
     let mut at = [-0.0; 4];
     let x = &hp[f * s..(f + w) * s];
-    for (b, xj) in rows.values[r * w..(r + 1) * w].iter().zip(x.chunks_exact(s)) {
+    for (b, xj) in rows.values[r * w..(r + 1) * w]
+        .iter()
+        .zip(x.chunks_exact(s))
+    {
         for c in 0..D {
             at[c] += b * xj[c];
         }
@@ -324,3 +330,170 @@ fn row_miss<const ORDER: usize, const D: usize>(
     miss
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::basis::bspline::{basis_funs, ORDER_MAX};
+    use crate::basis::KnotVector;
+    use crate::curve::fit::solve_collocation;
+    use crate::math::banded::BandedLu;
+
+    /// The solve `interpolate` used before this module, an independent implementation: spans
+    /// by `KnotVector::find_span`, rows by `basis_funs`, the band LU of `BandedLu` and its
+    /// solve, the residual from the rows. Returns the control points (stride `d`) and the miss.
+    fn reference(
+        knots: &[f64],
+        p: usize,
+        t: &[f64],
+        points: &[f64],
+        d: usize,
+    ) -> Result<(Vec<f64>, f64), Failure> {
+        let n = t.len();
+        let kv = KnotVector::try_new(p, knots.to_vec()).unwrap();
+        let mut a = BandedLu::zeros(n, p);
+        let (mut rows, mut first) = (Vec::new(), Vec::new());
+        let mut nb = [0.0; ORDER_MAX];
+        for (k, &tk) in t.iter().enumerate() {
+            let span = kv.find_span(tk);
+            basis_funs(knots, span, tk, p, &mut nb);
+            if !a.set_row(k, span - p, &nb[..=p]) {
+                return Err(Failure::OutsideBand);
+            }
+            rows.push(nb[..=p].to_vec());
+            first.push(span - p);
+        }
+        let x = a
+            .factor()
+            .ok_or(Failure::Singular)?
+            .solve(points.to_vec(), d);
+        let mut miss = 0.0f64;
+        for (k, row) in rows.iter().enumerate() {
+            for c in 0..d {
+                let at: f64 = (0..=p).map(|j| row[j] * x[(first[k] + j) * d + c]).sum();
+                miss = miss.max((at - points[k * d + c]).abs());
+            }
+        }
+        Ok((x, miss))
+    }
+
+    fn solve_any(
+        knots: &[f64],
+        p: usize,
+        t: &[f64],
+        points: &[f64],
+        d: usize,
+    ) -> Result<Solution, Failure> {
+        match d {
+            1 => solve_collocation::<1>(knots, p, t, points),
+            2 => solve_collocation::<2>(knots, p, t, points),
+            3 => solve_collocation::<3>(knots, p, t, points),
+            _ => solve_collocation::<4>(knots, p, t, points),
+        }
+    }
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Against the band LU on random systems: degrees 1-9 (those compiled for their degree,
+    /// and both run-time sizes), dimensions 1-4, uneven parameters with averaged knots and
+    /// even ones with uniform knots. The control points agree to rounding (scaled by their
+    /// size and the system's growth), the weights are 1, and both misses are tiny.
+    #[test]
+    fn matches_the_band_lu() {
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        for case in 0..600 {
+            let (p, d) = (1 + case % 9, 1 + (case / 9) % 4);
+            let n = p + 1 + (rng.next() * 40.0) as usize;
+            let averaged = case % 3 != 0;
+            let t: Vec<f64> = if averaged {
+                let mut c = vec![0.0];
+                for _ in 1..n {
+                    c.push(c.last().unwrap() + 0.1 + rng.next());
+                }
+                c.iter().map(|x| x / c[n - 1]).collect()
+            } else {
+                (0..n).map(|k| k as f64 / (n - 1) as f64).collect()
+            };
+            let mut u = vec![0.0; p + 1];
+            for j in 1..n - p {
+                u.push(if averaged {
+                    t[j..j + p].iter().sum::<f64>() / p as f64
+                } else {
+                    j as f64 / (n - p) as f64
+                });
+            }
+            u.extend(std::iter::repeat_n(1.0, p + 1));
+            let q: Vec<f64> = (0..n * d).map(|_| 20.0 * rng.next() - 10.0).collect();
+            let (x, ref_miss) = reference(&u, p, &t, &q, d).unwrap();
+            let got = solve_any(&u, p, &t, &q, d).unwrap();
+            let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (k, h) in got.hpoints.chunks_exact(d + 1).enumerate() {
+                assert_eq!(h[d], 1.0);
+                for c in 0..d {
+                    let e = (h[c] - x[k * d + c]).abs();
+                    assert!(e <= 1e-11 * scale, "case {case} p {p} d {d} n {n}: {e:e}");
+                }
+            }
+            assert!(
+                got.miss <= 1e-12 * scale && ref_miss <= 1e-12 * scale,
+                "case {case}"
+            );
+        }
+    }
+
+    /// The failures of the band LU, in its order: a parameter outside its band is reported
+    /// before a zero pivot earlier on; an exactly zero pivot (two equal rows whose values are
+    /// exact in binary) is singular in both.
+    #[test]
+    fn fails_as_the_band_lu() {
+        // Degree 1: rows 1 and 2 at t = 1/2 are (1/2, 1/2) in columns 1, 2.
+        let u = [0.0, 0.0, 0.25, 0.75, 1.0, 1.0];
+        let t = [0.0, 0.5, 0.5, 1.0];
+        let q = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(reference(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        assert_eq!(solve_any(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        // The same pair, then t_3 = 0.7 below u_3 = 0.75 (outside the support of N_3).
+        let u = [0.0, 0.0, 0.25, 0.75, 0.8125, 0.875, 1.0, 1.0];
+        let t = [0.0, 0.5, 0.5, 0.7, 0.9, 1.0];
+        let q = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(
+            reference(&u, 1, &t, &q, 1).err(),
+            Some(Failure::OutsideBand)
+        );
+        assert_eq!(
+            solve_any(&u, 1, &t, &q, 1).err(),
+            Some(Failure::OutsideBand)
+        );
+        // Cubic, uniform knots, parameters crowded at the start: t_k < u_k in the interior
+        // (the fixed-window span), and past u_{k+p+1} near the end (the clamped window).
+        let n = 12;
+        let mut u = vec![0.0; 4];
+        u.extend((1..n - 3).map(|j| j as f64 / (n - 3) as f64));
+        u.extend([1.0; 4]);
+        for t in [
+            (0..n)
+                .map(|k| (k as f64 / (n - 1) as f64).powi(4))
+                .collect::<Vec<_>>(),
+            (0..n)
+                .map(|k| 1.0 - ((n - 1 - k) as f64 / (n - 1) as f64).powi(4))
+                .collect(),
+        ] {
+            let q: Vec<f64> = (0..n).map(|k| k as f64).collect();
+            assert_eq!(
+                reference(&u, 3, &t, &q, 1).err(),
+                Some(Failure::OutsideBand)
+            );
+            assert_eq!(
+                solve_any(&u, 3, &t, &q, 1).err(),
+                Some(Failure::OutsideBand)
+            );
+        }
+    }
+}
