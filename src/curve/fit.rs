@@ -90,8 +90,9 @@ pub fn parameters_for_degree(
     };
     // A step that is NaN or not positive (coinciding points) fails; found after the loop so
     // that the loop has no exit.
-    if steps.iter().fold(false, |bad, d| bad | !(*d > 0.0)) {
-        let k = 1 + steps.iter().position(|d| !(*d > 0.0)).unwrap_or(0);
+    let bad = |d: f64| d.is_nan() | (d <= 0.0);
+    if steps.iter().fold(false, |any, &d| any | bad(d)) {
+        let k = 1 + steps.iter().position(|&d| bad(d)).unwrap_or(0);
         return Err(Error::CoincidentPoints {
             first: k - 1,
             second: k,
