@@ -101,8 +101,8 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
         }
         for k in k0..k1 {
             let tk = t[k];
-            let span = if k >= p && k + p < n {
-                // The window u_k ..= u_{k+p+1} decides (the usual case, without clamping).
+            let span = if k >= p && k + p + 1 < n {
+                // The window u_k ..= u_{k+p+1} decides (the usual case: neither end clamps).
                 let win = &u[k..k + p + 2];
                 if (win[0] > tk) | (win[p + 1] <= tk) {
                     return Err(Failure::OutsideBand);
@@ -471,6 +471,13 @@ mod tests {
             solve_any(&u, 1, &t, &q, 1).err(),
             Some(Failure::OutsideBand)
         );
+        // Degree 1, uniform knots, t_2 = t_3 = 1: row 2 may take the last span (n - 1 = 2 + p,
+        // the window's end is clamped), which makes rows 2 and 3 equal.
+        let u = [0.0, 0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0, 1.0];
+        let t = [0.0, 0.5, 1.0, 1.0];
+        let q = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(reference(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        assert_eq!(solve_any(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
         // Cubic, uniform knots, parameters crowded at the start: t_k < u_k in the interior
         // (the fixed-window span), and past u_{k+p+1} near the end (the clamped window).
         let n = 12;
