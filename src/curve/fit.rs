@@ -90,9 +90,9 @@ pub fn parameters_for_degree(
     };
     // A step that is NaN or not positive (coinciding points) fails; found after the loop so
     // that the loop has no exit.
-    let not_positive = |d: &f64| d.is_nan() | (*d <= 0.0);
-    if steps.iter().fold(false, |bad, d| bad | not_positive(d)) {
-        let k = 1 + steps.iter().position(not_positive).unwrap_or(0);
+    let bad = |d: f64| d.is_nan() | (d <= 0.0);
+    if steps.iter().fold(false, |any, &d| any | bad(d)) {
+        let k = 1 + steps.iter().position(|&d| bad(d)).unwrap_or(0);
         return Err(Error::CoincidentPoints {
             first: k - 1,
             second: k,
@@ -270,7 +270,8 @@ fn window_sums<const P: usize>(t: &[f64]) -> impl Iterator<Item = f64> + '_ {
     })
 }
 
-/// [`collocation::solve`] with the cubic case compiled for its degree.
+/// [`collocation::solve`] with degrees 1 to 3 compiled for their degree, and scratch rows
+/// sized for the degree.
 fn solve_collocation<const D: usize>(
     knots: &[f64],
     p: usize,
@@ -278,7 +279,10 @@ fn solve_collocation<const D: usize>(
     points: &[f64],
 ) -> std::result::Result<Solution, Failure> {
     match p {
+        1 => collocation::solve::<2, 4, D>(knots, p, t, points),
+        2 => collocation::solve::<3, 8, D>(knots, p, t, points),
         3 => collocation::solve::<4, 8, D>(knots, p, t, points),
+        4..=7 => collocation::solve::<0, 16, D>(knots, p, t, points),
         _ => collocation::solve::<0, { 2 * ORDER_MAX }, D>(knots, p, t, points),
     }
 }
@@ -522,8 +526,9 @@ fn bounding_box(points: &[f64], dim: usize) -> (Vec<f64>, Vec<f64>) {
     }
 }
 
-/// [`bounding_box`] of points of `D` coordinates, which are finite (checked by the callers):
-/// plain comparisons then give `f64::min` and `f64::max` and compile to vector instructions.
+/// [`bounding_box`] of points of `D` coordinates, by plain comparisons: they agree with
+/// `f64::min` and `f64::max` here (a NaN never replaces a bound) and compile to vector
+/// instructions.
 fn bounding_box_of<const D: usize>(points: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let mut lo = [f64::INFINITY; D];
     let mut hi = [f64::NEG_INFINITY; D];

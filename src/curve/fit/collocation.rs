@@ -1,20 +1,21 @@
-//! The collocation solve of global interpolation (The NURBS Book A9.1) in three sweeps over
-//! the points, storing `p + 1` values per row besides the basis rows.
+//! The collocation solve of global interpolation (The NURBS Book A9.1, eq. 9.5) in three
+//! sweeps over the rows, storing `p + 1` basis values and `p` entries of `U` per row.
 //!
 //! Row `k` of the collocation matrix `A_kj = N_{j,p}(t_k)` is nonzero only in columns
 //! `f_k ..= f_k + p` (`f_k` = span − p), and the Schoenberg–Whitney conditions put the
 //! diagonal among them, so the matrix has `p` sub- and super-diagonals. Gaussian elimination
 //! without pivoting (stable for this totally positive matrix, de Boor & Pinkus 1977) keeps the
-//! band: row `k` of `U` lies in columns `k ..= k + p`, and eliminating row by row (Doolittle
-//! order) with the forward substitution of the right-hand side fused in uses each multiplier
-//! of `L` at once, so `L` is never stored. Each entry receives the same updates in the same
-//! order as in [`crate::math::banded::BandedLu`]'s factorisation followed by its solve, so the
-//! control points are those of that solver, bit for bit.
+//! band. It runs row by row (Doolittle order) in the `L D Ũ` form, with the forward
+//! substitution of the right-hand side fused in: the multipliers of `L` are used at once and
+//! never stored, and one reciprocal per row is the only division of the solve. The result is
+//! that of [`crate::math::banded::BandedLu`] (the same eliminations in the same order) to
+//! rounding.
 //!
 //! The sweeps: (1) spans (no search: the conditions leave `p + 1` candidates) and the basis
-//! rows (A2.2), kept for the residual; (2) elimination and forward substitution, written
-//! straight into the homogeneous control points of the result; (3) back substitution, and the
-//! residual `A P − Q` of each row as soon as its control points are known.
+//! rows (A2.2 with reciprocal knot differences), kept for the residual; (2) elimination and
+//! forward substitution, written straight into the homogeneous control points of the result;
+//! (3) back substitution, and the residual `A P − Q` of each row once its control points are
+//! known (the check that the interpolant passes through the points).
 
 /// Why the collocation system was refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -36,9 +37,10 @@ pub(super) struct Solution {
 /// Solves `Σ_j N_{j,p}(t_k) P_j = Q_k` for the `n = t.len()` control points of `knots`
 /// (clamped, `n + p + 1` values) and the points `Q` (`n * D` coordinates).
 ///
-/// `ORDER` is `p + 1` when the degree is fixed at compile time (the loops then unroll), or 0
-/// for the degree `p` given at run time; both run the same code. `CAP >= 2 p + 1` sizes the
-/// scratch rows (zeroing them costs as much as using them when the degree is small).
+/// `ORDER` is `p + 1` when the degree is fixed at compile time (the loops then unroll and the
+/// scratch rows live in registers), or 0 for the degree `p` given at run time; both run the
+/// same code. `CAP >= 2 p + 1` sizes the scratch rows (zeroing them costs as much as using
+/// them when the degree is small).
 pub(super) fn solve<const ORDER: usize, const CAP: usize, const D: usize>(
     knots: &[f64],
     p: usize,
@@ -61,14 +63,19 @@ struct Rows {
     first: Vec<u32>,
 }
 
-/// (1) The basis rows.
+/// (1) The basis rows, or [`Failure::OutsideBand`].
 ///
-/// The span is the largest `i` in `p..n` with `u_i <= t` (`KnotVector::find_span`'s
+/// **Spans.** The span is the largest `i` in `p..n` with `u_i <= t` (`KnotVector::find_span`'s
 /// convention; at `t = u_n` the last span, non-empty for a valid clamped vector). Column k
-/// must lie among the row's columns span - p ..= span, so the span can only be one of
+/// must lie among the row's columns `span - p ..= span`, so the span can only be one of
 /// `lo ..= hi` below: it is found by counting the knots of that window at or below `t` (the
 /// knots are sorted), without a data-dependent branch, and the knots just outside the window
 /// tell whether the conditions fail.
+///
+/// **Rows** (A2.2, the triangular scheme of `basis::bspline::basis_funs`). Its denominators
+/// `(u_{i+d} - t) + (t - u_i)` are the knot differences `u_{i+d} - u_i` (positive wherever
+/// A2.2 reads them, as they contain the non-empty span); their reciprocals are taken for a
+/// block of rows at a time, in loops that vectorise, which leaves the rows without divisions.
 #[inline(never)]
 fn basis_rows<const ORDER: usize, const CAP: usize>(
     u: &[f64],
@@ -94,8 +101,8 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
         }
         for k in k0..k1 {
             let tk = t[k];
-            let span = if k >= p && k + p < n {
-                // The window u_k ..= u_{k+p+1} decides (the usual case, without clamping).
+            let span = if k >= p && k + p + 1 < n {
+                // The window u_k ..= u_{k+p+1} decides (the usual case: neither end clamps).
                 let win = &u[k..k + p + 2];
                 if (win[0] > tk) | (win[p + 1] <= tk) {
                     return Err(Failure::OutsideBand);
@@ -140,17 +147,14 @@ fn basis_rows<const ORDER: usize, const CAP: usize>(
     Ok(Rows { values, first })
 }
 
-/// (2) Elimination and forward substitution, row by row, in the `L D Ũ` form: row k of `U`
-/// is kept divided by its pivot (`Ũ`, unit diagonal, columns `k ..= k + p`), and so is the
-/// forward-substituted right-hand side `ỹ_k`, stored as the homogeneous point k of the
-/// result (stride `D + 1`, weight 1). A multiplier `a_rk / u_kk` times row k of `U` is then
-/// `a_rk` times row k of `Ũ`: one reciprocal per row, the only division of the solve.
+/// (2) Elimination and forward substitution, row by row, in the `L D Ũ` form, or
+/// [`Failure::Singular`]: row k of `U` is kept divided by its pivot (`Ũ`, unit diagonal, the
+/// `p` entries right of it stored), and so is the forward-substituted right-hand side `ỹ_k`,
+/// stored as the homogeneous point k of the result (stride `D + 1`, weight 1). A multiplier
+/// `a_rk / u_kk` times row k of `U` is then `a_rk` times row k of `Ũ`.
 ///
-/// `a` holds row r in columns `r - p ..= r + p` (the band), eliminated by the rows
-/// `r - p .. r` in turn. Row r is zero left of `f_r`, where the multipliers are zero and the
-/// updates change nothing; running them all keeps every index fixed (so that `a` lives in
-/// registers for a fixed degree) and the loop free of data-dependent branches. Rows before
-/// the first are stood in for by unit rows with zero right-hand sides.
+/// Row r, placed in the band's columns `r - p ..= r + p`, is eliminated by the rows before it
+/// from its first column `f_r` on (it is zero left of it).
 #[inline(never)]
 fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     p: usize,
@@ -160,10 +164,10 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
     let p = if ORDER == 0 { p } else { ORDER - 1 };
     let (n, w, s) = (rows.first.len(), p + 1, D + 1);
     // Filled by row (zeroing first costs less than growing them row by row).
-    let mut up = vec![0.0; n * w];
+    let mut up = vec![0.0; n * p];
     let mut hp = vec![0.0; n * s];
-    // The pivot rows of the first p rows: stand-ins, then the rows made so far.
-    let (mut pre_u, mut pre_y) = (vec![0.0; p * w], vec![0.0; p * s]);
+    // The pivot rows of the first p rows.
+    let (mut pre_u, mut pre_y) = (vec![0.0; p * p], vec![0.0; p * s]);
     for r in 0..n {
         let (row, f) = (&rows.values[r * w..(r + 1) * w], rows.first[r] as usize);
         // Row r sits in columns r - p + o ..= r + o of the band; the columns left of it need
@@ -171,26 +175,23 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
         let o = f + p - r;
         let mut y = [0.0; 5];
         y[..D].copy_from_slice(&points[r * D..(r + 1) * D]);
-        let (u_done, u_rest) = up.split_at_mut(r * w);
+        let (u_done, u_rest) = up.split_at_mut(r * p);
         let (y_done, y_rest) = hp.split_at_mut(r * s);
         let a = if r >= p {
-            let (pu, py) = (&u_done[(r - p) * w..], &y_done[(r - p) * s..]);
-            // A literal `o` per arm: for the fixed cubic the row's place and its pivots are
-            // then compile-time constants (o is 1 or 2 nearly always).
-            match (ORDER, o) {
-                (4, 0) => eliminate_row::<ORDER, CAP, D>(p, 0, row, &mut y, pu, py),
-                (4, 1) => eliminate_row::<ORDER, CAP, D>(p, 1, row, &mut y, pu, py),
-                (4, 2) => eliminate_row::<ORDER, CAP, D>(p, 2, row, &mut y, pu, py),
-                (4, 3) => eliminate_row::<ORDER, CAP, D>(p, 3, row, &mut y, pu, py),
+            let (pu, py) = (&u_done[(r - p) * p..], &y_done[(r - p) * s..]);
+            // A literal `o` per arm: for a fixed degree the row's place and its pivots are
+            // then compile-time constants (for cubics o is 1 or 2 nearly always).
+            match (ORDER > 0, o) {
+                (true, 0) => eliminate_row::<ORDER, CAP, D>(p, 0, row, &mut y, pu, py),
+                (true, 1) => eliminate_row::<ORDER, CAP, D>(p, 1, row, &mut y, pu, py),
+                (true, 2) => eliminate_row::<ORDER, CAP, D>(p, 2, row, &mut y, pu, py),
+                (true, 3) => eliminate_row::<ORDER, CAP, D>(p, 3, row, &mut y, pu, py),
                 _ => eliminate_row::<ORDER, CAP, D>(p, o, row, &mut y, pu, py),
             }
         } else {
-            for (i, c) in pre_u.chunks_exact_mut(w).take(p - r).enumerate() {
-                c.fill(0.0);
-                c[0] = 1.0;
-                pre_y[i * s..(i + 1) * s].fill(0.0);
-            }
-            pre_u[(p - r) * w..].copy_from_slice(u_done);
+            // Only r rows exist: they go last, and the slots before them are never read
+            // (o >= p - r there, since f_r >= 0).
+            pre_u[(p - r) * p..].copy_from_slice(u_done);
             pre_y[(p - r) * s..].copy_from_slice(y_done);
             eliminate_row::<ORDER, CAP, D>(p, o, row, &mut y, &pre_u, &pre_y)
         };
@@ -200,9 +201,7 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
             return Err(Failure::Singular);
         }
         let inv = 1.0 / piv;
-        let urow = &mut u_rest[..w];
-        urow[0] = 1.0;
-        for (x, v) in urow[1..].iter_mut().zip(&a[p + 1..p + w]) {
+        for (x, v) in u_rest[..p].iter_mut().zip(&a[p + 1..p + w]) {
             *x = v * inv;
         }
         let yrow = &mut y_rest[..s];
@@ -231,12 +230,12 @@ fn eliminate_row<const ORDER: usize, const CAP: usize, const D: usize>(
     let (w, s) = (p + 1, D + 1);
     let mut a = [0.0; CAP];
     a[o..o + w].copy_from_slice(&row[..w]);
-    let (pivots, ys) = (&pivots[..p * w], &ys[..p * s]);
+    let (pivots, ys) = (&pivots[..p * p], &ys[..p * s]);
     for i in o..p {
         let m = a[i];
-        let urow = &pivots[i * w..(i + 1) * w];
+        let urow = &pivots[i * p..(i + 1) * p];
         for j in 1..w {
-            a[i + j] -= m * urow[j];
+            a[i + j] -= m * urow[j - 1];
         }
         let yk = &ys[i * s..i * s + D];
         for c in 0..D {
@@ -286,14 +285,14 @@ fn back_row<const ORDER: usize, const D: usize>(
     hp: &mut [f64],
 ) {
     let p = if ORDER == 0 { p } else { ORDER - 1 };
-    let (w, s) = (p + 1, D + 1);
-    let urow = &up[k * w..(k + 1) * w];
+    let s = D + 1;
+    let urow = &up[k * p..(k + 1) * p];
     let win = &mut hp[k * s..(k + hi + 1) * s];
     let mut x = [0.0; 4];
     x[..D].copy_from_slice(&win[..D]);
     for j in (1..hi + 1).rev() {
         for c in 0..D {
-            x[c] -= urow[j] * win[j * s + c];
+            x[c] -= urow[j - 1] * win[j * s + c];
         }
     }
     win[..D].copy_from_slice(&x[..D]);
@@ -329,4 +328,179 @@ fn row_miss<const ORDER: usize, const D: usize>(
         miss = if d > miss { d } else { miss };
     }
     miss
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::basis::bspline::{basis_funs, ORDER_MAX};
+    use crate::basis::KnotVector;
+    use crate::curve::fit::solve_collocation;
+    use crate::math::banded::BandedLu;
+
+    /// The solve `interpolate` used before this module, an independent implementation: spans
+    /// by `KnotVector::find_span`, rows by `basis_funs`, the band LU of `BandedLu` and its
+    /// solve, the residual from the rows. Returns the control points (stride `d`) and the miss.
+    fn reference(
+        knots: &[f64],
+        p: usize,
+        t: &[f64],
+        points: &[f64],
+        d: usize,
+    ) -> Result<(Vec<f64>, f64), Failure> {
+        let n = t.len();
+        let kv = KnotVector::try_new(p, knots.to_vec()).unwrap();
+        let mut a = BandedLu::zeros(n, p);
+        let (mut rows, mut first) = (Vec::new(), Vec::new());
+        let mut nb = [0.0; ORDER_MAX];
+        for (k, &tk) in t.iter().enumerate() {
+            let span = kv.find_span(tk);
+            basis_funs(knots, span, tk, p, &mut nb);
+            if !a.set_row(k, span - p, &nb[..=p]) {
+                return Err(Failure::OutsideBand);
+            }
+            rows.push(nb[..=p].to_vec());
+            first.push(span - p);
+        }
+        let x = a
+            .factor()
+            .ok_or(Failure::Singular)?
+            .solve(points.to_vec(), d);
+        let mut miss = 0.0f64;
+        for (k, row) in rows.iter().enumerate() {
+            for c in 0..d {
+                let at: f64 = (0..=p).map(|j| row[j] * x[(first[k] + j) * d + c]).sum();
+                miss = miss.max((at - points[k * d + c]).abs());
+            }
+        }
+        Ok((x, miss))
+    }
+
+    fn solve_any(
+        knots: &[f64],
+        p: usize,
+        t: &[f64],
+        points: &[f64],
+        d: usize,
+    ) -> Result<Solution, Failure> {
+        match d {
+            1 => solve_collocation::<1>(knots, p, t, points),
+            2 => solve_collocation::<2>(knots, p, t, points),
+            3 => solve_collocation::<3>(knots, p, t, points),
+            _ => solve_collocation::<4>(knots, p, t, points),
+        }
+    }
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Against the band LU on random systems: degrees 1-9 (those compiled for their degree,
+    /// and both run-time sizes), dimensions 1-4, uneven parameters with averaged knots and
+    /// even ones with uniform knots. The control points agree to rounding (scaled by their
+    /// size and the system's growth), the weights are 1, and both misses are tiny.
+    #[test]
+    fn matches_the_band_lu() {
+        let mut rng = Rng(0x2545_F491_4F6C_DD1D);
+        for case in 0..600 {
+            let (p, d) = (1 + case % 9, 1 + (case / 9) % 4);
+            let n = p + 1 + (rng.next() * 40.0) as usize;
+            let averaged = case % 3 != 0;
+            let t: Vec<f64> = if averaged {
+                let mut c = vec![0.0];
+                for _ in 1..n {
+                    c.push(c.last().unwrap() + 0.1 + rng.next());
+                }
+                c.iter().map(|x| x / c[n - 1]).collect()
+            } else {
+                (0..n).map(|k| k as f64 / (n - 1) as f64).collect()
+            };
+            let mut u = vec![0.0; p + 1];
+            for j in 1..n - p {
+                u.push(if averaged {
+                    t[j..j + p].iter().sum::<f64>() / p as f64
+                } else {
+                    j as f64 / (n - p) as f64
+                });
+            }
+            u.extend(std::iter::repeat_n(1.0, p + 1));
+            let q: Vec<f64> = (0..n * d).map(|_| 20.0 * rng.next() - 10.0).collect();
+            let (x, ref_miss) = reference(&u, p, &t, &q, d).unwrap();
+            let got = solve_any(&u, p, &t, &q, d).unwrap();
+            let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (k, h) in got.hpoints.chunks_exact(d + 1).enumerate() {
+                assert_eq!(h[d], 1.0);
+                for c in 0..d {
+                    let e = (h[c] - x[k * d + c]).abs();
+                    assert!(e <= 1e-11 * scale, "case {case} p {p} d {d} n {n}: {e:e}");
+                }
+            }
+            assert!(
+                got.miss <= 1e-12 * scale && ref_miss <= 1e-12 * scale,
+                "case {case}"
+            );
+        }
+    }
+
+    /// The failures of the band LU, in its order: a parameter outside its band is reported
+    /// before a zero pivot earlier on; an exactly zero pivot (two equal rows whose values are
+    /// exact in binary) is singular in both.
+    #[test]
+    fn fails_as_the_band_lu() {
+        // Degree 1: rows 1 and 2 at t = 1/2 are (1/2, 1/2) in columns 1, 2.
+        let u = [0.0, 0.0, 0.25, 0.75, 1.0, 1.0];
+        let t = [0.0, 0.5, 0.5, 1.0];
+        let q = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(reference(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        assert_eq!(solve_any(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        // The same pair, then t_3 = 0.7 below u_3 = 0.75 (outside the support of N_3).
+        let u = [0.0, 0.0, 0.25, 0.75, 0.8125, 0.875, 1.0, 1.0];
+        let t = [0.0, 0.5, 0.5, 0.7, 0.9, 1.0];
+        let q = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(
+            reference(&u, 1, &t, &q, 1).err(),
+            Some(Failure::OutsideBand)
+        );
+        assert_eq!(
+            solve_any(&u, 1, &t, &q, 1).err(),
+            Some(Failure::OutsideBand)
+        );
+        // Degree 1, uniform knots, t_2 = t_3 = 1: row 2 may take the last span (n - 1 = 2 + p,
+        // the window's end is clamped), which makes rows 2 and 3 equal.
+        let u = [0.0, 0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0, 1.0];
+        let t = [0.0, 0.5, 1.0, 1.0];
+        let q = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(reference(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        assert_eq!(solve_any(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        // Cubic, uniform knots, parameters crowded at the start: t_k < u_k in the interior
+        // (the fixed-window span), and past u_{k+p+1} near the end (the clamped window).
+        let n = 12;
+        let mut u = vec![0.0; 4];
+        u.extend((1..n - 3).map(|j| j as f64 / (n - 3) as f64));
+        u.extend([1.0; 4]);
+        for t in [
+            (0..n)
+                .map(|k| (k as f64 / (n - 1) as f64).powi(4))
+                .collect::<Vec<_>>(),
+            (0..n)
+                .map(|k| 1.0 - ((n - 1 - k) as f64 / (n - 1) as f64).powi(4))
+                .collect(),
+        ] {
+            let q: Vec<f64> = (0..n).map(|k| k as f64).collect();
+            assert_eq!(
+                reference(&u, 3, &t, &q, 1).err(),
+                Some(Failure::OutsideBand)
+            );
+            assert_eq!(
+                solve_any(&u, 3, &t, &q, 1).err(),
+                Some(Failure::OutsideBand)
+            );
+        }
+    }
 }
