@@ -329,6 +329,23 @@ int bench(int reps) {
                 kInterpolated, qsize);
     std::printf("| %s | %.2f ms | %.3f | %.2e |\n", methods[2].name.c_str(), methods[2].best * 1e3, methods[2].best / methods[3].best, ek);
     std::printf("| %s | %.2f ms | | %.2e |\n\n", methods[3].name.c_str(), methods[3].best * 1e3, eo);
+    // The same residual with both control polygons evaluated in long double (de Boor): the
+    // accuracy of the solve alone, without either library's evaluator.
+    const Spline sk = kwo::kw_read(kw_interp.get()), so = Occt(oc_interp).read();
+    const Ref rk(sk), ro(so);
+    LD lk = 0, lo_ = 0;
+    for (size_t k = 0; k < chord.size(); ++k) {
+      const auto pk = rk.ders(chord[k])[0], po = ro.ders(chord[k])[0];
+      LD dk = 0, d_o = 0;
+      for (size_t d = 0; d < 3; ++d) {
+        dk += (pk[d] - q[k][d]) * (pk[d] - q[k][d]);
+        d_o += (po[d] - q[k][d]) * (po[d] - q[k][d]);
+      }
+      lk = std::max(lk, std::sqrt(dk));
+      lo_ = std::max(lo_, std::sqrt(d_o));
+    }
+    std::printf("(control points evaluated in long double: max |C(t_k) - Q_k| / size knotwork %.2Le, OCCT %.2Le)\n\n", lk / qsize,
+                lo_ / qsize);
   }
 
   // Curvature accuracy (shuffled arrays hold the last run, shuffled order).

@@ -9,52 +9,79 @@
 use super::segments::{BezierSegments, DerivativeSegments};
 use crate::curve::NurbsCurve;
 
-/// The curvature from the homogeneous derivatives `(A, w)`, `(A', w')`, `(A'', w'')`, or
-/// `None` when an input or the result is not finite (the caller then takes the
-/// basis-function path, which scales huge weights).
+/// Parameters evaluated together where consecutive ones lie in one knot interval (sorted
+/// queries): the table rows are then shared and the lanes independent, so the compiler
+/// vectorises across parameters.
+const LANES: usize = 4;
+
+/// The curvature from the homogeneous derivatives `(A, w)`, `(A', w')`, `(A'', w'')` of `L`
+/// parameters (`rows[d][c][l]`), or `None` when an input or a result is not finite (the
+/// caller then takes the basis-function path, which scales huge weights).
 ///
 /// With X = w A' - w' A and Y = w A'' - w'' A, C' = X / w² and C' × C'' = X × Y / w⁴ (the term
 /// of C'' along C' drops out of the cross product), so κ = w² |X × Y| / |X|³: no quotient-rule
 /// C'' whose rounding the cross product would amplify near inflections. 0 where `X × Y`
 /// vanishes to rounding (straight pieces, inflections) or the speed is 0.
+// Indexed loops over coordinates and lanes keep the structure of arrays plain for the
+// vectoriser.
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn homogeneous_curvature<const S: usize>(rows: &[[f64; S]; 3], rational: bool) -> Option<f64> {
+fn homogeneous_curvature<const S: usize, const L: usize>(
+    rows: &[[[f64; L]; S]; 3],
+    rational: bool,
+) -> Option<[f64; L]> {
     // Polynomial curves store weight 1; its derivatives are 0 up to the rounding of the
     // table, and exactly 0 here.
     let (w, w1, w2) = if rational {
         (rows[0][S - 1], rows[1][S - 1], rows[2][S - 1])
     } else {
-        (1.0, 0.0, 0.0)
+        ([1.0; L], [0.0; L], [0.0; L])
     };
+    // Lane by lane the operations of one parameter, each step a loop over the lanes (a
+    // structure of arrays), which the compiler turns into packed arithmetic.
     // One sum carries any NaN or infinity of the inputs (a sum of finite values that
     // overflows only sends the parameter to the slower path, which is also correct).
-    let mut all = w + w1 + w2;
-    for ((a, a1), a2) in rows[0][..S - 1].iter().zip(&rows[1]).zip(&rows[2]) {
-        all += (a + a1) + a2;
+    let mut all = [0.0f64; L];
+    for l in 0..L {
+        all[l] = w[l] + w1[l] + w2[l];
     }
-    if !all.is_finite() {
-        return None;
-    }
-    // X and Y in three coordinates (zero beyond the curve's dimension), on plain arrays:
-    // the kernel stays free of shuffles into vector types.
-    let (mut x, mut y) = ([0.0f64; 3], [0.0f64; 3]);
     for c in 0..S - 1 {
-        x[c] = rows[1][c] * w - rows[0][c] * w1;
-        y[c] = rows[2][c] * w - rows[0][c] * w2;
+        for l in 0..L {
+            all[l] += (rows[0][c][l] + rows[1][c][l]) + rows[2][c][l];
+        }
     }
-    let cross = [
-        x[1] * y[2] - y[1] * x[2],
-        x[2] * y[0] - y[2] * x[0],
-        x[0] * y[1] - y[0] * x[1],
-    ];
-    let sq = |v: [f64; 3]| v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    let (xx, cc) = (sq(x), sq(cross));
-    let k = if xx == 0.0 || cc <= 1e-28 * xx * sq(y) {
-        0.0
-    } else {
-        w * w * (cc / (xx * xx * xx)).sqrt()
+    // X and Y in three coordinates (zero beyond the curve's dimension).
+    let (mut x, mut y) = ([[0.0f64; L]; 3], [[0.0f64; L]; 3]);
+    for c in 0..S - 1 {
+        for l in 0..L {
+            x[c][l] = rows[1][c][l] * w[l] - rows[0][c][l] * w1[l];
+            y[c][l] = rows[2][c][l] * w[l] - rows[0][c][l] * w2[l];
+        }
+    }
+    let mut cross = [[0.0f64; L]; 3];
+    for l in 0..L {
+        cross[0][l] = x[1][l] * y[2][l] - y[1][l] * x[2][l];
+        cross[1][l] = x[2][l] * y[0][l] - y[2][l] * x[0][l];
+        cross[2][l] = x[0][l] * y[1][l] - y[0][l] * x[1][l];
+    }
+    let sq = |v: &[[f64; L]; 3]| {
+        let mut r = [0.0f64; L];
+        for l in 0..L {
+            r[l] = v[0][l] * v[0][l] + v[1][l] * v[1][l] + v[2][l] * v[2][l];
+        }
+        r
     };
-    k.is_finite().then_some(k)
+    let (xx, yy, cc) = (sq(&x), sq(&y), sq(&cross));
+    // Both branches computed and one selected, so the lanes stay branch-free.
+    let mut k = [0.0f64; L];
+    let mut finite = true;
+    for l in 0..L {
+        let curved = w[l] * w[l] * (cc[l] / (xx[l] * xx[l] * xx[l])).sqrt();
+        let flat = (xx[l] == 0.0) | (cc[l] <= 1e-28 * xx[l] * yy[l]);
+        k[l] = if flat { 0.0 } else { curved };
+        finite &= all[l].is_finite() & k[l].is_finite();
+    }
+    finite.then_some(k)
 }
 
 impl NurbsCurve {
@@ -85,6 +112,9 @@ impl NurbsCurve {
         }
     }
 
+    /// Runs of [`LANES`] parameters in one interval go through the lane kernel, the others
+    /// (and a run with a non-finite value, to find it) one at a time through the same kernel
+    /// with one lane: the results do not depend on how the parameters are grouped.
     #[inline(always)]
     fn curvatures_kernel<const S: usize, const P1: usize>(
         &self,
@@ -94,17 +124,50 @@ impl NurbsCurve {
         out: &mut [f64],
     ) -> usize {
         let rational = self.is_rational();
-        for (i, (&t, o)) in ts.iter().zip(out.iter_mut()).enumerate() {
+        let last = self.knots().breakpoints().len() - 2;
+        let n = ts.len().min(out.len());
+        let mut i = 0;
+        while i < n {
+            let t = ts[i];
             debug_assert!(self.knots().contains(t));
             let j = self.knots().find_interval(t);
-            let pw = seg.powers::<P1>(j, t);
-            let mut rows = dseg.eval_at::<S, P1, 3>(j, &pw);
-            rows[0] = seg.eval_at::<S, P1>(j, &pw);
-            match homogeneous_curvature(&rows, rational) {
-                Some(k) => *o = k,
+            if let (Some(run), Some(o)) = (ts.get(i..i + LANES), out.get_mut(i..i + LANES)) {
+                // The interval test matches `find_interval`: the last interval takes its end.
+                let (lo, hi) = seg.ends(j);
+                let hi = if j == last { f64::INFINITY } else { hi };
+                let inside = run.iter().fold(true, |a, &t| a & (lo <= t) & (t < hi));
+                let run: &[f64; LANES] = run.try_into().expect("a run of LANES parameters");
+                if let Some(k) = inside
+                    .then(|| curvature_lanes::<S, P1, LANES>(seg, dseg, j, run, rational))
+                    .flatten()
+                {
+                    o.copy_from_slice(&k);
+                    i += LANES;
+                    continue;
+                }
+            }
+            match curvature_lanes::<S, P1, 1>(seg, dseg, j, &[t], rational) {
+                Some([k]) => out[i] = k,
                 None => return i,
             }
+            i += 1;
         }
-        ts.len().min(out.len())
+        n
     }
+}
+
+/// Curvature at `L` parameters of interval `j`: one set of powers of the local coordinates
+/// shared by the point and derivative tables.
+#[inline(always)]
+fn curvature_lanes<const S: usize, const P1: usize, const L: usize>(
+    seg: &BezierSegments,
+    dseg: &DerivativeSegments,
+    j: usize,
+    ts: &[f64; L],
+    rational: bool,
+) -> Option<[f64; L]> {
+    let pw = seg.powers_lanes::<P1, L>(j, ts);
+    let mut rows = dseg.eval_lanes::<S, P1, 3, L>(j, &pw);
+    rows[0] = seg.eval_lanes::<S, P1, L>(j, &pw);
+    homogeneous_curvature(&rows, rational)
 }

@@ -706,6 +706,52 @@ mod tests {
         ));
     }
 
+    /// Sorted parameters go through the lane kernel in runs within one knot interval; the
+    /// result must not depend on that grouping: bit for bit the single calls, for every table
+    /// shape (degrees 1 to 5, dimensions 1 to 3, polynomial and rational), with runs cut by
+    /// interior knots, repeated knots, the domain ends and a zero-speed point.
+    #[test]
+    fn sorted_curvature_runs_match_single_calls() {
+        for p in 1..=5 {
+            for dim in 1..=3 {
+                for rational in [false, true] {
+                    let c = random_curve(11 + p as u64 * 7 + dim as u64, dim, p, 12, rational);
+                    let (a, b) = c.domain();
+                    let mut ts: Vec<f64> = (0..997)
+                        .map(|i| a + (b - a) * (i as f64 / 996.0).powf(1.3))
+                        .collect();
+                    ts.extend(c.knots().breakpoints());
+                    ts.extend([a, a, b, b, b, b, b]);
+                    ts.sort_by(f64::total_cmp);
+                    let mut out = vec![f64::NAN; ts.len()];
+                    c.curvature_many_into(&ts, &mut out).unwrap();
+                    for (&t, &k) in ts.iter().zip(&out) {
+                        let single = c.curvature(t).unwrap();
+                        assert_eq!(k.to_bits(), single.to_bits(), "p {p} dim {dim} t {t}");
+                    }
+                }
+            }
+        }
+        // A cubic with a cusp (three coincident control points): zero speed at the middle.
+        let cusp = NurbsCurve::try_bspline(
+            2,
+            3,
+            &[0., 0., 0., 0., 0.5, 1., 1., 1., 1.],
+            &[0., 0., 1., 1., 1., 1., 1., 1., 2., 0.],
+        )
+        .unwrap();
+        let ts: Vec<f64> = (0..=64).map(|i| i as f64 / 64.0).collect();
+        let mut out = vec![f64::NAN; ts.len()];
+        cusp.curvature_many_into(&ts, &mut out).unwrap();
+        for (&t, &k) in ts.iter().zip(&out) {
+            assert_eq!(
+                k.to_bits(),
+                cusp.curvature(t).unwrap().to_bits(),
+                "cusp t {t}"
+            );
+        }
+    }
+
     /// Arc length of a random curve at the tolerances the floor allows: the result moves by
     /// less than the tolerance when the tolerance is tightened, and agrees with a fixed,
     /// heavily subdivided 8-point rule (64 pieces per knot interval).

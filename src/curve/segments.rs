@@ -27,22 +27,6 @@ const BINOM: [[f64; SEGMENT_MAX_DEGREE + 1]; SEGMENT_MAX_DEGREE + 1] = [
     [1., 5., 10., 10., 5., 1.],
 ];
 
-/// `1 / BINOM[n][k]` (0 outside the triangle), so the kernels multiply instead of divide.
-#[allow(dead_code)]
-const INV_BINOM: [[f64; SEGMENT_MAX_DEGREE + 1]; SEGMENT_MAX_DEGREE + 1] = {
-    let mut t = [[0.0; SEGMENT_MAX_DEGREE + 1]; SEGMENT_MAX_DEGREE + 1];
-    let mut n = 0;
-    while n <= SEGMENT_MAX_DEGREE {
-        let mut k = 0;
-        while k <= n {
-            t[n][k] = 1.0 / BINOM[n][k];
-            k += 1;
-        }
-        n += 1;
-    }
-    t
-};
-
 /// Bezier control points of every non-empty span.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BezierSegments {
@@ -109,24 +93,61 @@ impl BezierSegments {
         seg: usize,
         pw: &Powers<P1>,
     ) -> [f64; S] {
+        self.eval_lanes::<S, P1, 1>(seg, pw).map(|[x]| x)
+    }
+
+    /// The ends `u_i < u_{i+1}` of interval `seg`.
+    #[inline(always)]
+    pub fn ends(&self, seg: usize) -> (f64, f64) {
+        let b = &self.blocks[seg * self.block..];
+        (b[0], b[1])
+    }
+
+    /// [`BezierSegments::powers`] for `L` parameters of interval `seg` at once.
+    #[inline(always)]
+    pub fn powers_lanes<const P1: usize, const L: usize>(
+        &self,
+        seg: usize,
+        ts: &[f64; L],
+    ) -> Powers<P1, L> {
+        let b = &self.blocks[seg * self.block..seg * self.block + 3];
+        Powers::lanes(ts, b[0], b[1], b[2])
+    }
+
+    /// [`BezierSegments::eval_at`] for `L` parameters of one interval: coordinate `c` of
+    /// parameter `l` is `[c][l]`. Each lane runs the operations of the single evaluation in
+    /// the same order, so it gives the same bits; the lanes are independent, for the
+    /// compiler to vectorise.
+    #[inline(always)]
+    pub fn eval_lanes<const S: usize, const P1: usize, const L: usize>(
+        &self,
+        seg: usize,
+        pw: &Powers<P1, L>,
+    ) -> [[f64; L]; S] {
         let b = &self.blocks[seg * self.block + 3..][..P1 * S];
-        let mut acc = [0.0f64; S];
+        let mut acc = [[0.0f64; L]; S];
         // B_k(s) / binomial(p, k) = s^k (1 - s)^(p - k). Zipped rather than indexed, so the
         // kernel carries no bounds checks.
         for ((h, sk), s1k) in b.chunks_exact(S).zip(&pw.s).zip(pw.s1.iter().rev()) {
-            let bk = sk * s1k;
+            let mut bk = [0.0f64; L];
+            for ((w, a), b) in bk.iter_mut().zip(sk).zip(s1k) {
+                *w = a * b;
+            }
             for (a, x) in acc.iter_mut().zip(h) {
-                *a += bk * x;
+                for (al, w) in a.iter_mut().zip(&bk) {
+                    *al += w * x;
+                }
             }
         }
         acc
     }
 }
 
-/// Powers `s^k` and `(1 - s)^k`, `k < P1`, of the local coordinates of a parameter in its span.
-pub struct Powers<const P1: usize> {
-    s: [f64; P1],
-    s1: [f64; P1],
+/// Powers `s^k` and `(1 - s)^k`, `k < P1`, of the local coordinates of `L` parameters of one
+/// span (`[k][l]` for parameter `l`).
+pub struct Powers<const P1: usize, const L: usize = 1> {
+    s: [[f64; L]; P1],
+    s1: [[f64; L]; P1],
 }
 
 impl<const P1: usize> Powers<P1> {
@@ -136,18 +157,34 @@ impl<const P1: usize> Powers<P1> {
     /// curve size with weights 1e-3..1e3).
     #[inline(always)]
     fn new(t: f64, u0: f64, u1: f64, inv: f64) -> Self {
-        Self::local((t - u0) * inv, (u1 - t) * inv)
+        Self::lanes(&[t], u0, u1, inv)
     }
 
     /// From the local coordinates `x = s` and `x1 = 1 - s`, each computed by the caller with
     /// its own relative precision.
     #[inline(always)]
     pub fn local(x: f64, x1: f64) -> Self {
-        let mut s = [1.0f64; P1];
-        let mut s1 = [1.0f64; P1];
+        Self::local_lanes([x], [x1])
+    }
+}
+
+impl<const P1: usize, const L: usize> Powers<P1, L> {
+    /// [`Powers::new`] for `L` parameters of the span.
+    #[inline(always)]
+    fn lanes(ts: &[f64; L], u0: f64, u1: f64, inv: f64) -> Self {
+        Self::local_lanes(ts.map(|t| (t - u0) * inv), ts.map(|t| (u1 - t) * inv))
+    }
+
+    /// [`Powers::local`] for `L` parameters.
+    #[inline(always)]
+    fn local_lanes(x: [f64; L], x1: [f64; L]) -> Self {
+        let mut s = [[1.0f64; L]; P1];
+        let mut s1 = [[1.0f64; L]; P1];
         for k in 1..P1 {
-            s[k] = s[k - 1] * x;
-            s1[k] = s1[k - 1] * x1;
+            for l in 0..L {
+                s[k][l] = s[k - 1][l] * x[l];
+                s1[k][l] = s1[k - 1][l] * x1[l];
+            }
         }
         Powers { s, s1 }
     }
@@ -244,39 +281,47 @@ impl DerivativeSegments {
         seg: usize,
         pw: &Powers<P1>,
     ) -> [[f64; S]; D] {
+        self.eval_lanes::<S, P1, D, 1>(seg, pw)
+            .map(|r| r.map(|[x]| x))
+    }
+
+    /// [`DerivativeSegments::eval_at`] for `L` parameters of one interval (`[d][c][l]`),
+    /// lane by lane the same operations as the single evaluation.
+    #[inline(always)]
+    pub fn eval_lanes<const S: usize, const P1: usize, const D: usize, const L: usize>(
+        &self,
+        seg: usize,
+        pw: &Powers<P1, L>,
+    ) -> [[[f64; L]; S]; D] {
         let p = P1 - 1;
         let b = &self.blocks[seg * self.block + 3..][..(2 * p - 1) * S];
         let (q, r) = b.split_at(p * S);
-        let mut out = [[0.0f64; S]; D];
-        // Zipped rather than indexed, so the kernel carries no bounds checks: the weight of
-        // q_k is binomial(p - 1, k) s^k (1 - s)^(p - 1 - k), that of r_k likewise for p - 2.
-        if D >= 2 {
-            let binom = &BINOM[p - 1];
-            for (((h, sk), s1k), c) in q
+        let mut out = [[[0.0f64; L]; S]; D];
+        // The weight of q_k is binomial(p - 1, k) s^k (1 - s)^(p - 1 - k), that of r_k
+        // likewise for p - 2.
+        let hodograph = |row: &mut [[f64; L]; S], pts: &[f64], q: usize| {
+            for (((h, sk), s1k), c) in pts
                 .chunks_exact(S)
                 .zip(&pw.s)
-                .zip(pw.s1[..p].iter().rev())
-                .zip(binom)
+                .zip(pw.s1[..=q].iter().rev())
+                .zip(&BINOM[q])
             {
-                let w = c * sk * s1k;
-                for (o, x) in out[1].iter_mut().zip(h) {
-                    *o += w * x;
+                let mut w = [0.0f64; L];
+                for ((w, a), b) in w.iter_mut().zip(sk).zip(s1k) {
+                    *w = c * a * b;
+                }
+                for (o, x) in row.iter_mut().zip(h) {
+                    for (ol, w) in o.iter_mut().zip(&w) {
+                        *ol += w * x;
+                    }
                 }
             }
+        };
+        if D >= 2 {
+            hodograph(&mut out[1], q, p - 1);
         }
         if D >= 3 && p >= 2 {
-            let binom = &BINOM[p - 2];
-            for (((h, sk), s1k), c) in r
-                .chunks_exact(S)
-                .zip(&pw.s)
-                .zip(pw.s1[..p - 1].iter().rev())
-                .zip(binom)
-            {
-                let w = c * sk * s1k;
-                for (o, x) in out[2].iter_mut().zip(h) {
-                    *o += w * x;
-                }
-            }
+            hodograph(&mut out[2], r, p - 2);
         }
         out
     }
