@@ -8,9 +8,11 @@
 //! `T` (in 2D: `T` turned by +90°), so the frame stays orthonormal and deterministic.
 
 #[cfg(feature = "parallel")]
+use crate::basis::bspline::ORDER_MAX;
 use crate::curve::nurbs::PARALLEL_THRESHOLD;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};
+use crate::limits::MAX_DIMENSION;
 use crate::math::{least_aligned_axis, DVec3};
 
 /// Gauss–Legendre nodes and weights on [-1, 1], 8 points (symmetric; positive half listed).
@@ -235,17 +237,26 @@ impl NurbsCurve {
         if let Some(v) = self.speeds_fast(j, local) {
             return Ok(v);
         }
-        let br = self.knots().breakpoints();
-        let (u0, u1) = (br[j], br[j + 1]);
+        // The basis functions on the knots around the span shifted by its start: near each
+        // other (within a factor 2 of the span's start) their differences are exact
+        // (Sterbenz), so the shifted knots carry the curve's knot differences unchanged and
+        // a node carries the rounding of `x h`, not the `ulp(t)` of its parameter.
+        let (p, d) = (self.degree(), self.dimension());
+        let span = self.knots().interval_span(j);
+        let u = self.knots().as_slice();
+        let u0 = u[span];
+        let h = u[span + 1] - u0;
+        let mut shifted = [0.0; 2 * ORDER_MAX];
+        for (v, &k) in shifted.iter_mut().zip(&u[span - p..=span + p]) {
+            *v = k - u0;
+        }
         let mut out = [0.0; N];
+        let mut ders = [0.0; 2 * MAX_DIMENSION];
         for (o, &(x, x1)) in out.iter_mut().zip(local) {
-            // From the nearer end, so the parameter is as precise as the local coordinate.
-            let t = if x <= x1 {
-                u0 + x * (u1 - u0)
-            } else {
-                u1 - x1 * (u1 - u0)
-            };
-            *o = self.speed(Some(j), t.clamp(u0, u1))?;
+            // From the nearer end, so the local parameter is as precise as the coordinate.
+            let tl = if x <= x1 { x * h } else { h - x1 * h };
+            self.derivatives_on(&shifted, p, span, tl.clamp(0.0, h), 1, &mut ders[..2 * d])?;
+            *o = ders[d..2 * d].iter().map(|v| v * v).sum::<f64>().sqrt();
         }
         Ok(out)
     }
@@ -331,10 +342,10 @@ impl NurbsCurve {
     /// interval), the tolerance shared in proportion to the interval lengths, the pieces
     /// summed with compensation. A tolerance below the rounding of the speed values (about
     /// 1e-14 of the length) is met only down to that floor: pieces whose estimates agree to 64
-    /// ulps, or to 1e-12 without improving under bisection, are accepted. Curves without the
-    /// derivative table (degree above 5, dimension 4, weights more than 100 apart) evaluate
-    /// their speeds at parameters, whose rounding far from 0 (`ulp(t)`, 1.2e-10 at 1e6) then
-    /// bounds the accuracy per knot interval by about that rounding times the speed.
+    /// ulps, or to 1e-12 without improving under bisection, are accepted. The speeds are taken
+    /// at local coordinates of each knot interval (through the derivative table, or, without
+    /// one, basis functions on the knots shifted to the interval's start), so parameters far
+    /// from 0 cost no accuracy.
     pub fn arc_length_between(&self, t0: f64, t1: f64, tol: f64) -> Result<f64> {
         if !(tol > 0.0 && tol.is_finite()) {
             return Err(Error::InvalidTolerance { value: tol });
@@ -764,11 +775,18 @@ mod tests {
         let r = 3.0;
         let c =
             NurbsCurve::circle(DVec3::new(0.5, 2.0, -1.0), DVec3::new(1.0, -0.2, 0.4), r).unwrap();
-        // Degree 7 has no Bezier table: the speeds come from the basis functions, at
-        // parameters rebuilt from the local coordinates, so only near the origin is that path
-        // as precise (see `arc_length_between`).
+        // Degree 7 has no Bezier table: the speeds come from the basis functions on knots
+        // shifted to each interval's start (before that shift it missed 2πr by 4.9e-10 at
+        // tolerance 1e-10 from 1e6).
         let high = c.elevate_degree(5).unwrap();
-        for (curve, start) in [(&c, 0.0), (&c, 1e6), (&c, -3e7), (&high, 0.0)] {
+        for (curve, start) in [
+            (&c, 0.0),
+            (&c, 1e6),
+            (&c, -3e7),
+            (&high, 0.0),
+            (&high, 1e6),
+            (&high, -3e7),
+        ] {
             let far = curve.reparameterize(start, start + 1.0).unwrap();
             for tol in [1e-8, 1e-10, 1e-12] {
                 let l = far.arc_length(tol).unwrap();

@@ -617,13 +617,35 @@ impl NurbsCurve {
                 provided: out.len(),
             });
         }
+        let span = self.knots.find_span(t);
+        self.derivatives_on(
+            self.knots.as_slice(),
+            span,
+            span,
+            t,
+            order,
+            &mut out[..needed],
+        )
+    }
+
+    /// [`NurbsCurve::derivatives_into`] on span `span` (a knot index) at `t`, with the basis
+    /// functions taken on `knots` at its own index `at` (the curve's knots, or a window of
+    /// them shifted to the span's start, whose parameter then carries the rounding of a
+    /// local coordinate instead of `ulp(t)`). `out` holds `(order + 1) * dimension` values.
+    pub(crate) fn derivatives_on(
+        &self,
+        knots: &[f64],
+        at: usize,
+        span: usize,
+        t: f64,
+        order: usize,
+        out: &mut [f64],
+    ) -> Result<()> {
         let p = self.degree();
         let s = self.dim + 1;
-        let knots = self.knots.as_slice();
-        let span = self.knots.find_span(t);
         let kb = order.min(p);
         let mut nders = vec![0.0; (kb + 1) * (p + 1)];
-        ders_basis_funs(knots, span, t, p, kb, &mut nders);
+        ders_basis_funs(knots, at, t, p, kb, &mut nders);
         let local = &self.hpoints[(span - p) * s..(span + 1) * s];
         // A rational curve is unchanged when all homogeneous points are scaled alike; scaling
         // the span's points so that its largest weight is 1 keeps A^(k) and w^(k) from
@@ -644,7 +666,7 @@ impl NurbsCurve {
                 }
             }
         }
-        project_derivatives(&hd, self.dim, self.rational, order, &mut out[..needed])
+        project_derivatives(&hd, self.dim, self.rational, order, out)
     }
 
     /// A 3D curve from glam points (`weights`: `None` for a polynomial B-spline).
