@@ -547,3 +547,45 @@ fn interior_valence_two_vertices_take_their_true_limit_in_both_modes() {
         assert!(gap < 1e-14, "{mode:?}: {at:?} vs {want:?}");
     }
 }
+
+#[test]
+fn loop_interior_valence_two_vertices_take_their_limit_mask_in_both_modes() {
+    // A Loop pillow: two triangles on the same three vertices, every vertex interior of
+    // valence 2. Loop's vertex rule with β = (5/8 - (3/8 + cos(2π/n)/4)²) / n = 39/128 and its
+    // limit mask (ω v + Σ v_i) / (ω + n), ω = 3 / (8 β) = 16/13 (Loop 1987), give
+    // (16 v0 + 13 (v1 + v2)) / 42; unlike Catmull–Clark, OpenSubdiv's Loop mask has no special
+    // case at valence 2. The refined position of the vertex converges to it by the factor
+    // 5/8 - n β = 1/64 per level (the eigenvalues 1/8 of the ring's other modes have
+    // eigenvectors that vanish at the vertex).
+    let d = desc(3, &[[0, 1, 2], [2, 1, 0]]);
+    let p = vec![0.0, 0.0, 0.0, 1.0, 0.2, 0.1, 0.3, 1.1, -0.4];
+    let want: Vec<f64> = (0..3)
+        .map(|c| (16.0 * p[c] + 13.0 * (p[3 + c] + p[6 + c])) / 42.0)
+        .collect();
+    let levels = 8;
+    let r = Refiner::try_new(&d, Scheme::Loop, Options::default(), levels).unwrap();
+    let q = r.interpolate(levels, 3, &p).unwrap();
+    // 64^-8 = 3.6e-15 of the data's spread (about 1.5).
+    let refined_gap = (0..3).fold(0.0f64, |m, c| m.max((q[c] - want[c]).abs()));
+    assert!(
+        refined_gap < 2e-14,
+        "level-{levels} vertex {:?} vs {want:?}",
+        &q[0..3]
+    );
+    let lim = r.limit(3, &q).unwrap().positions;
+    let limit_gap = (0..3).fold(0.0f64, |m, c| m.max((lim[c] - want[c]).abs()));
+    assert!(
+        limit_gap < 1e-13,
+        "Refiner::limit {:?} vs {want:?}",
+        &lim[0..3]
+    );
+    for mode in [LimitMode::Compatible, LimitMode::Exact] {
+        let s = LimitSurface::try_new(&d, Scheme::Loop, Options::default(), mode, 3, &p).unwrap();
+        for (face, (u, v)) in [(0, (0.0, 0.0)), (1, (0.0, 1.0))] {
+            // Vertex 0 is corner 0 of face 0 and corner 2 of face 1.
+            let at = s.evaluate(face, u, v).unwrap().p;
+            let gap = (0..3).fold(0.0f64, |m, c| m.max((at[c] - want[c]).abs()));
+            assert!(gap < 1e-14, "{mode:?} face {face}: {at:?} vs {want:?}");
+        }
+    }
+}
