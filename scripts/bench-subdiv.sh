@@ -13,10 +13,14 @@
 #   --thp                run every case with GLIBC_TUNABLES=glibc.malloc.hugetlb=1 (malloc asks
 #                        for transparent huge pages, so fresh memory faults in 2 MiB at a time)
 #                        and write the section "Subdivision vs OpenSubdiv, huge pages" instead
+#   --warm               run every case with glibc's mmap and trim thresholds raised past any
+#                        allocation (GLIBC_TUNABLES), so memory freed by one repetition is reused,
+#                        already faulted in, by the next; writes "Subdivision vs OpenSubdiv, warm
+#                        heap" (the best repetition then has no fresh-page cost)
 # A case is skipped, and listed as skipped, when MemAvailable is under 6 GiB before it starts.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-build=1 sizes="100000 1000000" levels="1 2 3" max_large=2 reps=3 out="$root/BENCHMARKS.md" thp=0
+build=1 sizes="100000 1000000" levels="1 2 3" max_large=2 reps=3 out="$root/BENCHMARKS.md" thp=0 warm=0
 jobs="refine stencils apply"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -27,6 +31,7 @@ while [ $# -gt 0 ]; do
     --reps) reps="$2"; shift ;;
     --out) out="$2"; shift ;;
     --thp) thp=1 ;;
+    --warm) warm=1 ;;
     --jobs) jobs="$2"; shift ;;
     *) echo "unknown argument $1" >&2; exit 2 ;;
   esac
@@ -43,6 +48,9 @@ bench="$root/build/cpp/osd_bench/osd_bench"
 [ -x "$bench" ] || { echo "no $bench (OpenSubdiv missing?)" >&2; exit 1; }
 
 if [ "$thp" = 1 ]; then export GLIBC_TUNABLES=glibc.malloc.hugetlb=1; fi
+if [ "$warm" = 1 ]; then
+  export GLIBC_TUNABLES=glibc.malloc.mmap_threshold=4294967296:glibc.malloc.trim_threshold=17179869184
+fi
 results="$(mktemp)"
 trap 'rm -f "$results"' EXIT
 mem_ok() { awk '/MemAvailable/ { exit ($2 < 6 * 1024 * 1024) }' /proc/meminfo; }
@@ -71,10 +79,12 @@ for scheme in catmark loop; do
   done
 done
 
-python3 - "$results" "$out" "$sizes" "$max_large" "$thp" <<'PY'
+python3 - "$results" "$out" "$sizes" "$max_large" "$thp" "$warm" <<'PY'
 import re, subprocess, sys, datetime
 results, out, sizes, max_large, thp = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5] == "1"
-title = "Subdivision vs OpenSubdiv, huge pages" if thp else "Subdivision vs OpenSubdiv"
+warm = sys.argv[6] == "1"
+title = ("Subdivision vs OpenSubdiv, huge pages" if thp else
+         "Subdivision vs OpenSubdiv, warm heap" if warm else "Subdivision vs OpenSubdiv")
 rows, skipped = {}, []
 for line in open(results):
     f = line.split()
@@ -101,6 +111,12 @@ if thp:
     s += ["The same benchmark with `GLIBC_TUNABLES=glibc.malloc.hugetlb=1` (`--thp`): glibc's malloc",
           "asks for transparent huge pages (the system setting is `madvise`), so fresh memory faults",
           "in 2 MiB at a time instead of 4 KiB. Both libraries use the same allocator.", ""]
+if warm:
+    s += ["The same benchmark with glibc's mmap and trim thresholds raised past any allocation",
+          "(`--warm`: `GLIBC_TUNABLES=glibc.malloc.mmap_threshold=4294967296:glibc.malloc.trim_threshold=17179869184`):",
+          "every allocation comes from the heap and freed memory stays there, so from the second",
+          "repetition on both libraries write into pages already faulted in. The best time is then",
+          "the work itself; the first repetition (in parentheses) still pays for fresh pages.", ""]
 s += [f"Measured {date} by `scripts/bench-subdiv.sh` on this project's 2-core machine ({cpu}, a",
       "shared VM: other sessions were building and testing at the same time, so the numbers are",
       "noisy; a fresh process per case). knotwork through its C ABI, OpenSubdiv 3.5.0 (Debian",
