@@ -79,10 +79,10 @@ for scheme in catmark loop; do
   done
 done
 
-python3 - "$results" "$out" "$sizes" "$max_large" "$thp" "$warm" <<'PY'
+python3 - "$results" "$out" "$sizes" "$max_large" "$thp" "$warm" "$reps" <<'PY'
 import re, subprocess, sys, datetime
 results, out, sizes, max_large, thp = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5] == "1"
-warm = sys.argv[6] == "1"
+warm, reps = sys.argv[6] == "1", sys.argv[7]
 title = ("Subdivision vs OpenSubdiv, huge pages" if thp else
          "Subdivision vs OpenSubdiv, warm heap" if warm else "Subdivision vs OpenSubdiv")
 rows, skipped = {}, []
@@ -123,7 +123,7 @@ s += [f"Measured {date} by `scripts/bench-subdiv.sh` on this project's 2-core ma
       "`libosd-dev`, Far, double precision, single-threaded: its only multi-threaded stencil",
       "evaluators are float-only) in the same executable, `cpp-tests/osd_bench/osd_bench`. Meshes:",
       "closed torus grids of quads (catmark) and the same grids triangulated (loop). Times are the",
-      "best of the repetitions (buffers reused; 3 repetitions, 2 for 1M faces) with the first",
+      f"best of the repetitions (buffers reused; {reps} repetitions, 2 for 1M faces) with the first",
       "repetition (fresh buffers, pages faulting in) in parentheses. Mvert/s = output vertices per",
       "second of the best time. Speed-up = OpenSubdiv time / knotwork time (above 1: knotwork",
       "faster). Peak memory is the process's `ru_maxrss` (mesh and refiner included).",
