@@ -6,7 +6,7 @@
 //! homogeneous curvature formula. The single-parameter [`NurbsCurve::curvature`] runs the same
 //! kernel, so single and batch results agree bit for bit.
 
-use super::segments::{BezierSegments, DerivativeSegments};
+use super::segments::{homogeneous_rows, BezierSegments, DerivativeSegments};
 use crate::curve::NurbsCurve;
 
 /// Parameters evaluated together where consecutive ones lie in one knot interval (sorted
@@ -167,7 +167,8 @@ fn curvature_lanes<const S: usize, const P1: usize, const L: usize>(
     rational: bool,
 ) -> Option<[f64; L]> {
     let pw = seg.powers_lanes::<P1, L>(j, ts);
-    let mut rows = dseg.eval_lanes::<S, P1, 3, L>(j, &pw);
-    rows[0] = seg.eval_lanes::<S, P1, L>(j, &pw);
-    homogeneous_curvature(&rows, rational)
+    homogeneous_curvature(
+        &homogeneous_rows::<S, P1, 3, L>(seg, dseg, j, &pw),
+        rational,
+    )
 }

@@ -15,7 +15,9 @@
 //! [`KnotVector::find_span`]). Parameters outside the domain, and NaN, are errors, never clamped.
 
 use super::blossom::de_boor;
-use super::segments::{BezierSegments, DerivativeSegments, Powers, SEGMENT_MAX_DEGREE};
+use super::segments::{
+    homogeneous_rows, BezierSegments, DerivativeSegments, Powers, SEGMENT_MAX_DEGREE,
+};
 use crate::basis::bspline::ders_basis_funs;
 use std::sync::OnceLock;
 
@@ -571,9 +573,7 @@ impl NurbsCurve {
         macro_rules! rows {
             ($p1:literal) => {{
                 let pw = seg.powers::<$p1>(j, t);
-                let mut h = dseg.eval_at::<S, $p1, D>(j, &pw);
-                h[0] = seg.eval_at::<S, $p1>(j, &pw);
-                h
+                homogeneous_rows::<S, $p1, D, 1>(seg, dseg, j, &pw).map(|r| r.map(|[x]| x))
             }};
         }
         let h: [[f64; S]; D] = match self.degree() {

@@ -326,3 +326,18 @@ impl DerivativeSegments {
         out
     }
 }
+
+/// The homogeneous point and first `D - 1` derivatives (`[d][c][l]`) at `L` parameters of
+/// interval `seg`, from the point and derivative tables of one curve and the parameters'
+/// shared powers.
+#[inline(always)]
+pub fn homogeneous_rows<const S: usize, const P1: usize, const D: usize, const L: usize>(
+    seg: &BezierSegments,
+    dseg: &DerivativeSegments,
+    j: usize,
+    pw: &Powers<P1, L>,
+) -> [[[f64; L]; S]; D] {
+    let mut rows = dseg.eval_lanes::<S, P1, D, L>(j, pw);
+    rows[0] = seg.eval_lanes::<S, P1, L>(j, pw);
+    rows
+}
