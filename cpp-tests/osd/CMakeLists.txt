@@ -179,7 +179,8 @@ add_test(NAME osd_bfr_350_val2_bug COMMAND osd_bfr val2bug ${_kw_osd_val2})
 set_tests_properties(osd_bfr_350_val2_bug PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 # Chaikin creasing: Bfr's sparse refinement misses OpenSubdiv's uniform-refinement limit on the faces
-# of osd_bfr.cpp's chaikin_sparse_faces, knotwork does not (and Bfr matches it everywhere else).
+# of osd_bfr.cpp's chaikin_sparse_faces (those whose sparse levels carry the guessed vertex rules
+# below), knotwork does not (and Bfr matches it everywhere else).
 # On the repository's catmark_creases_chaikin and, with the corpus, loop_chaikin1 and the other
 # Chaikin shapes as controls.
 set(_kw_osd_chaikin "${_kw_osd_own_dir}/catmark_creases_chaikin.obj")
@@ -192,3 +193,8 @@ add_test(NAME osd_bfr_val2_dart_ring COMMAND osd_bfr dartring ${CMAKE_CURRENT_SO
 set_tests_properties(osd_bfr_val2_dart_ring PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME osd_bfr_chaikin_sparse COMMAND osd_bfr chaikin ${_kw_osd_chaikin})
 set_tests_properties(osd_bfr_chaikin_sparse PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)
+# The OpenSubdiv bug behind those faces: Vtr::Refinement::reclassifySemisharpVertices guesses the
+# rule of incomplete vertices in sparse levels (crease or smooth where uniform refinement has a
+# dart), which Chaikin's uneven decay of an edge's two halves makes wrong.
+add_test(NAME osd_bfr_chaikin_incomplete_crease COMMAND osd_bfr chaikinrules ${_kw_osd_chaikin})
+set_tests_properties(osd_bfr_chaikin_incomplete_crease PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120)

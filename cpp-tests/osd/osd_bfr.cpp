@@ -4,6 +4,8 @@
 //   osd_bfr val2bug [SHAPE.obj ...]    the 3.5.0 valence-2 bug (test osd_bfr_350_val2_bug)
 //   osd_bfr chaikin SHAPE.obj ...      Bfr vs uniform refinement with Chaikin creasing (test
 //                                      osd_bfr_chaikin_sparse)
+//   osd_bfr chaikinrules SHAPE.obj ... the OpenSubdiv bug behind it: guessed rules of incomplete
+//                                      vertices in sparse levels (osd_bfr_chaikin_incomplete_crease)
 //   osd_bfr skip MESSAGE               prints MESSAGE, exits with the ctest skip code
 //
 // shape: Bfr::RefinerSurfaceFactory<> with default Bfr::SurfaceFactory::Options over the shape's
@@ -280,33 +282,102 @@ double bfr_jump_to_centre(const BfrEval& bfr, const Sample& s, const Param& p, d
 
 bool g_require_dart_ring = false;  // osd_bfr_val2_dart_ring: the exclusion must be exercised
 
-// The faces where Bfr 3.5.0 (and 3.6.0: same code) misses the limit of Chaikin creasing. Bfr
-// refines the face's control hull with Far::TopologyRefiner::RefineAdaptive restricted to the
-// face (PatchTreeBuilder), i.e. sparse levels. With Chaikin creasing
-// (Sdc::Crease::SubdivideEdgeSharpnessAtVertex: a child edge gets 3/4 of its parent's sharpness
-// plus 1/4 of the mean of the other semi-sharp edges at the vertex, minus 1) that sparse
-// refinement does not reproduce OpenSubdiv's own uniform refinement: on catmark_creases_chaikin
-// face 26 at (1, 1) RefineAdaptive(6, secondary 2) + PatchTable on the whole mesh restricted to
-// face 26 gives Bfr's (-0.849843361948, -0.886044965255, -0.0246118043071) to all digits, while
-// RefineAdaptive on all faces, uniform refinement + Limit at levels 3..7 and the same uniform
-// refinement of the face's one-ring alone all give (-0.850911793597, -0.888474327521,
-// -0.024326328936) (so the hull's truncation is not the cause). The edge sharpness on the face's
-// closure is the same at every level in both adaptive refinements; what else the sparse levels
-// change (vertex rules of incomplete vertices, patch selection) is not pinned down here, so the
-// rule below is from the data, a superset checked by osd_bfr_chaikin_sparse (Bfr matches the
-// uniform limit on every other face of the corpus's and the repository's Chaikin shapes):
-//   (1) Chaikin creasing (Catmark or Loop);
-//   (2) an edge of the face is semi-sharp and at both of its ends Chaikin's average changes the
-//       decay, i.e. each end has at least two semi-sharp edges, not all of one sharpness (equal
-//       sharpness averages to the uniform rule: the all-5 vertices of loop_chaikin1 match);
-//       every divergent face seen has this (catmark_creases_chaikin 26, 27 on the 3.5 edge
-//       between (1.0, 3.5) and (3.5, 0.7); loop_chaikin1 0, 21..24, 34 on 5-edges next to
-//       1-edges), faces with only one such end do not diverge (catmark_creases_chaikin 20, 32);
-//   (3) no semi-sharp edge at a corner of the face is sharper than Bfr's sharp isolation depth
-//       (Bfr::SurfaceFactory::Options approxLevelSharp, 6): there Bfr stops refining with
-//       sharpness left on purpose and knotwork's compatible mode follows Bfr, not the uniform
-//       limit (catmark_creases_chaikin 2..5, 44..47 next to the 7.9 edge).
-// Returns one flag per face.
+struct P3 {
+  double v[3];
+  void Clear() { v[0] = v[1] = v[2] = 0; }
+  void AddWithWeight(const P3& s, double w) {
+    for (int k = 0; k < 3; ++k) v[k] += w * s.v[k];
+  }
+};
+
+// The shape's positions interpolated through every level of `r` (Far::PrimvarRefiner; sparse
+// levels too).
+std::vector<std::vector<P3>> level_positions(const kwosd::Shape& shape, const Far::TopologyRefiner& r) {
+  std::vector<std::vector<P3>> lv(1, std::vector<P3>(static_cast<size_t>(shape.vertex_count())));
+  for (size_t i = 0; i < lv[0].size(); ++i)
+    for (int k = 0; k < 3; ++k) lv[0][i].v[k] = shape.positions[3 * i + static_cast<size_t>(k)];
+  Far::PrimvarRefinerReal<double> pr(r);
+  for (int l = 1; l <= r.GetMaxLevel(); ++l) {
+    lv.emplace_back(static_cast<size_t>(r.GetLevel(l).GetNumVertices()));
+    pr.Interpolate(l, lv[static_cast<size_t>(l - 1)], lv[static_cast<size_t>(l)]);
+  }
+  return lv;
+}
+
+int semi_sharp_edges(const Far::TopologyLevel& L, int v) {
+  int n = 0;
+  Far::ConstIndexArray ve = L.GetVertexEdges(v);
+  for (int e = 0; e < ve.size(); ++e) n += L.IsEdgeSemiSharp(ve[e]) ? 1 : 0;
+  return n;
+}
+
+// OpenSubdiv 3.5.0's Bfr (and 3.6.0: same code) misses the limit of Chaikin creasing on some
+// faces. Bfr refines a face with Far::TopologyRefiner::RefineAdaptive restricted to that face
+// (PatchTreeBuilder: isolation 6, secondary level 2, inf-sharp patches), i.e. in sparse levels,
+// and Vtr::Refinement::reclassifySemisharpVertices guesses the rule of a child vertex of a
+// semi-sharp edge that is incomplete there: RULE_CREASE if a child edge it has is semi-sharp,
+// else RULE_SMOOTH ("one child edge likely missing"). A complete one counts both halves and is a
+// RULE_DART with one. Under uniform creasing the halves keep the same sharpness and the guess is
+// right; under Chaikin creasing (Sdc::Crease::SubdivideEdgeSharpnessAtVertex: 3/4 of the parent's
+// sharpness plus 1/4 of the mean of the other semi-sharp edges at the end, minus 1) the halves
+// decay by the averages at their own ends, one can reach 0 while the other stays semi-sharp, and
+// the sparse level takes a dart for a crease or a smooth vertex. `osd_bfr chaikinrules` (test
+// osd_bfr_chaikin_incomplete_crease) shows such vertices and no other rule difference.
+//
+// sparse_rule_diffs refines face f of `shape` as Bfr does, on the whole mesh (which gives Bfr's
+// numbers to all digits, e.g. catmark_creases_chaikin face 26 at (1, 1)), matches every vertex
+// of its sparse levels by exact position to a vertex of the uniform refinement `uni` (positions
+// `pu`), and counts the rule differences of that kind (`guessed`) and any others.
+struct RuleDiffs {
+  size_t guessed = 0, other = 0, matched = 0;
+};
+
+RuleDiffs sparse_rule_diffs(const kwosd::Shape& shape, const Far::TopologyRefiner& uni,
+                            const std::vector<std::vector<P3>>& pu, int f, bool print) {
+  RuleDiffs out;
+  std::unique_ptr<Far::TopologyRefiner> sp = kwosd::create_reference_refiner(shape);
+  Far::TopologyRefiner::AdaptiveOptions ao(6);
+  ao.SetSecondaryLevel(2);
+  ao.useInfSharpPatch = true;
+  ao.useSingleCreasePatch = false;
+  ao.considerFVarChannels = false;
+  const Far::Index sel[1] = {f};
+  sp->RefineAdaptive(ao, Far::ConstIndexArray(sel, 1));
+  const std::vector<std::vector<P3>> ps = level_positions(shape, *sp);
+  auto before = [](const P3& a, const P3& b) { return std::lexicographical_compare(a.v, a.v + 3, b.v, b.v + 3); };
+  for (int l = 1; l <= std::min(sp->GetMaxLevel(), uni.GetMaxLevel()); ++l) {
+    const Far::TopologyLevel& Ls = sp->GetLevel(l);
+    const Far::TopologyLevel& Lu = uni.GetLevel(l);
+    const std::vector<P3>& xs = ps[static_cast<size_t>(l)];
+    const std::vector<P3>& xu = pu[static_cast<size_t>(l)];
+    // Uniform vertices by exact position (the same stencils in the same order give the same
+    // doubles; a vertex whose position differs is not compared).
+    std::vector<int> order(xu.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return before(xu[static_cast<size_t>(a)], xu[static_cast<size_t>(b)]); });
+    for (int v = 0; v < Ls.GetNumVertices(); ++v) {
+      const P3& x = xs[static_cast<size_t>(v)];
+      auto it = std::lower_bound(order.begin(), order.end(), x,
+                                 [&](int a, const P3& b) { return before(xu[static_cast<size_t>(a)], b); });
+      if (it == order.end() || before(x, xu[static_cast<size_t>(*it)])) continue;
+      const int u = *it;
+      ++out.matched;
+      const Sdc::Crease::Rule rs = Ls.GetVertexRule(v), ru = Lu.GetVertexRule(u);
+      if (rs == ru) continue;
+      const bool guessed = (rs == Sdc::Crease::RULE_CREASE || rs == Sdc::Crease::RULE_SMOOTH) &&
+                           ru == Sdc::Crease::RULE_DART && semi_sharp_edges(Lu, u) == 1;
+      (guessed ? out.guessed : out.other) += 1;
+      if (print && (!guessed || out.guessed <= 2))
+        std::printf("  %s face %d level %d vertex (%.6f, %.6f, %.6f): sparse rule %d, uniform rule %d, semi-sharp edges "
+                    "sparse %d / uniform %d%s\n",
+                    shape.name.c_str(), f, l, x.v[0], x.v[1], x.v[2], static_cast<int>(rs), static_cast<int>(ru),
+                    semi_sharp_edges(Ls, v), semi_sharp_edges(Lu, u), guessed ? " (incomplete vertex guessed)" : "  UNEXPECTED");
+    }
+  }
+  return out;
+}
+
 // Condition (3) alone: a semi-sharp edge at a corner of face f is sharper than Bfr's isolation depth.
 bool beyond_bfr_depth(const Far::TopologyLevel& L, int f) {
   const float depth = static_cast<float>(Bfr::SurfaceFactory::Options().GetApproxLevelSharp());
@@ -321,36 +392,24 @@ bool beyond_bfr_depth(const Far::TopologyLevel& L, int f) {
   return false;
 }
 
-std::vector<char> chaikin_sparse_faces(const Far::TopologyRefiner& refiner) {
+// The faces where Bfr follows the guessed rules: a vertex of its sparse refinement of the face
+// has one (sparse_rule_diffs), and no semi-sharp edge at a corner of the face is sharper than
+// Bfr's sharp isolation depth (Bfr::SurfaceFactory::Options approxLevelSharp, 6; there Bfr stops
+// refining with sharpness left on purpose and knotwork's compatible mode follows Bfr, not the
+// uniform limit: catmark_creases_chaikin 2..5, 44..47 next to the 7.9 edge). Only for Chaikin
+// creasing (Catmark or Loop). Returns one flag per face.
+std::vector<char> chaikin_sparse_faces(const kwosd::Shape& shape, const Far::TopologyRefiner& refiner) {
   const Far::TopologyLevel& L = refiner.GetLevel(0);
   std::vector<char> out(static_cast<size_t>(L.GetNumFaces()), 0);
   if (refiner.GetSchemeType() == Sdc::SCHEME_BILINEAR ||
       refiner.GetSchemeOptions().GetCreasingMethod() != Sdc::Options::CREASE_CHAIKIN)
     return out;
-  auto semi = [](float x) { return x > 0.0f && x < Sdc::Crease::SHARPNESS_INFINITE; };
-  // Does Chaikin's average change the decay of the semi-sharp edges at v?
-  auto averaged = [&](int v) {
-    Far::ConstIndexArray ve = L.GetVertexEdges(v);
-    int n = 0;
-    float lo = Sdc::Crease::SHARPNESS_INFINITE, hi = 0;
-    for (int e = 0; e < ve.size(); ++e) {
-      const float x = L.GetEdgeSharpness(ve[e]);
-      if (!semi(x)) continue;
-      ++n;
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-    return n >= 2 && lo != hi;
-  };
-  for (int f = 0; f < L.GetNumFaces(); ++f) {
-    Far::ConstIndexArray fe = L.GetFaceEdges(f);
-    bool hit = false;
-    for (int k = 0; k < fe.size(); ++k) {
-      Far::ConstIndexArray ev = L.GetEdgeVertices(fe[k]);
-      if (semi(L.GetEdgeSharpness(fe[k])) && averaged(ev[0]) && averaged(ev[1])) hit = true;
-    }
-    out[static_cast<size_t>(f)] = hit && !beyond_bfr_depth(L, f) ? 1 : 0;
-  }
+  std::unique_ptr<Far::TopologyRefiner> uni = kwosd::create_reference_refiner(shape);
+  uni->RefineUniform(Far::TopologyRefiner::UniformOptions(6));
+  const std::vector<std::vector<P3>> pu = level_positions(shape, *uni);
+  for (int f = 0; f < L.GetNumFaces(); ++f)
+    out[static_cast<size_t>(f)] =
+        !beyond_bfr_depth(L, f) && sparse_rule_diffs(shape, *uni, pu, f, false).guessed > 0 ? 1 : 0;
   return out;
 }
 
@@ -421,14 +480,6 @@ D2Sign rotated_d2_sign(const BfrEval& bfr, const Sample& s, const double* val, d
   if (err_flip <= tol && err_same <= tol) return D2Sign::Undecided;
   return D2Sign::Same;
 }
-
-struct P3 {
-  double v[3];
-  void Clear() { v[0] = v[1] = v[2] = 0; }
-  void AddWithWeight(const P3& s, double w) {
-    for (int k = 0; k < 3; ++k) v[k] += w * s.v[k];
-  }
-};
 
 // The shape's positions interpolated through the uniform levels of `r` up to `levels` (OpenSubdiv's
 // Far::PrimvarRefiner), and their limits (Far::PrimvarRefiner::Limit) on that level.
@@ -723,7 +774,7 @@ int run_shape(const std::string& path) {
 
   std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
   BfrEval bfr(*refiner, shape.positions);
-  const std::vector<char> bug = val2_bug_faces(*refiner), chaikin = chaikin_sparse_faces(*refiner);
+  const std::vector<char> bug = val2_bug_faces(*refiner), chaikin = chaikin_sparse_faces(shape, *refiner);
   const std::vector<char> dart = dart_val2_faces(*refiner);
   size_t dart_excluded = 0;
   // On the faces of chaikin_sparse_faces the reference is OpenSubdiv's uniform refinement (positions
@@ -1301,7 +1352,7 @@ std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
   const double diag = kwosd::bbox_diagonal(shape.positions, 3);
   print_shape_header(shape, diag);
   std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
-  const std::vector<char> rule = chaikin_sparse_faces(*refiner), bug = val2_bug_faces(*refiner);
+  const std::vector<char> rule = chaikin_sparse_faces(shape, *refiner), bug = val2_bug_faces(*refiner);
   BfrEval bfr(*refiner, shape.positions);
   std::vector<Param> params(static_cast<size_t>(shape.face_count()));
   std::vector<Sample> samples;
@@ -1424,6 +1475,40 @@ int run_chaikin(const std::vector<std::string>& paths) {
   return ok ? 0 : 1;
 }
 
+// osd_bfr chaikinrules SHAPE.obj ...: the named OpenSubdiv bug behind chaikin_sparse_faces. Every
+// face of each shape is refined as Bfr refines it (sparse_rule_diffs); the test passes when some
+// sparse-level vertices carry the guessed rule (a crease or smooth vertex where uniform refinement
+// has a dart with one semi-sharp edge) and no vertex differs in any other way.
+int run_chaikin_rules(const std::vector<std::string>& paths) {
+  std::printf("OpenSubdiv %d.%d.%d: vertex rules of Bfr's sparse refinement (RefineAdaptive on one face, every face) "
+              "against uniform refinement, vertices matched by position\n",
+              OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
+  RuleDiffs all;
+  for (const std::string& p : paths) {
+    kwosd::Shape shape = kwosd::read_obj(p);
+    std::unique_ptr<Far::TopologyRefiner> uni = kwosd::create_reference_refiner(shape);
+    uni->RefineUniform(Far::TopologyRefiner::UniformOptions(6));
+    const std::vector<std::vector<P3>> pu = level_positions(shape, *uni);
+    RuleDiffs sum;
+    int faces = 0;
+    for (int f = 0; f < shape.face_count(); ++f) {
+      const RuleDiffs d = sparse_rule_diffs(shape, *uni, pu, f, true);
+      sum.guessed += d.guessed;
+      sum.other += d.other;
+      sum.matched += d.matched;
+      faces += d.guessed > 0 ? 1 : 0;
+    }
+    std::printf("  %s: %zu sparse-level vertices (on %d faces) tagged crease or smooth where uniform refinement has a "
+                "dart, %zu other rule differences, %zu vertices matched\n",
+                shape.name.c_str(), sum.guessed, faces, sum.other, sum.matched);
+    all.guessed += sum.guessed;
+    all.other += sum.other;
+  }
+  const bool ok = all.guessed > 0 && all.other == 0;
+  std::printf("osd_bfr_chaikin_incomplete_crease: %s\n", ok ? "PASS" : "FAIL");
+  return ok ? 0 : 1;
+}
+
 }  // namespace
 
 // osd_bfr bench: the time to evaluate every sample of a shape's grid (position and both
@@ -1487,10 +1572,18 @@ int main(int argc, char** argv) {
   const bool bug_mode = argc >= 2 && std::strcmp(argv[1], "val2bug") == 0;
   const bool chaikin_mode = argc >= 3 && std::strcmp(argv[1], "chaikin") == 0;
   const bool dart_mode = argc == 3 && std::strcmp(argv[1], "dartring") == 0;
+  if (argc >= 3 && std::strcmp(argv[1], "chaikinrules") == 0) {
+    try {
+      return run_chaikin_rules(std::vector<std::string>(argv + 2, argv + argc));
+    } catch (const std::exception& e) {
+      std::printf("%s: error: %s  FAIL\n", argv[2], e.what());
+      return 1;
+    }
+  }
   if (argc >= 3 && std::strcmp(argv[1], "bench") == 0) return run_bench(argv[2], argc > 3 ? std::atoi(argv[3]) : 3);
   if (dart_mode) g_require_dart_ring = true;
   if (!shape_mode && !bug_mode && !chaikin_mode && !dart_mode) {
-    std::fprintf(stderr, "usage: %s shape SHAPE.obj | dartring SHAPE.obj | bench SHAPE.obj [REPS] | val2bug [SHAPE.obj ...] | chaikin SHAPE.obj ... | skip MESSAGE\n", argv[0]);
+    std::fprintf(stderr, "usage: %s shape SHAPE.obj | dartring SHAPE.obj | bench SHAPE.obj [REPS] | val2bug [SHAPE.obj ...] | chaikin SHAPE.obj ... | chaikinrules SHAPE.obj ... | skip MESSAGE\n", argv[0]);
     return 2;
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // keep the log up to a crash
