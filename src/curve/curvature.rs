@@ -1,10 +1,11 @@
 //! Curvature at many parameters through the per-span Bezier tables of the curve and of its
 //! first two derivatives ([`super::segments`]).
 //!
-//! One dispatch on dimension and degree per batch; per parameter one interval lookup, one set
-//! of powers of the local coordinates shared by the point and derivative tables, and the
-//! homogeneous curvature formula. The single-parameter [`NurbsCurve::curvature`] runs the same
-//! kernel, so single and batch results agree bit for bit.
+//! One dispatch on dimension and degree per batch; per parameter (or per run of [`LANES`]
+//! parameters in one knot interval, evaluated together) one interval lookup, one set of powers
+//! of the local coordinates shared by the point and derivative tables, and the homogeneous
+//! curvature formula. The single-parameter [`NurbsCurve::curvature`] runs the same kernel with
+//! one lane, so single and batch results agree bit for bit.
 
 use super::segments::{homogeneous_rows, BezierSegments, DerivativeSegments};
 use crate::curve::NurbsCurve;
@@ -38,8 +39,7 @@ fn homogeneous_curvature<const S: usize, const L: usize>(
         ([1.0; L], [0.0; L], [0.0; L])
     };
     // Lane by lane the operations of one parameter, each step a loop over the lanes (a
-    // structure of arrays), which the compiler turns into packed arithmetic.
-    // One sum carries any NaN or infinity of the inputs (a sum of finite values that
+    // structure of arrays), which the compiler turns into packed arithmetic. One sum carries any NaN or infinity of the inputs (a sum of finite values that
     // overflows only sends the parameter to the slower path, which is also correct).
     let mut all = [0.0f64; L];
     for l in 0..L {
