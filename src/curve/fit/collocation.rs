@@ -11,11 +11,15 @@
 //! that of [`crate::math::banded::BandedLu`] (the same eliminations in the same order) to
 //! rounding.
 //!
+//! The unknowns are the differences `D_j = P_j − Q_j` from the data points, with a
+//! right-hand side of differences of nearby points ([`difference_rhs`]), so that the solve's
+//! roundings scale with the points' local spread rather than their size.
+//!
 //! The sweeps: (1) spans (no search: the conditions leave `p + 1` candidates) and the basis
 //! rows (A2.2 with reciprocal knot differences), kept for the residual; (2) elimination and
-//! forward substitution, written straight into the homogeneous control points of the result;
-//! (3) back substitution, and the residual `A P − Q` of each row once its control points are
-//! known (the check that the interpolant passes through the points).
+//! forward substitution, written straight into the homogeneous points of the result;
+//! (3) back substitution, the residual `A P − Q` of each row once its control points are known
+//! (the check that the interpolant passes through the points), and `P_j = Q_j + D_j`.
 
 /// Why the collocation system was refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -218,7 +222,8 @@ fn eliminate<const ORDER: usize, const CAP: usize, const D: usize>(
 /// differences of nearby points, so every rounding of the solve (and of the basis values, whose
 /// own error is an ulp or two) is relative to the spread of a few neighbouring points instead
 /// of the points' distance from the origin. Measured on 10^4 points: the residual with the
-/// control points evaluated in double-double drops from 1.6e-16 to 0.2e-16 of the size.
+/// control points evaluated in double-double drops from 1.6e-16 to 0.2e-16 of the size
+/// (0.3e-16 in `bench_occt_geometry`, against Open CASCADE's 1.0e-16).
 #[inline(always)]
 fn difference_rhs<const ORDER: usize, const D: usize>(
     p: usize,
