@@ -82,8 +82,7 @@ impl BezierSegments {
     /// and a [`DerivativeSegments`] of the same curve (both store the same span ends).
     #[inline(always)]
     pub fn powers<const P1: usize>(&self, seg: usize, t: f64) -> Powers<P1> {
-        let b = &self.blocks[seg * self.block..seg * self.block + 3];
-        Powers::new(t, b[0], b[1], b[2])
+        self.powers_lanes::<P1, 1>(seg, &[t])
     }
 
     /// [`BezierSegments::eval`] from the powers of the local coordinates.
@@ -151,15 +150,6 @@ pub struct Powers<const P1: usize, const L: usize = 1> {
 }
 
 impl<const P1: usize> Powers<P1> {
-    /// From `t`, the span ends `u0 < u1` and `inv = 1 / (u1 - u0)`. Both local coordinates
-    /// come from their own knot difference: `1 - s` would lose the relative precision of the
-    /// small one near a span end, which large weight ratios then amplify (up to 1e-10 of the
-    /// curve size with weights 1e-3..1e3).
-    #[inline(always)]
-    fn new(t: f64, u0: f64, u1: f64, inv: f64) -> Self {
-        Self::lanes(&[t], u0, u1, inv)
-    }
-
     /// From the local coordinates `x = s` and `x1 = 1 - s`, each computed by the caller with
     /// its own relative precision.
     #[inline(always)]
@@ -169,7 +159,10 @@ impl<const P1: usize> Powers<P1> {
 }
 
 impl<const P1: usize, const L: usize> Powers<P1, L> {
-    /// [`Powers::new`] for `L` parameters of the span.
+    /// From `L` parameters, the span ends `u0 < u1` and `inv = 1 / (u1 - u0)`. Both local
+    /// coordinates come from their own knot difference: `1 - s` would lose the relative
+    /// precision of the small one near a span end, which large weight ratios then amplify (up
+    /// to 1e-10 of the curve size with weights 1e-3..1e3).
     #[inline(always)]
     fn lanes(ts: &[f64; L], u0: f64, u1: f64, inv: f64) -> Self {
         Self::local_lanes(ts.map(|t| (t - u0) * inv), ts.map(|t| (u1 - t) * inv))
@@ -260,21 +253,10 @@ impl DerivativeSegments {
         self.blocks.iter().all(|v| v.is_finite())
     }
 
-    /// The homogeneous first and (for `D` = 3) second derivative at `t` in interval `seg`
-    /// (`P1 = p + 1`, `S` = stride), as rows `1..D` of the result (row 0 is left zero for
-    /// the caller to fill from [`BezierSegments::eval`]).
-    #[inline(always)]
-    pub fn eval<const S: usize, const P1: usize, const D: usize>(
-        &self,
-        seg: usize,
-        t: f64,
-    ) -> [[f64; S]; D] {
-        let b = &self.blocks[seg * self.block..seg * self.block + 3];
-        self.eval_at::<S, P1, D>(seg, &Powers::new(t, b[0], b[1], b[2]))
-    }
-
-    /// [`DerivativeSegments::eval`] from the powers of the local coordinates (the same as
-    /// [`BezierSegments::powers`] gives for the curve's point table).
+    /// The homogeneous first and (for `D` = 3) second derivative in interval `seg` (`P1 =
+    /// p + 1`, `S` = stride) from the powers of the local coordinates (those
+    /// [`BezierSegments::powers`] gives for the curve's point table), as rows `1..D` of the
+    /// result (row 0 is left zero for the caller to fill from the point table).
     #[inline(always)]
     pub fn eval_at<const S: usize, const P1: usize, const D: usize>(
         &self,

@@ -380,6 +380,7 @@ mod tests {
     use crate::basis::KnotVector;
     use crate::curve::fit::solve_collocation;
     use crate::math::banded::BandedLu;
+    use crate::math::test_rng::Rng;
 
     /// The solve `interpolate` used before this module, an independent implementation: spans
     /// by `KnotVector::find_span`, rows by `basis_funs`, the band LU of `BandedLu` and its
@@ -434,14 +435,10 @@ mod tests {
         }
     }
 
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
+    /// Both solves fail, with `want`.
+    fn both_fail(u: &[f64], p: usize, t: &[f64], q: &[f64], want: Failure) {
+        assert_eq!(reference(u, p, t, q, 1).err(), Some(want), "band LU");
+        assert_eq!(solve_any(u, p, t, q, 1).err(), Some(want), "collocation");
     }
 
     /// Against the band LU on random systems: degrees 1-9 (those compiled for their degree,
@@ -453,12 +450,12 @@ mod tests {
         let mut rng = Rng(0x2545_F491_4F6C_DD1D);
         for case in 0..600 {
             let (p, d) = (1 + case % 9, 1 + (case / 9) % 4);
-            let n = p + 1 + (rng.next() * 40.0) as usize;
+            let n = p + 1 + (rng.f() * 40.0) as usize;
             let averaged = case % 3 != 0;
             let t: Vec<f64> = if averaged {
                 let mut c = vec![0.0];
                 for _ in 1..n {
-                    c.push(c.last().unwrap() + 0.1 + rng.next());
+                    c.push(c.last().unwrap() + 0.1 + rng.f());
                 }
                 c.iter().map(|x| x / c[n - 1]).collect()
             } else {
@@ -473,7 +470,7 @@ mod tests {
                 });
             }
             u.extend(std::iter::repeat_n(1.0, p + 1));
-            let q: Vec<f64> = (0..n * d).map(|_| 20.0 * rng.next() - 10.0).collect();
+            let q: Vec<f64> = (0..n * d).map(|_| 20.0 * rng.f() - 10.0).collect();
             let (x, ref_miss) = reference(&u, p, &t, &q, d).unwrap();
             let got = solve_any(&u, p, &t, &q, d).unwrap();
             let scale = x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
@@ -500,27 +497,18 @@ mod tests {
         let u = [0.0, 0.0, 0.25, 0.75, 1.0, 1.0];
         let t = [0.0, 0.5, 0.5, 1.0];
         let q = [0.0, 1.0, 2.0, 3.0];
-        assert_eq!(reference(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
-        assert_eq!(solve_any(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        both_fail(&u, 1, &t, &q, Failure::Singular);
         // The same pair, then t_3 = 0.7 below u_3 = 0.75 (outside the support of N_3).
         let u = [0.0, 0.0, 0.25, 0.75, 0.8125, 0.875, 1.0, 1.0];
         let t = [0.0, 0.5, 0.5, 0.7, 0.9, 1.0];
         let q = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
-        assert_eq!(
-            reference(&u, 1, &t, &q, 1).err(),
-            Some(Failure::OutsideBand)
-        );
-        assert_eq!(
-            solve_any(&u, 1, &t, &q, 1).err(),
-            Some(Failure::OutsideBand)
-        );
+        both_fail(&u, 1, &t, &q, Failure::OutsideBand);
         // Degree 1, uniform knots, t_2 = t_3 = 1: row 2 may take the last span (n - 1 = 2 + p,
         // the window's end is clamped), which makes rows 2 and 3 equal.
         let u = [0.0, 0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0, 1.0];
         let t = [0.0, 0.5, 1.0, 1.0];
         let q = [0.0, 1.0, 2.0, 3.0];
-        assert_eq!(reference(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
-        assert_eq!(solve_any(&u, 1, &t, &q, 1).err(), Some(Failure::Singular));
+        both_fail(&u, 1, &t, &q, Failure::Singular);
         // Cubic, uniform knots, parameters crowded at the start: t_k < u_k in the interior
         // (the fixed-window span), and past u_{k+p+1} near the end (the clamped window).
         let n = 12;
@@ -536,14 +524,7 @@ mod tests {
                 .collect(),
         ] {
             let q: Vec<f64> = (0..n).map(|k| k as f64).collect();
-            assert_eq!(
-                reference(&u, 3, &t, &q, 1).err(),
-                Some(Failure::OutsideBand)
-            );
-            assert_eq!(
-                solve_any(&u, 3, &t, &q, 1).err(),
-                Some(Failure::OutsideBand)
-            );
+            both_fail(&u, 3, &t, &q, Failure::OutsideBand);
         }
     }
 
@@ -632,7 +613,7 @@ mod tests {
             let n = 3000;
             let d = 3;
             // Samples of a smooth closed-form curve, chord-length parameters, averaged knots.
-            let phase: Vec<f64> = (0..3).map(|_| rng.next() * 6.0).collect();
+            let phase: Vec<f64> = (0..3).map(|_| rng.f() * 6.0).collect();
             let q: Vec<f64> = (0..n)
                 .flat_map(|k| {
                     let s = 40.0 * k as f64 / (n - 1) as f64;
