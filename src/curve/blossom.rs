@@ -127,10 +127,32 @@ pub fn bezier_points(
         }
     }
     for k in 0..=p {
+        // Relative to control point k of the span where the span's points lie close together
+        // (their spread under half their size): the triangle then combines differences, whose
+        // roundings are relative to the spread (on a finely sampled interpolant the Bezier
+        // points come out 2-3 times closer to their exact values). Spread-out points (a
+        // coarse, wiggly polygon) gain nothing from it and pay the extra subtraction.
+        let near = &points[(span - p + k) * stride..(span - p + k + 1) * stride];
+        let window = &points[(span - p) * stride..(span + 1) * stride];
+        let (mut spread, mut size) = (0.0f64, 0.0f64);
+        for h in window.chunks_exact(stride) {
+            for (&v, &o) in h.iter().zip(near) {
+                spread = spread.max((v - o).abs());
+                size = size.max(v.abs());
+            }
+        }
+        let zero = [0.0f64; MAX_STRIDE];
+        let origin = if spread < size { near } else { &zero[..stride] };
         let mut d = [[0.0f64; MAX_STRIDE]; 6];
         for (q, dq) in d.iter_mut().enumerate().take(p + 1) {
             let j = span - p + q;
-            dq[..stride].copy_from_slice(&points[j * stride..(j + 1) * stride]);
+            for ((x, &v), &o) in dq[..stride]
+                .iter_mut()
+                .zip(&points[j * stride..(j + 1) * stride])
+                .zip(origin)
+            {
+                *x = v - o;
+            }
         }
         for r in 1..=p {
             // Argument r (1-based) of blossom(u_span^(p-k), u_{span+1}^k).
@@ -151,6 +173,12 @@ pub fn bezier_points(
                 }
             }
         }
-        out[k * stride..(k + 1) * stride].copy_from_slice(&d[p][..stride]);
+        for ((x, &v), &o) in out[k * stride..(k + 1) * stride]
+            .iter_mut()
+            .zip(&d[p][..stride])
+            .zip(origin)
+        {
+            *x = v + o;
+        }
     }
 }

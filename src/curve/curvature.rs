@@ -7,7 +7,7 @@
 //! curvature formula. The single-parameter [`NurbsCurve::curvature`] runs the same kernel with
 //! one lane, so single and batch results agree bit for bit.
 
-use super::segments::{homogeneous_rows, BezierSegments, DerivativeSegments};
+use super::segments::{BezierSegments, DerivativeSegments};
 use crate::curve::NurbsCurve;
 
 /// Parameters evaluated together where consecutive ones lie in one knot interval (sorted
@@ -167,8 +167,11 @@ fn curvature_lanes<const S: usize, const P1: usize, const L: usize>(
     rational: bool,
 ) -> Option<[f64; L]> {
     let pw = seg.powers_lanes::<P1, L>(j, ts);
-    homogeneous_curvature(
-        &homogeneous_rows::<S, P1, 3, L>(seg, dseg, j, &pw),
-        rational,
-    )
+    // A polynomial curve's curvature needs only C' and C'' (its weight derivatives are 0, so
+    // the point row enters X and Y multiplied by 0): the point table is skipped.
+    let mut rows = dseg.eval_lanes::<S, P1, 3, L>(j, &pw);
+    if rational {
+        rows[0] = seg.eval_lanes_rational::<S, P1, L>(j, &pw);
+    }
+    homogeneous_curvature(&rows, rational)
 }

@@ -214,7 +214,15 @@ impl NurbsCurve {
         self.segments
             .get_or_init(|| {
                 (self.degree() <= SEGMENT_MAX_DEGREE)
-                    .then(|| BezierSegments::build(&self.knots, &self.hpoints, self.dim + 1).ok())
+                    .then(|| {
+                        BezierSegments::build(
+                            &self.knots,
+                            &self.hpoints,
+                            self.dim + 1,
+                            self.rational,
+                        )
+                        .ok()
+                    })
                     .flatten()
                     .filter(BezierSegments::is_finite)
             })
@@ -514,7 +522,7 @@ impl NurbsCurve {
                     let mut ss = 0.0;
                     if self.rational {
                         // Quotient rule as in `ders_fast`: C' = (A' - C w') / w.
-                        let h = seg.eval_at::<S, $p1>(j, &pw);
+                        let h = seg.eval_lanes_rational::<S, $p1, 1>(j, &pw).map(|[x]| x);
                         let inv = 1.0 / h[S - 1];
                         for c in 0..S - 1 {
                             let v = (d[c] - h[c] * inv * d[S - 1]) * inv;

@@ -34,11 +34,21 @@ pub struct BezierSegments {
     /// `[u_i, u_{i+1}, 1 / (u_{i+1} - u_i), b_0 … b_p]`, each `b_k` of `stride` values.
     blocks: Vec<f64>,
     block: usize,
+    /// Whether the sums are taken as differences from an end point (polynomial curves; see
+    /// [`BezierSegments::eval_lanes`]); otherwise the points are stored multiplied by
+    /// `binomial(p, k)`.
+    differences: bool,
 }
 
 impl BezierSegments {
-    /// Converts every non-empty span of a curve with homogeneous `points` (stride `stride`).
-    pub fn build(knots: &KnotVector, points: &[f64], stride: usize) -> Result<Self> {
+    /// Converts every non-empty span of a curve with homogeneous `points` (stride `stride`;
+    /// `rational`: the last coordinate is a weight that varies).
+    pub fn build(
+        knots: &KnotVector,
+        points: &[f64],
+        stride: usize,
+        rational: bool,
+    ) -> Result<Self> {
         let p = knots.degree();
         let u = knots.as_slice();
         let block = 3 + (p + 1) * stride;
@@ -51,20 +61,25 @@ impl BezierSegments {
             b[1] = u[i + 1];
             b[2] = 1.0 / (u[i + 1] - u[i]);
             bezier_points(u, points, stride, i, p, &mut b[3..]);
-            // Stored pre-multiplied by binomial(p, k), so evaluation needs only the
-            // monomials s^k (1 - s)^(p - k).
-            for k in 0..=p {
-                let binom = BINOM[p][k];
-                for x in b[3 + k * stride..3 + (k + 1) * stride].iter_mut() {
-                    *x *= binom;
+            if rational {
+                // Pre-multiplied by binomial(p, k) for the plain sum of eval_lanes_rational.
+                for k in 0..=p {
+                    let binom = BINOM[p][k];
+                    for x in b[3 + k * stride..3 + (k + 1) * stride].iter_mut() {
+                        *x *= binom;
+                    }
                 }
             }
         }
-        Ok(BezierSegments { blocks, block })
+        Ok(BezierSegments {
+            blocks,
+            block,
+            differences: !rational,
+        })
     }
 
-    /// Whether every stored value is finite (the binomial scaling can overflow homogeneous
-    /// values within a factor 10 of the double range; such curves evaluate by de Boor).
+    /// Whether every stored value is finite (blossoms of homogeneous values near the double
+    /// range can overflow; such curves evaluate by de Boor).
     pub fn is_finite(&self) -> bool {
         self.blocks.iter().all(|v| v.is_finite())
     }
@@ -123,6 +138,25 @@ impl BezierSegments {
         seg: usize,
         pw: &Powers<P1, L>,
     ) -> [[f64; L]; S] {
+        if self.differences {
+            self.eval_lanes_polynomial(seg, pw)
+        } else {
+            self.eval_lanes_rational(seg, pw)
+        }
+    }
+
+    /// [`BezierSegments::eval_lanes`] of a rational curve's table: the plain sum of the
+    /// points stored pre-multiplied by `binomial(p, k)`. With positive weights its weight
+    /// coordinate is a sum of positive terms, accurate relative to itself however the weights
+    /// vary, which differences from a heavier end point would not be. For callers that know
+    /// the curve is rational, so that their kernels carry no branch on the table's form.
+    #[inline(always)]
+    pub fn eval_lanes_rational<const S: usize, const P1: usize, const L: usize>(
+        &self,
+        seg: usize,
+        pw: &Powers<P1, L>,
+    ) -> [[f64; L]; S] {
+        debug_assert!(!self.differences);
         let b = &self.blocks[seg * self.block + 3..][..P1 * S];
         let mut acc = [[0.0f64; L]; S];
         // B_k(s) / binomial(p, k) = s^k (1 - s)^(p - k). Zipped rather than indexed, so the
@@ -136,6 +170,56 @@ impl BezierSegments {
                 for (al, w) in a.iter_mut().zip(&bk) {
                     *al += w * x;
                 }
+            }
+        }
+        acc
+    }
+
+    /// [`BezierSegments::eval_lanes`] of a polynomial curve's table (plain Bezier points):
+    /// the sum as differences from the nearer end point, `C = o + Σ_k B_k (b_k - o)` since
+    /// the `B_k` sum to 1. The roundings of the weights and of the sum are then relative to
+    /// the spread of the span's Bezier points rather than to their size, and at either end of
+    /// the span the result is that end point exactly (an interpolant's residual halves).
+    #[inline(always)]
+    fn eval_lanes_polynomial<const S: usize, const P1: usize, const L: usize>(
+        &self,
+        seg: usize,
+        pw: &Powers<P1, L>,
+    ) -> [[f64; L]; S] {
+        let p = P1 - 1;
+        let b = &self.blocks[seg * self.block + 3..][..P1 * S];
+        let (first, last) = (&b[..S], &b[p * S..]);
+        let mut origin = [[0.0f64; L]; S];
+        for (c, o) in origin.iter_mut().enumerate() {
+            for (l, ol) in o.iter_mut().enumerate() {
+                *ol = if P1 > 1 && pw.s[1][l] > pw.s1[1][l] {
+                    last[c]
+                } else {
+                    first[c]
+                };
+            }
+        }
+        let mut acc = [[0.0f64; L]; S];
+        for (((h, sk), s1k), binom) in b
+            .chunks_exact(S)
+            .zip(&pw.s)
+            .zip(pw.s1.iter().rev())
+            .zip(&BINOM[p])
+        {
+            let mut bk = [0.0f64; L];
+            for ((w, a), b) in bk.iter_mut().zip(sk).zip(s1k) {
+                *w = binom * a * b;
+            }
+            for ((a, x), o) in acc.iter_mut().zip(h).zip(&origin) {
+                for ((al, w), ol) in a.iter_mut().zip(&bk).zip(o) {
+                    *al += w * (x - ol);
+                }
+            }
+        }
+        // The end point is added last, so that the sum rounds only once at its size.
+        for (a, o) in acc.iter_mut().zip(&origin) {
+            for (al, ol) in a.iter_mut().zip(o) {
+                *al += ol;
             }
         }
         acc
@@ -322,4 +406,66 @@ pub fn homogeneous_rows<const S: usize, const P1: usize, const D: usize, const L
     let mut rows = dseg.eval_lanes::<S, P1, D, L>(j, pw);
     rows[0] = seg.eval_lanes::<S, P1, L>(j, pw);
     rows
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::curve::NurbsCurve;
+    use crate::math::test_dd::de_boor;
+    use crate::math::test_rng::Rng;
+
+    /// The polynomial table sums differences from an end point of the span, so a curve far
+    /// from the origin (offset 1e4, spread of a few units) evaluates to within one ulp of its
+    /// exact value in every coordinate: the difference sum's rounding is relative to the
+    /// spread, and only the final addition of the end point rounds at the coordinates' size.
+    /// A plain Bernstein sum rounds its weights relative to 1 and multiplies by the size,
+    /// which leaves a few ulps here. Every table shape (degrees 1-5, dimensions 1-3), random
+    /// knots with multiplicities, parameters at knots included.
+    #[test]
+    fn polynomial_points_far_from_the_origin_are_within_an_ulp() {
+        let mut rng = Rng(0x5EED_0FC0_FFEE);
+        let mut worst = 0.0f64;
+        for case in 0..150 {
+            let p = 1 + case % 5;
+            let d = 1 + (case / 5) % 3;
+            let n = p + 1 + rng.below(12);
+            let mut u = vec![0.0; p + 1];
+            let mut x = 0.0;
+            while u.len() < n {
+                // Occasionally a repeated knot (up to multiplicity p).
+                if rng.f() > 0.2 || u[u.len() - 1] == 0.0 {
+                    x += 0.1 + rng.f();
+                }
+                let m = u.iter().rev().take_while(|&&k| k == x).count();
+                if m < p {
+                    u.push(x);
+                }
+            }
+            x += 0.1 + rng.f();
+            u.extend(std::iter::repeat_n(x, p + 1));
+            let offset: Vec<f64> = (0..d).map(|e| [1e4, -3e4, 7e3][e]).collect();
+            let ctrl: Vec<f64> = (0..n * d)
+                .map(|i| offset[i % d] + 5.0 * (rng.f() - 0.5))
+                .collect();
+            let curve = NurbsCurve::try_new(d, p, &u, &ctrl, None).unwrap();
+            let kv = curve.knots();
+            let ts: Vec<f64> = (0..40)
+                .map(|k| match k % 8 {
+                    0 => u[p + rng.below(n - p)],
+                    _ => x * rng.f(),
+                })
+                .collect();
+            for &t in &ts {
+                let got = curve.evaluate(t).unwrap();
+                let exact = de_boor(&u, p, kv.find_span(t), &ctrl, d, t);
+                for e in 0..d {
+                    let ulp = exact[e].0.abs() * f64::EPSILON;
+                    let err = (exact[e].sub(got[e].into())).0.abs() / ulp;
+                    worst = worst.max(err);
+                    assert!(err <= 1.0, "case {case} (p {p}, d {d}) t {t}: {err} ulps");
+                }
+            }
+        }
+        eprintln!("worst {worst} ulps");
+    }
 }

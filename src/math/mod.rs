@@ -19,6 +19,8 @@ pub fn least_aligned_axis(v: DVec3) -> DVec3 {
 pub mod banded;
 pub mod eigen;
 #[cfg(test)]
+pub(crate) mod test_dd;
+#[cfg(test)]
 pub(crate) mod test_rng;
 
 /// `binomial(n, k)` as a float, by the product formula (exact for the degrees used here).

@@ -380,6 +380,7 @@ mod tests {
     use crate::basis::KnotVector;
     use crate::curve::fit::solve_collocation;
     use crate::math::banded::BandedLu;
+    use crate::math::test_dd::{de_boor, Dd};
     use crate::math::test_rng::Rng;
 
     /// The solve `interpolate` used before this module, an independent implementation: spans
@@ -528,74 +529,21 @@ mod tests {
         }
     }
 
-    /// Double-double arithmetic (Dekker, Knuth), for residuals free of the rounding they
-    /// measure.
-    #[derive(Clone, Copy)]
-    struct Dd(f64, f64);
-    impl Dd {
-        fn two_sum(a: f64, b: f64) -> Dd {
-            let s = a + b;
-            let bb = s - a;
-            Dd(s, (a - (s - bb)) + (b - bb))
-        }
-        fn split(a: f64) -> (f64, f64) {
-            let c = 134_217_729.0 * a;
-            let hi = c - (c - a);
-            (hi, a - hi)
-        }
-        fn two_prod(a: f64, b: f64) -> Dd {
-            let p = a * b;
-            let ((ah, al), (bh, bl)) = (Self::split(a), Self::split(b));
-            Dd(p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
-        }
-        fn add(self, o: Dd) -> Dd {
-            let s = Self::two_sum(self.0, o.0);
-            Self::two_sum(s.0, s.1 + self.1 + o.1)
-        }
-        fn neg(self) -> Dd {
-            Dd(-self.0, -self.1)
-        }
-        fn mul(self, o: Dd) -> Dd {
-            let p = Self::two_prod(self.0, o.0);
-            Self::two_sum(p.0, p.1 + self.0 * o.1 + self.1 * o.0)
-        }
-        fn div(self, o: Dd) -> Dd {
-            let q = self.0 / o.0;
-            let r = self.add(o.mul(Dd(q, 0.0)).neg());
-            Self::two_sum(q, r.0 / o.0)
-        }
-    }
-
     /// `|C(t_k) - Q_k|` at every point, with the curve evaluated by de Boor in double-double:
     /// the residual of the solved control points themselves, not of an evaluator.
     fn exact_misses(u: &[f64], p: usize, t: &[f64], q: &[f64], d: usize, h: &[f64]) -> Vec<f64> {
         let kv = KnotVector::try_new(p, u.to_vec()).unwrap();
-        let dd = |x: f64| Dd(x, 0.0);
+        // Homogeneous points with weight 1: the coordinates without the weight.
+        let ctrl: Vec<f64> = h
+            .chunks_exact(d + 1)
+            .flat_map(|c| c[..d].iter().copied())
+            .collect();
         t.iter()
             .enumerate()
             .map(|(k, &tk)| {
-                let span = kv.find_span(tk);
-                let mut c: Vec<Vec<Dd>> = (0..=p)
-                    .map(|j| {
-                        (0..d)
-                            .map(|e| dd(h[(span - p + j) * (d + 1) + e]))
-                            .collect()
-                    })
-                    .collect();
-                for r in 1..=p {
-                    for j in (r..=p).rev() {
-                        let i = span - p + j;
-                        let den = dd(u[i + p + 1 - r]).add(dd(u[i]).neg());
-                        let a = dd(tk).add(dd(u[i]).neg()).div(den);
-                        let a1 = dd(u[i + p + 1 - r]).add(dd(tk).neg()).div(den);
-                        let (lo, hi) = c.split_at_mut(j);
-                        for (x, &prev) in hi[0].iter_mut().zip(&lo[j - 1]) {
-                            *x = a1.mul(prev).add(a.mul(*x));
-                        }
-                    }
-                }
+                let c = de_boor(u, p, kv.find_span(tk), &ctrl, d, tk);
                 (0..d)
-                    .map(|e| c[p][e].add(dd(q[k * d + e]).neg()).0.abs())
+                    .map(|e| c[e].sub(Dd::from(q[k * d + e])).0.abs())
                     .fold(0.0, f64::max)
             })
             .collect()
