@@ -589,3 +589,97 @@ fn loop_interior_valence_two_vertices_take_their_limit_mask_in_both_modes() {
         }
     }
 }
+
+/// Compatible evaluation shares a face's patch tree with every later face whose control hull
+/// has the same topology (tags included); the tree depends on the topology alone, so the
+/// samples are bit for bit those of a surface that built the tree for that face itself. The
+/// mesh repeats each feature with different values: crease sharpness 1.5 and 2.5 (same
+/// topology, different trees), an infinitely sharp crease, a semi-sharp corner, an
+/// extraordinary vertex (a pentagon at the centre, whose hull is an n-gon), and a random
+/// wobble so that faces of one topology carry different points.
+#[test]
+fn shared_patch_trees_give_the_samples_of_trees_built_per_face() {
+    let n = 8;
+    let (mut d, mut p) = grid(n);
+    let id = |i: usize, j: usize| j * (n + 1) + i;
+    let mut rng = Rng(0x7A3E_55C1_0B1D_9E21);
+    for x in p.iter_mut() {
+        *x += 0.2 * (rng.f() - 0.5);
+    }
+    for (row, sharpness) in [(2, 1.5), (5, 2.5), (7, 10.0)] {
+        for i in 1..n - 1 {
+            d.creases.push(EdgeCrease {
+                v0: id(i, row),
+                v1: id(i + 1, row),
+                sharpness,
+            });
+        }
+    }
+    d.corners.push(VertexCorner {
+        vertex: id(1, 1),
+        sharpness: 3.0,
+    });
+    // Split the central quad's top edge with a new vertex: the quad becomes a pentagon and
+    // the face above it a pentagon too.
+    let mid = d.vertex_count;
+    d.vertex_count += 1;
+    let (a, b) = (id(4, 4), id(5, 4));
+    p.extend([4.5, 4.0, 0.3]);
+    let mut faces: Vec<Vec<usize>> = Vec::new();
+    let mut at = 0;
+    for &c in &d.face_counts {
+        let f = &d.face_vertices[at..at + c];
+        at += c;
+        let mut g = Vec::new();
+        for k in 0..c {
+            g.push(f[k]);
+            let next = f[(k + 1) % c];
+            if (f[k], next) == (a, b) || (f[k], next) == (b, a) {
+                g.push(mid);
+            }
+        }
+        faces.push(g);
+    }
+    d.face_counts = faces.iter().map(Vec::len).collect();
+    d.face_vertices = faces.concat();
+    assert_eq!(d.face_counts.iter().filter(|&&c| c == 5).count(), 2);
+    let options = Options::default();
+    let make = || {
+        LimitSurface::try_new(&d, Scheme::Catmark, options, LimitMode::Compatible, 3, &p).unwrap()
+    };
+    let shared = make();
+    let faces = d.face_counts.len();
+    let mut all = (Vec::new(), Vec::new(), Vec::new());
+    for f in 0..faces {
+        for (u, v) in shared.parameterization(f).unwrap().grid(3) {
+            all.0.push(f);
+            all.1.push(u);
+            all.2.push(v);
+        }
+    }
+    let got = shared.evaluate_many(&all.0, &all.1, &all.2, 2).unwrap();
+    assert_eq!(
+        got,
+        shared.evaluate_many(&all.0, &all.1, &all.2, 2).unwrap()
+    );
+    let stride = shared.stride(2);
+    let mut at = 0;
+    for f in 0..faces {
+        let own = make();
+        let params = own.parameterization(f).unwrap().grid(3);
+        let k = params.len();
+        let alone = own
+            .evaluate_many(
+                &vec![f; k],
+                &params.iter().map(|x| x.0).collect::<Vec<_>>(),
+                &params.iter().map(|x| x.1).collect::<Vec<_>>(),
+                2,
+            )
+            .unwrap();
+        assert!(
+            alone == got[at * stride..(at + k) * stride],
+            "face {f} differs"
+        );
+        at += k;
+    }
+}

@@ -528,17 +528,19 @@ fn is_ordinary(level: &Level, v: usize) -> bool {
 }
 
 /// Collects faces around a seed set of vertices, `rings` rings deep, into a small
-/// descriptor (with its tags) and its vertex data; `face`, if given, becomes face 0.
-fn neighbourhood(
+/// descriptor (with its tags) and its vertex data; the faces `first` (which must be among
+/// them) come first, in their order, so that after one refinement their children are the
+/// first child faces.
+pub(crate) fn neighbourhood(
     level: &Level,
     pts: &[f64],
     w: usize,
     seed: &[Index],
     rings: usize,
-    face: Option<usize>,
+    first: &[usize],
 ) -> (TopologyDescriptor, Vec<f64>) {
     let mut verts: Vec<Index> = seed.to_vec();
-    let mut faces: Vec<usize> = Vec::new();
+    let mut faces: Vec<usize> = first.to_vec();
     for ring in 0..rings {
         let mut next = Vec::new();
         for &v in &verts {
@@ -555,11 +557,6 @@ fn neighbourhood(
                     verts.push(x);
                 }
             }
-        }
-    }
-    if let Some(f) = face {
-        if let Some(i) = faces.iter().position(|&g| g == f) {
-            faces.swap(0, i);
         }
     }
     let mut map = std::collections::HashMap::new();
@@ -621,7 +618,7 @@ pub(crate) fn refine_locally(
     scheme: Scheme,
     options: Options,
 ) -> Result<(Refiner, Vec<f64>)> {
-    let (sub, sub_points) = neighbourhood(level, pts, w, level.face(f), rings, Some(f));
+    let (sub, sub_points) = neighbourhood(level, pts, w, level.face(f), rings, &[f]);
     let r = Refiner::try_new(&sub, scheme, options, 1)?;
     let p1 = r.interpolate(1, w, &sub_points)?;
     Ok((r, p1))

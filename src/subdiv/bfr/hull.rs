@@ -644,7 +644,7 @@ struct CornerHull {
     single_shared_face: bool,
 }
 
-/// The hull of `face` of `level` and its vertex data (`width` values per vertex), as
+/// The hull of `face` of `level`, with the mesh vertex whose value each hull vertex takes, as
 /// `IrregularPatchBuilder::Build` assembles it: face 0 is `face` (hull vertices 0..n its
 /// corners), then each corner's subset faces other than the base face and the face across
 /// the corner's trailing edge (the previous corner's), the corners' sharpness
@@ -653,21 +653,14 @@ struct CornerHull {
 /// two makes faces overlap, vertices are merged by mesh index, repeated faces dropped and the
 /// base face's boundary edges made inf-sharp. `reg_face_size` and `vtx_boundary` as for
 /// [`face_surface`].
-pub(crate) fn bfr_hull(
+pub(crate) fn bfr_hull_vertices(
     level: &Level,
-    pts: &[f64],
-    width: usize,
     face: usize,
     reg_face_size: usize,
     vtx_boundary: VtxBoundaryInterpolation,
-) -> (TopologyDescriptor, Vec<f64>) {
+) -> (TopologyDescriptor, Vec<Index>) {
     let surf = face_surface(level, face, reg_face_size, vtx_boundary);
-    let (desc, verts) = assemble(level.face(face), &surf);
-    let mut out = Vec::with_capacity(verts.len() * width);
-    for &x in &verts {
-        out.extend_from_slice(&pts[x as usize * width..(x as usize + 1) * width]);
-    }
-    (desc, out)
+    assemble(level.face(face), &surf)
 }
 
 /// The hull's topology and the mesh vertex of each hull vertex.
@@ -1054,10 +1047,7 @@ mod tests {
     fn hull_of(desc: &TopologyDescriptor, face: usize) -> (TopologyDescriptor, Vec<Index>) {
         let opts = options(VtxBoundaryInterpolation::EdgeOnly);
         let level = base_level(desc, Scheme::Catmark, opts).unwrap();
-        // Each vertex's own index as its single value: the hull's values name its vertices.
-        let pts: Vec<f64> = (0..desc.vertex_count).map(|v| v as f64).collect();
-        let (hull, values) = bfr_hull(&level, &pts, 1, face, 4, opts.vtx_boundary);
-        (hull, values.iter().map(|&x| x as Index).collect())
+        bfr_hull_vertices(&level, face, 4, opts.vtx_boundary)
     }
 
     fn faces_of(desc: &TopologyDescriptor) -> Vec<Vec<usize>> {

@@ -8,6 +8,8 @@
 pub mod gregory;
 pub mod hull;
 pub mod loop_patch;
+pub(crate) mod patch;
+pub(crate) mod patch_tree;
 pub mod source_patch;
 pub mod span;
 pub mod surface;

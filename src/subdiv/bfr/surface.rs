@@ -18,12 +18,9 @@
 //! face's vertex `k`; derivatives are with respect to these `(u, v)`.
 
 use crate::error::{Error, Result};
-use crate::subdiv::bfr::gregory::{gregory_basis, gregory_patch};
-use crate::subdiv::bfr::hull::bfr_hull;
-use crate::subdiv::bfr::loop_patch::{
-    bound_box_spline, box_spline_basis, gregory_tri_basis, gregory_tri_patch, tri_boundary_mask,
-    tri_regular_patch_points,
-};
+use crate::subdiv::bfr::hull::bfr_hull_vertices;
+use crate::subdiv::bfr::patch::{weigh, Patch};
+use crate::subdiv::bfr::patch_tree::{Cache, PatchTree};
 use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
 use crate::subdiv::eval::{across, basis, corner_limit, refine_locally, LimitSample, MAX_DEPTH};
@@ -326,7 +323,7 @@ fn is_patch_regular(
 
 /// `PatchBuilder::GetRegularPatchBoundaryMask` for a quad: bit `k` for edge `k` when it is a
 /// boundary, infinitely sharp or non-manifold.
-fn quad_boundary_mask(level: &Level, f: usize, comp: &FarTag) -> u32 {
+pub(crate) fn quad_boundary_mask(level: &Level, f: usize, comp: &FarTag) -> u32 {
     if !comp.inf_sharp_edges {
         return 0;
     }
@@ -427,52 +424,23 @@ pub(crate) fn bspline_points(
 /// The bicubic B-spline of the 16 control values `cp` (`width` each, row after row along v;
 /// from [`bspline_points`]) at `(s, t)`: position and the five derivatives.
 pub(crate) fn bspline_eval(cp: &[f64], w: usize, s: f64, t: f64) -> [Vec<f64>; 6] {
-    let at = |r: usize, col: usize| (4 * r + col) * w;
     let (bu, bv) = (basis(s), basis(t));
-    let eval = |du: usize, dv: usize| -> Vec<f64> {
-        let mut out = vec![0.0; w];
-        for r in 0..4 {
-            for col in 0..4 {
-                let b = bu[du][col] * bv[dv][r];
-                for k in 0..w {
-                    out[k] += b * cp[at(r, col) + k];
-                }
-            }
-        }
-        out
+    // Control point 4 r + col weighs bu[du][col] bv[dv][r] for the derivative (du, dv).
+    let tensor = |du: usize, dv: usize| -> [f64; 16] {
+        std::array::from_fn(|i| bu[du][i % 4] * bv[dv][i / 4])
     };
-    [
-        eval(0, 0),
-        eval(1, 0),
-        eval(0, 1),
-        eval(2, 0),
-        eval(1, 1),
-        eval(0, 2),
-    ]
-}
-
-/// The weighted sums `Σ basis[k][i] · Σ_(x, c) c · pts[x]` over the patch points `rows`
-/// (each a combination of level vertices) for the six basis kinds `k`.
-fn combine<const N: usize>(
-    pts: &[f64],
-    w: usize,
-    rows: &[Vec<(Index, f64)>],
-    basis: &[[f64; N]; 6],
-) -> [Vec<f64>; 6] {
-    let mut parts: [Vec<f64>; 6] = Default::default();
-    for (k, part) in parts.iter_mut().enumerate() {
-        *part = vec![0.0; w];
-        for (i, row) in rows.iter().enumerate() {
-            for &(x, c) in row {
-                let wt = basis[k][i] * c;
-                let src = &pts[x as usize * w..(x as usize + 1) * w];
-                for (d, y) in part.iter_mut().zip(src) {
-                    *d += wt * y;
-                }
-            }
-        }
-    }
-    parts
+    weigh(
+        cp,
+        w,
+        &[
+            tensor(0, 0),
+            tensor(1, 0),
+            tensor(0, 1),
+            tensor(2, 0),
+            tensor(1, 1),
+            tensor(0, 2),
+        ],
+    )
 }
 
 /// Bfr's quadtree search over a triangle (`transformUVToTriQuadrant`): the base face's
@@ -537,8 +505,8 @@ impl TriSearch {
 /// One evaluation on its way down the patch tree: its position in the current face (`s`,
 /// `t`), its n-gon sub-face, Bfr's triangle search state and a dart's last limit (exact).
 #[derive(Debug, Clone)]
-struct Query {
-    index: usize,
+pub(crate) struct Query {
+    pub(crate) index: usize,
     sub: usize,
     s: f64,
     t: f64,
@@ -546,20 +514,112 @@ struct Query {
     dart: Option<Vec<f64>>,
 }
 
+impl Query {
+    /// Moves this query into the child of the current face that holds it and returns the
+    /// child's index: an n-gon's sub-face at the base; else the quadrant as Bfr's quadtree
+    /// search picks it (upper halves from 1/2 on). OpenSubdiv keeps a quad child's corner 0
+    /// at the quadrant's lower-left corner; triangle children 0-2 keep the parent's
+    /// orientation at its corners, child 3 (the centre) is turned by half a turn.
+    pub(crate) fn enter_child(&mut self, n_gon: bool, reg: usize) -> usize {
+        if n_gon {
+            self.sub
+        } else if reg == 3 {
+            let j = self.tri.step();
+            (self.s, self.t) = match j {
+                0 => (2.0 * self.s, 2.0 * self.t),
+                1 => (2.0 * self.s - 1.0, 2.0 * self.t),
+                2 => (2.0 * self.s, 2.0 * self.t - 1.0),
+                _ => (1.0 - 2.0 * self.s, 1.0 - 2.0 * self.t),
+            };
+            j
+        } else {
+            let (qu, qv) = (self.s >= 0.5, self.t >= 0.5);
+            self.s = 2.0 * self.s - f64::from(u8::from(qu));
+            self.t = 2.0 * self.t - f64::from(u8::from(qv));
+            match (qu, qv) {
+                (false, false) => 0,
+                (true, false) => 1,
+                (true, true) => 2,
+                (false, true) => 3,
+            }
+        }
+    }
+}
+
+/// The sample of query `q` on its leaf's `patch` (derivative scale `scale`, 2 per level;
+/// `reg` the scheme's regular face size).
+pub(crate) fn sample(patch: &Patch, q: &Query, scale: f64, reg: usize) -> LimitSample {
+    let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = patch.evaluate(q.s, q.t);
+    // A rotated sub-triangle runs against the base face's directions: its first
+    // derivatives change sign, its second ones do not (OpenSubdiv negates those too, see
+    // `EvaluatePatchBasis`; the chain rule keeps them).
+    let sign = if reg == 3 && q.tri.rotated { -1.0 } else { 1.0 };
+    for x in du.iter_mut().chain(dv.iter_mut()) {
+        *x *= sign * scale;
+    }
+    for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
+        *x *= scale * scale;
+    }
+    LimitSample {
+        p,
+        du,
+        dv,
+        duu,
+        duv,
+        dvv,
+    }
+}
+
 /// What stays fixed while descending from one base face.
-struct Walk<'a> {
+pub(crate) struct Walk<'a> {
     surface: &'a CompatibleSurface,
-    reg: usize,
-    local: Options,
+    /// The scheme's regular face size (4 or 3).
+    pub(crate) reg: usize,
+    /// The options the hull is refined with.
+    pub(crate) local: Options,
     irregular_faces: bool,
     max_depth: usize,
 }
 
 impl Walk<'_> {
+    /// The surface's scheme.
+    pub(crate) fn scheme(&self) -> Scheme {
+        self.surface.scheme
+    }
+
+    /// Whether face `f` of `level` at `depth` (corner tags `tags`) is a leaf of the patch
+    /// tree, and whether its patch is regular. Compatible: Bfr's isolation stops at level
+    /// 6, or where its feature mask no longer selects the face. Exact: at a regular patch
+    /// once no semi-sharp feature is left to decay.
+    pub(crate) fn leaf(
+        &self,
+        level: &Level,
+        f: usize,
+        tags: &[FarTag],
+        depth: usize,
+    ) -> Result<(bool, bool)> {
+        if depth > self.max_depth {
+            return Err(Error::NotConverged {
+                what: format!("no patch within {} levels", self.max_depth),
+            });
+        }
+        let regular = is_patch_regular(level, f, tags, depth, self.irregular_faces);
+        let leaf = if self.surface.exact {
+            let comp = FarTag::or(tags);
+            regular && !comp.semi_sharp && !comp.semi_sharp_edges
+        } else {
+            depth == APPROX_LEVEL_SHARP
+                || !FeatureMask::for_child_level(depth + 1).selects(level, f, tags, self.reg, depth)
+        };
+        Ok((leaf, regular))
+    }
+
     /// Evaluates `queries` on face `f` of `level` at `depth` (derivative scale `scale`):
     /// those for which `f` is a patch (or, exact, which sit on an irregular vertex) are
     /// written to `out`, the others go on to the child holding them after one refinement of
-    /// `f`'s neighbourhood shared by all of them.
+    /// `f`'s neighbourhood shared by all of them. The exact mode's descent, which stops only
+    /// where the queries do; the compatible mode builds the whole tree once instead
+    /// ([`PatchTree`]).
     #[allow(clippy::too_many_arguments)]
     fn descend(
         &self,
@@ -574,44 +634,12 @@ impl Walk<'_> {
     ) -> Result<()> {
         let sf = self.surface;
         let (w, reg) = (sf.width, self.reg);
-        if depth > self.max_depth {
-            return Err(Error::NotConverged {
-                what: format!("no patch within {} levels", self.max_depth),
-            });
-        }
         let tags = tags.unwrap_or_else(|| face_tags(level, f, reg, false));
-        let regular = is_patch_regular(level, f, &tags, depth, self.irregular_faces);
-        let leaf = if sf.exact {
-            // Exact: stop at a regular patch once no semi-sharp feature is left to decay.
-            let comp = FarTag::or(&tags);
-            regular && !comp.semi_sharp && !comp.semi_sharp_edges
-        } else {
-            depth == APPROX_LEVEL_SHARP
-                || !FeatureMask::for_child_level(depth + 1).selects(level, f, &tags, reg, depth)
-        };
+        let (leaf, regular) = self.leaf(level, f, &tags, depth)?;
         if leaf {
             let patch = Patch::new(level, pts, w, f, &tags, reg, regular)?;
             for q in queries {
-                let parts = patch.evaluate(pts, w, q.s, q.t);
-                // A rotated sub-triangle runs against the base face's directions: its first
-                // derivatives change sign, its second ones do not (OpenSubdiv negates those
-                // too, see `EvaluatePatchBasis`; the chain rule keeps them).
-                let sign = if reg == 3 && q.tri.rotated { -1.0 } else { 1.0 };
-                let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = parts;
-                for x in du.iter_mut().chain(dv.iter_mut()) {
-                    *x *= sign * scale;
-                }
-                for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
-                    *x *= scale * scale;
-                }
-                out[q.index] = Some(LimitSample {
-                    p,
-                    du,
-                    dv,
-                    duu,
-                    duv,
-                    dvv,
-                });
+                out[q.index] = Some(sample(&patch, &q, scale, reg));
             }
             return Ok(());
         }
@@ -643,37 +671,11 @@ impl Walk<'_> {
         if rest.is_empty() {
             return Ok(());
         }
-        // Into the child holding each query: an n-gon's sub-face at the base; else the
-        // quadrant as Bfr's quadtree search picks it (upper halves from 1/2 on). OpenSubdiv
-        // keeps a quad child's corner 0 at the quadrant's lower-left corner; triangle children
-        // 0-2 keep the parent's orientation at its corners, child 3 (the centre) is turned by
-        // half a turn.
         let (r, p1) = refine_locally(level, pts, w, f, 1, sf.scheme, self.local)?;
         let n_gon = level.face_vertices.count(f) != reg;
         let mut groups: Vec<(usize, Vec<Query>)> = Vec::new();
         for mut q in rest {
-            let j = if n_gon {
-                q.sub
-            } else if reg == 3 {
-                let j = q.tri.step();
-                (q.s, q.t) = match j {
-                    0 => (2.0 * q.s, 2.0 * q.t),
-                    1 => (2.0 * q.s - 1.0, 2.0 * q.t),
-                    2 => (2.0 * q.s, 2.0 * q.t - 1.0),
-                    _ => (1.0 - 2.0 * q.s, 1.0 - 2.0 * q.t),
-                };
-                j
-            } else {
-                let (qu, qv) = (q.s >= 0.5, q.t >= 0.5);
-                q.s = 2.0 * q.s - f64::from(u8::from(qu));
-                q.t = 2.0 * q.t - f64::from(u8::from(qv));
-                match (qu, qv) {
-                    (false, false) => 0,
-                    (true, false) => 1,
-                    (true, true) => 2,
-                    (false, true) => 3,
-                }
-            };
+            let j = q.enter_child(n_gon, reg);
             match groups.iter_mut().find(|(g, _)| *g == j) {
                 Some((_, qs)) => qs.push(q),
                 None => groups.push((j, vec![q])),
@@ -684,65 +686,6 @@ impl Walk<'_> {
             self.descend(child_level, &p1, j, depth + 1, scale * 2.0, None, qs, out)?;
         }
         Ok(())
-    }
-}
-
-/// A leaf of the patch tree, built once for all the queries it holds.
-enum Patch {
-    /// A bicubic B-spline: its 16 control values (phantom points beyond the boundary mask
-    /// included).
-    BSpline(Vec<f64>),
-    /// A quartic box spline (Loop) with its boundary mask and its 12 points.
-    BoxSpline(u32, Vec<Vec<(Index, f64)>>),
-    /// A Gregory quad: 20 points, each a combination of level vertices.
-    Gregory(Vec<Vec<(Index, f64)>>),
-    /// A Gregory triangle: 18 points, as above.
-    GregoryTri(Vec<Vec<(Index, f64)>>),
-}
-
-impl Patch {
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        level: &Level,
-        pts: &[f64],
-        w: usize,
-        f: usize,
-        tags: &[FarTag],
-        reg: usize,
-        regular: bool,
-    ) -> Result<Patch> {
-        Ok(match (reg, regular) {
-            (4, true) => {
-                let mask = quad_boundary_mask(level, f, &FarTag::or(tags));
-                Patch::BSpline(bspline_points(level, pts, w, f, mask)?)
-            }
-            (4, false) => Patch::Gregory(gregory_patch(level, f, tags)?),
-            (_, true) => {
-                let mask = tri_boundary_mask(level, f, tags);
-                let rows = tri_regular_patch_points(level, f, mask)
-                    .iter()
-                    .map(|&x| vec![(x, 1.0)])
-                    .collect();
-                Patch::BoxSpline(mask, rows)
-            }
-            (_, false) => Patch::GregoryTri(gregory_tri_patch(level, f, tags)?),
-        })
-    }
-
-    /// Position and derivatives in the face's own `(s, t)`.
-    fn evaluate(&self, pts: &[f64], w: usize, s: f64, t: f64) -> [Vec<f64>; 6] {
-        match self {
-            Patch::BSpline(cp) => bspline_eval(cp, w, s, t),
-            Patch::BoxSpline(mask, rows) => {
-                let mut b = box_spline_basis(s, t);
-                if *mask != 0 {
-                    bound_box_spline(*mask, &mut b);
-                }
-                combine(pts, w, rows, &b)
-            }
-            Patch::Gregory(rows) => combine(pts, w, rows, &gregory_basis(s, t)),
-            Patch::GregoryTri(rows) => combine(pts, w, rows, &gregory_tri_basis(s, t)),
-        }
     }
 }
 
@@ -757,6 +700,8 @@ pub struct CompatibleSurface {
     /// Refine until the patch is regular instead of stopping where Bfr stops (the exact
     /// surface; used for Loop, whose exact mode shares this descent).
     exact: bool,
+    /// Compatible mode: the patch trees built so far, by hull topology.
+    trees: Cache,
 }
 
 impl CompatibleSurface {
@@ -800,6 +745,7 @@ impl CompatibleSurface {
             width,
             points: points.to_vec(),
             exact,
+            trees: Cache::default(),
         })
     }
 
@@ -916,27 +862,12 @@ impl CompatibleSurface {
             vtx_boundary: VtxBoundaryInterpolation::EdgeOnly,
             ..self.options
         };
-        // (The exact mode refines the whole mesh's neighbourhood instead.)
-        let hull = if self.exact {
-            None
-        } else {
-            let level = self.base.level(0)?;
-            let vtx_boundary = self.options.vtx_boundary;
-            let (desc, points) = bfr_hull(level, &self.points, w, face, reg, vtx_boundary);
-            Some((Refiner::try_new(&desc, self.scheme, local, 0)?, points))
-        };
-        let (level0, points0, root) = match &hull {
-            Some((r, p)) => (r.level(0)?, p.as_slice(), 0),
-            None => (self.base.level(0)?, self.points.as_slice(), face),
-        };
-        let base_tags = face_tags(level0, root, reg, true);
-        let irregular_faces =
-            level0.face_vertices.count(root) != reg || base_tags.iter().any(|t| t.incid_irreg_face);
-        let walk = Walk {
+        let walk = |level0: &Level, root: usize, base_tags: &[FarTag]| Walk {
             surface: self,
             reg,
             local,
-            irregular_faces,
+            irregular_faces: level0.face_vertices.count(root) != reg
+                || base_tags.iter().any(|t| t.incid_irreg_face),
             max_depth: if self.exact {
                 MAX_DEPTH
             } else {
@@ -944,16 +875,37 @@ impl CompatibleSurface {
             },
         };
         let mut out: Vec<Option<LimitSample>> = vec![None; params.len()];
-        walk.descend(
-            level0,
-            points0,
-            root,
-            0,
-            1.0,
-            Some(base_tags),
-            queries,
-            &mut out,
-        )?;
+        if self.exact {
+            // The exact mode refines the whole mesh's neighbourhood, as far as each query
+            // needs.
+            let level0 = self.base.level(0)?;
+            let base_tags = face_tags(level0, face, reg, true);
+            let exact = walk(level0, face, &base_tags);
+            exact.descend(
+                level0,
+                &self.points,
+                face,
+                0,
+                1.0,
+                Some(base_tags),
+                queries,
+                &mut out,
+            )?;
+        } else {
+            let (desc, verts) =
+                bfr_hull_vertices(self.base.level(0)?, face, reg, self.options.vtx_boundary);
+            let tree = self.trees.get(&desc, || {
+                let r = Refiner::try_new(&desc, self.scheme, local, 0)?;
+                let level0 = r.level(0)?;
+                let tags = face_tags(level0, 0, reg, true);
+                PatchTree::build(&walk(level0, 0, &tags), level0, tags)
+            })?;
+            let mut values = Vec::with_capacity(verts.len() * w);
+            for &x in &verts {
+                values.extend_from_slice(&self.points[x as usize * w..(x as usize + 1) * w]);
+            }
+            tree.evaluate(reg, &values, w, queries, &mut out);
+        }
         out.into_iter()
             .map(|x| {
                 x.ok_or_else(|| Error::NotConverged {
