@@ -72,28 +72,56 @@ const BOX_SPLINE_12: [[i8; 15]; 12] = [
     [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 1],
 ];
 
-/// `d^(ds+dt) / ds^ds dt^dt` of `x^a y^b` at (x, y).
-fn monomial_derivative(a: u32, b: u32, ds: u32, dt: u32, x: f64, y: f64) -> f64 {
-    if ds > a || dt > b {
-        return 0.0;
+/// `x^0 .. x^4`.
+fn powers(x: f64) -> [f64; 5] {
+    let mut p = [1.0; 5];
+    for k in 1..5 {
+        p[k] = p[k - 1] * x;
     }
-    let falling = |n: u32, k: u32| (0..k).map(|i| (n - i) as f64).product::<f64>();
-    falling(a, ds) * falling(b, dt) * x.powi((a - ds) as i32) * y.powi((b - dt) as i32)
+    p
 }
 
 /// The weights of the 12 box-spline points for the position and first and second
 /// derivatives at (s, t) (`EvalBasisBoxSplineTri`). The derivatives are those of the
 /// polynomial basis, as Far's precomputed derivative tables are.
 pub(crate) fn box_spline_basis(s: f64, t: f64) -> [[f64; 12]; 6] {
+    // FALLING[n][k] = n (n - 1) … (n - k + 1), the factor of the k-th derivative of x^n.
+    const FALLING: [[f64; 3]; 5] = [
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [1.0, 2.0, 2.0],
+        [1.0, 3.0, 6.0],
+        [1.0, 4.0, 12.0],
+    ];
+    const COEFFICIENTS: [[f64; 15]; 12] = {
+        let mut c = [[0.0; 15]; 12];
+        let mut i = 0;
+        while i < 12 {
+            let mut j = 0;
+            while j < 15 {
+                c[i][j] = BOX_SPLINE_12[i][j] as f64;
+                j += 1;
+            }
+            i += 1;
+        }
+        c
+    };
+    let (ps, pt) = (powers(s), powers(t));
     let mut w = [[0.0; 12]; 6];
-    for (k, &(ds, dt)) in ORDERS.iter().enumerate() {
-        let m: Vec<f64> = MONOMIALS
-            .iter()
-            .map(|&(a, b)| monomial_derivative(a, b, ds, dt, s, t))
-            .collect();
-        for (i, row) in BOX_SPLINE_12.iter().enumerate() {
-            let sum: f64 = row.iter().zip(&m).map(|(&c, &x)| c as f64 * x).sum();
-            w[k][i] = sum / 12.0;
+    for (wk, &(ds, dt)) in w.iter_mut().zip(&ORDERS) {
+        // d^(ds+dt) / ds^ds dt^dt of each monomial s^a t^b.
+        let mut m = [0.0; 15];
+        for (mi, &(a, b)) in m.iter_mut().zip(&MONOMIALS) {
+            if ds <= a && dt <= b {
+                *mi = FALLING[a as usize][ds as usize]
+                    * FALLING[b as usize][dt as usize]
+                    * ps[(a - ds) as usize]
+                    * pt[(b - dt) as usize];
+            }
+        }
+        for (wi, row) in wk.iter_mut().zip(&COEFFICIENTS) {
+            let sum: f64 = row.iter().zip(&m).map(|(&c, &x)| c * x).sum();
+            *wi = sum / 12.0;
         }
     }
     w
@@ -363,39 +391,39 @@ fn bezier_index(i: usize, j: usize) -> usize {
     ROW_START[j] + i
 }
 
-/// `∂^(ds+dt) (c u^i v^j w^k)` with u = s, v = t, w = 1 − s − t.
-#[allow(clippy::too_many_arguments)]
-fn bernstein_term(c: f64, i: u32, j: u32, k: u32, ds: u32, dt: u32, u: f64, v: f64, w: f64) -> f64 {
+/// `∂^(ds+dt) (c u^i v^j w^k)` with u = s, v = t, w = 1 − s − t, from the powers `pw` of
+/// u, v and w.
+fn bernstein_term(c: f64, i: u32, j: u32, k: u32, ds: u32, dt: u32, pw: &[[f64; 5]; 3]) -> f64 {
     if c == 0.0 {
         return 0.0;
     }
     let dk = |kk: u32| if kk == 0 { 0.0 } else { kk as f64 };
     if ds > 0 {
         let a = if i > 0 {
-            bernstein_term(c * i as f64, i - 1, j, k, ds - 1, dt, u, v, w)
+            bernstein_term(c * i as f64, i - 1, j, k, ds - 1, dt, pw)
         } else {
             0.0
         };
         let b = if k > 0 {
-            bernstein_term(c * dk(k), i, j, k - 1, ds - 1, dt, u, v, w)
+            bernstein_term(c * dk(k), i, j, k - 1, ds - 1, dt, pw)
         } else {
             0.0
         };
         a - b
     } else if dt > 0 {
         let a = if j > 0 {
-            bernstein_term(c * j as f64, i, j - 1, k, ds, dt - 1, u, v, w)
+            bernstein_term(c * j as f64, i, j - 1, k, ds, dt - 1, pw)
         } else {
             0.0
         };
         let b = if k > 0 {
-            bernstein_term(c * dk(k), i, j, k - 1, ds, dt - 1, u, v, w)
+            bernstein_term(c * dk(k), i, j, k - 1, ds, dt - 1, pw)
         } else {
             0.0
         };
         a - b
     } else {
-        c * u.powi(i as i32) * v.powi(j as i32) * w.powi(k as i32)
+        c * pw[0][i as usize] * pw[1][j as usize] * pw[2][k as usize]
     }
 }
 
@@ -403,7 +431,7 @@ fn bernstein_term(c: f64, i: u32, j: u32, k: u32, ds: u32, dt: u32, u: f64, v: f
 /// (`EvalBasisBezierTri`).
 fn bezier_tri_basis(s: f64, t: f64) -> [[f64; 15]; 6] {
     const FACT: [f64; 5] = [1.0, 1.0, 2.0, 6.0, 24.0];
-    let (u, v, w) = (s, t, 1.0 - s - t);
+    let pw = [powers(s), powers(t), powers(1.0 - s - t)];
     let mut b = [[0.0; 15]; 6];
     for (n, &(ds, dt)) in ORDERS.iter().enumerate() {
         for j in 0..5usize {
@@ -411,7 +439,7 @@ fn bezier_tri_basis(s: f64, t: f64) -> [[f64; 15]; 6] {
                 let k = 4 - i - j;
                 let c = FACT[4] / (FACT[i] * FACT[j] * FACT[k]);
                 b[n][bezier_index(i, j)] =
-                    bernstein_term(c, i as u32, j as u32, k as u32, ds, dt, u, v, w);
+                    bernstein_term(c, i as u32, j as u32, k as u32, ds, dt, &pw);
             }
         }
     }
