@@ -539,13 +539,24 @@ pub(crate) fn neighbourhood(
     rings: usize,
     first: &[usize],
 ) -> (TopologyDescriptor, Vec<f64>) {
-    let mut verts: Vec<Index> = seed.to_vec();
+    // Marks over the level (small: a hull or its refinement) instead of searches.
+    let mut in_faces = vec![false; level.face_count()];
+    let mut in_verts = vec![false; level.vertex_count];
+    let mut verts: Vec<Index> = Vec::with_capacity(seed.len());
+    for &v in seed {
+        if !std::mem::replace(&mut in_verts[v as usize], true) {
+            verts.push(v);
+        }
+    }
     let mut faces: Vec<usize> = first.to_vec();
+    for &f in first {
+        in_faces[f] = true;
+    }
     for ring in 0..rings {
         let mut next = Vec::new();
         for &v in &verts {
             for &g in level.vertex_faces.get(v as usize) {
-                if !faces.contains(&(g as usize)) {
+                if !std::mem::replace(&mut in_faces[g as usize], true) {
                     faces.push(g as usize);
                     next.extend_from_slice(level.face(g as usize));
                 }
@@ -553,46 +564,53 @@ pub(crate) fn neighbourhood(
         }
         if ring + 1 < rings {
             for x in next {
-                if !verts.contains(&x) {
+                if !std::mem::replace(&mut in_verts[x as usize], true) {
                     verts.push(x);
                 }
             }
         }
     }
-    let mut map = std::collections::HashMap::new();
+    // Local vertex ids in order of first use.
+    let mut id_of = vec![usize::MAX; level.vertex_count];
+    let mut used: Vec<Index> = Vec::new();
     let mut desc = TopologyDescriptor::default();
     let mut out_pts = Vec::new();
     for &g in &faces {
         let fv = level.face(g);
         desc.face_counts.push(fv.len());
         for &x in fv {
-            let id = *map.entry(x).or_insert_with(|| {
+            let id = &mut id_of[x as usize];
+            if *id == usize::MAX {
+                *id = used.len();
+                used.push(x);
                 out_pts.extend_from_slice(&pts[x as usize * w..(x as usize + 1) * w]);
-                out_pts.len() / w - 1
-            });
-            desc.face_vertices.push(id);
+            }
+            desc.face_vertices.push(*id);
         }
         if level.face_holes[g] {
             desc.holes.push(desc.face_counts.len() - 1);
         }
     }
-    desc.vertex_count = map.len();
-    let mut seen_edges = std::collections::HashSet::new();
+    desc.vertex_count = used.len();
+    let mut seen_edges = vec![false; level.edge_count()];
     for &g in &faces {
         for &e in level.face_edges(g) {
             let e = e as usize;
             let s = level.edge_sharpness[e];
-            if s > 0.0 && seen_edges.insert(e) && level.edge_faces.count(e) >= 2 {
+            if s > 0.0
+                && !std::mem::replace(&mut seen_edges[e], true)
+                && level.edge_faces.count(e) >= 2
+            {
                 let [a, b] = level.edge_vertices[e];
                 desc.creases.push(EdgeCrease {
-                    v0: map[&a],
-                    v1: map[&b],
+                    v0: id_of[a as usize],
+                    v1: id_of[b as usize],
                     sharpness: s as f64,
                 });
             }
         }
     }
-    for (&x, &id) in &map {
+    for (id, &x) in used.iter().enumerate() {
         let s = level.vertex_sharpness[x as usize];
         if s > 0.0 {
             desc.corners.push(VertexCorner {
