@@ -47,6 +47,31 @@ pub struct LimitSample {
     pub dvv: Vec<f64>,
 }
 
+impl LimitSample {
+    /// The sample from a packed row of its six parts (`p`, `du`, `dv`, `duu`, `duv`, `dvv`,
+    /// `w` values each).
+    pub(crate) fn from_row(row: &[f64], w: usize) -> LimitSample {
+        let part = |k: usize| row[k * w..(k + 1) * w].to_vec();
+        LimitSample {
+            p: part(0),
+            du: part(1),
+            dv: part(2),
+            duu: part(3),
+            duv: part(4),
+            dvv: part(5),
+        }
+    }
+
+    /// Packs the first `row.len() / w` parts into `row`, in [`LimitSample::from_row`]'s
+    /// order (the layout of [`ExactSurface::evaluate_many`]).
+    pub(crate) fn pack(&self, row: &mut [f64], w: usize) {
+        let parts: [&[f64]; 6] = [&self.p, &self.du, &self.dv, &self.duu, &self.duv, &self.dvv];
+        for (dst, part) in row.chunks_exact_mut(w).zip(parts) {
+            dst.copy_from_slice(part);
+        }
+    }
+}
+
 /// A mesh with its vertex data, evaluated exactly on its limit surface.
 #[derive(Debug)]
 pub struct ExactSurface {
@@ -695,6 +720,34 @@ pub(crate) fn evaluate_grouped(
     by_face: bool,
     eval: impl Fn(usize, &[(f64, f64)]) -> Result<Vec<LimitSample>> + Sync,
 ) -> Result<Vec<f64>> {
+    evaluate_grouped_rows(
+        width,
+        faces,
+        u,
+        v,
+        derivatives,
+        by_face,
+        |f, params, rows| {
+            let stride = rows.len() / params.len().max(1);
+            for (s, row) in eval(f, params)?.iter().zip(rows.chunks_exact_mut(stride)) {
+                s.pack(row, width);
+            }
+            Ok(())
+        },
+    )
+}
+
+/// As [`evaluate_grouped`], with `eval` writing the packed rows of its queries itself (one
+/// row of [`stride`] values per query, in order).
+pub(crate) fn evaluate_grouped_rows(
+    width: usize,
+    faces: &[usize],
+    u: &[f64],
+    v: &[f64],
+    derivatives: usize,
+    by_face: bool,
+    eval: impl Fn(usize, &[(f64, f64)], &mut [f64]) -> Result<()> + Sync,
+) -> Result<Vec<f64>> {
     if derivatives > 2 {
         return Err(Error::InvalidArgument(format!(
             "derivatives {derivatives}: 0, 1 or 2 supported"
@@ -721,24 +774,22 @@ pub(crate) fn evaluate_grouped(
     } else {
         (0..faces.len()).map(|i| vec![i]).collect()
     };
-    let run = |g: &Vec<usize>| -> Result<Vec<LimitSample>> {
+    let run = |g: &Vec<usize>| -> Result<Vec<f64>> {
         let params: Vec<(f64, f64)> = g.iter().map(|&i| (u[i], v[i])).collect();
-        eval(faces[g[0]], &params)
+        let mut rows = vec![0.0; g.len() * stride];
+        eval(faces[g[0]], &params, &mut rows)?;
+        Ok(rows)
     };
     #[cfg(feature = "parallel")]
-    let samples: Vec<Vec<LimitSample>> = {
+    let rows: Vec<Vec<f64>> = {
         use rayon::prelude::*;
         groups.par_iter().map(run).collect::<Result<_>>()?
     };
     #[cfg(not(feature = "parallel"))]
-    let samples: Vec<Vec<LimitSample>> = groups.iter().map(run).collect::<Result<_>>()?;
-    for (g, group) in groups.iter().zip(samples) {
-        for (&i, s) in g.iter().zip(group) {
-            let row = &mut out[i * stride..(i + 1) * stride];
-            let parts: [&[f64]; 6] = [&s.p, &s.du, &s.dv, &s.duu, &s.duv, &s.dvv];
-            for (k, part) in parts.iter().take(stride / width).enumerate() {
-                row[k * width..(k + 1) * width].copy_from_slice(part);
-            }
+    let rows: Vec<Vec<f64>> = groups.iter().map(run).collect::<Result<_>>()?;
+    for (g, group) in groups.iter().zip(rows) {
+        for (&i, row) in g.iter().zip(group.chunks_exact(stride)) {
+            out[i * stride..(i + 1) * stride].copy_from_slice(row);
         }
     }
     Ok(out)

@@ -3,7 +3,7 @@
 
 use crate::error::Result;
 use crate::subdiv::bfr::surface::{CompatibleSurface, Parameterization};
-use crate::subdiv::eval::{evaluate_grouped, stride, ExactSurface, LimitSample};
+use crate::subdiv::eval::{evaluate_grouped_rows, stride, ExactSurface, LimitSample};
 use crate::subdiv::sdc::options::{Options, Scheme};
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 
@@ -127,11 +127,15 @@ impl LimitSurface {
     ) -> Result<Vec<f64>> {
         match &self.inner {
             // Queries on one face share its patch tree.
-            Inner::Compatible(s) | Inner::ExactLoop(s) => {
-                evaluate_grouped(self.width, faces, u, v, derivatives, true, |f, params| {
-                    s.evaluate_face(f, params)
-                })
-            }
+            Inner::Compatible(s) | Inner::ExactLoop(s) => evaluate_grouped_rows(
+                self.width,
+                faces,
+                u,
+                v,
+                derivatives,
+                true,
+                |f, params, rows| s.evaluate_face_rows(f, params, rows),
+            ),
             Inner::Exact(s) => s.evaluate_many(faces, u, v, derivatives),
         }
     }

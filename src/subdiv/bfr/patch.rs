@@ -9,7 +9,7 @@ use crate::subdiv::bfr::loop_patch::{
     bound_box_spline, box_spline_basis, gregory_tri_basis, gregory_tri_patch, tri_boundary_mask,
     tri_regular_patch_points,
 };
-use crate::subdiv::bfr::surface::{bspline_eval, bspline_points, quad_boundary_mask};
+use crate::subdiv::bfr::surface::{bspline_eval_into, bspline_points, quad_boundary_mask};
 use crate::subdiv::bfr::tags::FarTag;
 use crate::subdiv::topo::{Index, Level};
 
@@ -96,20 +96,21 @@ impl Patch {
         }
     }
 
-    /// Position and the five derivatives in the face's own `(s, t)`.
-    pub(crate) fn evaluate(&self, s: f64, t: f64) -> [Vec<f64>; 6] {
+    /// The first `out.len() / width` of the position and the five derivatives in the face's
+    /// own `(s, t)` (`p`, `du`, `dv`, `duu`, `duv`, `dvv`) into `out`.
+    pub(crate) fn evaluate_into(&self, s: f64, t: f64, out: &mut [f64]) {
         let w = self.width;
         match self.kind {
-            Kind::BSpline => bspline_eval(&self.cp, w, s, t),
+            Kind::BSpline => bspline_eval_into(&self.cp, w, s, t, out),
             Kind::BoxSpline(mask) => {
                 let mut b = box_spline_basis(s, t);
                 if mask != 0 {
                     bound_box_spline(mask, &mut b);
                 }
-                weigh(&self.cp, w, &b)
+                weigh_into(&self.cp, w, &b, out)
             }
-            Kind::Gregory => weigh(&self.cp, w, &gregory_basis(s, t)),
-            Kind::GregoryTri => weigh(&self.cp, w, &gregory_tri_basis(s, t)),
+            Kind::Gregory => weigh_into(&self.cp, w, &gregory_basis(s, t), out),
+            Kind::GregoryTri => weigh_into(&self.cp, w, &gregory_tri_basis(s, t), out),
         }
     }
 }
@@ -131,18 +132,21 @@ fn dense(pts: &[f64], w: usize, rows: &[Vec<(Index, f64)>]) -> Vec<f64> {
     cp
 }
 
-/// The sums `Σ_i basis[k][i] · cp[i]` for the six basis kinds `k` (each control point read
-/// once for all six).
-pub(crate) fn weigh<const N: usize>(cp: &[f64], w: usize, basis: &[[f64; N]; 6]) -> [Vec<f64>; 6] {
-    let mut acc = vec![0.0; 6 * w];
+/// The sums `Σ_i basis[k][i] · cp[i]` for the first `out.len() / w` basis kinds `k` into
+/// `out` (each control point read once for all of them).
+pub(crate) fn weigh_into<const N: usize>(
+    cp: &[f64],
+    w: usize,
+    basis: &[[f64; N]; 6],
+    out: &mut [f64],
+) {
+    out.fill(0.0);
     for (i, row) in cp.chunks_exact(w).enumerate().take(N) {
-        for (part, b) in acc.chunks_exact_mut(w).zip(basis) {
+        for (part, b) in out.chunks_exact_mut(w).zip(basis) {
             let bi = b[i];
             for (d, y) in part.iter_mut().zip(row) {
                 *d += bi * y;
             }
         }
     }
-    let mut parts = acc.chunks_exact(w).map(<[f64]>::to_vec);
-    std::array::from_fn(|_| parts.next().unwrap_or_default())
 }

@@ -11,11 +11,11 @@ use std::sync::{Arc, Mutex};
 
 use crate::error::Result;
 use crate::subdiv::bfr::patch::Patch;
-use crate::subdiv::bfr::surface::{sample, Query, Walk};
+use crate::subdiv::bfr::surface::{sample_into, Query, Walk};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
+use crate::subdiv::eval::neighbourhood;
 #[cfg(doc)]
 use crate::subdiv::eval::refine_locally;
-use crate::subdiv::eval::{neighbourhood, LimitSample};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 use crate::subdiv::topo::Level;
@@ -161,17 +161,18 @@ impl PatchTree {
     }
 
     /// Evaluates `queries` with the hull's vertex data `values` (`w` each, in hull order)
-    /// into `out` (by query index; `reg` the scheme's regular face size). Each patch reached
-    /// is turned into values once.
+    /// into `rows` (a packed row per query index, as [`sample_into`] fills it; `reg` the
+    /// scheme's regular face size). Each patch reached is turned into values once.
     pub(crate) fn evaluate(
         &self,
         reg: usize,
         values: &[f64],
         w: usize,
         queries: Vec<Query>,
-        out: &mut [Option<LimitSample>],
+        rows: &mut [f64],
     ) {
         debug_assert_eq!(values.len(), self.hull_vertices * w);
+        let stride = rows.len() / queries.len().max(1);
         let mut applied: Vec<Option<Patch>> = vec![None; self.patches.len()];
         for mut q in queries {
             let (mut node, mut scale) = (&self.nodes[0], 1.0);
@@ -180,7 +181,8 @@ impl PatchTree {
                     Node::Leaf(i) => {
                         let patch =
                             applied[*i].get_or_insert_with(|| self.patches[*i].applied(values, w));
-                        out[q.index] = Some(sample(patch, &q, scale, reg));
+                        let row = &mut rows[q.index * stride..(q.index + 1) * stride];
+                        sample_into(patch, &q, scale, reg, w, row);
                         break;
                     }
                     Node::Split { n_gon, children } => {

@@ -19,7 +19,7 @@
 
 use crate::error::{Error, Result};
 use crate::subdiv::bfr::hull::bfr_hull_vertices;
-use crate::subdiv::bfr::patch::{weigh, Patch};
+use crate::subdiv::bfr::patch::{weigh_into, Patch};
 use crate::subdiv::bfr::patch_tree::{Cache, PatchTree};
 use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
@@ -424,12 +424,20 @@ pub(crate) fn bspline_points(
 /// The bicubic B-spline of the 16 control values `cp` (`width` each, row after row along v;
 /// from [`bspline_points`]) at `(s, t)`: position and the five derivatives.
 pub(crate) fn bspline_eval(cp: &[f64], w: usize, s: f64, t: f64) -> [Vec<f64>; 6] {
+    let mut row = vec![0.0; 6 * w];
+    bspline_eval_into(cp, w, s, t, &mut row);
+    let mut parts = row.chunks_exact(w).map(<[f64]>::to_vec);
+    std::array::from_fn(|_| parts.next().unwrap_or_default())
+}
+
+/// [`bspline_eval`]'s first `out.len() / w` parts into `out`.
+pub(crate) fn bspline_eval_into(cp: &[f64], w: usize, s: f64, t: f64, out: &mut [f64]) {
     let (bu, bv) = (basis(s), basis(t));
     // Control point 4 r + col weighs bu[du][col] bv[dv][r] for the derivative (du, dv).
     let tensor = |du: usize, dv: usize| -> [f64; 16] {
         std::array::from_fn(|i| bu[du][i % 4] * bv[dv][i / 4])
     };
-    weigh(
+    weigh_into(
         cp,
         w,
         &[
@@ -440,6 +448,7 @@ pub(crate) fn bspline_eval(cp: &[f64], w: usize, s: f64, t: f64) -> [Vec<f64>; 6
             tensor(1, 1),
             tensor(0, 2),
         ],
+        out,
     )
 }
 
@@ -546,27 +555,27 @@ impl Query {
     }
 }
 
-/// The sample of query `q` on its leaf's `patch` (derivative scale `scale`, 2 per level;
-/// `reg` the scheme's regular face size).
-pub(crate) fn sample(patch: &Patch, q: &Query, scale: f64, reg: usize) -> LimitSample {
-    let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = patch.evaluate(q.s, q.t);
-    // A rotated sub-triangle runs against the base face's directions: its first
-    // derivatives change sign, its second ones do not (OpenSubdiv negates those too, see
+/// The first `out.len() / w` parts of the sample of query `q` on its leaf's `patch`
+/// (values `w` wide, derivative scale `scale`, 2 per level; `reg` the scheme's regular face
+/// size) into `out`, in [`LimitSample::from_row`]'s order.
+pub(crate) fn sample_into(
+    patch: &Patch,
+    q: &Query,
+    scale: f64,
+    reg: usize,
+    w: usize,
+    out: &mut [f64],
+) {
+    patch.evaluate_into(q.s, q.t, out);
+    // A rotated sub-triangle runs against the base face's directions: its first derivatives
+    // change sign, its second ones do not (OpenSubdiv negates those too, see
     // `EvaluatePatchBasis`; the chain rule keeps them).
     let sign = if reg == 3 && q.tri.rotated { -1.0 } else { 1.0 };
-    for x in du.iter_mut().chain(dv.iter_mut()) {
-        *x *= sign * scale;
-    }
-    for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
-        *x *= scale * scale;
-    }
-    LimitSample {
-        p,
-        du,
-        dv,
-        duu,
-        duv,
-        dvv,
+    for (k, part) in out.chunks_exact_mut(w).enumerate().skip(1) {
+        let f = if k < 3 { sign * scale } else { scale * scale };
+        for x in part {
+            *x *= f;
+        }
     }
 }
 
@@ -638,8 +647,10 @@ impl Walk<'_> {
         let (leaf, regular) = self.leaf(level, f, &tags, depth)?;
         if leaf {
             let patch = Patch::new(level, pts, w, f, &tags, reg, regular)?;
+            let mut row = vec![0.0; 6 * w];
             for q in queries {
-                out[q.index] = Some(sample(&patch, &q, scale, reg));
+                sample_into(&patch, &q, scale, reg, w, &mut row);
+                out[q.index] = Some(LimitSample::from_row(&row, w));
             }
             return Ok(());
         }
@@ -827,6 +838,23 @@ impl CompatibleSurface {
     /// The samples at `params` of base face `face`, sharing the refinement (Bfr's patch tree)
     /// among them: each node of the descent is refined once for all the queries below it.
     pub fn evaluate_face(&self, face: usize, params: &[(f64, f64)]) -> Result<Vec<LimitSample>> {
+        let w = self.width;
+        let mut rows = vec![0.0; params.len() * 6 * w];
+        self.evaluate_face_rows(face, params, &mut rows)?;
+        Ok(rows
+            .chunks_exact(6 * w)
+            .map(|r| LimitSample::from_row(r, w))
+            .collect())
+    }
+
+    /// [`CompatibleSurface::evaluate_face`] into packed rows, one per parameter, of the first
+    /// `rows.len() / params.len() / width` parts (the layout of `evaluate_many`).
+    pub(crate) fn evaluate_face_rows(
+        &self,
+        face: usize,
+        params: &[(f64, f64)],
+        rows: &mut [f64],
+    ) -> Result<()> {
         let param = self.parameterization(face)?;
         if !self.has_limit(face)? {
             return Err(Error::NoLimitSurface {
@@ -834,6 +862,7 @@ impl CompatibleSurface {
                 reason: "a hole (or at a smooth boundary with boundary interpolation none)",
             });
         }
+        let stride = rows.len() / params.len().max(1);
         let mut queries = Vec::with_capacity(params.len());
         for (index, &(u, v)) in params.iter().enumerate() {
             let (sub, s, t) = param.locate(u, v)?;
@@ -847,10 +876,10 @@ impl CompatibleSurface {
             });
         }
         if self.scheme == Scheme::Bilinear {
-            return queries
-                .iter()
-                .map(|q| self.linear(face, q.sub, q.s, q.t))
-                .collect();
+            for (q, row) in queries.iter().zip(rows.chunks_exact_mut(stride)) {
+                self.linear(face, q.sub, q.s, q.t)?.pack(row, self.width);
+            }
+            return Ok(());
         }
         let w = self.width;
         let reg = if self.scheme == Scheme::Loop { 3 } else { 4 };
@@ -874,8 +903,8 @@ impl CompatibleSurface {
                 APPROX_LEVEL_SHARP
             },
         };
-        let mut out: Vec<Option<LimitSample>> = vec![None; params.len()];
         if self.exact {
+            let mut out: Vec<Option<LimitSample>> = vec![None; params.len()];
             // The exact mode refines the whole mesh's neighbourhood, as far as each query
             // needs.
             let level0 = self.base.level(0)?;
@@ -891,6 +920,12 @@ impl CompatibleSurface {
                 queries,
                 &mut out,
             )?;
+            for (x, row) in out.into_iter().zip(rows.chunks_exact_mut(stride)) {
+                x.ok_or_else(|| Error::NotConverged {
+                    what: "limit sample".into(),
+                })?
+                .pack(row, w);
+            }
         } else {
             let (desc, verts) =
                 bfr_hull_vertices(self.base.level(0)?, face, reg, self.options.vtx_boundary);
@@ -904,14 +939,8 @@ impl CompatibleSurface {
             for &x in &verts {
                 values.extend_from_slice(&self.points[x as usize * w..(x as usize + 1) * w]);
             }
-            tree.evaluate(reg, &values, w, queries, &mut out);
+            tree.evaluate(reg, &values, w, queries, rows);
         }
-        out.into_iter()
-            .map(|x| {
-                x.ok_or_else(|| Error::NotConverged {
-                    what: "limit sample".into(),
-                })
-            })
-            .collect()
+        Ok(())
     }
 }
