@@ -1514,7 +1514,8 @@ int run_chaikin_rules(const std::vector<std::string>& paths) {
 // osd_bfr bench: the time to evaluate every sample of a shape's grid (position and both
 // derivative orders), Bfr (factory + a Surface per face + Evaluate per sample, as a Bfr user
 // would) beside knotwork (kw_subdiv_surface_new + one kw_subdiv_surface_evaluate call over all
-// samples, threads as RAYON_NUM_THREADS allows), best of `reps`. Not a test: BENCHMARKS.md.
+// samples, threads as RAYON_NUM_THREADS allows), best of `reps`; "again" is a second call on
+// the same knotwork surface, whose patch trees are then cached. Not a test: BENCHMARKS.md.
 int run_bench(const std::string& path, int reps) {
 #ifndef KW_OSD_HAVE_KNOTWORK_SURFACE
   std::printf("the installed knotwork.h has no kw_subdiv_surface_new (skipped)\n");
@@ -1530,7 +1531,7 @@ int run_bench(const std::string& path, int reps) {
         face_samples(f, param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f])), fs);
   }
   using clock = std::chrono::steady_clock;
-  double best_bfr = 1e300, best_kw = 1e300, sink = 0;
+  double best_bfr = 1e300, best_kw = 1e300, best_again = 1e300, sink = 0;
   std::vector<double> out(kValues), got;
   for (int r = 0; r < reps; ++r) {
     auto t0 = clock::now();
@@ -1554,11 +1555,20 @@ int run_bench(const std::string& path, int reps) {
     }
     sink += got[0];
     best_kw = std::min(best_kw, std::chrono::duration<double>(clock::now() - t0).count());
+    // The same queries again on the same surface: its patch trees are built.
+    t0 = clock::now();
+    if (kw_evaluate(kw, fs, 0, fs.size(), got, why) != KW_STATUS_OK) {
+      std::printf("%s: knotwork failed: %s\n", shape.name.c_str(), why.c_str());
+      return 1;
+    }
+    sink += got[0];
+    best_again = std::min(best_again, std::chrono::duration<double>(clock::now() - t0).count());
   }
   std::printf("bench %-28s samples %7zu  Bfr %8.2f ms (%6.2f us/sample)  knotwork %8.2f ms (%6.2f us/sample)  "
-              "knotwork/Bfr time %.2f  [%g]\n",
+              "knotwork/Bfr time %.2f  again %8.2f ms (%6.2f us/sample, %.2f)  [%g]\n",
               shape.name.c_str(), fs.size(), 1e3 * best_bfr, 1e6 * best_bfr / fs.size(), 1e3 * best_kw,
-              1e6 * best_kw / fs.size(), best_kw / best_bfr, sink == 0 ? 0.0 : 1.0);
+              1e6 * best_kw / fs.size(), best_kw / best_bfr, 1e3 * best_again, 1e6 * best_again / fs.size(),
+              best_again / best_bfr, sink == 0 ? 0.0 : 1.0);
   return 0;
 #endif
 }
