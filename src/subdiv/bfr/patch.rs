@@ -73,6 +73,11 @@ impl Patch {
         Ok(Patch { kind, width: w, cp })
     }
 
+    /// Bytes held by the patch.
+    pub(crate) fn bytes(&self) -> usize {
+        std::mem::size_of::<Patch>() + 8 * self.cp.len()
+    }
+
     /// This patch, built over the weights of `values.len() / w` hull vertices (one column
     /// each), with those weights applied to the hull's `values` (`w` each): the same patch
     /// of the values themselves.

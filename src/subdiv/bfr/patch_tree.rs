@@ -39,34 +39,75 @@ pub(crate) struct PatchTree {
     hull_vertices: usize,
 }
 
-/// Trees by hull topology (the hull's descriptor, as [`key`] encodes it).
+/// Bytes the trees of one surface may keep: past it, further trees are built, used and
+/// dropped. A mesh whose faces all differ (every crease of its own sharpness) would otherwise
+/// hold every face's tree, up to hundreds of kilobytes each near deep sharp features.
+const CACHE_BYTES: usize = 256 << 20;
+
+/// Trees by hull topology (the hull's descriptor, as [`key`] encodes it), up to a budget of
+/// bytes.
+#[derive(Debug)]
+pub(crate) struct Cache {
+    trees: Mutex<Stored>,
+    budget: usize,
+}
+
 #[derive(Debug, Default)]
-pub(crate) struct Cache(Mutex<HashMap<Vec<u64>, Arc<PatchTree>>>);
+struct Stored {
+    map: HashMap<Vec<u64>, Arc<PatchTree>>,
+    bytes: usize,
+}
+
+impl Default for Cache {
+    fn default() -> Cache {
+        Cache::with_budget(CACHE_BYTES)
+    }
+}
 
 impl Cache {
-    /// The tree of hull `desc` (root face 0), built by `build` on the first request. The
-    /// lock is not held while building, so two threads may build the same tree once each;
-    /// the first stored wins.
+    /// An empty cache that keeps trees of at most `budget` bytes in all.
+    pub(crate) fn with_budget(budget: usize) -> Cache {
+        Cache {
+            trees: Mutex::default(),
+            budget,
+        }
+    }
+
+    /// The number of trees kept.
+    #[cfg(test)]
+    pub(crate) fn len(&self) -> usize {
+        self.lock().map.len()
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Stored> {
+        // A poisoned lock only means another thread panicked while holding it; the map is
+        // still consistent (each change is one insert and one addition).
+        self.trees.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The tree of hull `desc` (root face 0), built by `build` on the first request and
+    /// kept while the budget allows. The lock is not held while building, so two threads may
+    /// build the same tree once each; the first stored wins.
     pub(crate) fn get(
         &self,
         desc: &TopologyDescriptor,
         build: impl FnOnce() -> Result<PatchTree>,
     ) -> Result<Arc<PatchTree>> {
         let k = key(desc);
-        // A poisoned lock only means another thread panicked while holding it; the map is
-        // still consistent (inserts are single calls).
-        let found = self
-            .0
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .get(&k)
-            .cloned();
-        if let Some(t) = found {
+        if let Some(t) = self.lock().map.get(&k).cloned() {
             return Ok(t);
         }
         let tree = Arc::new(build()?);
-        let mut map = self.0.lock().unwrap_or_else(|e| e.into_inner());
-        Ok(map.entry(k).or_insert(tree).clone())
+        let bytes = tree.bytes() + 8 * k.len();
+        let mut stored = self.lock();
+        if let Some(t) = stored.map.get(&k) {
+            return Ok(t.clone());
+        }
+        if stored.bytes + bytes <= self.budget {
+            stored.bytes += bytes;
+            stored.map.insert(k, tree.clone());
+        }
+        Ok(tree)
     }
 }
 
@@ -96,6 +137,21 @@ fn key(d: &TopologyDescriptor) -> Vec<u64> {
 }
 
 impl PatchTree {
+    /// Bytes held by the tree (its nodes and patch rows).
+    fn bytes(&self) -> usize {
+        let nodes: usize = self
+            .nodes
+            .iter()
+            .map(|n| match n {
+                Node::Leaf(_) => 0,
+                Node::Split { children, .. } => 8 * children.len(),
+            })
+            .sum();
+        nodes
+            + std::mem::size_of::<Node>() * self.nodes.len()
+            + self.patches.iter().map(Patch::bytes).sum::<usize>()
+    }
+
     /// The tree of face 0 of `hull` (the base level of a refiner of the hull alone; `tags`
     /// its corners' Far tags), descending as `walk` decides. Built level by level, as
     /// `RefineAdaptive` isolates features: the faces of one depth that `walk` refines further

@@ -944,3 +944,61 @@ impl CompatibleSurface {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subdiv::topo::descriptor::EdgeCrease;
+
+    /// A 4 x 4 grid of quads with a semi-sharp crease across it, and a point per vertex that
+    /// is not a linear function of the position.
+    fn creased_grid() -> (TopologyDescriptor, Vec<f64>) {
+        let n = 4;
+        let id = |i: usize, j: usize| j * (n + 1) + i;
+        let mut d = TopologyDescriptor {
+            vertex_count: (n + 1) * (n + 1),
+            ..TopologyDescriptor::default()
+        };
+        for j in 0..n {
+            for i in 0..n {
+                d.face_counts.push(4);
+                d.face_vertices
+                    .extend([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        for i in 0..n {
+            d.creases.push(EdgeCrease {
+                v0: id(i, 2),
+                v1: id(i + 1, 2),
+                sharpness: 2.0,
+            });
+        }
+        let p = (0..=n)
+            .flat_map(|j| (0..=n).map(move |i| (i as f64, j as f64)))
+            .flat_map(|(x, y)| [x, y, (x * 1.3).sin() * (y * 0.7).cos()])
+            .collect();
+        (d, p)
+    }
+
+    /// Past the cache's budget the trees are built, used and dropped: the samples are the
+    /// same, and nothing is kept.
+    #[test]
+    fn trees_beyond_the_budget_are_not_kept_and_give_the_same_samples() {
+        let (d, p) = creased_grid();
+        let kept =
+            CompatibleSurface::try_new(&d, Scheme::Catmark, Options::default(), 3, &p).unwrap();
+        let mut dropped =
+            CompatibleSurface::try_new(&d, Scheme::Catmark, Options::default(), 3, &p).unwrap();
+        dropped.trees = Cache::with_budget(0);
+        let grid = Parameterization::Quad.grid(4);
+        for f in 0..d.face_counts.len() {
+            assert_eq!(
+                kept.evaluate_face(f, &grid).unwrap(),
+                dropped.evaluate_face(f, &grid).unwrap(),
+                "face {f}"
+            );
+        }
+        assert!(kept.trees.len() > 1);
+        assert_eq!(dropped.trees.len(), 0);
+    }
+}
