@@ -704,41 +704,18 @@ pub(crate) fn evaluate_many_with(
     derivatives: usize,
     eval: impl Fn(usize, f64, f64) -> Result<LimitSample> + Sync,
 ) -> Result<Vec<f64>> {
-    evaluate_grouped(width, faces, u, v, derivatives, false, |f, params| {
-        params.iter().map(|&(s, t)| eval(f, s, t)).collect()
+    evaluate_grouped_rows(width, faces, u, v, derivatives, false, |f, params, rows| {
+        let stride = rows.len() / params.len().max(1);
+        for (&(s, t), row) in params.iter().zip(rows.chunks_exact_mut(stride)) {
+            eval(f, s, t)?.pack(row, width);
+        }
+        Ok(())
     })
 }
 
 /// As [`evaluate_many_with`], with `eval` taking all the queries of one face at once when
-/// `by_face` (so it can share work among them), else one query at a time.
-pub(crate) fn evaluate_grouped(
-    width: usize,
-    faces: &[usize],
-    u: &[f64],
-    v: &[f64],
-    derivatives: usize,
-    by_face: bool,
-    eval: impl Fn(usize, &[(f64, f64)]) -> Result<Vec<LimitSample>> + Sync,
-) -> Result<Vec<f64>> {
-    evaluate_grouped_rows(
-        width,
-        faces,
-        u,
-        v,
-        derivatives,
-        by_face,
-        |f, params, rows| {
-            let stride = rows.len() / params.len().max(1);
-            for (s, row) in eval(f, params)?.iter().zip(rows.chunks_exact_mut(stride)) {
-                s.pack(row, width);
-            }
-            Ok(())
-        },
-    )
-}
-
-/// As [`evaluate_grouped`], with `eval` writing the packed rows of its queries itself (one
-/// row of [`stride`] values per query, in order).
+/// `by_face` (so it can share work among them), else one query at a time, and writing their
+/// packed rows itself (one row of [`stride`] values per query, in order).
 pub(crate) fn evaluate_grouped_rows(
     width: usize,
     faces: &[usize],
