@@ -270,8 +270,10 @@ typedef struct kw_subdiv_refiner kw_subdiv_refiner;
 // `kw_subdiv_limit_stencil_table_new`, release with `kw_subdiv_stencil_table_free`.
 typedef struct kw_subdiv_stencil_table kw_subdiv_stencil_table;
 
-// Opaque handle to a mesh's limit surface, evaluated in the mode chosen at creation.
-// Immutable: safe to evaluate from many threads. Create with `kw_subdiv_surface_new`,
+// Opaque handle to a mesh's limit surface, evaluated in the mode chosen at creation. Its
+// geometry is immutable: safe to evaluate from many threads. In the compatible mode it keeps
+// the patch trees it builds (by the topology around each face, up to 256 MiB), so later
+// evaluations of faces of a known topology are faster. Create with `kw_subdiv_surface_new`,
 // release with `kw_subdiv_surface_free`.
 typedef struct kw_subdiv_surface kw_subdiv_surface;
 

@@ -27,8 +27,10 @@ pub const KW_SUBDIV_PARAM_TRIANGLE: u32 = 1;
 /// with its corner 0 at the face's vertex k (as `Bfr::Parameterization::QUAD_SUBFACES`).
 pub const KW_SUBDIV_PARAM_QUAD_SUBFACES: u32 = 2;
 
-/// Opaque handle to a mesh's limit surface, evaluated in the mode chosen at creation.
-/// Immutable: safe to evaluate from many threads. Create with `kw_subdiv_surface_new`,
+/// Opaque handle to a mesh's limit surface, evaluated in the mode chosen at creation. Its
+/// geometry is immutable: safe to evaluate from many threads. In the compatible mode it keeps
+/// the patch trees it builds (by the topology around each face, up to 256 MiB), so later
+/// evaluations of faces of a known topology are faster. Create with `kw_subdiv_surface_new`,
 /// release with `kw_subdiv_surface_free`.
 pub struct kw_subdiv_surface {
     _private: [u8; 0],
