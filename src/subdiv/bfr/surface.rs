@@ -700,6 +700,11 @@ impl Walk<'_> {
     }
 }
 
+/// The largest control hull evaluated through a cached patch tree: the tree is built over
+/// one column per hull vertex, so its first refinement holds about 4 n² values (32 MiB at
+/// n = 1024).
+const TREE_MAX_HULL: usize = 1024;
+
 /// A mesh with its vertex data, evaluated on the limit surface OpenSubdiv's `Bfr` builds.
 #[derive(Debug)]
 pub struct CompatibleSurface {
@@ -713,6 +718,9 @@ pub struct CompatibleSurface {
     exact: bool,
     /// Compatible mode: the patch trees built so far, by hull topology.
     trees: Cache,
+    /// Compatible mode: the largest control hull (in vertices) evaluated through a patch
+    /// tree; larger ones (a vertex of valence in the hundreds) descend with their values.
+    tree_max_hull: usize,
 }
 
 impl CompatibleSurface {
@@ -757,6 +765,7 @@ impl CompatibleSurface {
             points: points.to_vec(),
             exact,
             trees: Cache::default(),
+            tree_max_hull: TREE_MAX_HULL,
         })
     }
 
@@ -903,17 +912,15 @@ impl CompatibleSurface {
                 APPROX_LEVEL_SHARP
             },
         };
-        if self.exact {
+        // The query-driven descent from face `root` of `level0` with its vertex data `pts`,
+        // packed into the rows.
+        let descend = |level0: &Level, pts: &[f64], root: usize, queries, rows: &mut [f64]| {
             let mut out: Vec<Option<LimitSample>> = vec![None; params.len()];
-            // The exact mode refines the whole mesh's neighbourhood, as far as each query
-            // needs.
-            let level0 = self.base.level(0)?;
-            let base_tags = face_tags(level0, face, reg, true);
-            let exact = walk(level0, face, &base_tags);
-            exact.descend(
+            let base_tags = face_tags(level0, root, reg, true);
+            walk(level0, root, &base_tags).descend(
                 level0,
-                &self.points,
-                face,
+                pts,
+                root,
                 0,
                 1.0,
                 Some(base_tags),
@@ -926,21 +933,33 @@ impl CompatibleSurface {
                 })?
                 .pack(row, w);
             }
-        } else {
-            let (desc, verts) =
-                bfr_hull_vertices(self.base.level(0)?, face, reg, self.options.vtx_boundary);
-            let tree = self.trees.get(&desc, || {
-                let r = Refiner::try_new(&desc, self.scheme, local, 0)?;
-                let level0 = r.level(0)?;
-                let tags = face_tags(level0, 0, reg, true);
-                PatchTree::build(&walk(level0, 0, &tags), level0, tags)
-            })?;
-            let mut values = Vec::with_capacity(verts.len() * w);
-            for &x in &verts {
-                values.extend_from_slice(&self.points[x as usize * w..(x as usize + 1) * w]);
-            }
-            tree.evaluate(reg, &values, w, queries, rows);
+            Ok(())
+        };
+        if self.exact {
+            // The exact mode refines the whole mesh's neighbourhood, as far as each query
+            // needs.
+            return descend(self.base.level(0)?, &self.points, face, queries, rows);
         }
+        let (desc, verts) =
+            bfr_hull_vertices(self.base.level(0)?, face, reg, self.options.vtx_boundary);
+        let mut values = Vec::with_capacity(verts.len() * w);
+        for &x in &verts {
+            values.extend_from_slice(&self.points[x as usize * w..(x as usize + 1) * w]);
+        }
+        if verts.len() > self.tree_max_hull {
+            // A tree over this many hull vertices would hold rows too long to be worth
+            // keeping (and its identity data alone grows as the square): the hull is refined
+            // with its values instead, as far as the queries need.
+            let r = Refiner::try_new(&desc, self.scheme, local, 0)?;
+            return descend(r.level(0)?, &values, 0, queries, rows);
+        }
+        let tree = self.trees.get(&desc, || {
+            let r = Refiner::try_new(&desc, self.scheme, local, 0)?;
+            let level0 = r.level(0)?;
+            let tags = face_tags(level0, 0, reg, true);
+            PatchTree::build(&walk(level0, 0, &tags), level0, tags)
+        })?;
+        tree.evaluate(reg, &values, w, queries, rows);
         Ok(())
     }
 }
@@ -978,6 +997,68 @@ mod tests {
             .flat_map(|(x, y)| [x, y, (x * 1.3).sin() * (y * 0.7).cos()])
             .collect();
         (d, p)
+    }
+
+    /// A fan of `n` quads around a centre vertex of valence `n` (a boundary at the rim).
+    fn fan(n: usize) -> (TopologyDescriptor, Vec<f64>) {
+        // Vertex 0 the centre, 1..=n the ring, n+1..=2n the rim points between ring points.
+        let mut d = TopologyDescriptor {
+            vertex_count: 2 * n + 1,
+            ..TopologyDescriptor::default()
+        };
+        for i in 0..n {
+            d.face_counts.push(4);
+            d.face_vertices
+                .extend([0, 1 + i, 1 + n + i, 1 + (i + 1) % n]);
+        }
+        let mut p = vec![0.0, 0.0, 1.0];
+        for (r, shift) in [(1.0, 0.0), (2.2, 0.5)] {
+            for i in 0..n {
+                let a = std::f64::consts::TAU * (i as f64 + shift) / n as f64;
+                p.extend([r * a.cos(), r * a.sin(), (3.0 * a).sin() * 0.2]);
+            }
+        }
+        (d, p)
+    }
+
+    /// Hulls beyond `tree_max_hull` descend with their values instead of through a tree; both
+    /// paths give the same surface (to rounding: the tree sums weights first).
+    #[test]
+    fn large_hulls_descend_with_their_values_to_the_same_samples() {
+        for (d, p) in [creased_grid(), fan(7), fan(40)] {
+            let tree =
+                CompatibleSurface::try_new(&d, Scheme::Catmark, Options::default(), 3, &p).unwrap();
+            let mut direct =
+                CompatibleSurface::try_new(&d, Scheme::Catmark, Options::default(), 3, &p).unwrap();
+            direct.tree_max_hull = 0;
+            let grid = Parameterization::Quad.grid(4);
+            for f in 0..d.face_counts.len() {
+                let (a, b) = (
+                    tree.evaluate_face(f, &grid).unwrap(),
+                    direct.evaluate_face(f, &grid).unwrap(),
+                );
+                for (x, y) in a.iter().zip(&b) {
+                    let parts = [
+                        (&x.p, &y.p),
+                        (&x.du, &y.du),
+                        (&x.dv, &y.dv),
+                        (&x.duu, &y.duu),
+                        (&x.duv, &y.duv),
+                        (&x.dvv, &y.dvv),
+                    ];
+                    for (k, (u, v)) in parts.iter().enumerate() {
+                        for (s, t) in u.iter().zip(v.iter()) {
+                            assert!(
+                                (s - t).abs() <= 1e-12 * (1.0 + t.abs()),
+                                "face {f} part {k}: {s} vs {t}"
+                            );
+                        }
+                    }
+                }
+            }
+            assert!(tree.trees.len() >= 1);
+            assert_eq!(direct.trees.len(), 0);
+        }
     }
 
     /// Past the cache's budget the trees are built, used and dropped: the samples are the
