@@ -20,12 +20,15 @@ fn surfaces(d: &TopologyDescriptor, p: &[f64], options: Options) -> (LimitSurfac
     (c, e)
 }
 
+/// The largest coordinate difference over the common length of `x` and `y`.
+fn gap(x: &[f64], y: &[f64]) -> f64 {
+    x.iter()
+        .zip(y)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+}
+
 fn max_diff(a: &LimitSample, b: &LimitSample) -> [f64; 3] {
-    let d = |x: &[f64], y: &[f64]| {
-        x.iter()
-            .zip(y)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
-    };
+    let d = gap;
     [
         d(&a.p, &b.p),
         d(&a.du, &b.du).max(d(&a.dv, &b.dv)),
@@ -533,7 +536,7 @@ fn interior_valence_two_vertices_take_their_true_limit_in_both_modes() {
         .collect();
     let r = Refiner::try_new(&d, Scheme::Catmark, Options::default(), 10).unwrap();
     let q = r.interpolate(10, 3, &p).unwrap();
-    let refined_gap = (0..3).fold(0.0f64, |m, c| m.max((q[c] - want[c]).abs()));
+    let refined_gap = gap(&q, &want);
     assert!(
         refined_gap < 1e-5,
         "level-10 vertex {:?} vs {want:?}",
@@ -543,8 +546,7 @@ fn interior_valence_two_vertices_take_their_true_limit_in_both_modes() {
         let s =
             LimitSurface::try_new(&d, Scheme::Catmark, Options::default(), mode, 3, &p).unwrap();
         let at = s.evaluate(0, 0.0, 0.0).unwrap().p;
-        let gap = (0..3).fold(0.0f64, |m, c| m.max((at[c] - want[c]).abs()));
-        assert!(gap < 1e-14, "{mode:?}: {at:?} vs {want:?}");
+        assert!(gap(&at, &want) < 1e-14, "{mode:?}: {at:?} vs {want:?}");
     }
 }
 
@@ -566,14 +568,14 @@ fn loop_interior_valence_two_vertices_take_their_limit_mask_in_both_modes() {
     let r = Refiner::try_new(&d, Scheme::Loop, Options::default(), levels).unwrap();
     let q = r.interpolate(levels, 3, &p).unwrap();
     // 64^-8 = 3.6e-15 of the data's spread (about 1.5).
-    let refined_gap = (0..3).fold(0.0f64, |m, c| m.max((q[c] - want[c]).abs()));
+    let refined_gap = gap(&q, &want);
     assert!(
         refined_gap < 2e-14,
         "level-{levels} vertex {:?} vs {want:?}",
         &q[0..3]
     );
     let lim = r.limit(3, &q).unwrap().positions;
-    let limit_gap = (0..3).fold(0.0f64, |m, c| m.max((lim[c] - want[c]).abs()));
+    let limit_gap = gap(&lim, &want);
     assert!(
         limit_gap < 1e-13,
         "Refiner::limit {:?} vs {want:?}",
@@ -584,8 +586,10 @@ fn loop_interior_valence_two_vertices_take_their_limit_mask_in_both_modes() {
         for (face, (u, v)) in [(0, (0.0, 0.0)), (1, (0.0, 1.0))] {
             // Vertex 0 is corner 0 of face 0 and corner 2 of face 1.
             let at = s.evaluate(face, u, v).unwrap().p;
-            let gap = (0..3).fold(0.0f64, |m, c| m.max((at[c] - want[c]).abs()));
-            assert!(gap < 1e-14, "{mode:?} face {face}: {at:?} vs {want:?}");
+            assert!(
+                gap(&at, &want) < 1e-14,
+                "{mode:?} face {face}: {at:?} vs {want:?}"
+            );
         }
     }
 }

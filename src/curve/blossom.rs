@@ -126,22 +126,20 @@ pub fn bezier_points(
             *v = 1.0 / (knots[j + p - r + 1] - knots[j]);
         }
     }
+    let window = &points[(span - p) * stride..(span + 1) * stride];
+    let size = window.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let zero = [0.0f64; MAX_STRIDE];
     for k in 0..=p {
         // Relative to control point k of the span where the span's points lie close together
-        // (their spread under half their size): the triangle then combines differences, whose
+        // (their spread below their size): the triangle then combines differences, whose
         // roundings are relative to the spread (on a finely sampled interpolant the Bezier
         // points come out 2-3 times closer to their exact values). Spread-out points (a
         // coarse, wiggly polygon) gain nothing from it and pay the extra subtraction.
         let near = &points[(span - p + k) * stride..(span - p + k + 1) * stride];
-        let window = &points[(span - p) * stride..(span + 1) * stride];
-        let (mut spread, mut size) = (0.0f64, 0.0f64);
-        for h in window.chunks_exact(stride) {
-            for (&v, &o) in h.iter().zip(near) {
-                spread = spread.max((v - o).abs());
-                size = size.max(v.abs());
-            }
-        }
-        let zero = [0.0f64; MAX_STRIDE];
+        let spread = window
+            .chunks_exact(stride)
+            .flat_map(|h| h.iter().zip(near))
+            .fold(0.0f64, |m, (&v, &o)| m.max((v - o).abs()));
         let origin = if spread < size { near } else { &zero[..stride] };
         let mut d = [[0.0f64; MAX_STRIDE]; 6];
         for (q, dq) in d.iter_mut().enumerate().take(p + 1) {

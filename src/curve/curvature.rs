@@ -39,8 +39,9 @@ fn homogeneous_curvature<const S: usize, const L: usize>(
         ([1.0; L], [0.0; L], [0.0; L])
     };
     // Lane by lane the operations of one parameter, each step a loop over the lanes (a
-    // structure of arrays), which the compiler turns into packed arithmetic. One sum carries any NaN or infinity of the inputs (a sum of finite values that
-    // overflows only sends the parameter to the slower path, which is also correct).
+    // structure of arrays), which the compiler turns into packed arithmetic. One sum carries
+    // any NaN or infinity of the inputs (a sum of finite values that overflows only sends the
+    // parameter to the slower path, which is also correct).
     let mut all = [0.0f64; L];
     for l in 0..L {
         all[l] = w[l] + w1[l] + w2[l];

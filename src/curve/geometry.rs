@@ -7,8 +7,8 @@
 //! normal is the unit vector along `T × e × T` for the coordinate axis `e` least aligned with
 //! `T` (in 2D: `T` turned by +90°), so the frame stays orthonormal and deterministic.
 
-#[cfg(feature = "parallel")]
 use crate::basis::bspline::ORDER_MAX;
+#[cfg(feature = "parallel")]
 use crate::curve::nurbs::PARALLEL_THRESHOLD;
 use crate::curve::NurbsCurve;
 use crate::error::{Error, Result};

@@ -424,7 +424,6 @@ mod tests {
     #[test]
     fn polynomial_points_far_from_the_origin_are_within_an_ulp() {
         let mut rng = Rng(0x5EED_0FC0_FFEE);
-        let mut worst = 0.0f64;
         for case in 0..150 {
             let p = 1 + case % 5;
             let d = 1 + (case / 5) % 3;
@@ -461,11 +460,9 @@ mod tests {
                 for e in 0..d {
                     let ulp = exact[e].0.abs() * f64::EPSILON;
                     let err = (exact[e].sub(got[e].into())).0.abs() / ulp;
-                    worst = worst.max(err);
                     assert!(err <= 1.0, "case {case} (p {p}, d {d}) t {t}: {err} ulps");
                 }
             }
         }
-        eprintln!("worst {worst} ulps");
     }
 }

@@ -15,9 +15,11 @@
 //! the vertex's limit position and the derivatives, which the parameterization does not
 //! define there, are NaN.
 
+use std::collections::{HashMap, HashSet};
+
 use crate::error::{Error, Result};
 use crate::subdiv::bfr::surface::{
-    bspline_eval, bspline_points, face_parameterization, Parameterization,
+    bspline_eval_into, bspline_points, face_parameterization, Parameterization,
 };
 use crate::subdiv::primvar::{limit_terms, LimitKind, Work};
 use crate::subdiv::refiner::Refiner;
@@ -68,6 +70,18 @@ impl LimitSample {
         let parts: [&[f64]; 6] = [&self.p, &self.du, &self.dv, &self.duu, &self.duv, &self.dvv];
         for (dst, part) in row.chunks_exact_mut(w).zip(parts) {
             dst.copy_from_slice(part);
+        }
+    }
+}
+
+/// Scales a packed row (as [`LimitSample::from_row`] reads it, `w` values per part): the
+/// first derivatives by `first`, the second ones by `second` (the chain rule of a face's
+/// parameters `k` levels down: `2^k` and `4^k`).
+pub(crate) fn scale_derivatives(row: &mut [f64], w: usize, first: f64, second: f64) {
+    for (k, part) in row.chunks_exact_mut(w).enumerate().skip(1) {
+        let f = if k < 3 { first } else { second };
+        for x in part {
+            *x *= f;
         }
     }
 }
@@ -370,26 +384,17 @@ impl ExactSurface {
             Patch::Boundary => 1 << rot,
             Patch::Corner => (1 << rot) | (1 << ((rot + 3) % 4)),
         };
-        let [p, mut du, mut dv, mut duu, mut duv, mut dvv] = bspline_eval(
-            &bspline_points(level, pts, self.width, f, mask).ok()?,
-            self.width,
+        let w = self.width;
+        let mut row = vec![0.0; 6 * w];
+        bspline_eval_into(
+            &bspline_points(level, pts, w, f, mask).ok()?,
+            w,
             s,
             t,
+            &mut row,
         );
-        for x in du.iter_mut().chain(dv.iter_mut()) {
-            *x *= scale;
-        }
-        for x in duu.iter_mut().chain(duv.iter_mut()).chain(dvv.iter_mut()) {
-            *x *= scale * scale;
-        }
-        Some(LimitSample {
-            p,
-            du,
-            dv,
-            duu,
-            duv,
-            dvv,
-        })
+        scale_derivatives(&mut row, w, scale, scale * scale);
+        Some(LimitSample::from_row(&row, w))
     }
 }
 
@@ -564,24 +569,22 @@ pub(crate) fn neighbourhood(
     rings: usize,
     first: &[usize],
 ) -> (TopologyDescriptor, Vec<f64>) {
-    // Marks over the level (small: a hull or its refinement) instead of searches.
-    let mut in_faces = vec![false; level.face_count()];
-    let mut in_verts = vec![false; level.vertex_count];
+    // Sets sized by the neighbourhood, not by the level: the exact modes call this on the
+    // whole base mesh for every query.
+    let mut in_verts: HashSet<Index> = HashSet::with_capacity(seed.len());
     let mut verts: Vec<Index> = Vec::with_capacity(seed.len());
     for &v in seed {
-        if !std::mem::replace(&mut in_verts[v as usize], true) {
+        if in_verts.insert(v) {
             verts.push(v);
         }
     }
+    let mut in_faces: HashSet<usize> = first.iter().copied().collect();
     let mut faces: Vec<usize> = first.to_vec();
-    for &f in first {
-        in_faces[f] = true;
-    }
     for ring in 0..rings {
         let mut next = Vec::new();
         for &v in &verts {
             for &g in level.vertex_faces.get(v as usize) {
-                if !std::mem::replace(&mut in_faces[g as usize], true) {
+                if in_faces.insert(g as usize) {
                     faces.push(g as usize);
                     next.extend_from_slice(level.face(g as usize));
                 }
@@ -589,14 +592,14 @@ pub(crate) fn neighbourhood(
         }
         if ring + 1 < rings {
             for x in next {
-                if !std::mem::replace(&mut in_verts[x as usize], true) {
+                if in_verts.insert(x) {
                     verts.push(x);
                 }
             }
         }
     }
     // Local vertex ids in order of first use.
-    let mut id_of = vec![usize::MAX; level.vertex_count];
+    let mut id_of: HashMap<Index, usize> = HashMap::new();
     let mut used: Vec<Index> = Vec::new();
     let mut desc = TopologyDescriptor::default();
     let mut out_pts = Vec::new();
@@ -604,32 +607,28 @@ pub(crate) fn neighbourhood(
         let fv = level.face(g);
         desc.face_counts.push(fv.len());
         for &x in fv {
-            let id = &mut id_of[x as usize];
-            if *id == usize::MAX {
-                *id = used.len();
+            let id = *id_of.entry(x).or_insert_with(|| {
                 used.push(x);
                 out_pts.extend_from_slice(&pts[x as usize * w..(x as usize + 1) * w]);
-            }
-            desc.face_vertices.push(*id);
+                used.len() - 1
+            });
+            desc.face_vertices.push(id);
         }
         if level.face_holes[g] {
             desc.holes.push(desc.face_counts.len() - 1);
         }
     }
     desc.vertex_count = used.len();
-    let mut seen_edges = vec![false; level.edge_count()];
+    let mut seen_edges: HashSet<usize> = HashSet::new();
     for &g in &faces {
         for &e in level.face_edges(g) {
             let e = e as usize;
             let s = level.edge_sharpness[e];
-            if s > 0.0
-                && !std::mem::replace(&mut seen_edges[e], true)
-                && level.edge_faces.count(e) >= 2
-            {
+            if s > 0.0 && seen_edges.insert(e) && level.edge_faces.count(e) >= 2 {
                 let [a, b] = level.edge_vertices[e];
                 desc.creases.push(EdgeCrease {
-                    v0: id_of[a as usize],
-                    v1: id_of[b as usize],
+                    v0: id_of[&a],
+                    v1: id_of[&b],
                     sharpness: s as f64,
                 });
             }

@@ -26,8 +26,9 @@ use crate::subdiv::topo::Level;
 enum Node {
     /// Index of the patch in [`PatchTree::patches`].
     Leaf(usize),
-    /// Indices of the children in [`PatchTree::nodes`].
-    Split { n_gon: bool, children: Vec<usize> },
+    /// The children, consecutive in [`PatchTree::nodes`] from `first` (child `j` at
+    /// `first + j`).
+    Split { n_gon: bool, first: usize },
 }
 
 /// The patch tree of a face (node 0 its root), its patches over the weights of its hull's
@@ -139,16 +140,7 @@ fn key(d: &TopologyDescriptor) -> Vec<u64> {
 impl PatchTree {
     /// Bytes held by the tree (its nodes and patch rows).
     fn bytes(&self) -> usize {
-        let nodes: usize = self
-            .nodes
-            .iter()
-            .map(|n| match n {
-                Node::Leaf(_) => 0,
-                Node::Split { children, .. } => 8 * children.len(),
-            })
-            .sum();
-        nodes
-            + std::mem::size_of::<Node>() * self.nodes.len()
+        std::mem::size_of::<Node>() * self.nodes.len()
             + self.patches.iter().map(Patch::bytes).sum::<usize>()
     }
 
@@ -203,13 +195,13 @@ impl PatchTree {
                 let size = level.face_vertices.count(f);
                 let n_gon = size != walk.reg;
                 let count = if n_gon { size } else { 4 };
-                let children: Vec<usize> = (tree.nodes.len()..tree.nodes.len() + count).collect();
-                for (j, &c) in children.iter().enumerate() {
+                let first = tree.nodes.len();
+                for j in 0..count {
                     tree.nodes.push(Node::Leaf(usize::MAX));
-                    pending.push((c, first_child + j, None));
+                    pending.push((first + j, first_child + j, None));
                 }
                 first_child += count;
-                tree.nodes[node] = Node::Split { n_gon, children };
+                tree.nodes[node] = Node::Split { n_gon, first };
             }
             refined = Some((r, p1));
         }
@@ -241,8 +233,8 @@ impl PatchTree {
                         sample_into(patch, &q, scale, reg, w, row);
                         break;
                     }
-                    Node::Split { n_gon, children } => {
-                        node = &self.nodes[children[q.enter_child(*n_gon, reg)]];
+                    Node::Split { n_gon, first } => {
+                        node = &self.nodes[first + q.enter_child(*n_gon, reg)];
                         scale *= 2.0;
                     }
                 }

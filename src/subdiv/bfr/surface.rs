@@ -23,7 +23,9 @@ use crate::subdiv::bfr::patch::{weigh_into, Patch};
 use crate::subdiv::bfr::patch_tree::{Cache, PatchTree};
 use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
-use crate::subdiv::eval::{across, basis, corner_limit, refine_locally, LimitSample, MAX_DEPTH};
+use crate::subdiv::eval::{
+    across, basis, corner_limit, refine_locally, scale_derivatives, LimitSample, MAX_DEPTH,
+};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::sdc::options::{Options, Scheme, VtxBoundaryInterpolation};
@@ -422,15 +424,8 @@ pub(crate) fn bspline_points(
 }
 
 /// The bicubic B-spline of the 16 control values `cp` (`width` each, row after row along v;
-/// from [`bspline_points`]) at `(s, t)`: position and the five derivatives.
-pub(crate) fn bspline_eval(cp: &[f64], w: usize, s: f64, t: f64) -> [Vec<f64>; 6] {
-    let mut row = vec![0.0; 6 * w];
-    bspline_eval_into(cp, w, s, t, &mut row);
-    let mut parts = row.chunks_exact(w).map(<[f64]>::to_vec);
-    std::array::from_fn(|_| parts.next().unwrap_or_default())
-}
-
-/// [`bspline_eval`]'s first `out.len() / w` parts into `out`.
+/// from [`bspline_points`]) at `(s, t)`: the first `out.len() / w` of the position and the
+/// five derivatives (packed as [`LimitSample::from_row`] reads them) into `out`.
 pub(crate) fn bspline_eval_into(cp: &[f64], w: usize, s: f64, t: f64, out: &mut [f64]) {
     let (bu, bv) = (basis(s), basis(t));
     // Control point 4 r + col weighs bu[du][col] bv[dv][r] for the derivative (du, dv).
@@ -571,12 +566,7 @@ pub(crate) fn sample_into(
     // change sign, its second ones do not (OpenSubdiv negates those too, see
     // `EvaluatePatchBasis`; the chain rule keeps them).
     let sign = if reg == 3 && q.tri.rotated { -1.0 } else { 1.0 };
-    for (k, part) in out.chunks_exact_mut(w).enumerate().skip(1) {
-        let f = if k < 3 { sign * scale } else { scale * scale };
-        for x in part {
-            *x *= f;
-        }
-    }
+    scale_derivatives(out, w, sign * scale, scale * scale);
 }
 
 /// What stays fixed while descending from one base face.
@@ -627,8 +617,8 @@ impl Walk<'_> {
     /// those for which `f` is a patch (or, exact, which sit on an irregular vertex) are
     /// written to `out`, the others go on to the child holding them after one refinement of
     /// `f`'s neighbourhood shared by all of them. The exact mode's descent, which stops only
-    /// where the queries do; the compatible mode builds the whole tree once instead
-    /// ([`PatchTree`]).
+    /// where the queries do, and the compatible mode's for hulls too large for a
+    /// [`PatchTree`] (which otherwise holds the whole descent, built once).
     #[allow(clippy::too_many_arguments)]
     fn descend(
         &self,
@@ -946,15 +936,15 @@ impl CompatibleSurface {
         for &x in &verts {
             values.extend_from_slice(&self.points[x as usize * w..(x as usize + 1) * w]);
         }
+        let hull = || Refiner::try_new(&desc, self.scheme, local, 0);
         if verts.len() > self.tree_max_hull {
             // A tree over this many hull vertices would hold rows too long to be worth
             // keeping (and its identity data alone grows as the square): the hull is refined
             // with its values instead, as far as the queries need.
-            let r = Refiner::try_new(&desc, self.scheme, local, 0)?;
-            return descend(r.level(0)?, &values, 0, queries, rows);
+            return descend(hull()?.level(0)?, &values, 0, queries, rows);
         }
         let tree = self.trees.get(&desc, || {
-            let r = Refiner::try_new(&desc, self.scheme, local, 0)?;
+            let r = hull()?;
             let level0 = r.level(0)?;
             let tags = face_tags(level0, 0, reg, true);
             PatchTree::build(&walk(level0, 0, &tags), level0, tags)
