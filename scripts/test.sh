@@ -14,6 +14,8 @@ step "cargo fmt --check"
 cargo fmt --all -- --check
 step "cargo clippy"
 cargo clippy --quiet --all-targets -- -D warnings
+step "cargo clippy without the parallel feature (the single-threaded build)"
+cargo clippy --quiet --no-default-features --all-targets -- -D warnings
 step "cargo test (unit, property, doc and header drift tests)"
 cargo test --quiet
 step "release build + ABI check"
