@@ -7,6 +7,7 @@ pub mod bfr;
 pub mod eval;
 pub mod fvar;
 pub mod fvar_primvar;
+pub(crate) mod hull_stencil;
 pub mod limit_surface;
 pub mod primvar;
 pub mod refine;

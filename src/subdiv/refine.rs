@@ -85,7 +85,7 @@ impl ChildMap {
 
     /// The first child edge of parent edges.
     #[inline]
-    fn first_edge_edge(&self) -> usize {
+    pub(crate) fn first_edge_edge(&self) -> usize {
         match self.split {
             Split::Quads => self.parent_corners,
             Split::Triangles => 3 * self.parent_faces,

@@ -208,7 +208,7 @@ fn refine_rows(refiner: &Refiner, l: usize, parent_rows: &Groups, cv: usize) -> 
 
 /// Rows of several groups gathered into one indexable set (parts of a group keep [`ROWS`]
 /// rows each, so a group is looked up first).
-struct Groups {
+pub(crate) struct Groups {
     groups: Vec<Rows>,
     starts: Vec<usize>,
 }
@@ -239,7 +239,7 @@ impl Groups {
     }
 
     #[inline]
-    fn row(&self, i: usize) -> (&[u32], &[f64]) {
+    pub(crate) fn row(&self, i: usize) -> (&[u32], &[f64]) {
         let g = self.starts.partition_point(|&s| s <= i) - 1;
         self.groups[g].row(i - self.starts[g])
     }
@@ -309,6 +309,11 @@ fn level_rows(refiner: &Refiner, level: usize) -> Vec<Rows> {
         rows = refine_rows(refiner, l, &Groups::new(rows), cv);
     }
     rows
+}
+
+/// The rows of `level` over the base vertices, indexable by the level's vertex.
+pub(crate) fn level_groups(refiner: &Refiner, level: usize) -> Groups {
+    Groups::new(level_rows(refiner, level))
 }
 
 impl StencilTable {
@@ -643,6 +648,21 @@ impl Refiner {
     /// [`Error::AllocationFailed`].
     pub fn stencils(&self, level: usize) -> Result<StencilTable> {
         self.level(level)?;
+        // At level 1 a stencil is one mask over base points: computing it costs no more
+        // than copying it from a template, and the hulls' keys would be extra work.
+        let templates = match level {
+            0 | 1 => None,
+            _ => crate::subdiv::hull_stencil::from_templates(self, level, false),
+        };
+        match templates {
+            Some(table) => table,
+            None => self.stencils_by_levels(level),
+        }
+    }
+
+    /// [`Refiner::stencils`] built level by level over the whole mesh, as OpenSubdiv builds
+    /// them (the templates of [`crate::subdiv::hull_stencil`] give the same table).
+    pub(crate) fn stencils_by_levels(&self, level: usize) -> Result<StencilTable> {
         concat(self.levels[0].vertex_count, level_rows(self, level))
     }
 

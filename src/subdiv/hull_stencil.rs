@@ -1,0 +1,773 @@
+//! Stencil tables assembled from templates that faces with the same neighbourhood share.
+//!
+//! The refined points of any level that lie on a closed base face `f` (inside it, on its
+//! edges, at its corners) depend only on the faces around `f`'s corners — the hull Bfr
+//! also works from. Every mask of those points, and of the points they are made of, reads
+//! the faces and edges around the corners only, and the sharpness their edges inherit
+//! (Chaikin's rule included) comes from the edges at the corners. So that small mesh,
+//! refined on its own, gives the stencils of `f`'s points over its vertices. A mesh whose
+//! faces mostly share a few such neighbourhoods (a regular grid has one, up to the order
+//! of its face indices) needs only those few small refinements; the table is then a copy
+//! of template rows with their indices mapped through each face's hull.
+//!
+//! The small mesh keeps its faces in the order of their global indices and each face's
+//! vertices in their order, so the incidences around `f`'s corners are ordered as in the
+//! whole mesh (vertex faces start at the lowest face, edges are met in face order). Each
+//! stencil then comes out with the entries, order and rounding of the level-by-level build
+//! in [`super::stencil`], which are OpenSubdiv's: the tests compare the two bit for bit.
+//!
+//! Each point is written by one face: an interior point by its face, a point on an edge by
+//! the edge's first face, a point at a base vertex by the vertex's first face.
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
+
+#[cfg(feature = "parallel")]
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::subdiv::refine::Split;
+use crate::subdiv::refiner::Refiner;
+use crate::subdiv::stencil::{level_groups, StencilTable};
+use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
+use crate::subdiv::topo::{Index, Level};
+
+/// Faces per task while keys are gathered and owners assigned.
+const FACES: usize = 2048;
+
+/// Templates are used when at least this many faces share each on average. A template
+/// costs a small refinement of its own, which on a regular hull takes what the
+/// level-by-level build spends on about 8 faces at levels 2 and 3 (measured: 41 and 164 µs
+/// against 5.2 and 21 µs a face), so at this share the templates cost at most half the
+/// level-by-level build.
+const MIN_SHARE: usize = 16;
+
+/// FxHash-style mixing for the integer keys (the standard SipHash costs more than the rest
+/// of a face's work).
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl KeyHasher {
+    #[inline]
+    fn add(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+}
+
+impl Hasher for KeyHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.add(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        for &b in chunks.remainder() {
+            self.add(b as u64);
+        }
+    }
+
+    fn write_u32(&mut self, i: u32) {
+        self.add(i as u64);
+    }
+
+    fn write_u64(&mut self, i: u64) {
+        self.add(i);
+    }
+
+    fn write_usize(&mut self, i: usize) {
+        self.add(i as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+type KeyMap<V> = HashMap<Vec<u32>, V, BuildHasherDefault<KeyHasher>>;
+
+/// Per-task scratch for gathering hulls: each base vertex's local number (`u32::MAX` when
+/// not in the hull being gathered) and the hull's faces.
+struct Scratch {
+    local: Vec<u32>,
+    faces: Vec<Index>,
+    /// Whether any edge, any vertex of the base level is sharp: keys leave out the
+    /// sharpness of a mesh that has none.
+    sharp_edges: bool,
+    sharp_vertices: bool,
+}
+
+impl Scratch {
+    fn new(base: &Level, (sharp_edges, sharp_vertices): (bool, bool)) -> Scratch {
+        Scratch {
+            local: vec![u32::MAX; base.vertex_count],
+            faces: Vec::new(),
+            sharp_edges,
+            sharp_vertices,
+        }
+    }
+
+    /// Gathers the hull of face `f`: appends its vertices (local numbers by first appearance,
+    /// faces in global order) to `hull`, and writes into `key` everything the small mesh is
+    /// made of (faces, their local vertices, edge and vertex sharpness), so that equal keys
+    /// give equal templates. Leaves `self.faces` holding the hull's faces.
+    fn gather(&mut self, base: &Level, f: usize, hull: &mut Vec<u32>, key: &mut Vec<u32>) {
+        self.faces.clear();
+        for &v in base.face(f) {
+            self.faces
+                .extend_from_slice(base.vertex_faces.get(v as usize));
+        }
+        // Insertion sort: a hull has a dozen faces or so, met nearly in order.
+        for i in 1..self.faces.len() {
+            let x = self.faces[i];
+            let mut j = i;
+            while j > 0 && self.faces[j - 1] > x {
+                self.faces[j] = self.faces[j - 1];
+                j -= 1;
+            }
+            self.faces[j] = x;
+        }
+        self.faces.dedup();
+        key.clear();
+        key.push(self.faces.len() as u32);
+        key.push(self.faces.partition_point(|&h| (h as usize) < f) as u32);
+        let start = hull.len();
+        for &h in &self.faces {
+            let verts = base.face(h as usize);
+            key.push(verts.len() as u32);
+            for &v in verts {
+                let l = &mut self.local[v as usize];
+                if *l == u32::MAX {
+                    *l = (hull.len() - start) as u32;
+                    hull.push(v);
+                }
+                key.push(*l);
+            }
+        }
+        if self.sharp_edges {
+            for &h in &self.faces {
+                for &e in base.face_edges(h as usize) {
+                    key.push(base.edge_sharpness[e as usize].to_bits());
+                }
+            }
+        }
+        for &v in &hull[start..] {
+            if self.sharp_vertices {
+                key.push(base.vertex_sharpness[v as usize].to_bits());
+            }
+            self.local[v as usize] = u32::MAX;
+        }
+    }
+}
+
+/// Where a point of a template lies on its face.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    Corner(usize),
+    Edge(usize),
+    Interior,
+}
+
+/// The stencils of one neighbourhood's face: for each distinct point of the closed face at
+/// the table's level, where it lies, the path to it through the face's descendants (child
+/// face at each level, then the corner), and its row over the hull's vertices.
+struct Template {
+    class: Vec<Class>,
+    paths: Vec<u16>,
+    offsets: Vec<u32>,
+    indices: Vec<u32>,
+    weights: Vec<f64>,
+}
+
+impl Template {
+    fn len(&self) -> usize {
+        self.class.len()
+    }
+
+    #[inline]
+    fn row(&self, u: usize) -> (&[u32], &[f64]) {
+        let (a, b) = (self.offsets[u] as usize, self.offsets[u + 1] as usize);
+        (&self.indices[a..b], &self.weights[a..b])
+    }
+}
+
+/// The vertex of `level` at the end of `path` below face `f` of the base level.
+#[inline]
+fn locate(refiner: &Refiner, level: usize, f: usize, path: &[u16]) -> usize {
+    let mut x = f;
+    for (l, &c) in path[..level].iter().enumerate() {
+        x = refiner.maps[l].face_child_face(&refiner.levels[l], x, c as usize);
+    }
+    refiner.levels[level].face(x)[path[level] as usize] as usize
+}
+
+/// The base face a face of `level` descends from.
+fn base_face(refiner: &Refiner, level: usize, mut x: usize) -> usize {
+    for l in (0..level).rev() {
+        x = match refiner.maps[l].split {
+            Split::Quads => {
+                let offsets = &refiner.levels[l].face_vertices.offsets;
+                offsets.partition_point(|&o| o as usize <= x) - 1
+            }
+            Split::Triangles => x / 4,
+        };
+    }
+    x
+}
+
+/// The base component a refined vertex descends from.
+enum Origin {
+    Vertex(usize),
+    /// Any point on the edge.
+    Edge(usize),
+    /// Any point inside the face.
+    Face(usize),
+}
+
+/// Where vertex `i` of `level` comes from in the base level.
+fn origin(refiner: &Refiner, level: usize, i: usize) -> Origin {
+    let (mut l, i) = (level, i);
+    while l > 0 {
+        let m = &refiner.maps[l - 1];
+        if i < m.parent_vertices {
+            l -= 1;
+            continue;
+        }
+        if m.split == Split::Quads && i < m.first_edge_vertex() {
+            return Origin::Face(base_face(refiner, l - 1, i - m.parent_vertices));
+        }
+        // An edge point: follow the edge down until it is a base edge or inside a face.
+        let mut e = i - m.first_edge_vertex();
+        let mut l = l - 1;
+        while l > 0 {
+            let m = &refiner.maps[l - 1];
+            let first = m.first_edge_edge();
+            if e >= first {
+                e = (e - first) / 2;
+                l -= 1;
+                continue;
+            }
+            let face = match m.split {
+                Split::Quads => {
+                    let offsets = &refiner.levels[l - 1].face_vertices.offsets;
+                    offsets.partition_point(|&o| o as usize <= e) - 1
+                }
+                Split::Triangles => e / 3,
+            };
+            return Origin::Face(base_face(refiner, l - 1, face));
+        }
+        return Origin::Edge(e);
+    }
+    Origin::Vertex(i)
+}
+
+/// Builds the template of face `f` (any face with its key) by refining its hull alone.
+/// `None` when the small mesh does not reproduce the face (it always should).
+fn build_template(refiner: &Refiner, level: usize, f: usize, hull: &[u32]) -> Option<Template> {
+    let base = &refiner.levels[0];
+    let mut faces: Vec<Index> = base
+        .face(f)
+        .iter()
+        .flat_map(|&v| base.vertex_faces.get(v as usize))
+        .copied()
+        .collect();
+    faces.sort_unstable();
+    faces.dedup();
+    let local_of = |v: Index| hull.iter().position(|&h| h == v).expect("hull vertex");
+    let mut desc = TopologyDescriptor {
+        vertex_count: hull.len(),
+        ..Default::default()
+    };
+    let mut creased = Vec::new();
+    for &h in &faces {
+        let verts = base.face(h as usize);
+        desc.face_counts.push(verts.len());
+        desc.face_vertices
+            .extend(verts.iter().map(|&v| local_of(v)));
+        for &e in base.face_edges(h as usize) {
+            let s = base.edge_sharpness[e as usize];
+            if s > 0.0 && !creased.contains(&e) {
+                creased.push(e);
+                let [a, b] = base.edge_vertices[e as usize];
+                desc.creases.push(EdgeCrease {
+                    v0: local_of(a),
+                    v1: local_of(b),
+                    sharpness: s as f64,
+                });
+            }
+        }
+    }
+    for (l, &v) in hull.iter().enumerate() {
+        let s = base.vertex_sharpness[v as usize];
+        if s > 0.0 {
+            desc.corners.push(VertexCorner {
+                vertex: l,
+                sharpness: s as f64,
+            });
+        }
+    }
+    let local = Refiner::try_new(&desc, refiner.scheme(), refiner.options(), level).ok()?;
+    let lf = faces.partition_point(|&h| (h as usize) < f);
+    let groups = level_groups(&local, level);
+    let lbase = &local.levels[0];
+    // Walk the local face's descendants depth first, keeping each point once.
+    let mut seen = vec![false; local.levels[level].vertex_count];
+    let mut t = Template {
+        class: Vec::new(),
+        paths: Vec::new(),
+        offsets: vec![0],
+        indices: Vec::new(),
+        weights: Vec::new(),
+    };
+    let mut stack = vec![(0usize, lf, Vec::<u16>::new())];
+    while let Some((l, x, path)) = stack.pop() {
+        if l == level {
+            for (j, &v) in local.levels[level].face(x).iter().enumerate() {
+                let v = v as usize;
+                if std::mem::replace(&mut seen[v], true) {
+                    continue;
+                }
+                let class = match origin(&local, level, v) {
+                    Origin::Vertex(c) => {
+                        Class::Corner(lbase.face(lf).iter().position(|&u| u as usize == c)?)
+                    }
+                    Origin::Edge(e) => {
+                        Class::Edge(lbase.face_edges(lf).iter().position(|&u| u as usize == e)?)
+                    }
+                    Origin::Face(g) if g == lf => Class::Interior,
+                    Origin::Face(_) => return None,
+                };
+                t.class.push(class);
+                t.paths.extend_from_slice(&path);
+                t.paths.push(j as u16);
+                let (idx, ws) = groups.row(v);
+                t.indices.extend_from_slice(idx);
+                t.weights.extend_from_slice(ws);
+                t.offsets.push(t.indices.len() as u32);
+            }
+            continue;
+        }
+        let children = match local.maps[l].split {
+            Split::Quads => local.levels[l].face(x).len(),
+            Split::Triangles => 4,
+        };
+        for c in (0..children).rev() {
+            let mut p = path.clone();
+            p.push(c as u16);
+            stack.push((
+                l + 1,
+                local.maps[l].face_child_face(&local.levels[l], x, c),
+                p,
+            ));
+        }
+    }
+    Some(t)
+}
+
+/// The hulls and keys of a run of faces: each face's hull vertices (`hull[start[i]..
+/// start[i + 1]]`) and its key, as an index into this run's distinct `keys`.
+struct KeyedFaces {
+    hull: Vec<u32>,
+    start: Vec<u32>,
+    key: Vec<u32>,
+    keys: Vec<Vec<u32>>,
+}
+
+fn key_faces(base: &Level, scratch: &mut Scratch, faces: std::ops::Range<usize>) -> KeyedFaces {
+    let mut out = KeyedFaces {
+        hull: Vec::with_capacity(faces.len() * 16),
+        start: Vec::with_capacity(faces.len() + 1),
+        key: Vec::with_capacity(faces.len()),
+        keys: Vec::new(),
+    };
+    let mut ids: KeyMap<u32> = KeyMap::default();
+    let mut key = Vec::new();
+    out.start.push(0);
+    for f in faces {
+        scratch.gather(base, f, &mut out.hull, &mut key);
+        out.start.push(out.hull.len() as u32);
+        // Neighbouring faces often share their key (or alternate between two, as the
+        // triangles of a strip do): compare with the last few before hashing.
+        let recent = out.key.iter().rev().take(4);
+        let id = match recent.copied().find(|&id| out.keys[id as usize] == key) {
+            Some(id) => id,
+            None => match ids.get(&key) {
+                Some(&id) => id,
+                None => {
+                    let id = out.keys.len() as u32;
+                    ids.insert(key.clone(), id);
+                    out.keys.push(key.clone());
+                    id
+                }
+            },
+        };
+        out.key.push(id);
+    }
+    out
+}
+
+/// Rows per task of the running sums.
+const SUMS: usize = 1 << 16;
+
+/// The offsets of rows of the claimed sizes (running sums, by parallel chunks) and the
+/// entry count; `None` when a row was claimed by no face (its size is 0: every stencil has
+/// an entry), an error when the entries exceed 32-bit offsets.
+fn row_offsets(sizes: &[AtomicU32]) -> Option<Result<(Vec<u32>, usize)>> {
+    let rows = sizes.len();
+    let chunk = |c: usize| &sizes[c * SUMS..((c + 1) * SUMS).min(rows)];
+    let sums = crate::subdiv::rows::collect(rows.div_ceil(SUMS), |c| {
+        let sizes = chunk(c).iter().map(|s| s.load(Ordering::Relaxed));
+        sizes.fold((0usize, true), |(sum, all), s| {
+            (sum + s as usize, all && s > 0)
+        })
+    });
+    if !sums.iter().all(|&(_, all)| all) {
+        return None;
+    }
+    let mut bases = Vec::with_capacity(sums.len());
+    let mut total = 0usize;
+    for &(sum, _) in &sums {
+        bases.push(total);
+        total += sum;
+    }
+    if total > u32::MAX as usize {
+        return Some(Err(Error::SizeOverflow {
+            what: "stencil table",
+        }));
+    }
+    let mut offsets = vec![0u32; rows + 1];
+    crate::subdiv::rows::for_rows(
+        0..sums.len(),
+        |c| (c * SUMS).min(rows),
+        &mut offsets[1..],
+        |c, out| {
+            let mut at = bases[c];
+            for (o, s) in out.iter_mut().zip(chunk(c)) {
+                at += s.load(Ordering::Relaxed) as usize;
+                *o = at as u32;
+            }
+        },
+    );
+    Some(Ok((offsets, total)))
+}
+
+/// The stencils of `level` (at least 1) from templates, or `None` when they do not apply:
+/// isolated vertices, or too few faces sharing each template (unless `force`).
+pub(crate) fn from_templates(
+    refiner: &Refiner,
+    level: usize,
+    force: bool,
+) -> Option<Result<StencilTable>> {
+    let base = &refiner.levels[0];
+    let (nv, nf) = (base.vertex_count, base.face_count());
+    if level == 0 || nf == 0 || (0..nv).any(|v| base.vertex_faces.count(v) == 0) {
+        return None;
+    }
+    // Keys, run by run of faces, then interned into one numbering.
+    let chunks = nf.div_ceil(FACES);
+    let sharp = (
+        base.edge_sharpness.iter().any(|&s| s > 0.0),
+        base.vertex_sharpness.iter().any(|&s| s > 0.0),
+    );
+    let run = |s: &mut Scratch, c: usize| key_faces(base, s, c * FACES..((c + 1) * FACES).min(nf));
+    #[cfg(feature = "parallel")]
+    let mut runs: Vec<KeyedFaces> = (0..chunks)
+        .into_par_iter()
+        .map_init(|| Scratch::new(base, sharp), run)
+        .collect();
+    #[cfg(not(feature = "parallel"))]
+    let mut runs: Vec<KeyedFaces> = {
+        let mut s = Scratch::new(base, sharp);
+        (0..chunks).map(|c| run(&mut s, c)).collect()
+    };
+    let mut ids: KeyMap<u32> = KeyMap::default();
+    let mut first_face = Vec::new();
+    for (c, r) in runs.iter_mut().enumerate() {
+        let global: Vec<u32> = std::mem::take(&mut r.keys)
+            .into_iter()
+            .enumerate()
+            .map(|(i, k)| {
+                let n = ids.len() as u32;
+                *ids.entry(k).or_insert_with(|| {
+                    let at = r.key.iter().position(|&id| id as usize == i).expect("used");
+                    first_face.push(c * FACES + at);
+                    n
+                })
+            })
+            .collect();
+        for id in &mut r.key {
+            *id = global[*id as usize];
+        }
+    }
+    drop(ids);
+    if !force && first_face.len().saturating_mul(MIN_SHARE) > nf {
+        return None;
+    }
+    let build = |&f: &usize| {
+        let r = &runs[f / FACES];
+        let i = f % FACES;
+        build_template(
+            refiner,
+            level,
+            f,
+            &r.hull[r.start[i] as usize..r.start[i + 1] as usize],
+        )
+    };
+    #[cfg(feature = "parallel")]
+    let templates: Option<Vec<Template>> = first_face.par_iter().map(build).collect();
+    #[cfg(not(feature = "parallel"))]
+    let templates: Option<Vec<Template>> = first_face.iter().map(build).collect();
+    let templates = templates?;
+
+    // Every point's writer: (face << 32) | the point's place in the face's template.
+    let rows = refiner.levels[level].vertex_count;
+    let owner: Vec<AtomicU64> = (0..rows).map(|_| AtomicU64::new(u64::MAX)).collect();
+    let sizes: Vec<AtomicU32> = (0..rows).map(|_| AtomicU32::new(0)).collect();
+    let claim = |c: usize| {
+        let r = &runs[c];
+        let (mut own_corner, mut own_edge) = (Vec::new(), Vec::new());
+        for (i, &id) in r.key.iter().enumerate() {
+            let f = c * FACES + i;
+            let t = &templates[id as usize];
+            own_corner.clear();
+            own_corner.extend(
+                base.face(f)
+                    .iter()
+                    .map(|&v| base.vertex_faces.get(v as usize)[0] as usize == f),
+            );
+            own_edge.clear();
+            own_edge.extend(
+                base.face_edges(f)
+                    .iter()
+                    .map(|&e| base.edge_faces.get(e as usize)[0] as usize == f),
+            );
+            let step = level + 1;
+            for u in 0..t.len() {
+                let mine = match t.class[u] {
+                    Class::Interior => true,
+                    Class::Corner(j) => own_corner[j],
+                    Class::Edge(j) => own_edge[j],
+                };
+                if mine {
+                    let g = locate(refiner, level, f, &t.paths[u * step..(u + 1) * step]);
+                    owner[g].store(((f as u64) << 32) | u as u64, Ordering::Relaxed);
+                    let len = t.offsets[u + 1] - t.offsets[u];
+                    sizes[g].store(len, Ordering::Relaxed);
+                }
+            }
+        }
+    };
+    #[cfg(feature = "parallel")]
+    (0..chunks).into_par_iter().for_each(claim);
+    #[cfg(not(feature = "parallel"))]
+    (0..chunks).for_each(claim);
+    let face_row = |r: usize| {
+        let o = owner[r].load(Ordering::Relaxed);
+        let (f, u) = ((o >> 32) as usize, (o & u32::MAX as u64) as usize);
+        let run = &runs[f / FACES];
+        let i = f % FACES;
+        let hull = &run.hull[run.start[i] as usize..run.start[i + 1] as usize];
+        (hull, templates[run.key[i] as usize].row(u))
+    };
+    let (offsets, total) = match row_offsets(&sizes)? {
+        Ok(o) => o,
+        Err(e) => return Some(Err(e)),
+    };
+    let bytes = (rows + 1)
+        .saturating_mul(4)
+        .saturating_add(total.saturating_mul(12));
+    if bytes > crate::limits::memory_budget(isize::MAX as usize) {
+        return Some(Err(Error::AllocationFailed { bytes }));
+    }
+    let mut indices = vec![0u32; total];
+    let mut weights = vec![0.0f64; total];
+    crate::subdiv::rows::for_rows2(
+        0..rows,
+        |r| offsets[r] as usize,
+        &mut indices,
+        &mut weights,
+        |r, idx, ws| {
+            let (hull, (li, lw)) = face_row(r);
+            for (d, &l) in idx.iter_mut().zip(li) {
+                *d = hull[l as usize];
+            }
+            ws.copy_from_slice(lw);
+        },
+    );
+    Some(Ok(StencilTable {
+        control_vertices: nv,
+        offsets,
+        indices,
+        weights,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::obj::{scheme_from_file_name, ObjMesh};
+    use crate::subdiv::{CreasingMethod, Options, Scheme, TriangleSubdivision};
+    use crate::subdiv::{TopologyDescriptor, VtxBoundaryInterpolation};
+    use std::path::{Path, PathBuf};
+
+    /// The template table must be the level-by-level table, bit for bit (entries, order,
+    /// weights); `false` when templates do not apply (isolated vertices only).
+    fn same_table(desc: &TopologyDescriptor, scheme: Scheme, o: Options, level: usize) -> bool {
+        let r = Refiner::try_new(desc, scheme, o, level).unwrap();
+        let Some(t) = from_templates(&r, level, true) else {
+            let base = &r.levels[0];
+            assert!(
+                (0..base.vertex_count).any(|v| base.vertex_faces.count(v) == 0),
+                "templates refused a mesh without isolated vertices"
+            );
+            return false;
+        };
+        let t = t.unwrap();
+        let expected = r.stencils_by_levels(level).unwrap();
+        assert_eq!(t.offsets, expected.offsets, "row sizes, level {level}");
+        assert_eq!(t.indices, expected.indices, "indices, level {level}");
+        let bits = |w: &[f64]| w.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&t.weights),
+            bits(&expected.weights),
+            "weights, level {level}"
+        );
+        true
+    }
+
+    fn options_all() -> Vec<Options> {
+        let mut all = Vec::new();
+        for vtx_boundary in [
+            VtxBoundaryInterpolation::None,
+            VtxBoundaryInterpolation::EdgeOnly,
+            VtxBoundaryInterpolation::EdgeAndCorner,
+        ] {
+            for creasing in [CreasingMethod::Uniform, CreasingMethod::Chaikin] {
+                for triangle_subdivision in
+                    [TriangleSubdivision::Catmark, TriangleSubdivision::Smooth]
+                {
+                    all.push(Options {
+                        vtx_boundary,
+                        creasing,
+                        triangle_subdivision,
+                        ..Options::default()
+                    });
+                }
+            }
+        }
+        all
+    }
+
+    fn shapes(dir: &Path) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map(|d| d.map(|e| e.unwrap().path()).collect())
+            .unwrap_or_default();
+        files.retain(|p| p.extension().is_some_and(|e| e == "obj"));
+        files.sort();
+        files
+    }
+
+    /// Every shape of the suite's own set (every feature class: creases of both methods,
+    /// corners, holes, open boundaries in the three modes, n-gons, non-manifold edges and
+    /// vertices, valence 2, poles, isolated vertices), levels 1 to 3 with its tags, and level
+    /// 2 under every boundary, creasing and triangle option.
+    #[test]
+    fn templates_give_the_level_by_level_tables_on_the_own_shapes() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shapes");
+        let files = shapes(&dir);
+        assert!(files.len() >= 30, "{}", dir.display());
+        let mut used = 0;
+        for path in &files {
+            let m = ObjMesh::read(path).unwrap();
+            let scheme = scheme_from_file_name(path).unwrap();
+            let desc = m.descriptor();
+            for level in 1..=3 {
+                used += same_table(&desc, scheme, m.options(), level) as usize;
+            }
+            for o in options_all() {
+                same_table(&desc, scheme, o, 2);
+            }
+        }
+        assert!(used >= 3 * (files.len() - 1), "templates used {used} times");
+    }
+
+    /// The same over OpenSubdiv's regression shapes, when they are there (levels 1 and 2).
+    #[test]
+    fn templates_give_the_level_by_level_tables_on_the_corpus() {
+        let dir = std::env::var_os("KNOTWORK_CONFORMANCE_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/conformance"));
+        let files = shapes(&dir.join("shapes"));
+        if files.is_empty() {
+            println!("corpus not found, skipped ({})", dir.display());
+            return;
+        }
+        for path in &files {
+            let m = ObjMesh::read(path).unwrap();
+            let scheme = scheme_from_file_name(path).unwrap();
+            for level in 1..=2 {
+                same_table(&m.descriptor(), scheme, m.options(), level);
+            }
+        }
+    }
+
+    /// A torus grid, in order and with its faces shuffled and rotated, with random creases (semi-sharp and
+    /// infinite) and corners: many distinct neighbourhoods, each template still exact.
+    #[test]
+    fn templates_are_exact_on_shuffled_creased_grids() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |n: usize| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as usize
+        };
+        let (nu, nv) = (7, 5);
+        let mut faces: Vec<Vec<usize>> = Vec::new();
+        for i in 0..nu {
+            for j in 0..nv {
+                let at = |a: usize, b: usize| (a % nu) * nv + b % nv;
+                faces.push(vec![at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+            }
+        }
+        // Rounds 0 and 1 keep the grid's order, so that faces of equal topology but other
+        // sharpness meet; later rounds shuffle and rotate the faces.
+        for round in 0..6 {
+            if round >= 2 {
+                for k in (1..faces.len()).rev() {
+                    faces.swap(k, next(k + 1));
+                }
+                for f in &mut faces {
+                    let r = next(4);
+                    f.rotate_left(r);
+                }
+            }
+            let mut desc = TopologyDescriptor {
+                vertex_count: nu * nv,
+                face_counts: faces.iter().map(Vec::len).collect(),
+                face_vertices: faces.concat(),
+                ..Default::default()
+            };
+            for f in faces.iter().step_by(3) {
+                let s = [0.5, 1.0, 2.25, 10.0][next(4)];
+                desc.creases.push(crate::subdiv::EdgeCrease {
+                    v0: f[0],
+                    v1: f[1],
+                    sharpness: s,
+                });
+            }
+            desc.corners.push(crate::subdiv::VertexCorner {
+                vertex: next(nu * nv),
+                sharpness: 1.5,
+            });
+            let mut o = Options::default();
+            if round % 2 == 1 {
+                o.creasing = CreasingMethod::Chaikin;
+            }
+            for scheme in [Scheme::Catmark, Scheme::Bilinear] {
+                for level in 1..=3 {
+                    assert!(same_table(&desc, scheme, o, level));
+                }
+            }
+        }
+    }
+}
