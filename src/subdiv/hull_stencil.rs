@@ -27,9 +27,10 @@ use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
+use crate::subdiv::primvar::LimitKind;
 use crate::subdiv::refine::Split;
 use crate::subdiv::refiner::Refiner;
-use crate::subdiv::stencil::{level_groups, StencilTable};
+use crate::subdiv::stencil::{level_groups, limit_groups, Groups, LimitStencilTable, StencilTable};
 use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
 use crate::subdiv::topo::{Index, Level};
 
@@ -167,15 +168,22 @@ enum Class {
     Interior,
 }
 
-/// The stencils of one neighbourhood's face: for each distinct point of the closed face at
-/// the table's level, where it lies, the path to it through the face's descendants (child
-/// face at each level, then the corner), and its row over the hull's vertices.
-struct Template {
-    class: Vec<Class>,
-    paths: Vec<u16>,
+/// Rows over a hull's vertices.
+#[derive(Default)]
+struct RowSet {
     offsets: Vec<u32>,
     indices: Vec<u32>,
     weights: Vec<f64>,
+}
+
+/// The stencils of one neighbourhood's face: for each distinct point of the closed face at
+/// the table's level, where it lies, the path to it through the face's descendants (child
+/// face at each level, then the corner), and its rows over the hull's vertices, one set per
+/// table (the points, or the limit positions and two tangents).
+struct Template {
+    class: Vec<Class>,
+    paths: Vec<u16>,
+    sets: Vec<RowSet>,
 }
 
 impl Template {
@@ -184,9 +192,10 @@ impl Template {
     }
 
     #[inline]
-    fn row(&self, u: usize) -> (&[u32], &[f64]) {
-        let (a, b) = (self.offsets[u] as usize, self.offsets[u + 1] as usize);
-        (&self.indices[a..b], &self.weights[a..b])
+    fn row(&self, set: usize, u: usize) -> (&[u32], &[f64]) {
+        let s = &self.sets[set];
+        let (a, b) = (s.offsets[u] as usize, s.offsets[u + 1] as usize);
+        (&s.indices[a..b], &s.weights[a..b])
     }
 }
 
@@ -262,7 +271,13 @@ fn origin(refiner: &Refiner, level: usize, i: usize) -> Origin {
 
 /// Builds the template of face `f` (any face with its key) by refining its hull alone.
 /// `None` when the small mesh does not reproduce the face (it always should).
-fn build_template(refiner: &Refiner, level: usize, f: usize, hull: &[u32]) -> Option<Template> {
+fn build_template(
+    refiner: &Refiner,
+    level: usize,
+    limit: bool,
+    f: usize,
+    hull: &[u32],
+) -> Option<Template> {
     let base = &refiner.levels[0];
     let mut faces: Vec<Index> = base
         .face(f)
@@ -307,16 +322,33 @@ fn build_template(refiner: &Refiner, level: usize, f: usize, hull: &[u32]) -> Op
     }
     let local = Refiner::try_new(&desc, refiner.scheme(), refiner.options(), level).ok()?;
     let lf = faces.partition_point(|&h| (h as usize) < f);
-    let groups = level_groups(&local, level);
+    let points = level_groups(&local, level);
+    let groups = if limit {
+        let kinds = [
+            LimitKind::Position,
+            LimitKind::Tangent1,
+            LimitKind::Tangent2,
+        ];
+        let sets: Result<Vec<Groups>> = kinds
+            .into_iter()
+            .map(|kind| limit_groups(&local, &points, kind))
+            .collect();
+        sets.ok()?
+    } else {
+        vec![points]
+    };
     let lbase = &local.levels[0];
     // Walk the local face's descendants depth first, keeping each point once.
     let mut seen = vec![false; local.levels[level].vertex_count];
     let mut t = Template {
         class: Vec::new(),
         paths: Vec::new(),
-        offsets: vec![0],
-        indices: Vec::new(),
-        weights: Vec::new(),
+        sets: (0..groups.len())
+            .map(|_| RowSet {
+                offsets: vec![0],
+                ..RowSet::default()
+            })
+            .collect(),
     };
     let mut stack = vec![(0usize, lf, Vec::<u16>::new())];
     while let Some((l, x, path)) = stack.pop() {
@@ -339,10 +371,12 @@ fn build_template(refiner: &Refiner, level: usize, f: usize, hull: &[u32]) -> Op
                 t.class.push(class);
                 t.paths.extend_from_slice(&path);
                 t.paths.push(j as u16);
-                let (idx, ws) = groups.row(v);
-                t.indices.extend_from_slice(idx);
-                t.weights.extend_from_slice(ws);
-                t.offsets.push(t.indices.len() as u32);
+                for (set, rows) in t.sets.iter_mut().zip(&groups) {
+                    let (idx, ws) = rows.row(v);
+                    set.indices.extend_from_slice(idx);
+                    set.weights.extend_from_slice(ws);
+                    set.offsets.push(set.indices.len() as u32);
+                }
             }
             continue;
         }
@@ -408,21 +442,19 @@ fn key_faces(base: &Level, scratch: &mut Scratch, faces: std::ops::Range<usize>)
 /// Rows per task of the running sums.
 const SUMS: usize = 1 << 16;
 
-/// The offsets of rows of the claimed sizes (running sums, by parallel chunks) and the
-/// entry count; `None` when a row was claimed by no face (its size is 0: every stencil has
-/// an entry), an error when the entries exceed 32-bit offsets.
-fn row_offsets(sizes: &[AtomicU32]) -> Option<Result<(Vec<u32>, usize)>> {
-    let rows = sizes.len();
-    let chunk = |c: usize| &sizes[c * SUMS..((c + 1) * SUMS).min(rows)];
+/// Row offsets from row sizes (running sums, by parallel chunks), the entry count, and
+/// whether every row has an entry; an error when the entries exceed 32-bit offsets.
+fn row_offsets(
+    rows: usize,
+    size: impl Fn(usize) -> usize + Sync + Send,
+) -> Result<(Vec<u32>, usize, bool)> {
+    let chunk = |c: usize| c * SUMS..((c + 1) * SUMS).min(rows);
     let sums = crate::subdiv::rows::collect(rows.div_ceil(SUMS), |c| {
-        let sizes = chunk(c).iter().map(|s| s.load(Ordering::Relaxed));
-        sizes.fold((0usize, true), |(sum, all), s| {
-            (sum + s as usize, all && s > 0)
+        chunk(c).fold((0usize, true), |(sum, all), r| {
+            let n = size(r);
+            (sum + n, all && n > 0)
         })
     });
-    if !sums.iter().all(|&(_, all)| all) {
-        return None;
-    }
     let mut bases = Vec::with_capacity(sums.len());
     let mut total = 0usize;
     for &(sum, _) in &sums {
@@ -430,9 +462,9 @@ fn row_offsets(sizes: &[AtomicU32]) -> Option<Result<(Vec<u32>, usize)>> {
         total += sum;
     }
     if total > u32::MAX as usize {
-        return Some(Err(Error::SizeOverflow {
+        return Err(Error::SizeOverflow {
             what: "stencil table",
-        }));
+        });
     }
     let mut offsets = vec![0u32; rows + 1];
     crate::subdiv::rows::for_rows(
@@ -441,13 +473,13 @@ fn row_offsets(sizes: &[AtomicU32]) -> Option<Result<(Vec<u32>, usize)>> {
         &mut offsets[1..],
         |c, out| {
             let mut at = bases[c];
-            for (o, s) in out.iter_mut().zip(chunk(c)) {
-                at += s.load(Ordering::Relaxed) as usize;
+            for (o, r) in out.iter_mut().zip(chunk(c)) {
+                at += size(r);
                 *o = at as u32;
             }
         },
     );
-    Some(Ok((offsets, total)))
+    Ok((offsets, total, sums.iter().all(|&(_, all)| all)))
 }
 
 /// The stencils of `level` (at least 1) from templates, or `None` when they do not apply:
@@ -457,6 +489,35 @@ pub(crate) fn from_templates(
     level: usize,
     force: bool,
 ) -> Option<Result<StencilTable>> {
+    let tables = assemble(refiner, level, false, force)?;
+    Some(tables.map(|mut t| t.remove(0)))
+}
+
+/// [`Refiner::limit_stencils`] from templates, as [`from_templates`].
+pub(crate) fn limit_from_templates(
+    refiner: &Refiner,
+    force: bool,
+) -> Option<Result<LimitStencilTable>> {
+    let tables = assemble(refiner, refiner.max_level(), true, force)?;
+    Some(tables.map(|t| {
+        let mut t = t.into_iter();
+        let mut next = || t.next().expect("three limit tables");
+        LimitStencilTable {
+            positions: next(),
+            tangent1: next(),
+            tangent2: next(),
+        }
+    }))
+}
+
+/// The tables of `level` from templates: its points, or (`limit`) the limit positions and
+/// two tangents of its points.
+fn assemble(
+    refiner: &Refiner,
+    level: usize,
+    limit: bool,
+    force: bool,
+) -> Option<Result<Vec<StencilTable>>> {
     let base = &refiner.levels[0];
     let (nv, nf) = (base.vertex_count, base.face_count());
     if level == 0 || nf == 0 || (0..nv).any(|v| base.vertex_faces.count(v) == 0) {
@@ -505,12 +566,8 @@ pub(crate) fn from_templates(
     let build = |&f: &usize| {
         let r = &runs[f / FACES];
         let i = f % FACES;
-        build_template(
-            refiner,
-            level,
-            f,
-            &r.hull[r.start[i] as usize..r.start[i + 1] as usize],
-        )
+        let hull = &r.hull[r.start[i] as usize..r.start[i + 1] as usize];
+        build_template(refiner, level, limit, f, hull)
     };
     #[cfg(feature = "parallel")]
     let templates: Option<Vec<Template>> = first_face.par_iter().map(build).collect();
@@ -518,7 +575,8 @@ pub(crate) fn from_templates(
     let templates: Option<Vec<Template>> = first_face.iter().map(build).collect();
     let templates = templates?;
 
-    // Every point's writer: (face << 32) | the point's place in the face's template.
+    // Every point's writer: (face << 32) | the point's place in the face's template, and
+    // the size of its first row.
     let rows = refiner.levels[level].vertex_count;
     let owner: Vec<AtomicU64> = (0..rows).map(|_| AtomicU64::new(u64::MAX)).collect();
     let sizes: Vec<AtomicU32> = (0..rows).map(|_| AtomicU32::new(0)).collect();
@@ -550,8 +608,8 @@ pub(crate) fn from_templates(
                 if mine {
                     let g = locate(refiner, level, f, &t.paths[u * step..(u + 1) * step]);
                     owner[g].store(((f as u64) << 32) | u as u64, Ordering::Relaxed);
-                    let len = t.offsets[u + 1] - t.offsets[u];
-                    sizes[g].store(len, Ordering::Relaxed);
+                    let s = &t.sets[0];
+                    sizes[g].store(s.offsets[u + 1] - s.offsets[u], Ordering::Relaxed);
                 }
             }
         }
@@ -560,45 +618,58 @@ pub(crate) fn from_templates(
     (0..chunks).into_par_iter().for_each(claim);
     #[cfg(not(feature = "parallel"))]
     (0..chunks).for_each(claim);
-    let face_row = |r: usize| {
+    let face_row = |r: usize, set: usize| {
         let o = owner[r].load(Ordering::Relaxed);
         let (f, u) = ((o >> 32) as usize, (o & u32::MAX as u64) as usize);
         let run = &runs[f / FACES];
         let i = f % FACES;
         let hull = &run.hull[run.start[i] as usize..run.start[i + 1] as usize];
-        (hull, templates[run.key[i] as usize].row(u))
+        (hull, templates[run.key[i] as usize].row(set, u))
     };
-    let (offsets, total) = match row_offsets(&sizes)? {
-        Ok(o) => o,
-        Err(e) => return Some(Err(e)),
-    };
-    let bytes = (rows + 1)
-        .saturating_mul(4)
-        .saturating_add(total.saturating_mul(12));
-    if bytes > crate::limits::memory_budget(isize::MAX as usize) {
-        return Some(Err(Error::AllocationFailed { bytes }));
+    let mut tables = Vec::new();
+    for set in 0..templates[0].sets.len() {
+        // The first set (points or limit positions) has an entry in every row: a row
+        // without one was claimed by no face.
+        let sized = match set {
+            0 => row_offsets(rows, |r| sizes[r].load(Ordering::Relaxed) as usize),
+            _ => row_offsets(rows, |r| face_row(r, set).1 .0.len()),
+        };
+        let (offsets, total, covered) = match sized {
+            Ok(o) => o,
+            Err(e) => return Some(Err(e)),
+        };
+        if set == 0 && !covered {
+            return None;
+        }
+        let bytes = (rows + 1)
+            .saturating_mul(4)
+            .saturating_add(total.saturating_mul(12));
+        if bytes > crate::limits::memory_budget(isize::MAX as usize) {
+            return Some(Err(Error::AllocationFailed { bytes }));
+        }
+        let mut indices = vec![0u32; total];
+        let mut weights = vec![0.0f64; total];
+        crate::subdiv::rows::for_rows2(
+            0..rows,
+            |r| offsets[r] as usize,
+            &mut indices,
+            &mut weights,
+            |r, idx, ws| {
+                let (hull, (li, lw)) = face_row(r, set);
+                for (d, &l) in idx.iter_mut().zip(li) {
+                    *d = hull[l as usize];
+                }
+                ws.copy_from_slice(lw);
+            },
+        );
+        tables.push(StencilTable {
+            control_vertices: nv,
+            offsets,
+            indices,
+            weights,
+        });
     }
-    let mut indices = vec![0u32; total];
-    let mut weights = vec![0.0f64; total];
-    crate::subdiv::rows::for_rows2(
-        0..rows,
-        |r| offsets[r] as usize,
-        &mut indices,
-        &mut weights,
-        |r, idx, ws| {
-            let (hull, (li, lw)) = face_row(r);
-            for (d, &l) in idx.iter_mut().zip(li) {
-                *d = hull[l as usize];
-            }
-            ws.copy_from_slice(lw);
-        },
-    );
-    Some(Ok(StencilTable {
-        control_vertices: nv,
-        offsets,
-        indices,
-        weights,
-    }))
+    Some(Ok(tables))
 }
 
 #[cfg(test)]
@@ -609,8 +680,9 @@ mod tests {
     use crate::subdiv::{TopologyDescriptor, VtxBoundaryInterpolation};
     use std::path::{Path, PathBuf};
 
-    /// The template table must be the level-by-level table, bit for bit (entries, order,
-    /// weights); `false` when templates do not apply (isolated vertices only).
+    /// The template tables (points and limit) must be the level-by-level tables, bit for bit
+    /// (entries, order, weights); `false` when templates do not apply (isolated vertices
+    /// only).
     fn same_table(desc: &TopologyDescriptor, scheme: Scheme, o: Options, level: usize) -> bool {
         let r = Refiner::try_new(desc, scheme, o, level).unwrap();
         let Some(t) = from_templates(&r, level, true) else {
@@ -621,17 +693,47 @@ mod tests {
             );
             return false;
         };
-        let t = t.unwrap();
-        let expected = r.stencils_by_levels(level).unwrap();
-        assert_eq!(t.offsets, expected.offsets, "row sizes, level {level}");
-        assert_eq!(t.indices, expected.indices, "indices, level {level}");
+        same_rows(
+            &t.unwrap(),
+            &r.stencils_by_levels(level).unwrap(),
+            "points",
+            level,
+        );
+        let limit = limit_from_templates(&r, true)
+            .expect("as the points")
+            .unwrap();
+        let expected = r.limit_stencils_by_levels().unwrap();
+        same_rows(
+            &limit.positions,
+            &expected.positions,
+            "limit positions",
+            level,
+        );
+        same_rows(&limit.tangent1, &expected.tangent1, "first tangents", level);
+        same_rows(
+            &limit.tangent2,
+            &expected.tangent2,
+            "second tangents",
+            level,
+        );
+        true
+    }
+
+    fn same_rows(t: &StencilTable, expected: &StencilTable, what: &str, level: usize) {
+        assert_eq!(
+            t.offsets, expected.offsets,
+            "{what}: row sizes, level {level}"
+        );
+        assert_eq!(
+            t.indices, expected.indices,
+            "{what}: indices, level {level}"
+        );
         let bits = |w: &[f64]| w.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(
             bits(&t.weights),
             bits(&expected.weights),
-            "weights, level {level}"
+            "{what}: weights, level {level}"
         );
-        true
     }
 
     fn options_all() -> Vec<Options> {
@@ -704,8 +806,18 @@ mod tests {
         for path in &files {
             let m = ObjMesh::read(path).unwrap();
             let scheme = scheme_from_file_name(path).unwrap();
-            for level in 1..=2 {
-                same_table(&m.descriptor(), scheme, m.options(), level);
+            // Around a pole of valence 360 every face has its own template, a refinement of
+            // most of the mesh: level 1 only there (the build itself would not use them).
+            let desc = m.descriptor();
+            let mut valence = vec![0usize; desc.vertex_count];
+            desc.face_vertices.iter().for_each(|&v| valence[v] += 1);
+            let top = if valence.iter().any(|&n| n > 100) {
+                1
+            } else {
+                2
+            };
+            for level in 1..=top {
+                same_table(&desc, scheme, m.options(), level);
             }
         }
     }

@@ -10,6 +10,12 @@
 //! are merged in order of first appearance, and weights that cancel to zero are kept, so each
 //! row holds OpenSubdiv's entries in OpenSubdiv's order, accumulated in the same order
 //! (checked entry by entry against `Far::StencilTableFactoryReal<double>` in cpp-tests).
+//!
+//! From level 2 on, when the faces of the mesh share few neighbourhoods (on average at
+//! least 16 faces per neighbourhood, as on regular regions; `hull_stencil.rs`),
+//! the table is instead copied from per-face templates: each neighbourhood is refined alone
+//! once and its rows mapped to every face that has it. The result is the same table, bit for
+//! bit; only the work differs.
 
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
@@ -674,25 +680,50 @@ impl Refiner {
     /// Errors: as [`Refiner::stencils`].
     pub fn limit_stencils(&self) -> Result<LimitStencilTable> {
         let last = self.max_level();
-        let cv = self.levels[0].vertex_count;
-        let groups = Groups::new(level_rows(self, last));
-        let level = self.level(last)?;
-        let table = |kind: LimitKind| {
-            let hint = 3 * groups.entries().div_ceil(groups.len().max(1)) + 8;
-            let rows = build_rows(level.vertex_count, cv, hint, |v, work, sink| {
-                let complete = primvar::limit_terms(&self.rules, level, v, kind, work, |u, w| {
-                    sink.add(groups.row(u), w)
-                });
-                if !complete && kind == LimitKind::Position {
-                    sink.add(groups.row(v), 1.0);
-                }
-            });
-            concat(cv, vec![rows])
+        // As for [`Refiner::stencils`]; a limit stencil costs two masks, so templates pay
+        // from level 1 on.
+        let templates = match last {
+            0 => None,
+            _ => crate::subdiv::hull_stencil::limit_from_templates(self, false),
         };
+        match templates {
+            Some(tables) => tables,
+            None => self.limit_stencils_by_levels(),
+        }
+    }
+
+    /// [`Refiner::limit_stencils`] built level by level over the whole mesh.
+    pub(crate) fn limit_stencils_by_levels(&self) -> Result<LimitStencilTable> {
+        let last = self.max_level();
+        let cv = self.levels[0].vertex_count;
+        let groups = level_groups(self, last);
+        let table = |kind| concat(cv, vec![limit_rows(self, &groups, kind)?]);
         Ok(LimitStencilTable {
             positions: table(LimitKind::Position)?,
             tangent1: table(LimitKind::Tangent1)?,
             tangent2: table(LimitKind::Tangent2)?,
         })
     }
+}
+
+/// The limit rows (`kind`) of every vertex of the refiner's last level, from that level's
+/// point rows `groups`. A vertex without a limit mask (an isolated one) keeps its point as
+/// position and has empty tangents.
+fn limit_rows(refiner: &Refiner, groups: &Groups, kind: LimitKind) -> Result<Rows> {
+    let cv = refiner.levels[0].vertex_count;
+    let level = refiner.level(refiner.max_level())?;
+    let hint = 3 * groups.entries().div_ceil(groups.len().max(1)) + 8;
+    Ok(build_rows(level.vertex_count, cv, hint, |v, work, sink| {
+        let complete = primvar::limit_terms(&refiner.rules, level, v, kind, work, |u, w| {
+            sink.add(groups.row(u), w)
+        });
+        if !complete && kind == LimitKind::Position {
+            sink.add(groups.row(v), 1.0);
+        }
+    }))
+}
+
+/// [`limit_rows`] as indexable rows.
+pub(crate) fn limit_groups(refiner: &Refiner, groups: &Groups, kind: LimitKind) -> Result<Groups> {
+    Ok(Groups::new(vec![limit_rows(refiner, groups, kind)?]))
 }
