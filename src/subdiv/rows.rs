@@ -24,16 +24,28 @@ pub fn for_rows2<A: Send, B: Send>(
     b: &mut [B],
     f: impl Fn(usize, &mut [A], &mut [B]) + Sync,
 ) {
+    let first = start(rows.start);
     let with_b = !b.is_empty();
+    let start_b = |r: usize| if with_b { start(r) } else { first };
+    for_row_pairs(rows, &start, start_b, a, b, f);
+}
+
+/// As [`for_rows2`] with rows of `b` of their own: `b_row` is `b[start_b(r)..start_b(r +
+/// 1)]` (e.g. the faces and the edges around each vertex).
+pub fn for_row_pairs<A: Send, B: Send>(
+    rows: Range<usize>,
+    start_a: impl Fn(usize) -> usize + Sync,
+    start_b: impl Fn(usize) -> usize + Sync,
+    a: &mut [A],
+    b: &mut [B],
+    f: impl Fn(usize, &mut [A], &mut [B]) + Sync,
+) {
     let run = |chunk: Range<usize>, a: &mut [A], b: &mut [B]| {
-        let first = start(chunk.start);
+        let (first_a, first_b) = (start_a(chunk.start), start_b(chunk.start));
         for r in chunk {
-            let (s, e) = (start(r) - first, start(r + 1) - first);
-            if with_b {
-                f(r, &mut a[s..e], &mut b[s..e]);
-            } else {
-                f(r, &mut a[s..e], &mut []);
-            }
+            let (sa, ea) = (start_a(r) - first_a, start_a(r + 1) - first_a);
+            let (sb, eb) = (start_b(r) - first_b, start_b(r + 1) - first_b);
+            f(r, &mut a[sa..ea], &mut b[sb..eb]);
         }
     };
     #[cfg(feature = "parallel")]
@@ -44,13 +56,8 @@ pub fn for_rows2<A: Send, B: Send>(
             let mut r = rows.start;
             while r < rows.end {
                 let next = (r + CHUNK).min(rows.end);
-                let len = start(next) - start(r);
-                let (ha, ta) = std::mem::take(&mut a).split_at_mut(len);
-                let (hb, tb) = if with_b {
-                    std::mem::take(&mut b).split_at_mut(len)
-                } else {
-                    (&mut [][..], &mut [][..])
-                };
+                let (ha, ta) = std::mem::take(&mut a).split_at_mut(start_a(next) - start_a(r));
+                let (hb, tb) = std::mem::take(&mut b).split_at_mut(start_b(next) - start_b(r));
                 parts.push((r..next, ha, hb));
                 a = ta;
                 b = tb;

@@ -4,7 +4,16 @@
 //! faces and edges are ordered as OpenSubdiv orders them (edge `i` leaves the vertex in face
 //! `i`; the next edge is the one entering it), so tangent masks start from the same edge.
 
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::subdiv::rows;
 use crate::subdiv::sdc::crease::Rule;
+
+thread_local! {
+    /// Per-thread buffers of the fan being walked around a vertex.
+    static FAN: RefCell<(Vec<Index>, Vec<Index>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+}
 
 /// Index type of all topology arrays.
 pub type Index = u32;
@@ -272,59 +281,60 @@ impl Level {
     /// twice lists it twice, and the occurrences are matched in order (OpenSubdiv's
     /// `populateLocalIndices`).
     pub fn populate_local_indices(&mut self) {
-        let mut vfl = vec![0 as LocalIndex; self.vertex_faces.members.len()];
-        for v in 0..self.vertex_count {
-            let a = self.vertex_faces.offsets[v] as usize;
-            let faces = self.vertex_faces.get(v);
-            let mut last = u32::MAX;
-            for (i, &f) in faces.iter().enumerate() {
-                let fv = self.face(f as usize);
-                let from = if f == last {
-                    vfl[a + i - 1] as usize + 1
-                } else {
-                    0
-                };
-                let pos = fv[from..]
-                    .iter()
-                    .position(|&x| x == v as Index)
-                    .map_or(0, |p| p + from);
-                vfl[a + i] = pos as LocalIndex;
-                last = f;
-            }
-        }
-        let mut vel = vec![0u8; self.vertex_edges.members.len()];
-        for v in 0..self.vertex_count {
-            let a = self.vertex_edges.offsets[v] as usize;
-            let edges = self.vertex_edges.get(v);
-            for (i, &e) in edges.iter().enumerate() {
-                let [e0, e1] = self.edge_vertices[e as usize];
-                vel[a + i] = if e0 != e1 {
-                    (v as Index == e1) as u8
-                } else {
-                    (i > 0 && edges[i - 1] == e) as u8
-                };
-            }
-        }
-        let mut efl = vec![0 as LocalIndex; self.edge_faces.members.len()];
-        for e in 0..self.edge_count() {
-            let a = self.edge_faces.offsets[e] as usize;
-            let faces = self.edge_faces.get(e);
-            let mut last = u32::MAX;
-            for (i, &f) in faces.iter().enumerate() {
-                let fe = self.face_edges(f as usize);
-                let from = if f == last {
-                    efl[a + i - 1] as usize + 1
-                } else {
-                    0
-                };
-                let pos = fe[from..]
-                    .iter()
-                    .position(|&x| x == e as Index)
-                    .map_or(0, |p| p + from);
-                efl[a + i] = pos as LocalIndex;
-                last = f;
-            }
-        }
+        let level: &Level = self;
+        // The k-th occurrence of `x` in `list` for the k-th repeat of the same container.
+        let place = |list: &[Index], x: Index, from: usize| {
+            list[from..]
+                .iter()
+                .position(|&y| y == x)
+                .map_or(0, |p| p + from)
+        };
+        let mut vfl = vec![0 as LocalIndex; level.vertex_faces.members.len()];
+        rows::for_rows(
+            0..level.vertex_count,
+            |v| level.vertex_faces.offsets[v] as usize,
+            &mut vfl,
+            |v, out| {
+                let faces = level.vertex_faces.get(v);
+                for i in 0..faces.len() {
+                    let again = i > 0 && faces[i - 1] == faces[i];
+                    let from = if again { out[i - 1] as usize + 1 } else { 0 };
+                    out[i] = place(level.face(faces[i] as usize), v as Index, from) as LocalIndex;
+                }
+            },
+        );
+        let mut vel = vec![0u8; level.vertex_edges.members.len()];
+        rows::for_rows(
+            0..level.vertex_count,
+            |v| level.vertex_edges.offsets[v] as usize,
+            &mut vel,
+            |v, out| {
+                let edges = level.vertex_edges.get(v);
+                for (i, &e) in edges.iter().enumerate() {
+                    let [e0, e1] = level.edge_vertices[e as usize];
+                    out[i] = if e0 != e1 {
+                        (v as Index == e1) as u8
+                    } else {
+                        (i > 0 && edges[i - 1] == e) as u8
+                    };
+                }
+            },
+        );
+        let mut efl = vec![0 as LocalIndex; level.edge_faces.members.len()];
+        rows::for_rows(
+            0..level.edge_count(),
+            |e| level.edge_faces.offsets[e] as usize,
+            &mut efl,
+            |e, out| {
+                let faces = level.edge_faces.get(e);
+                for i in 0..faces.len() {
+                    let again = i > 0 && faces[i - 1] == faces[i];
+                    let from = if again { out[i - 1] as usize + 1 } else { 0 };
+                    let fe = level.face_edges(faces[i] as usize);
+                    out[i] = place(fe, e as Index, from) as LocalIndex;
+                }
+            },
+        );
         self.vertex_face_local = vfl;
         self.vertex_edge_local = vel;
         self.edge_face_local = efl;
@@ -485,11 +495,7 @@ impl Level {
             self.vertex_tags[a as usize].non_manifold = true;
             self.vertex_tags[b as usize].non_manifold = true;
         }
-        for v in 0..nv {
-            if !self.vertex_tags[v].non_manifold && !self.order_vertex_incidences(v) {
-                self.vertex_tags[v].non_manifold = true;
-            }
-        }
+        self.order_incidences();
         if self.edge_sharpness.len() != ne {
             self.edge_sharpness = vec![0.0; ne];
         }
@@ -502,11 +508,39 @@ impl Level {
         self.populate_local_indices();
     }
 
-    /// Orders the faces and edges around vertex `v` as one fan; false when they don't form
-    /// one (then the vertex is non-manifold and keeps its incidences unordered).
-    fn order_vertex_incidences(&mut self, v: usize) -> bool {
-        let faces = self.vertex_faces.get(v);
-        let edges = self.vertex_edges.get(v);
+    /// Orders the faces and edges around every vertex not already known to be
+    /// non-manifold as one fan, by parallel tasks; a vertex whose incidences form no fan is
+    /// non-manifold and keeps them unordered.
+    fn order_incidences(&mut self) {
+        let mut faces = std::mem::take(&mut self.vertex_faces.members);
+        let mut edges = std::mem::take(&mut self.vertex_edges.members);
+        let fan: Vec<AtomicBool> = (0..self.vertex_count)
+            .map(|v| AtomicBool::new(!self.vertex_tags[v].non_manifold))
+            .collect();
+        let level: &Level = self;
+        rows::for_row_pairs(
+            0..level.vertex_count,
+            |v| level.vertex_faces.offsets[v] as usize,
+            |v| level.vertex_edges.offsets[v] as usize,
+            &mut faces,
+            &mut edges,
+            |v, faces, edges| {
+                if fan[v].load(Ordering::Relaxed) && !level.order_fan(v, faces, edges) {
+                    fan[v].store(false, Ordering::Relaxed);
+                }
+            },
+        );
+        self.vertex_faces.members = faces;
+        self.vertex_edges.members = edges;
+        for (tag, fan) in self.vertex_tags.iter_mut().zip(fan) {
+            tag.non_manifold |= !fan.into_inner();
+        }
+    }
+
+    /// Orders `faces` and `edges`, the incidences of vertex `v`, as one fan; false when they
+    /// don't form one (then they are left as they are). Reads only the faces' and edges'
+    /// relations of the level.
+    fn order_fan(&self, v: usize, faces: &mut [Index], edges: &mut [Index]) -> bool {
         let (fc, ec) = (faces.len(), edges.len());
         if fc == 0 || ec < 2 || ec > fc + 1 {
             return false;
@@ -522,7 +556,7 @@ impl Level {
             f_start = 0;
             e_start = 0;
             fv_start = 0;
-            for &e in edges {
+            for &e in edges.iter() {
                 let ef = self.edge_faces.get(e as usize);
                 if ef.len() == 1 {
                     e_start = e;
@@ -534,8 +568,27 @@ impl Level {
                 }
             }
         }
-        let mut of = Vec::with_capacity(fc);
-        let mut oe = Vec::with_capacity(ec);
+        FAN.with_borrow_mut(|(of, oe)| {
+            of.clear();
+            oe.clear();
+            self.walk_fan((f_start, e_start, fv_start), fc, ec, of, oe) && {
+                faces.copy_from_slice(of);
+                edges.copy_from_slice(oe);
+                true
+            }
+        })
+    }
+
+    /// A vertex's fan from its first face, edge and the vertex's place in that face: `fc`
+    /// faces into `of` and `ec` edges into `oe`; false when the incidences are not one fan.
+    fn walk_fan(
+        &self,
+        (mut f_start, mut e_start, mut fv_start): (usize, Index, usize),
+        fc: usize,
+        ec: usize,
+        of: &mut Vec<Index>,
+        oe: &mut Vec<Index>,
+    ) -> bool {
         of.push(f_start as Index);
         oe.push(e_start);
         let e_first = e_start;
@@ -566,11 +619,6 @@ impl Level {
             }
             e_start = e_next;
         }
-        if of.len() != fc {
-            return false;
-        }
-        self.vertex_faces.get_mut(v).copy_from_slice(&of);
-        self.vertex_edges.get_mut(v).copy_from_slice(&oe);
-        true
+        of.len() == fc
     }
 }
