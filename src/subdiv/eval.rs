@@ -15,7 +15,7 @@
 //! the vertex's limit position and the derivatives, which the parameterization does not
 //! define there, are NaN.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
 use crate::error::{Error, Result};
 use crate::subdiv::bfr::surface::{
@@ -26,7 +26,7 @@ use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::{self, Rule};
 use crate::subdiv::sdc::options::{Options, Scheme};
 use crate::subdiv::sdc::scheme::Rules;
-use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
+use crate::subdiv::topo::descriptor::TopologyDescriptor;
 use crate::subdiv::topo::{Index, Level};
 
 /// The most local refinement steps for one evaluation (parameter resolution 2^-48).
@@ -599,49 +599,10 @@ pub(crate) fn neighbourhood(
         }
     }
     // Local vertex ids in order of first use.
-    let mut id_of: HashMap<Index, usize> = HashMap::new();
-    let mut used: Vec<Index> = Vec::new();
-    let mut desc = TopologyDescriptor::default();
-    let mut out_pts = Vec::new();
-    for &g in &faces {
-        let fv = level.face(g);
-        desc.face_counts.push(fv.len());
-        for &x in fv {
-            let id = *id_of.entry(x).or_insert_with(|| {
-                used.push(x);
-                out_pts.extend_from_slice(&pts[x as usize * w..(x as usize + 1) * w]);
-                used.len() - 1
-            });
-            desc.face_vertices.push(id);
-        }
-        if level.face_holes[g] {
-            desc.holes.push(desc.face_counts.len() - 1);
-        }
-    }
-    desc.vertex_count = used.len();
-    let mut seen_edges: HashSet<usize> = HashSet::new();
-    for &g in &faces {
-        for &e in level.face_edges(g) {
-            let e = e as usize;
-            let s = level.edge_sharpness[e];
-            if s > 0.0 && seen_edges.insert(e) && level.edge_faces.count(e) >= 2 {
-                let [a, b] = level.edge_vertices[e];
-                desc.creases.push(EdgeCrease {
-                    v0: id_of[&a],
-                    v1: id_of[&b],
-                    sharpness: s as f64,
-                });
-            }
-        }
-    }
-    for (id, &x) in used.iter().enumerate() {
-        let s = level.vertex_sharpness[x as usize];
-        if s > 0.0 {
-            desc.corners.push(VertexCorner {
-                vertex: id,
-                sharpness: s as f64,
-            });
-        }
+    let (desc, used) = level.sub_descriptor(&faces);
+    let mut out_pts = Vec::with_capacity(used.len() * w);
+    for &x in &used {
+        out_pts.extend_from_slice(&pts[x as usize * w..(x as usize + 1) * w]);
     }
     (desc, out_pts)
 }

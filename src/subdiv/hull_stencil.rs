@@ -31,7 +31,6 @@ use crate::subdiv::primvar::LimitKind;
 use crate::subdiv::refine::Split;
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::stencil::{level_groups, limit_groups, Groups, LimitStencilTable, StencilTable};
-use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
 use crate::subdiv::topo::{Index, Level};
 
 /// Faces per task while keys are gathered and owners assigned.
@@ -279,49 +278,21 @@ fn build_template(
     hull: &[u32],
 ) -> Option<Template> {
     let base = &refiner.levels[0];
-    let mut faces: Vec<Index> = base
+    let mut faces: Vec<usize> = base
         .face(f)
         .iter()
         .flat_map(|&v| base.vertex_faces.get(v as usize))
-        .copied()
+        .map(|&h| h as usize)
         .collect();
     faces.sort_unstable();
     faces.dedup();
-    let local_of = |v: Index| hull.iter().position(|&h| h == v).expect("hull vertex");
-    let mut desc = TopologyDescriptor {
-        vertex_count: hull.len(),
-        ..Default::default()
-    };
-    let mut creased = Vec::new();
-    for &h in &faces {
-        let verts = base.face(h as usize);
-        desc.face_counts.push(verts.len());
-        desc.face_vertices
-            .extend(verts.iter().map(|&v| local_of(v)));
-        for &e in base.face_edges(h as usize) {
-            let s = base.edge_sharpness[e as usize];
-            if s > 0.0 && !creased.contains(&e) {
-                creased.push(e);
-                let [a, b] = base.edge_vertices[e as usize];
-                desc.creases.push(EdgeCrease {
-                    v0: local_of(a),
-                    v1: local_of(b),
-                    sharpness: s as f64,
-                });
-            }
-        }
-    }
-    for (l, &v) in hull.iter().enumerate() {
-        let s = base.vertex_sharpness[v as usize];
-        if s > 0.0 {
-            desc.corners.push(VertexCorner {
-                vertex: l,
-                sharpness: s as f64,
-            });
-        }
+    let (desc, used) = base.sub_descriptor(&faces);
+    // The rows are mapped through the hull of the key: the numbering must be the same.
+    if used != hull {
+        return None;
     }
     let local = Refiner::try_new(&desc, refiner.scheme(), refiner.options(), level).ok()?;
-    let lf = faces.partition_point(|&h| (h as usize) < f);
+    let lf = faces.partition_point(|&h| h < f);
     let points = level_groups(&local, level);
     let groups = if limit {
         let kinds = [

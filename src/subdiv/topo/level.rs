@@ -5,14 +5,39 @@
 //! `i`; the next edge is the one entering it), so tangent masks start from the same edge.
 
 use std::cell::RefCell;
+use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::subdiv::rows;
 use crate::subdiv::sdc::crease::Rule;
+use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
 
 thread_local! {
     /// Per-thread buffers of the fan being walked around a vertex.
     static FAN: RefCell<(Vec<Index>, Vec<Index>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+}
+
+/// For each component `x` with faces `rel.get(x)`: where `x` is in each face's `list`, the
+/// k-th occurrence for the k-th repeat of the same face (OpenSubdiv's
+/// `populateLocalIndices`), by parallel tasks.
+fn places<'a>(rel: &Relation, list: impl Fn(usize) -> &'a [Index] + Sync) -> Vec<LocalIndex> {
+    let mut out = vec![0 as LocalIndex; rel.members.len()];
+    rows::for_rows(
+        0..rel.len(),
+        |x| rel.offsets[x] as usize,
+        &mut out,
+        |x, out| {
+            let faces = rel.get(x);
+            for i in 0..faces.len() {
+                let again = i > 0 && faces[i - 1] == faces[i];
+                let from = if again { out[i - 1] as usize + 1 } else { 0 };
+                let l = list(faces[i] as usize);
+                let at = l[from..].iter().position(|&y| y as usize == x);
+                out[i] = at.map_or(0, |p| p + from) as LocalIndex;
+            }
+        },
+    );
+    out
 }
 
 /// Index type of all topology arrays.
@@ -282,27 +307,8 @@ impl Level {
     /// `populateLocalIndices`).
     pub fn populate_local_indices(&mut self) {
         let level: &Level = self;
-        // The k-th occurrence of `x` in `list` for the k-th repeat of the same container.
-        let place = |list: &[Index], x: Index, from: usize| {
-            list[from..]
-                .iter()
-                .position(|&y| y == x)
-                .map_or(0, |p| p + from)
-        };
-        let mut vfl = vec![0 as LocalIndex; level.vertex_faces.members.len()];
-        rows::for_rows(
-            0..level.vertex_count,
-            |v| level.vertex_faces.offsets[v] as usize,
-            &mut vfl,
-            |v, out| {
-                let faces = level.vertex_faces.get(v);
-                for i in 0..faces.len() {
-                    let again = i > 0 && faces[i - 1] == faces[i];
-                    let from = if again { out[i - 1] as usize + 1 } else { 0 };
-                    out[i] = place(level.face(faces[i] as usize), v as Index, from) as LocalIndex;
-                }
-            },
-        );
+        let vfl = places(&level.vertex_faces, |f| level.face(f));
+        let efl = places(&level.edge_faces, |f| level.face_edges(f));
         let mut vel = vec![0u8; level.vertex_edges.members.len()];
         rows::for_rows(
             0..level.vertex_count,
@@ -320,24 +326,59 @@ impl Level {
                 }
             },
         );
-        let mut efl = vec![0 as LocalIndex; level.edge_faces.members.len()];
-        rows::for_rows(
-            0..level.edge_count(),
-            |e| level.edge_faces.offsets[e] as usize,
-            &mut efl,
-            |e, out| {
-                let faces = level.edge_faces.get(e);
-                for i in 0..faces.len() {
-                    let again = i > 0 && faces[i - 1] == faces[i];
-                    let from = if again { out[i - 1] as usize + 1 } else { 0 };
-                    let fe = level.face_edges(faces[i] as usize);
-                    out[i] = place(fe, e as Index, from) as LocalIndex;
-                }
-            },
-        );
         self.vertex_face_local = vfl;
         self.vertex_edge_local = vel;
         self.edge_face_local = efl;
+    }
+
+    /// The faces `faces` of this level as a mesh of their own: local vertices numbered by
+    /// first appearance (returned, as this level's vertices), the holes among the faces, and
+    /// the sharpness of their vertices and of their edges (boundary edges need none: they
+    /// are sharp in any mesh).
+    pub(crate) fn sub_descriptor(&self, faces: &[usize]) -> (TopologyDescriptor, Vec<Index>) {
+        let mut id_of: HashMap<Index, usize> = HashMap::new();
+        let mut used: Vec<Index> = Vec::new();
+        let mut desc = TopologyDescriptor::default();
+        for &g in faces {
+            let fv = self.face(g);
+            desc.face_counts.push(fv.len());
+            for &x in fv {
+                let id = *id_of.entry(x).or_insert_with(|| {
+                    used.push(x);
+                    used.len() - 1
+                });
+                desc.face_vertices.push(id);
+            }
+            if self.face_holes[g] {
+                desc.holes.push(desc.face_counts.len() - 1);
+            }
+        }
+        desc.vertex_count = used.len();
+        let mut seen_edges: HashSet<usize> = HashSet::new();
+        for &g in faces {
+            for &e in self.face_edges(g) {
+                let e = e as usize;
+                let s = self.edge_sharpness[e];
+                if s > 0.0 && seen_edges.insert(e) && self.edge_faces.count(e) >= 2 {
+                    let [a, b] = self.edge_vertices[e];
+                    desc.creases.push(EdgeCrease {
+                        v0: id_of[&a],
+                        v1: id_of[&b],
+                        sharpness: s as f64,
+                    });
+                }
+            }
+        }
+        for (id, &x) in used.iter().enumerate() {
+            let s = self.vertex_sharpness[x as usize];
+            if s > 0.0 {
+                desc.corners.push(VertexCorner {
+                    vertex: id,
+                    sharpness: s as f64,
+                });
+            }
+        }
+        (desc, used)
     }
 
     /// The edge joining `v0` and `v1`, if any.
