@@ -36,7 +36,8 @@ use crate::subdiv::topo::{Index, Level};
 /// Faces per task while keys are gathered and owners assigned.
 const FACES: usize = 2048;
 
-/// Templates are used when at least this many faces share each on average. A template
+/// Templates are used when at least this many faces share each on average (weighed by
+/// their hulls' sizes, as a template's cost grows with its hull). A template
 /// costs a small refinement of its own, which on a regular hull takes what the
 /// level-by-level build spends on about 8 faces at levels 2 and 3 (measured: 41 and 164 µs
 /// against 5.2 and 21 µs a face), so at this share the templates cost at most half the
@@ -377,7 +378,23 @@ struct KeyedFaces {
     keys: Vec<Vec<u32>>,
 }
 
-fn key_faces(base: &Level, scratch: &mut Scratch, faces: std::ops::Range<usize>) -> KeyedFaces {
+/// Hull vertices a run of faces may gather on average per face before the templates are
+/// given up: around a vertex of valence n every face's hull has about 2n vertices, and
+/// copying rows over such hulls costs more than building them level by level.
+const MAX_MEAN_HULL: usize = 64;
+
+/// The hulls and keys of `faces`; `None` when the hulls are too large on average (unless
+/// `force`).
+fn key_faces(
+    base: &Level,
+    scratch: &mut Scratch,
+    faces: std::ops::Range<usize>,
+    force: bool,
+) -> Option<KeyedFaces> {
+    let bound = match force {
+        true => usize::MAX,
+        false => MAX_MEAN_HULL * faces.len(),
+    };
     let mut out = KeyedFaces {
         hull: Vec::with_capacity(faces.len() * 16),
         start: Vec::with_capacity(faces.len() + 1),
@@ -389,6 +406,9 @@ fn key_faces(base: &Level, scratch: &mut Scratch, faces: std::ops::Range<usize>)
     out.start.push(0);
     for f in faces {
         scratch.gather(base, f, &mut out.hull, &mut key);
+        if out.hull.len() > bound {
+            return None;
+        }
         out.start.push(out.hull.len() as u32);
         // Neighbouring faces often share their key (or alternate between two, as the
         // triangles of a strip do): compare with the last few before hashing.
@@ -407,7 +427,7 @@ fn key_faces(base: &Level, scratch: &mut Scratch, faces: std::ops::Range<usize>)
         };
         out.key.push(id);
     }
-    out
+    Some(out)
 }
 
 /// Rows per task of the running sums.
@@ -500,17 +520,19 @@ fn assemble(
         base.edge_sharpness.iter().any(|&s| s > 0.0),
         base.vertex_sharpness.iter().any(|&s| s > 0.0),
     );
-    let run = |s: &mut Scratch, c: usize| key_faces(base, s, c * FACES..((c + 1) * FACES).min(nf));
+    let run =
+        |s: &mut Scratch, c: usize| key_faces(base, s, c * FACES..((c + 1) * FACES).min(nf), force);
     #[cfg(feature = "parallel")]
-    let mut runs: Vec<KeyedFaces> = (0..chunks)
+    let runs: Option<Vec<KeyedFaces>> = (0..chunks)
         .into_par_iter()
         .map_init(|| Scratch::new(base, sharp), run)
         .collect();
     #[cfg(not(feature = "parallel"))]
-    let mut runs: Vec<KeyedFaces> = {
+    let runs: Option<Vec<KeyedFaces>> = {
         let mut s = Scratch::new(base, sharp);
         (0..chunks).map(|c| run(&mut s, c)).collect()
     };
+    let mut runs = runs?;
     let mut ids: KeyMap<u32> = KeyMap::default();
     let mut first_face = Vec::new();
     for (c, r) in runs.iter_mut().enumerate() {
@@ -531,7 +553,14 @@ fn assemble(
         }
     }
     drop(ids);
-    if !force && first_face.len().saturating_mul(MIN_SHARE) > nf {
+    // A template's cost grows with its hull: weigh the distinct hulls against all of them.
+    let hull_len = |f: usize| {
+        let r = &runs[f / FACES];
+        (r.start[f % FACES + 1] - r.start[f % FACES]) as usize
+    };
+    let distinct: usize = first_face.iter().map(|&f| hull_len(f)).sum();
+    let all: usize = runs.iter().map(|r| r.hull.len()).sum();
+    if !force && distinct.saturating_mul(MIN_SHARE) > all {
         return None;
     }
     let build = |&f: &usize| {
@@ -549,6 +578,10 @@ fn assemble(
     // Every point's writer: (face << 32) | the point's place in the face's template, and
     // the size of its first row.
     let rows = refiner.levels[level].vertex_count;
+    let bytes = rows.saturating_mul(12);
+    if bytes > crate::limits::memory_budget(isize::MAX as usize) {
+        return Some(Err(Error::AllocationFailed { bytes }));
+    }
     let owner: Vec<AtomicU64> = (0..rows).map(|_| AtomicU64::new(u64::MAX)).collect();
     let sizes: Vec<AtomicU32> = (0..rows).map(|_| AtomicU32::new(0)).collect();
     let claim = |c: usize| {
@@ -791,6 +824,51 @@ mod tests {
                 same_table(&desc, scheme, m.options(), level);
             }
         }
+    }
+
+    /// A torus grid of `nu` × `nv` quads, or (`poles`) a tube of `nv` rings of `nu` vertices
+    /// closed by two poles of valence `nu`.
+    fn torus(nu: usize, nv: usize, poles: bool) -> TopologyDescriptor {
+        let at = |a: usize, b: usize| (a % nu) * nv + b % nv;
+        let mut faces: Vec<Vec<usize>> = Vec::new();
+        for i in 0..nu {
+            for j in 0..nv - poles as usize {
+                faces.push(vec![at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+            }
+            if poles {
+                faces.push(vec![nu * nv, at(i + 1, 0), at(i, 0)]);
+                faces.push(vec![at(i, nv - 1), at(i + 1, nv - 1), nu * nv + 1]);
+            }
+        }
+        TopologyDescriptor {
+            vertex_count: nu * nv + if poles { 2 } else { 0 },
+            face_counts: faces.iter().map(Vec::len).collect(),
+            face_vertices: faces.concat(),
+            ..Default::default()
+        }
+    }
+
+    /// Without `force`, templates are taken for a regular grid and left for the
+    /// level-by-level build when the hulls around a pole are too large or too distinct;
+    /// `stencils` gives the same tables either way.
+    #[test]
+    fn templates_are_taken_where_they_pay() {
+        let o = Options::default();
+        let grid = Refiner::try_new(&torus(24, 20, false), Scheme::Catmark, o, 2).unwrap();
+        assert!(from_templates(&grid, 2, false).is_some());
+        assert!(limit_from_templates(&grid, false).is_some());
+        assert_eq!(
+            grid.stencils(2).unwrap(),
+            grid.stencils_by_levels(2).unwrap()
+        );
+        // Two poles of valence 200: 400 faces whose hulls hold about 400 vertices each.
+        let poles = Refiner::try_new(&torus(200, 6, true), Scheme::Catmark, o, 2).unwrap();
+        assert!(from_templates(&poles, 2, false).is_none());
+        assert!(from_templates(&poles, 2, true).is_some());
+        assert_eq!(
+            poles.stencils(2).unwrap(),
+            poles.stencils_by_levels(2).unwrap()
+        );
     }
 
     /// A torus grid, in order and with its faces shuffled and rotated, with random creases (semi-sharp and
