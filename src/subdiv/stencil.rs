@@ -654,10 +654,12 @@ impl Refiner {
     /// [`Error::AllocationFailed`].
     pub fn stencils(&self, level: usize) -> Result<StencilTable> {
         self.level(level)?;
-        // At level 1 a stencil is one mask over base points: computing it costs no more
-        // than copying it from a template, and the hulls' keys would be extra work.
-        let templates = match level {
-            0 | 1 => None,
+        // At level 1 a stencil is one mask over base points. A quad split still gains from
+        // templates (four rows per face to copy for one key: catmark 100k faces, 43 → 40 ms
+        // on warm memory, 70 → 39 ms on fresh, and a smaller peak), a triangle split does
+        // not (two rows per face, larger hulls: Loop 100k, 17.5 → 32 ms).
+        let templates = match (level, self.maps.first().map(|m| m.split)) {
+            (0, _) | (1, Some(Split::Triangles)) => None,
             _ => crate::subdiv::hull_stencil::from_templates(self, level, false),
         };
         match templates {
@@ -680,8 +682,8 @@ impl Refiner {
     /// Errors: as [`Refiner::stencils`].
     pub fn limit_stencils(&self) -> Result<LimitStencilTable> {
         let last = self.max_level();
-        // As for [`Refiner::stencils`]; a limit stencil costs two masks, so templates pay
-        // from level 1 on.
+        // As for [`Refiner::stencils`]; a limit stencil is a mask of masks, so templates pay
+        // from level 1 on (catmark 100k faces: 88 ms against 760 ms).
         let templates = match last {
             0 => None,
             _ => crate::subdiv::hull_stencil::limit_from_templates(self, false),
