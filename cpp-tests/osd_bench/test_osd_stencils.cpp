@@ -1,6 +1,6 @@
 // knotwork's stencil tables (kw_subdiv_refiner_stencils) against OpenSubdiv's
 // Far::StencilTableFactoryReal<double>::Create (last level only, factorized over the control
-// vertices) on generated meshes: a quad torus (catmark), the triangulated torus (loop), a creased,
+// vertices) on generated meshes: quad tori (catmark), triangulated tori (loop), a creased,
 // cornered and holed cube (catmark and bilinear), levels 1 to 3. Both builders merge a source
 // vertex into the stencil in order of first appearance, so the rows are compared entry by entry:
 // same count of stencils, same sizes, same indices in the same order, and the same weights bit
@@ -70,12 +70,19 @@ static void check_case(const char* name, const Mesh& m, int level) {
 int main() {
   const Mesh quads = torus(12, 20, false);
   const Mesh tris = torus(10, 14, true);
+  // knotwork copies the tori's tables (but Loop's at level 1) from per-neighbourhood
+  // templates, as at least 16 faces share each neighbourhood; the larger tori share more.
+  // The cube's tables are built level by level.
+  const Mesh big_quads = torus(50, 40, false);
+  const Mesh big_tris = torus(40, 30, true);
   const Mesh cube = tagged_cube();
   Mesh cube_bilinear = cube;
   cube_bilinear.scheme = KW_SUBDIV_SCHEME_BILINEAR;
   for (int level = 1; level <= 3; ++level) {
     check_case("torus catmark", quads, level);
     check_case("torus loop", tris, level);
+    check_case("big catmark", big_quads, level);
+    check_case("big loop", big_tris, level);
     check_case("cube catmark", cube, level);
     check_case("cube bilinear", cube_bilinear, level);
   }

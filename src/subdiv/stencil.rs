@@ -11,11 +11,11 @@
 //! row holds OpenSubdiv's entries in OpenSubdiv's order, accumulated in the same order
 //! (checked entry by entry against `Far::StencilTableFactoryReal<double>` in cpp-tests).
 //!
-//! From level 2 on, when the faces of the mesh share few neighbourhoods (on average at
-//! least 16 faces per neighbourhood, as on regular regions; `hull_stencil.rs`),
-//! the table is instead copied from per-face templates: each neighbourhood is refined alone
-//! once and its rows mapped to every face that has it. The result is the same table, bit for
-//! bit; only the work differs.
+//! From level 2 on (level 1 too for quad splits, and limit tables from level 1), when the
+//! faces of the mesh share few neighbourhoods (on average at least 16 faces per
+//! neighbourhood, as on regular regions; `hull_stencil.rs`), the table is instead copied from
+//! per-face templates: each neighbourhood is refined alone once and its rows mapped to every
+//! face that has it. The result is the same table, bit for bit; only the work differs.
 
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
