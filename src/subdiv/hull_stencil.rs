@@ -861,6 +861,13 @@ mod tests {
             grid.stencils(2).unwrap(),
             grid.stencils_by_levels(2).unwrap()
         );
+        // A level below the refiner's last (whose topology is complete).
+        let deeper = Refiner::try_new(&torus(24, 20, false), Scheme::Catmark, o, 3).unwrap();
+        assert!(from_templates(&deeper, 2, false).is_some());
+        assert_eq!(
+            deeper.stencils(2).unwrap(),
+            grid.stencils_by_levels(2).unwrap()
+        );
         // Two poles of valence 200: 400 faces whose hulls hold about 400 vertices each.
         let poles = Refiner::try_new(&torus(200, 6, true), Scheme::Catmark, o, 2).unwrap();
         assert!(from_templates(&poles, 2, false).is_none());
