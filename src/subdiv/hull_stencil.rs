@@ -20,7 +20,6 @@
 //! the edge's first face, a point at a base vertex by the vertex's first face.
 
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 #[cfg(feature = "parallel")]
@@ -44,47 +43,10 @@ const FACES: usize = 2048;
 /// level-by-level build.
 const MIN_SHARE: usize = 16;
 
-/// FxHash-style mixing for the integer keys (the standard SipHash costs more than the rest
-/// of a face's work).
-#[derive(Default)]
-struct KeyHasher(u64);
-
-impl KeyHasher {
-    #[inline]
-    fn add(&mut self, x: u64) {
-        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-}
-
-impl Hasher for KeyHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        let mut chunks = bytes.chunks_exact(8);
-        for c in &mut chunks {
-            self.add(u64::from_le_bytes(c.try_into().expect("8 bytes")));
-        }
-        for &b in chunks.remainder() {
-            self.add(b as u64);
-        }
-    }
-
-    fn write_u32(&mut self, i: u32) {
-        self.add(i as u64);
-    }
-
-    fn write_u64(&mut self, i: u64) {
-        self.add(i);
-    }
-
-    fn write_usize(&mut self, i: usize) {
-        self.add(i as u64);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-type KeyMap<V> = HashMap<Vec<u32>, V, BuildHasherDefault<KeyHasher>>;
+/// Keys to their numbers. The standard hasher, whose resistance to chosen collisions keeps
+/// a crafted mesh from turning the lookups quadratic; most faces never hash, as their key
+/// is one of the last few met.
+type KeyMap<V> = HashMap<Vec<u32>, V>;
 
 /// Per-task scratch for gathering hulls: each base vertex's local number (`u32::MAX` when
 /// not in the hull being gathered) and the hull's faces.
