@@ -70,9 +70,9 @@ static void check_case(const char* name, const Mesh& m, int level) {
 int main() {
   const Mesh quads = torus(12, 20, false);
   const Mesh tris = torus(10, 14, true);
-  // knotwork copies the tori's tables (but Loop's at level 1) from per-neighbourhood
-  // templates, as at least 16 faces share each neighbourhood; the larger tori share more.
-  // The cube's tables are built level by level.
+  // knotwork copies the catmark tori's tables, and the larger Loop torus's from level 2, from
+  // per-neighbourhood templates; the small Loop torus (too few faces share each
+  // neighbourhood), Loop at level 1 and the cube are built level by level.
   const Mesh big_quads = torus(50, 40, false);
   const Mesh big_tris = torus(40, 30, true);
   const Mesh cube = tagged_cube();
