@@ -74,22 +74,7 @@ impl Scratch {
     /// made of (faces, their local vertices, edge and vertex sharpness), so that equal keys
     /// give equal templates. Leaves `self.faces` holding the hull's faces.
     fn gather(&mut self, base: &Level, f: usize, hull: &mut Vec<u32>, key: &mut Vec<u32>) {
-        self.faces.clear();
-        for &v in base.face(f) {
-            self.faces
-                .extend_from_slice(base.vertex_faces.get(v as usize));
-        }
-        // Insertion sort: a hull has a dozen faces or so, met nearly in order.
-        for i in 1..self.faces.len() {
-            let x = self.faces[i];
-            let mut j = i;
-            while j > 0 && self.faces[j - 1] > x {
-                self.faces[j] = self.faces[j - 1];
-                j -= 1;
-            }
-            self.faces[j] = x;
-        }
-        self.faces.dedup();
+        corner_faces(base, f, &mut self.faces);
         key.clear();
         key.push(self.faces.len() as u32);
         key.push(self.faces.partition_point(|&h| (h as usize) < f) as u32);
@@ -120,6 +105,17 @@ impl Scratch {
             self.local[v as usize] = u32::MAX;
         }
     }
+}
+
+/// The faces around the corners of face `f` (the faces of its hull), in the order of their
+/// global indices, into `out`.
+fn corner_faces(base: &Level, f: usize, out: &mut Vec<Index>) {
+    out.clear();
+    for &v in base.face(f) {
+        out.extend_from_slice(base.vertex_faces.get(v as usize));
+    }
+    out.sort_unstable();
+    out.dedup();
 }
 
 /// Where a point of a template lies on its face.
@@ -241,14 +237,9 @@ fn build_template(
     hull: &[u32],
 ) -> Option<Template> {
     let base = &refiner.levels[0];
-    let mut faces: Vec<usize> = base
-        .face(f)
-        .iter()
-        .flat_map(|&v| base.vertex_faces.get(v as usize))
-        .map(|&h| h as usize)
-        .collect();
-    faces.sort_unstable();
-    faces.dedup();
+    let mut faces = Vec::new();
+    corner_faces(base, f, &mut faces);
+    let faces: Vec<usize> = faces.iter().map(|&h| h as usize).collect();
     let (desc, used) = base.sub_descriptor(&faces);
     // The rows are mapped through the hull of the key: the numbering must be the same.
     if used != hull {
