@@ -65,6 +65,29 @@ fn snippet_with_known_content() {
 }
 
 #[test]
+fn vertex_weights_colours_and_continued_lines_read_as_the_plain_records() {
+    let plain = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nt corner 1/1/0 3 2\n");
+    // The specification's weight, a colour (with and without alpha or weight), and faces
+    // and tags continued over lines with a backslash.
+    let decorated = parse(
+        "v 0 0 0 1\n\
+         v 1 0 0 0.25 0.5 0.75\n\
+         v 1 1 0 0.1 0.2 0.3 1\n\
+         v 0 1 0\n\
+         f 1 2 \\\n\
+         3 \\\n\
+         4\n\
+         t corner \\\n1/1/0 3 2\n",
+    );
+    assert_eq!(decorated, plain);
+    // The line of an error is the line its record starts on.
+    let err = ObjMesh::parse("v 0 0 0\nf 1 \\\n2 \\\n9\n", "x.obj").unwrap_err();
+    assert!(err.to_string().starts_with("x.obj:2:"), "{err}");
+    // A backslash on the last line continues nothing.
+    assert_eq!(parse("v 0 0 0 \\").positions, vec![0.0; 3]);
+}
+
+#[test]
 fn faces_without_vt_indices_have_no_face_uvs() {
     // vt records alone do not make face-varying data; neither do v//n corners.
     let m = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1//1 2//1 3//1\n");
@@ -240,7 +263,17 @@ fn malformed_records_report_their_line() {
     // (text after the three vertices on lines 1-3, line of the error, message fragment)
     let cases: &[(&str, usize, &str)] = &[
         ("v 1 2\n", 4, "3 expected"),
-        ("v 1 2 3 1\n", 4, "3 expected"),
+        ("v 1 2 3 1 1\n", 4, "3 expected"),
+        ("v 1 2 3 1 1 1 1 1\n", 4, "3 expected"),
+        ("v 1 2 3 w\n", 4, "weight or colour \"w\" is not a number"),
+        ("v 1 2 3 0.5 0.5 nan\n", 4, "not finite"),
+        ("v 1 2 \\\n3 x\n", 4, "weight or colour"),
+        // A comment after the backslash: the line does not end in one.
+        (
+            "f 1 2 \\ # continued\n3\n",
+            4,
+            "index \"\\\\\" is not an integer",
+        ),
         ("v 1 x 3\n", 4, "not a number"),
         ("v 1 nan 3\n", 4, "not finite"),
         ("v inf 0 0\n", 4, "not finite"),

@@ -3,8 +3,10 @@
 //!
 //! Reading ([`ObjMesh::parse`], [`ObjMesh::read`]):
 //!
-//! * `v x y z`: exactly three finite coordinates (a fourth, rational `w`, or vertex colours are
-//!   refused rather than silently dropped).
+//! * `v x y z`: three finite coordinates, optionally followed by the specification's weight
+//!   `w` (meaningful for rational curves only) or by a vertex colour `r g b` (`x y z r g b`,
+//!   and seven values for `w r g b` or `r g b a`), as many exporters write them. Those extra
+//!   values must be finite numbers and are then dropped: the mesh holds positions only.
 //! * `vt u v [w]`: two or three finite values; `w` is checked and dropped.
 //! * `f c1 c2 c3 ...`: three or more corners `v`, `v/t`, `v/t/n` or `v//n`. Indices are 1-based,
 //!   or negative relative to the records read so far (`-1` is the last `v`). As in standard
@@ -21,7 +23,8 @@
 //!   are range-checked once the whole file is read (tags may precede the faces), with the
 //!   tag's line number.
 //! * Everything after `#` on a line is a comment; `vn`, `s`, `g`, `o`, `usemtl`, `mtllib` and
-//!   any other record are ignored. Lines may end in `\r\n`.
+//!   any other record are ignored. Lines may end in `\r\n`. A line ending in a backslash
+//!   continues on the next (errors name the line the record starts on).
 //!
 //! Sharpness follows OpenSubdiv: a negative value counts as 0 (smooth), 10 or more is
 //! infinitely sharp, and the value is rounded to `f32` as `Sdc` stores it (`7.9` becomes

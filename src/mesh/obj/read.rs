@@ -39,9 +39,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<ObjMesh> {
         line,
         message,
     };
-    for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let data = raw.split('#').next().unwrap_or("");
+    for (line, data) in records(text) {
         let tokens: Vec<&str> = data.split_ascii_whitespace().collect();
         let Some((&keyword, args)) = tokens.split_first() else {
             continue;
@@ -77,6 +75,37 @@ pub(super) fn parse(text: &str, file: &str) -> Result<ObjMesh> {
         r.mesh.face_uvs = Some(r.face_uvs);
     }
     Ok(r.mesh)
+}
+
+/// The records of an OBJ text with the line each starts on, comments removed. A line whose
+/// data ends in a backslash continues on the next line (the OBJ specification's line
+/// continuation, which some exporters use for long faces).
+fn records(text: &str) -> impl Iterator<Item = (usize, String)> + '_ {
+    let mut lines = text.lines().enumerate();
+    std::iter::from_fn(move || {
+        let (i, raw) = lines.next()?;
+        let mut data = String::new();
+        let mut part = raw;
+        loop {
+            let code = part.split('#').next().unwrap_or("").trim_end();
+            match code.strip_suffix('\\') {
+                // The comment ends the record even after a backslash.
+                Some(head) if code.len() == part.trim_end().len() => {
+                    data.push_str(head);
+                    data.push(' ');
+                    match lines.next() {
+                        Some((_, next)) => part = next,
+                        None => break,
+                    }
+                }
+                _ => {
+                    data.push_str(code);
+                    break;
+                }
+            }
+        }
+        Some((i + 1, data))
+    })
 }
 
 /// A finite decimal number (Rust's `f64` grammar, which is `strtod`'s without hex floats).
@@ -116,11 +145,20 @@ fn obj_index(tok: &str, count: usize, what: &str) -> std::result::Result<usize, 
 
 impl Reader {
     fn vertex(&mut self, args: &[&str]) -> Msg {
-        if args.len() != 3 {
-            return Err(format!("v has {} values, 3 expected", args.len()));
+        // x y z, optionally followed by the specification's weight w or by the colour r g b
+        // (a, or w r g b) that many exporters append. Subdivision reads the position; the
+        // rest must still be numbers.
+        if ![3, 4, 6, 7].contains(&args.len()) {
+            return Err(format!(
+                "v has {} values, 3 expected (or 4 with a weight, 6 or 7 with a colour)",
+                args.len()
+            ));
         }
-        for a in args {
+        for a in &args[..3] {
             self.mesh.positions.push(number(a, "coordinate")?);
+        }
+        for a in &args[3..] {
+            number(a, "vertex weight or colour")?;
         }
         Ok(())
     }
