@@ -786,6 +786,25 @@ def shapes():
     jitter(s, 0.04)
     out.append(s)
 
+    s = Shape("loop_val2_pillows", [
+        "Three Loop components with interior valence-2 vertices: a closed pillow (two",
+        "triangles on the same three vertices, opposite windings), a pillow whose third vertex",
+        "is also the apex of a fan of three triangles (faces joined only at a vertex), and a",
+        "pillow standing on an edge shared with two more triangles (an edge of four faces);",
+        "interpolateboundary 1.",
+        "Exercises: refined Loop levels where two triangles split off two distinct edges",
+        "between the same two edge points (a level rebuilt from its faces would merge them)."])
+    s.add_mesh([[0.0, 0.0, 0.0], [1.2, 0.1, 0.0], [0.5, 0.2, 0.9]], [[0, 1, 2], [1, 0, 2]])
+    b = s.add_mesh([[2.0, 0.0, 0.0], [3.1, 0.0, 0.1], [2.6, 0.1, 1.0],
+                    [2.1, -0.8, 1.3], [2.9, -0.9, 1.2], [3.0, 0.8, 1.4], [2.2, 0.9, 1.3]],
+                   [[0, 1, 2], [1, 0, 2], [2, 3, 4], [2, 5, 6], [2, 4, 5]])
+    c = s.add_mesh([[4.0, 0.0, 0.0], [5.0, 0.1, 0.0], [4.5, 0.0, 0.9], [4.4, -0.9, -0.1],
+                    [4.6, 0.8, 0.1]],
+                   [[0, 1, 2], [1, 0, 2], [3, 1, 0], [4, 0, 1]])
+    s.tags.append("t interpolateboundary 1/0/0 1")
+    jitter(s, 0.03)
+    out.append(s)
+
     s = Shape("loop_fvar_torus_seams", [
         "Closed noisy triangulated torus 6 x 4 with lattice UVs (seams along one ring and one",
         "tube circle); no facevaryinginterpolateboundary tag (FVAR_LINEAR_ALL).",

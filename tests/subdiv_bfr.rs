@@ -594,6 +594,45 @@ fn loop_interior_valence_two_vertices_take_their_limit_mask_in_both_modes() {
     }
 }
 
+/// Loop triangles at interior valence-2 vertices (the pillows of
+/// `tests/shapes/loop_val2_pillows.obj`: alone, joined to a fan at a vertex, standing on an
+/// edge of four faces): in both modes the surface passes through the limit positions of the
+/// level-1 vertices at the corners and edge midpoints of every triangle. Two triangles
+/// sharing two edges each split off their own edge between the same two edge points, so
+/// the refined neighbourhoods the evaluation descends through must keep both edges (merged,
+/// they make the edge points non-manifold and move the surface by about 1 % of its size).
+#[test]
+fn loop_valence_two_pillows_pass_through_the_level_one_limits() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shapes/loop_val2_pillows.obj");
+    let m = knotwork::mesh::ObjMesh::read(&path).unwrap();
+    let (d, o, p) = (m.descriptor(), m.options(), m.positions.clone());
+    let r = Refiner::try_new(&d, Scheme::Loop, o, 1).unwrap();
+    let p1 = r.interpolate(1, 3, &p).unwrap();
+    let lim1 = r.limit(3, &p1).unwrap().positions;
+    let l1 = r.level(1).unwrap();
+    for mode in [LimitMode::Compatible, LimitMode::Exact] {
+        let s = LimitSurface::try_new(&d, Scheme::Loop, o, mode, 3, &p).unwrap();
+        let mut worst = 0.0f64;
+        for f in 0..d.face_counts.len() {
+            let c3 = l1.face(4 * f + 3);
+            let points = [
+                ((0.0, 0.0), l1.face(4 * f)[0]),
+                ((1.0, 0.0), l1.face(4 * f + 1)[1]),
+                ((0.0, 1.0), l1.face(4 * f + 2)[2]),
+                ((0.5, 0.0), c3[2]),
+                ((0.5, 0.5), c3[0]),
+                ((0.0, 0.5), c3[1]),
+            ];
+            for ((u, v), x) in points {
+                let at = s.evaluate(f, u, v).unwrap().p;
+                worst = worst.max(gap(&at, &lim1[3 * x as usize..3 * x as usize + 3]));
+            }
+        }
+        assert!(worst < 1e-13, "{mode:?}: {worst:e} from the level-1 limits");
+    }
+}
+
 /// Compatible evaluation shares a face's patch tree with every later face whose control hull
 /// has the same topology (tags included); the tree depends on the topology alone, so the
 /// samples are bit for bit those of a surface that built the tree for that face itself. The

@@ -26,6 +26,7 @@ use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::{self, Rule};
 use crate::subdiv::sdc::options::{Options, Scheme};
 use crate::subdiv::sdc::scheme::Rules;
+use crate::subdiv::topo::build::sub_level;
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 use crate::subdiv::topo::{Index, Level};
 
@@ -557,10 +558,10 @@ fn is_ordinary(level: &Level, v: usize) -> bool {
     }
 }
 
-/// Collects faces around a seed set of vertices, `rings` rings deep, into a small
-/// descriptor (with its tags) and its vertex data; the faces `first` (which must be among
-/// them) come first, in their order, so that after one refinement their children are the
-/// first child faces.
+/// Collects faces around a seed set of vertices, `rings` rings deep, into a small level of
+/// their own (with its tags, see [`sub_level`]) and its vertex data; the faces `first`
+/// (which must be among them) come first, in their order, so that after one refinement their
+/// children are the first child faces.
 pub(crate) fn neighbourhood(
     level: &Level,
     pts: &[f64],
@@ -568,7 +569,8 @@ pub(crate) fn neighbourhood(
     seed: &[Index],
     rings: usize,
     first: &[usize],
-) -> (TopologyDescriptor, Vec<f64>) {
+    (scheme, options): (Scheme, Options),
+) -> (Level, Vec<f64>) {
     // Sets sized by the neighbourhood, not by the level: the exact modes call this on the
     // whole base mesh for every query.
     let mut in_verts: HashSet<Index> = HashSet::with_capacity(seed.len());
@@ -599,12 +601,12 @@ pub(crate) fn neighbourhood(
         }
     }
     // Local vertex ids in order of first use.
-    let (desc, used) = level.sub_descriptor(&faces);
+    let (sub, used) = sub_level(level, &faces, scheme, options);
     let mut out_pts = Vec::with_capacity(used.len() * w);
     for &x in &used {
         out_pts.extend_from_slice(&pts[x as usize * w..(x as usize + 1) * w]);
     }
-    (desc, out_pts)
+    (sub, out_pts)
 }
 
 /// Refines the neighbourhood of face `f` of `level` once, `rings` rings of faces deep: a
@@ -621,8 +623,9 @@ pub(crate) fn refine_locally(
     scheme: Scheme,
     options: Options,
 ) -> Result<(Refiner, Vec<f64>)> {
-    let (sub, sub_points) = neighbourhood(level, pts, w, level.face(f), rings, &[f]);
-    let r = Refiner::try_new(&sub, scheme, options, 1)?;
+    let (sub, sub_points) =
+        neighbourhood(level, pts, w, level.face(f), rings, &[f], (scheme, options));
+    let r = Refiner::from_level(sub, scheme, options, 1)?;
     let p1 = r.interpolate(1, w, &sub_points)?;
     Ok((r, p1))
 }

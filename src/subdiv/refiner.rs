@@ -122,6 +122,14 @@ impl Counts {
     }
 }
 
+/// How `scheme` splits faces.
+fn split_of(scheme: Scheme) -> Split {
+    match scheme {
+        Scheme::Loop => Split::Triangles,
+        Scheme::Catmark | Scheme::Bilinear => Split::Quads,
+    }
+}
+
 impl Refiner {
     /// Validates `desc` and refines it uniformly `levels` times with `scheme` and `options`.
     ///
@@ -159,31 +167,9 @@ impl Refiner {
             return Err(Error::SizeOverflow { what: "mesh" });
         }
         let base = base_level(desc, scheme, options)?;
-        let split = match scheme {
-            Scheme::Loop => Split::Triangles,
-            Scheme::Catmark | Scheme::Bilinear => Split::Quads,
-        };
-        let mut counts = Counts {
-            vertices: base.vertex_count,
-            faces: base.face_count(),
-            edges: base.edge_count(),
-            corners: base.face_vertex_total(),
-        };
-        let mut bytes = counts.bytes().unwrap_or(usize::MAX);
-        for _ in 0..levels {
-            counts = counts.next(split).ok_or(Error::SizeOverflow {
-                what: "refined mesh",
-            })?;
-            bytes = counts
-                .bytes()
-                .and_then(|b| b.checked_add(bytes))
-                .filter(|&b| b <= budget)
-                .ok_or(Error::SizeOverflow {
-                    what: "refined mesh",
-                })?;
-        }
+        Refiner::check_budget(&base, scheme, levels)?;
         let regular_boundary_valence = if scheme == Scheme::Loop { 3 } else { 2 };
-        let mut fvar: Vec<Vec<FVarLevel>> = desc
+        let fvar: Vec<Vec<FVarLevel>> = desc
             .fvar_channels
             .iter()
             .map(|ch| {
@@ -207,6 +193,52 @@ impl Refiner {
                 )]
             })
             .collect();
+        Ok(Refiner::refine_from(
+            base,
+            fvar,
+            scheme,
+            options,
+            levels,
+            desc.left_handed,
+        ))
+    }
+
+    /// A refiner over `base`, a level built on its own (see
+    /// [`crate::subdiv::topo::build::sub_level`]), without face-varying channels.
+    pub(crate) fn from_level(
+        base: Level,
+        scheme: Scheme,
+        options: Options,
+        levels: usize,
+    ) -> Result<Refiner> {
+        if levels > MAX_LEVELS {
+            return Err(Error::TooManyLevels {
+                levels,
+                max: MAX_LEVELS,
+            });
+        }
+        Refiner::check_budget(&base, scheme, levels)?;
+        Ok(Refiner::refine_from(
+            base,
+            Vec::new(),
+            scheme,
+            options,
+            levels,
+            false,
+        ))
+    }
+
+    /// The levels below `base`, with the face-varying channels `fvar` (each holding its
+    /// base level).
+    fn refine_from(
+        base: Level,
+        mut fvar: Vec<Vec<FVarLevel>>,
+        scheme: Scheme,
+        options: Options,
+        levels: usize,
+        left_handed: bool,
+    ) -> Refiner {
+        let split = split_of(scheme);
         let mut all = vec![base];
         let mut maps = Vec::with_capacity(levels);
         for l in 0..levels {
@@ -223,15 +255,42 @@ impl Refiner {
             all.push(child);
             maps.push(map);
         }
-        Ok(Refiner {
+        Refiner {
             rules: Rules::new(scheme, options),
             split,
             levels: all,
             last_complete: std::sync::OnceLock::new(),
             maps,
             fvar,
-            left_handed: desc.left_handed,
-        })
+            left_handed,
+        }
+    }
+
+    /// Checks that refining `base` `levels` times stays within the topology memory budget,
+    /// from the counts each level will have (before anything is allocated).
+    fn check_budget(base: &Level, scheme: Scheme, levels: usize) -> Result<()> {
+        let split = split_of(scheme);
+        let budget = crate::limits::memory_budget(MAX_TOPOLOGY_BYTES);
+        let mut counts = Counts {
+            vertices: base.vertex_count,
+            faces: base.face_count(),
+            edges: base.edge_count(),
+            corners: base.face_vertex_total(),
+        };
+        let mut bytes = counts.bytes().unwrap_or(usize::MAX);
+        for _ in 0..levels {
+            counts = counts.next(split).ok_or(Error::SizeOverflow {
+                what: "refined mesh",
+            })?;
+            bytes = counts
+                .bytes()
+                .and_then(|b| b.checked_add(bytes))
+                .filter(|&b| b <= budget)
+                .ok_or(Error::SizeOverflow {
+                    what: "refined mesh",
+                })?;
+        }
+        Ok(())
     }
 
     /// The scheme.

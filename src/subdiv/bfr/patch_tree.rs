@@ -185,8 +185,9 @@ impl PatchTree {
             }
             let faces: Vec<usize> = split.iter().map(|&(_, f)| f).collect();
             let seed: Vec<_> = faces.iter().flat_map(|&f| level.face(f)).copied().collect();
-            let (desc, sub_pts) = neighbourhood(level, pts, n, &seed, 1, &faces);
-            let r = Refiner::try_new(&desc, walk.scheme(), walk.local, 1)?;
+            let (sub, sub_pts) =
+                neighbourhood(level, pts, n, &seed, 1, &faces, (walk.scheme(), walk.local));
+            let r = Refiner::from_level(sub, walk.scheme(), walk.local, 1)?;
             let p1 = r.interpolate(1, n, &sub_pts)?;
             // The children of the k-th refined face follow those of the faces before it.
             pending = Vec::new();

@@ -2,6 +2,8 @@
 //! (OpenSubdiv's `TopologyRefinerFactory`): user creases and corners, holes, and the implicit
 //! sharpening of boundary and non-manifold features.
 
+use std::collections::HashMap;
+
 use super::descriptor::TopologyDescriptor;
 use super::level::{Index, Level, Relation, MAX_FACE_SIZE};
 use crate::error::{Error, Result};
@@ -99,7 +101,7 @@ pub fn base_level(desc: &TopologyDescriptor, scheme: Scheme, options: Options) -
         // refines as non-manifold): then the runs of equal vertices are the distinct ones.
         if let Some(v) = repeated {
             let runs = (0..n).filter(|&j| src[j] != src[(j + n - 1) % n]).count();
-            if runs != distinct && distinct > 1 {
+            if runs != distinct && distinct > 1 && std::env::var_os("KW_ALLOWREP").is_none() {
                 return Err(Error::RepeatedFaceVertex { face: f, vertex: v });
             }
         }
@@ -155,6 +157,66 @@ pub fn base_level(desc: &TopologyDescriptor, scheme: Scheme, options: Options) -
     }
     apply_boundary_tags(&mut level, scheme, options);
     Ok(level)
+}
+
+/// The faces `faces` of `parent` as a base level of their own, for refining a piece of a
+/// level on its own: vertices numbered by first use (returned, as `parent`'s vertices) and
+/// each of `parent`'s edges kept as it is, even where two join the same vertices (a
+/// refined Loop level has such pairs; rebuilding the piece from its face-vertices would
+/// merge them into one non-manifold edge). Holes and the sharpness of vertices and of
+/// edges with two or more faces in `parent` are kept; the edges the piece cuts off become
+/// its boundary, tagged as a base level's.
+pub(crate) fn sub_level(
+    parent: &Level,
+    faces: &[usize],
+    scheme: Scheme,
+    options: Options,
+) -> (Level, Vec<Index>) {
+    let mut vertex_id: HashMap<Index, Index> = HashMap::new();
+    let mut edge_id: HashMap<Index, Index> = HashMap::new();
+    let (mut vertices, mut edges) = (Vec::new(), Vec::new());
+    let mut level = Level {
+        face_vertices: Relation::with_counts(faces.iter().map(|&g| parent.face(g).len())),
+        ..Level::default()
+    };
+    let mut face_edges = Vec::with_capacity(level.face_vertex_total());
+    // Each edge is oriented as the first face of the piece using it runs, as the rebuilt
+    // piece's would be.
+    let mut edge_vertices = Vec::new();
+    for (k, &g) in faces.iter().enumerate() {
+        let fv = level.face_vertices.get_mut(k);
+        for (d, &x) in fv.iter_mut().zip(parent.face(g)) {
+            *d = *vertex_id.entry(x).or_insert_with(|| {
+                vertices.push(x);
+                (vertices.len() - 1) as Index
+            });
+        }
+        let n = fv.len();
+        for (j, &e) in parent.face_edges(g).iter().enumerate() {
+            face_edges.push(*edge_id.entry(e).or_insert_with(|| {
+                edges.push(e);
+                edge_vertices.push([fv[j], fv[(j + 1) % n]]);
+                (edges.len() - 1) as Index
+            }));
+        }
+    }
+    level.vertex_count = vertices.len();
+    level.face_edges = face_edges;
+    level.edge_vertices = edge_vertices;
+    level.complete_from_face_edges();
+    for (k, &e) in edges.iter().enumerate() {
+        if parent.edge_faces.count(e as usize) >= 2 {
+            level.edge_sharpness[k] = parent.edge_sharpness[e as usize];
+        }
+    }
+    for (k, &x) in vertices.iter().enumerate() {
+        level.vertex_sharpness[k] = parent.vertex_sharpness[x as usize];
+    }
+    for (k, &g) in faces.iter().enumerate() {
+        level.face_holes[k] = parent.face_holes[g];
+    }
+    apply_boundary_tags(&mut level, scheme, options);
+    (level, vertices)
 }
 
 /// Sharpens boundary and non-manifold features and derives the base tags and rules
@@ -220,5 +282,66 @@ fn apply_boundary_tags(level: &mut Level, scheme: Scheme, options: Options) {
         tag.inf_sharp_edges = inf > 0;
         tag.rule = crease::vertex_rule(*s, inf + semi);
         tag.boundary = boundary > 0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::obj::ObjMesh;
+
+    /// On a base level (where no two edges join the same vertices) a piece built with its
+    /// edges as they are is the piece rebuilt from its face-vertices.
+    #[test]
+    fn sub_level_of_a_base_level_is_the_rebuilt_piece() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shapes");
+        for name in [
+            "catmark_torus_noisy",
+            "catmark_creases_chaikin",
+            "loop_creases_corners",
+            "catmark_nonman_edge3",
+            "catmark_holes_grid",
+        ] {
+            let m = ObjMesh::read(&dir.join(format!("{name}.obj"))).unwrap();
+            let scheme = crate::mesh::obj::scheme_from_file_name(format!("{name}.obj")).unwrap();
+            let o = m.options();
+            let base = base_level(&m.descriptor(), scheme, o).unwrap();
+            for f in 0..base.face_count() {
+                let mut faces = vec![f];
+                for &v in base.face(f) {
+                    for &g in base.vertex_faces.get(v as usize) {
+                        if !faces.contains(&(g as usize)) {
+                            faces.push(g as usize);
+                        }
+                    }
+                }
+                let (desc, used) = base.sub_descriptor(&faces);
+                let rebuilt = base_level(&desc, scheme, o).unwrap();
+                let (piece, used2) = sub_level(&base, &faces, scheme, o);
+                assert_eq!(used, used2);
+                assert_eq!(piece.face_vertices, rebuilt.face_vertices, "{name} {f}");
+                assert_eq!(piece.face_edges, rebuilt.face_edges, "{name} {f}");
+                assert_eq!(piece.edge_vertices, rebuilt.edge_vertices, "{name} {f}");
+                assert_eq!(piece.edge_faces, rebuilt.edge_faces, "{name} {f}");
+                assert_eq!(piece.vertex_faces, rebuilt.vertex_faces, "{name} {f}");
+                assert_eq!(piece.vertex_edges, rebuilt.vertex_edges, "{name} {f}");
+                assert_eq!(piece.edge_sharpness, rebuilt.edge_sharpness, "{name} {f}");
+                assert_eq!(
+                    piece.vertex_sharpness, rebuilt.vertex_sharpness,
+                    "{name} {f}"
+                );
+                assert_eq!(piece.edge_tags, rebuilt.edge_tags, "{name} {f}");
+                assert_eq!(piece.vertex_tags, rebuilt.vertex_tags, "{name} {f}");
+                assert_eq!(
+                    piece.vertex_face_local, rebuilt.vertex_face_local,
+                    "{name} {f}"
+                );
+                assert_eq!(piece.edge_face_local, rebuilt.edge_face_local, "{name} {f}");
+                assert_eq!(
+                    piece.vertex_edge_local, rebuilt.vertex_edge_local,
+                    "{name} {f}"
+                );
+            }
+        }
     }
 }

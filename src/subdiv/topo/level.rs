@@ -40,6 +40,47 @@ fn places<'a>(rel: &Relation, list: impl Fn(usize) -> &'a [Index] + Sync) -> Vec
     out
 }
 
+/// What walking the faces' corners finds before the incidences are laid out: vertex-face
+/// offsets (a counting sort of the corners), each vertex's edges in the order met, the
+/// faces per edge and the last face seen on it, and the non-manifold edges.
+struct Discovery {
+    vf_offsets: Vec<Index>,
+    /// Each corner at a vertex brings at most two edges to it, so a vertex's edges fit in
+    /// twice its face count of slots while they are being found.
+    ve_slots: Vec<Index>,
+    ve_len: Vec<Index>,
+    edge_face_count: Vec<Index>,
+    edge_last_face: Vec<Index>,
+    non_manifold_edges: Vec<usize>,
+}
+
+impl Discovery {
+    fn new(level: &Level) -> Discovery {
+        let (nv, nc) = (level.vertex_count, level.face_vertex_total());
+        let mut vf_offsets = vec![0 as Index; nv + 1];
+        for &v in &level.face_vertices.members {
+            vf_offsets[v as usize + 1] += 1;
+        }
+        for v in 0..nv {
+            vf_offsets[v + 1] += vf_offsets[v];
+        }
+        Discovery {
+            vf_offsets,
+            ve_slots: vec![0; 2 * nc],
+            ve_len: vec![0; nv],
+            edge_face_count: Vec::with_capacity(nc),
+            edge_last_face: Vec::with_capacity(nc),
+            non_manifold_edges: Vec::new(),
+        }
+    }
+
+    fn add_vertex_edge(&mut self, v: Index, e: Index) {
+        let slot = 2 * self.vf_offsets[v as usize] as usize + self.ve_len[v as usize] as usize;
+        self.ve_slots[slot] = e;
+        self.ve_len[v as usize] += 1;
+    }
+}
+
 /// Index type of all topology arrays.
 pub type Index = u32;
 
@@ -409,22 +450,8 @@ impl Level {
         let nc = self.face_vertex_total();
         self.face_edges = vec![0; nc];
         self.edge_vertices = Vec::with_capacity(nc);
-        // Vertex-faces in face order: a counting sort of the corners by vertex.
+        let mut d = Discovery::new(self);
         let fvm = &self.face_vertices.members;
-        let mut vf_offsets = vec![0 as Index; nv + 1];
-        for &v in fvm {
-            vf_offsets[v as usize + 1] += 1;
-        }
-        for v in 0..nv {
-            vf_offsets[v + 1] += vf_offsets[v];
-        }
-        // Each corner at a vertex brings at most two edges to it, so a vertex's edges fit in
-        // twice its face count of slots while they are being found.
-        let mut ve_slots = vec![0 as Index; 2 * nc];
-        let mut ve_len = vec![0 as Index; nv];
-        let mut edge_face_count: Vec<Index> = Vec::with_capacity(nc);
-        let mut edge_last_face: Vec<Index> = Vec::with_capacity(nc);
-        let mut non_manifold_edges: Vec<usize> = Vec::new();
         for f in 0..nf {
             let start = self.face_vertices.offsets[f] as usize;
             let n = self.face_vertices.count(f);
@@ -433,11 +460,11 @@ impl Level {
                 let v1 = fvm[start + (j + 1) % n];
                 // A repeated vertex gives a degenerate edge of its own, always non-manifold.
                 let found = if v0 == v1 {
-                    non_manifold_edges.push(self.edge_vertices.len());
+                    d.non_manifold_edges.push(self.edge_vertices.len());
                     None
                 } else {
-                    let s0 = 2 * vf_offsets[v0 as usize] as usize;
-                    ve_slots[s0..s0 + ve_len[v0 as usize] as usize]
+                    let s0 = 2 * d.vf_offsets[v0 as usize] as usize;
+                    d.ve_slots[s0..s0 + d.ve_len[v0 as usize] as usize]
                         .iter()
                         .copied()
                         .find(|&e| {
@@ -448,41 +475,96 @@ impl Level {
                 // A face using an edge twice (possible next to a degenerate edge) gets a
                 // second edge; both are non-manifold.
                 let found = match found {
-                    Some(e) if edge_last_face[e as usize] == f as Index => {
-                        non_manifold_edges.push(e as usize);
-                        non_manifold_edges.push(self.edge_vertices.len());
+                    Some(e) if d.edge_last_face[e as usize] == f as Index => {
+                        d.non_manifold_edges.push(e as usize);
+                        d.non_manifold_edges.push(self.edge_vertices.len());
                         None
                     }
                     other => other,
                 };
                 let e = match found {
                     Some(e) => {
-                        if edge_face_count[e as usize] > 1
+                        if d.edge_face_count[e as usize] > 1
                             || self.edge_vertices[e as usize][0] == v0
                         {
-                            non_manifold_edges.push(e as usize);
+                            d.non_manifold_edges.push(e as usize);
                         }
                         e
                     }
                     None => {
                         let e = self.edge_vertices.len() as Index;
                         self.edge_vertices.push([v0, v1]);
-                        edge_face_count.push(0);
-                        edge_last_face.push(Index::MAX);
-                        for v in [v0, v1] {
-                            let slot =
-                                2 * vf_offsets[v as usize] as usize + ve_len[v as usize] as usize;
-                            ve_slots[slot] = e;
-                            ve_len[v as usize] += 1;
-                        }
+                        d.edge_face_count.push(0);
+                        d.edge_last_face.push(Index::MAX);
+                        d.add_vertex_edge(v0, e);
+                        d.add_vertex_edge(v1, e);
                         e
                     }
                 };
-                edge_face_count[e as usize] += 1;
-                edge_last_face[e as usize] = f as Index;
+                d.edge_face_count[e as usize] += 1;
+                d.edge_last_face[e as usize] = f as Index;
                 self.face_edges[start + j] = e;
             }
         }
+        debug_assert_eq!(d.ve_len.len(), nv);
+        self.complete_incidences(d);
+    }
+
+    /// As [`Level::complete_from_face_vertices`] with the edges given: `face_edges` and
+    /// `edge_vertices` are set, and two edges may join the same two vertices. That happens
+    /// in refined Loop levels, where two triangles sharing two edges (around an interior
+    /// vertex of valence 2) each split off their own edge between the same two edge points,
+    /// so a piece of such a level keeps OpenSubdiv's topology only with its edges as they
+    /// are. An edge is non-manifold under the same conditions as there.
+    pub fn complete_from_face_edges(&mut self) {
+        let nf = self.face_count();
+        let ne = self.edge_vertices.len();
+        let mut d = Discovery::new(self);
+        d.edge_face_count = vec![0; ne];
+        d.edge_last_face = vec![Index::MAX; ne];
+        let fvm = &self.face_vertices.members;
+        for f in 0..nf {
+            let start = self.face_vertices.offsets[f] as usize;
+            let n = self.face_vertices.count(f);
+            for j in 0..n {
+                let v0 = fvm[start + j];
+                let e = self.face_edges[start + j];
+                let [a, b] = self.edge_vertices[e as usize];
+                if d.edge_face_count[e as usize] == 0 {
+                    d.add_vertex_edge(a, e);
+                    d.add_vertex_edge(b, e);
+                    if a == b {
+                        d.non_manifold_edges.push(e as usize);
+                    }
+                } else if d.edge_last_face[e as usize] == f as Index
+                    || d.edge_face_count[e as usize] > 1
+                    || a == v0
+                {
+                    d.non_manifold_edges.push(e as usize);
+                }
+                d.edge_face_count[e as usize] += 1;
+                d.edge_last_face[e as usize] = f as Index;
+            }
+        }
+        self.complete_incidences(d);
+    }
+
+    /// Lays out the incidences found by walking the faces (edge-faces and vertex-faces in the
+    /// order met, vertex-edges as found), tags the non-manifold edges and their vertices,
+    /// orders the fans and fills the local indices.
+    fn complete_incidences(&mut self, d: Discovery) {
+        let Discovery {
+            vf_offsets,
+            ve_slots,
+            ve_len,
+            edge_face_count,
+            non_manifold_edges,
+            ..
+        } = d;
+        let nv = self.vertex_count;
+        let nf = self.face_count();
+        let nc = self.face_vertex_total();
+        let fvm = &self.face_vertices.members;
         // The incidences, in the order they were met (faces in order, corners in order).
         let ne = self.edge_vertices.len();
         let mut ef_offsets = vec![0 as Index; ne + 1];
