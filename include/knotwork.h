@@ -349,6 +349,11 @@ typedef struct kw_subdiv_topology_desc {
   const struct kw_subdiv_fvar_channel *fvar_channels;
   // Faces are wound clockwise.
   bool left_handed;
+  // Accept faces that visit a vertex again away from itself (`[a, b, a, c]`) and refine
+  // them as OpenSubdiv does (the doubled edges become non-manifold). Off by default:
+  // such a face is `KW_STATUS_REPEATED_FACE_VERTEX`. A vertex repeated next to itself (a
+  // degenerate edge) is always accepted.
+  bool allow_repeated_vertices;
 } kw_subdiv_topology_desc;
 
 // Counts of one refinement level.

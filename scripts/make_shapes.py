@@ -30,6 +30,7 @@ class Shape:
         self.corners = []  # (vertex, sharpness)
         self.holes = []
         self.tags = []  # option tag lines, written as given
+        self.folded = False  # faces may visit a vertex twice ([a, b, a, c])
 
     def add_mesh(self, verts, faces):
         base = len(self.v)
@@ -51,7 +52,7 @@ class Shape:
         assert 0 < len(self.f) <= 500, (self.name, len(self.f))
         for f in self.f:
             assert len(f) >= 3, (self.name, f)
-            assert len(set(f)) == len(f), (self.name, "repeated vertex", f)
+            assert self.folded or len(set(f)) == len(f), (self.name, "repeated vertex", f)
             assert all(0 <= i < n for i in f), (self.name, f)
         if self.name.startswith("loop_"):
             assert all(len(f) == 3 for f in self.f), self.name
@@ -514,6 +515,25 @@ def shapes():
         for k in range(count):
             s.f.append([0, ring[k], mids[k], ring[k + 1]])
     jitter(s, 0.03, skip={0})
+    out.append(s)
+
+    s = Shape("catmark_nonman_folded", [
+        "A noisy 3 x 3 grid with three folded quads [a, t, a, c], each visiting its vertex a",
+        "twice: two standing on the same interior edge (which then has four faces), one on a",
+        "boundary edge; each fold also hangs a dangling edge a-t. A semi-sharp crease on",
+        "another interior edge; interpolateboundary 1.",
+        "Exercises: faces that repeat a vertex away from itself (accepted on request, refined",
+        "as OpenSubdiv does: the face's doubled edges get a second instance, non-manifold)."])
+    s.folded = True
+    v, f, idx = grid(3, 3)
+    s.add_mesh(v, f)
+    for a, c, up in ((idx(1, 1), idx(2, 1), (1.4, 1.3, 0.9)), (idx(2, 1), idx(1, 1), (1.6, 0.7, -0.8)),
+                     (idx(0, 2), idx(0, 3), (-0.6, 2.5, 0.5))):
+        s.v.append(list(up))
+        s.f.append([a, len(s.v) - 1, a, c])
+    s.creases.append((idx(1, 2), idx(2, 2), 1.5))
+    s.tags.append("t interpolateboundary 1/0/0 1")
+    jitter(s, 0.03)
     out.append(s)
 
     s = Shape("catmark_isolated_verts", [

@@ -623,15 +623,18 @@ fn corpus_parses_as_its_readme_describes_and_round_trips() {
     }
 }
 
-/// Topology checks the generator also makes: faces of three or more distinct vertices,
-/// creases on edges, tag indices in range, loop shapes of triangles.
+/// Topology checks the generator also makes: faces of three or more distinct vertices
+/// (except in the shape of folded faces), creases on edges, tag indices in range, loop
+/// shapes of triangles.
 fn check_valid_topology(name: &str, m: &ObjMesh) {
     let mut edges = HashSet::new();
     let mut start = 0;
     for &n in &m.face_counts {
         let f = &m.face_vertices[start..start + n];
         let distinct: HashSet<_> = f.iter().collect();
-        assert_eq!(distinct.len(), n, "{name}: repeated vertex in {f:?}");
+        if name != "catmark_nonman_folded.obj" {
+            assert_eq!(distinct.len(), n, "{name}: repeated vertex in {f:?}");
+        }
         for k in 0..n {
             let (a, b) = (f[k], f[(k + 1) % n]);
             edges.insert((a.min(b), a.max(b)));

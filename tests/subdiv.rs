@@ -416,11 +416,19 @@ fn bad_input_has_its_own_error() {
         err(&x, Scheme::Catmark),
         Error::FaceTooSmall { face: 0, size: 2 }
     ));
-    let x = desc(4, &[&[0, 1, 0, 2]]);
+    let mut x = desc(4, &[&[0, 1, 0, 2]]);
     assert!(matches!(
         err(&x, Scheme::Catmark),
         Error::RepeatedFaceVertex { face: 0, vertex: 0 }
     ));
+    // On request the folded face is refined as OpenSubdiv refines it: each doubled edge is
+    // met twice by the face, so it gets a second instance and both are non-manifold.
+    x.allow_repeated_vertices = true;
+    let r = Refiner::try_new(&x, Scheme::Catmark, opts, 1).unwrap();
+    let base = r.level(0).unwrap();
+    assert_eq!(base.edge_count(), 4);
+    assert!(base.edge_tags.iter().all(|t| t.non_manifold));
+    assert_eq!(r.level(1).unwrap().face_count(), 4);
     // Positions within a face are 16-bit (OpenSubdiv's limit): 65535 vertices at most.
     let big = |n: usize| TopologyDescriptor {
         vertex_count: n,

@@ -3379,6 +3379,10 @@ static void rule_subdiv_repeated_face_vertex(void) {
     d.face_counts = counts;
     d.face_vertices = bad;
     EXPECT_SD_NEW_FAILS(KW_STATUS_REPEATED_FACE_VERTEX, "face 0 uses vertex 0 more than once", &d, &o, 1);
+    /* on request, folded faces are refined as OpenSubdiv refines them */
+    d.allow_repeated_vertices = true;
+    EXPECT_SD_NEW_OK(&d, &o, 1);
+    d.allow_repeated_vertices = false;
     /* repeated next to itself: a degenerate edge, accepted as OpenSubdiv does */
     d.face_vertices = degenerate;
     EXPECT_SD_NEW_OK(&d, &o, 1);

@@ -82,6 +82,8 @@ struct KwTopology {
       desc.fvar_channels = &channel;
     }
     desc.left_handed = false;
+    // OpenSubdiv refines faces that visit a vertex twice (catmark_nonman_edges).
+    desc.allow_repeated_vertices = true;
 
     KW_OSD_CHECK(kw_subdiv_options_default(&opt));
 #ifdef KW_SUBDIV_SCHEME_CATMARK

@@ -116,6 +116,11 @@ pub struct kw_subdiv_topology_desc {
     pub fvar_channels: *const kw_subdiv_fvar_channel,
     /// Faces are wound clockwise.
     pub left_handed: bool,
+    /// Accept faces that visit a vertex again away from itself (`[a, b, a, c]`) and refine
+    /// them as OpenSubdiv does (the doubled edges become non-manifold). Off by default:
+    /// such a face is `KW_STATUS_REPEATED_FACE_VERTEX`. A vertex repeated next to itself (a
+    /// degenerate edge) is always accepted.
+    pub allow_repeated_vertices: bool,
 }
 
 /// Counts of one refinement level.
@@ -317,6 +322,7 @@ unsafe fn descriptor_from_c(d: &kw_subdiv_topology_desc) -> Result<TopologyDescr
             holes,
             fvar_channels,
             left_handed: d.left_handed,
+            allow_repeated_vertices: d.allow_repeated_vertices,
         })
     }
 }
@@ -393,6 +399,7 @@ pub unsafe extern "C" fn kw_subdiv_topology_desc_default(
             fvar_channel_count: 0,
             fvar_channels: std::ptr::null(),
             left_handed: false,
+            allow_repeated_vertices: false,
         };
         // SAFETY: caller contract.
         unsafe { write_out(out, value, "out") }

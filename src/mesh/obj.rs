@@ -164,6 +164,9 @@ impl ObjMesh {
                 })
                 .collect(),
             left_handed: false,
+            // The format is OpenSubdiv's, whose regression shapes fold faces onto
+            // themselves (`catmark_nonman_edges`): read them as OpenSubdiv does.
+            allow_repeated_vertices: true,
         }
     }
 

@@ -166,6 +166,7 @@ class kw_subdiv_topology_desc(ctypes.Structure):
         ("fvar_channel_count", c_size_t),
         ("fvar_channels", POINTER(kw_subdiv_fvar_channel)),
         ("left_handed", c_bool),
+        ("allow_repeated_vertices", c_bool),
     ]
 
 

@@ -148,6 +148,11 @@ class SubdivisionMesh:
     ``"corners-plus2"``, ``"boundaries"``, ``"all"``; ``crease_method`` ``"uniform"`` or
     ``"chaikin"``; ``triangle_subdivision`` ``"catmark"`` or ``"smooth"``.
 
+    A face that visits a vertex again away from itself (``[a, b, a, c]``) is refused
+    (:class:`~knotwork.RepeatedFaceVertexError`) unless ``allow_repeated_vertices=True``,
+    which refines it as OpenSubdiv does (its doubled edges become non-manifold); a vertex
+    repeated next to itself (a degenerate edge) is always accepted.
+
     The topology and the points are validated here: bad input raises the
     :class:`~knotwork.KnotworkError` subclass of the C status (e.g.
     :class:`~knotwork.FaceVertexOutOfRangeError`, :class:`~knotwork.CreaseNotAnEdgeError`,
@@ -172,6 +177,7 @@ class SubdivisionMesh:
         crease_method="uniform",
         triangle_subdivision="catmark",
         left_handed=False,
+        allow_repeated_vertices=False,
     ):
         self._options = _ffi.kw_subdiv_options(
             ctypes.sizeof(_ffi.kw_subdiv_options),
@@ -200,6 +206,7 @@ class SubdivisionMesh:
                 raise _mismatch("face-varying value indices", idx.shape[0], total)
             self._fvar = (_read_only(idx), _read_only(_values(fvar[1], "fvar values")))
         self._left_handed = bool(left_handed)
+        self._allow_repeated_vertices = bool(allow_repeated_vertices)
         self._surfaces = {}
         # Validate now: the topology (a refiner of no levels) and the points.
         RefinedMesh._new(self, 0)
@@ -229,6 +236,7 @@ class SubdivisionMesh:
             d.fvar_channel_count = 1
             d.fvar_channels = POINTER(_ffi.kw_subdiv_fvar_channel)(channel)
         d.left_handed = self._left_handed
+        d.allow_repeated_vertices = self._allow_repeated_vertices
         return d, keep
 
     def evaluate_limit(self, faces, u, v, derivatives=0, mode="compatible"):

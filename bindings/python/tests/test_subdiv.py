@@ -490,6 +490,10 @@ def test_face_too_small():
 def test_repeated_face_vertex():
     _raises(knotwork.RepeatedFaceVertexError, "face 0 uses vertex 0 more than once", knotwork.SubdivisionMesh,
             [4], [0, 1, 0, 2], [[0.0, 0], [1, 0], [0, 1]])
+    # On request the folded face is refined (as OpenSubdiv does): one quad per corner.
+    folded = knotwork.SubdivisionMesh([4], [0, 1, 0, 2], [[0.0, 0], [1, 0], [0, 1]],
+                                      allow_repeated_vertices=True)
+    assert list(folded.refine(1).face_counts) == [4, 4, 4, 4]
 
 
 def test_crease_not_an_edge():

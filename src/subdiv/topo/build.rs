@@ -97,11 +97,12 @@ pub fn base_level(desc: &TopologyDescriptor, scheme: Scheme, options: Options) -
                 distinct += 1;
             }
         }
-        // A vertex may repeat only next to itself (a degenerate edge, which OpenSubdiv
-        // refines as non-manifold): then the runs of equal vertices are the distinct ones.
+        // Unless allowed, a vertex may repeat only next to itself (a degenerate edge, which
+        // OpenSubdiv refines as non-manifold): then the runs of equal vertices are the
+        // distinct ones.
         if let Some(v) = repeated {
             let runs = (0..n).filter(|&j| src[j] != src[(j + n - 1) % n]).count();
-            if runs != distinct && distinct > 1 && std::env::var_os("KW_ALLOWREP").is_none() {
+            if runs != distinct && distinct > 1 && !desc.allow_repeated_vertices {
                 return Err(Error::RepeatedFaceVertex { face: f, vertex: v });
             }
         }

@@ -52,4 +52,11 @@ pub struct TopologyDescriptor {
     /// Faces are wound clockwise (`Far::TopologyDescriptor::isLeftHanded`): the faces are
     /// read in reverse order, so the refined faces keep the input's winding.
     pub left_handed: bool,
+    /// Accept faces that visit a vertex again away from itself (`[a, b, a, c]`, as in
+    /// OpenSubdiv's regression shape `catmark_nonman_edges`) and refine them as OpenSubdiv
+    /// does: the doubled edges are non-manifold, the face is folded onto them. Off by
+    /// default, where such a face is [`crate::Error::RepeatedFaceVertex`], since it is
+    /// usually an indexing mistake. A vertex repeated next to itself (a degenerate edge) is
+    /// always accepted, as OpenSubdiv refines it.
+    pub allow_repeated_vertices: bool,
 }

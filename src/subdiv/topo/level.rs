@@ -395,6 +395,8 @@ impl Level {
             }
         }
         desc.vertex_count = used.len();
+        // The faces were accepted once already, folded ones included.
+        desc.allow_repeated_vertices = true;
         let mut seen_edges: HashSet<usize> = HashSet::new();
         for &g in faces {
             for &e in self.face_edges(g) {
