@@ -560,10 +560,27 @@ fn corpus_parses_as_its_readme_describes_and_round_trips() {
         println!("corpus not found, skipped ({})", dir.display());
         return;
     }
-    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
-    let table = corpus_table(&readme);
+    // Every shape parses and round-trips; those the README's table describes (all of the
+    // public corpus) must also have what it says.
     let files = obj_files(&shapes);
-    assert_eq!(table.len(), files.len());
+    for path in &files {
+        let m = ObjMesh::read(path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(round_trip(&m), m, "{}", path.display());
+    }
+    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap_or_default();
+    let table = corpus_table(&readme);
+    let listed: HashSet<&str> = table.iter().map(|t| &t.0[..]).collect();
+    let unlisted = files
+        .iter()
+        .filter(|p| !listed.contains(p.file_name().unwrap().to_str().unwrap()))
+        .count();
+    println!(
+        "{} shapes in the README's table, {unlisted} more",
+        table.len()
+    );
+    if dir.join("README.md").is_file() && table.is_empty() {
+        panic!("no shape table in {}", dir.join("README.md").display());
+    }
     for (name, scheme, vertices, faces, features) in &table {
         let path = shapes.join(name);
         let m = ObjMesh::read(&path).unwrap();
