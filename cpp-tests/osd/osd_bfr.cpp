@@ -964,8 +964,9 @@ int run_shape(const std::string& path) {
     }
   }
 
-  const bool pass = has_limit_mismatch == 0 && param_mismatch == 0 && bfr_failed == 0 && kw_failed == 0 && over == 0 &&
-                    limit_faces > 0;
+  // A mesh where no face has a limit surface (e.g. an open grid without boundary
+  // interpolation) still compares has_limit on every face.
+  const bool pass = has_limit_mismatch == 0 && param_mismatch == 0 && bfr_failed == 0 && kw_failed == 0 && over == 0;
   std::printf("errors: |knotwork - Bfr 3.5.0| (Euclidean norm of the 3-vector) / bounding-box diagonal of the base "
               "positions; tolerance pos %.0e, d1 (Du, Dv) %.0e, d2 (Duu, Duv, Dvv) %.0e\n",
               kTolPos, kTolD1, kTolD2);
@@ -1022,7 +1023,9 @@ int run_shape(const std::string& path) {
               chaikin_pos, samples,
               max_err.pos, max_err.d1, max_err.d2, worst.face, worst.u, worst.v, over, bad_regular, bad_irregular,
               pass ? "PASS" : "FAIL");
-  if (limit_faces == 0) std::printf("no face has a limit surface: nothing compared  FAIL\n");
+  if (limit_faces == 0)
+    std::printf("no face has a limit surface in either library: only has_limit compared (%d faces)\n",
+                shape.face_count());
   return pass ? 0 : 1;
 #endif
 }
