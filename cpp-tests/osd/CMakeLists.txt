@@ -169,6 +169,41 @@ foreach(f IN LISTS _kw_osd_own)
   kw_osd_add_shape_tests("${f}" "own_" own)
 endforeach()
 
+# Random meshes with random tags (scripts/random_shapes.py, fixed seeds), generated at configure
+# time: osd_<kind>_random_<shape>. Limit evaluation is compared only without Chaikin creasing,
+# where OpenSubdiv 3.5's Bfr has gaps its own uniform refinement does not (see README.md).
+set(KNOTWORK_RANDOM_SHAPES 90 CACHE STRING "Number of random shapes compared with OpenSubdiv")
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND AND KNOTWORK_RANDOM_SHAPES GREATER 0)
+  set(_kw_random_dir "${CMAKE_CURRENT_BINARY_DIR}/random_shapes")
+  execute_process(
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/../../scripts/random_shapes.py"
+            --out "${_kw_random_dir}" --count ${KNOTWORK_RANDOM_SHAPES}
+    RESULT_VARIABLE _kw_random_rc OUTPUT_QUIET)
+  file(GLOB _kw_random "${_kw_random_dir}/*.obj")
+  list(SORT _kw_random)
+  foreach(f IN LISTS _kw_random)
+    get_filename_component(stem "${f}" NAME_WE)
+    set(kinds refine limit)
+    file(STRINGS "${f}" _vt REGEX "^vt[ \t]" LIMIT_COUNT 1)
+    if(_vt)
+      list(APPEND kinds fvar)
+    endif()
+    foreach(kind IN LISTS kinds)
+      add_test(NAME osd_${kind}_random_${stem} COMMAND osd_conformance ${kind} "${f}")
+      set_tests_properties(osd_${kind}_random_${stem} PROPERTIES LABELS "osd;conformance;random" TIMEOUT 120
+                           SKIP_RETURN_CODE 77)
+    endforeach()
+    if(NOT stem MATCHES "_chaikin$")
+      kw_osd_add_bfr_test("${f}" "random_" random)
+    endif()
+  endforeach()
+  list(LENGTH _kw_random _n)
+  message(STATUS "OpenSubdiv conformance: ${_n} random shapes in ${_kw_random_dir}")
+else()
+  message(WARNING "OpenSubdiv conformance: no python3, random shapes not generated")
+endif()
+
 # OpenSubdiv 3.5.0's Bfr bug at interior valence-2 corners (osd_bfr.cpp, val2_bug_faces): on a
 # built-in mesh and, with the corpus, on catmark_val2_interior.
 set(_kw_osd_val2 "")
