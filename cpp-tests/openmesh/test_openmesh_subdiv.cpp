@@ -7,7 +7,8 @@
 //              boundary vertex rule is 2/3 v + 1/6 (a + b), not OpenSubdiv's 3/4 v + 1/8 (a + b).
 //
 // Meshes are manifold (closed: icosahedron, a noisy icosphere, a triangulated torus with
-// valence-5 and -7 vertices, cube, quad torus, a prism of triangles and quads; and an open
+// valence-5 and -7 vertices, a tetrahedron, an octahedron and a bipyramid with valence-12
+// poles, cube, quad torus, a prism of triangles and quads; and an open
 // triangle-lattice patch, where √3, butterfly and Loop with edge-only boundaries agree with
 // OpenMesh's boundary rules too), built here, with
 // valences far below 30 (OpenMesh's Loop reads past its weight table at valence >= 50). The
@@ -108,6 +109,33 @@ Mesh icosphere(int levels, double amount) {
                          m.p[3 * i + 2] * m.p[3 * i + 2]);
     for (int k = 0; k < 3; ++k) m.p[3 * i + k] = m.p[3 * i + k] / r + amount * noise(i, k);
   }
+  return m;
+}
+
+// A bipyramid: a ring of n vertices (jittered) and two poles, 2n triangles; the poles have
+// valence n, the ring vertices 4. n = 3 with the ring shrunk is a tetrahedron-like low-valence
+// case; n = 12 puts valence 12 at the poles.
+Mesh bipyramid(int n) {
+  Mesh m;
+  for (int i = 0; i < n; ++i) {
+    double a = 2 * M_PI * i / n, r = 1.0 + 0.1 * noise(size_t(i), 0);
+    m.p.insert(m.p.end(), {r * std::cos(a), r * std::sin(a), 0.1 * noise(size_t(i), 1)});
+  }
+  m.p.insert(m.p.end(), {0.05, -0.03, 1.2, -0.04, 0.02, -0.9});
+  const uint32_t top = uint32_t(n), bottom = uint32_t(n + 1);
+  for (int i = 0; i < n; ++i) {
+    uint32_t a = uint32_t(i), b = uint32_t((i + 1) % n);
+    m.faces.push_back({a, b, top});
+    m.faces.push_back({b, a, bottom});
+  }
+  return m;
+}
+
+// A tetrahedron (every vertex of valence 3), slightly irregular.
+Mesh tetrahedron() {
+  Mesh m;
+  m.p = {1.0, 1.1, 1.0, -1.0, -1.0, 1.05, -1.1, 1.0, -1.0, 1.0, -1.0, -0.95};
+  m.faces = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
   return m;
 }
 
@@ -428,8 +456,10 @@ void run_all(const char *what, const std::vector<std::pair<const char *, Mesh>> 
 }
 
 std::vector<std::pair<const char *, Mesh>> triangle_meshes() {
-  return {{"icosahedron", icosahedron()}, {"noisy icosphere", icosphere(2, 0.05)},
-          {"torus (valence 5/6/7)", torus(12, 9, true)}, {"open lattice", lattice(6, 5)}};
+  return {{"icosahedron", icosahedron()},           {"noisy icosphere", icosphere(2, 0.05)},
+          {"torus (valence 5/6/7)", torus(12, 9, true)}, {"open lattice", lattice(6, 5)},
+          {"tetrahedron (valence 3)", tetrahedron()},  {"octahedron (valence 4)", bipyramid(4)},
+          {"bipyramid (valence 12)", bipyramid(12)}};
 }
 
 namespace sub = OpenMesh::Subdivider::Uniform;
