@@ -235,6 +235,12 @@ std::vector<char> val2_bug_faces(const Far::TopologyRefiner& refiner) {
 // Bfr's position jumps across a patch boundary between the sample and the face's centre (a limit
 // surface is continuous; see bfr_jump_to_centre); osd_bfr_val2_dart_ring requires that this
 // happens on catmark_ngons_creased.
+// The same miscount happens whenever a corner's ring stops at the edge it shares with an interior
+// valence-2 corner: a neighbour on a boundary, or one whose faces Bfr cuts to a manifold subset
+// at a non-manifold edge (the random shape catmark_random276: a folded quad pillow on an edge of
+// four faces, where Bfr jumps by 0.02 of the diagonal at u = 1, v = 0.75 in 3.5.0 and 3.6.0
+// alike). So every face with an interior valence-2 corner gets the check; a sample is still left
+// out only where Bfr's own surface is seen to jump.
 std::vector<char> dart_val2_faces(const Far::TopologyRefiner& refiner) {
   const Far::TopologyLevel& L = refiner.GetLevel(0);
   std::vector<char> out(static_cast<size_t>(L.GetNumFaces()), 0);
@@ -244,9 +250,7 @@ std::vector<char> dart_val2_faces(const Far::TopologyRefiner& refiner) {
     for (int k = 0; k < fv.size(); ++k) {
       const int v = fv[k];
       if (L.IsVertexBoundary(v) || L.IsVertexNonManifold(v) || L.GetVertexFaces(v).size() != 2) continue;
-      Far::ConstIndexArray ve = L.GetVertexEdges(v);
-      for (int i = 0; i < ve.size(); ++i)
-        if (Sdc::Crease::IsInfinite(L.GetEdgeSharpness(ve[i]))) out[static_cast<size_t>(f)] = 1;
+      out[static_cast<size_t>(f)] = 1;
     }
   }
   return out;
@@ -271,6 +275,10 @@ double bfr_jump_to_centre(const BfrEval& bfr, const Sample& s, const Param& p, d
   double cu, cv;
   centre_of(s, p, cu, cv);
   double worst = 0, a[kValues], b[kValues];
+  // A sample on the edge of a patch: the sample against a point just off it, towards the centre.
+  bfr.evaluate(s.u, s.v, a);
+  bfr.evaluate(s.u + 1e-7 * (cu - s.u), s.v + 1e-7 * (cv - s.v), b);
+  worst = diff3(a, b) / diag;
   for (int k = 1; k <= 12; ++k) {
     const double l = std::ldexp(1.0, -k), e = 1e-7;
     bfr.evaluate(s.u + (l - e) * (cu - s.u), s.v + (l - e) * (cv - s.v), a);
@@ -933,7 +941,7 @@ int run_shape(const std::string& path) {
           ++dart_excluded;
           note("face " + std::to_string(f) + " (" + fmt_g(fs[i].u) + ", " + fmt_g(fs[i].v) +
                "): Bfr's surface jumps by " + fmt_e(jump) +
-               " of the diagonal between there and the face's centre (valence-2 dart ring, see dart_val2_faces): "
+               " of the diagonal between there and the face's centre (ring next to a valence-2 corner, see dart_val2_faces): "
                "not compared");
         }
       }
