@@ -325,6 +325,21 @@ fn octahedron() -> (TopologyDescriptor, Vec<f64>) {
     (desc(6, &faces), p)
 }
 
+/// The corners and edge midpoints of base triangle `f` of a Loop refiner, as (u, v) and the
+/// level-1 vertex there (child 3 is [e1, e2, e0]; children 0..2 hold the corners).
+fn level_one_points(r: &Refiner, f: usize) -> [((f64, f64), u32); 6] {
+    let l1 = r.level(1).unwrap();
+    let c3 = l1.face(4 * f + 3);
+    [
+        ((0.0, 0.0), l1.face(4 * f)[0]),
+        ((1.0, 0.0), l1.face(4 * f + 1)[1]),
+        ((0.0, 1.0), l1.face(4 * f + 2)[2]),
+        ((0.5, 0.0), c3[2]),
+        ((0.5, 0.5), c3[0]),
+        ((0.0, 0.5), c3[1]),
+    ]
+}
+
 /// Loop: at the corners and edge midpoints of every base triangle the compatible surface is
 /// the limit position of the level-1 vertex there (box splines and Gregory triangles
 /// interpolate them); first and second derivatives agree with central differences inside
@@ -335,21 +350,10 @@ fn check_loop(d: &TopologyDescriptor, p: &[f64], label: &str) {
     let r = Refiner::try_new(d, Scheme::Loop, o, 1).unwrap();
     let p1 = r.interpolate(1, 3, p).unwrap();
     let lim1 = r.limit(3, &p1).unwrap().positions;
-    let l1 = r.level(1).unwrap();
     let mut worst = [0.0f64; 3];
     for f in 0..d.face_counts.len() {
         assert_eq!(s.parameterization(f).unwrap(), Parameterization::Triangle);
-        // Child 3 is [e1, e2, e0]; children 0..2 hold the corners.
-        let c3 = l1.face(4 * f + 3);
-        let points = [
-            ((0.0, 0.0), l1.face(4 * f)[0]),
-            ((1.0, 0.0), l1.face(4 * f + 1)[1]),
-            ((0.0, 1.0), l1.face(4 * f + 2)[2]),
-            ((0.5, 0.0), c3[2]),
-            ((0.5, 0.5), c3[0]),
-            ((0.0, 0.5), c3[1]),
-        ];
-        for ((u, v), x) in points {
+        for ((u, v), x) in level_one_points(&r, f) {
             let a = s.evaluate(f, u, v).unwrap();
             let want = &lim1[3 * x as usize..3 * x as usize + 3];
             let e =
@@ -610,21 +614,11 @@ fn loop_valence_two_pillows_pass_through_the_level_one_limits() {
     let r = Refiner::try_new(&d, Scheme::Loop, o, 1).unwrap();
     let p1 = r.interpolate(1, 3, &p).unwrap();
     let lim1 = r.limit(3, &p1).unwrap().positions;
-    let l1 = r.level(1).unwrap();
     for mode in [LimitMode::Compatible, LimitMode::Exact] {
         let s = LimitSurface::try_new(&d, Scheme::Loop, o, mode, 3, &p).unwrap();
         let mut worst = 0.0f64;
         for f in 0..d.face_counts.len() {
-            let c3 = l1.face(4 * f + 3);
-            let points = [
-                ((0.0, 0.0), l1.face(4 * f)[0]),
-                ((1.0, 0.0), l1.face(4 * f + 1)[1]),
-                ((0.0, 1.0), l1.face(4 * f + 2)[2]),
-                ((0.5, 0.0), c3[2]),
-                ((0.5, 0.5), c3[0]),
-                ((0.0, 0.5), c3[1]),
-            ];
-            for ((u, v), x) in points {
+            for ((u, v), x) in level_one_points(&r, f) {
                 let at = s.evaluate(f, u, v).unwrap().p;
                 worst = worst.max(gap(&at, &lim1[3 * x as usize..3 * x as usize + 3]));
             }

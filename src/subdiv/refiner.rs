@@ -122,6 +122,17 @@ impl Counts {
     }
 }
 
+/// Refining more than [`MAX_LEVELS`] times is refused before anything is built.
+fn check_level_count(levels: usize) -> Result<()> {
+    if levels > MAX_LEVELS {
+        return Err(Error::TooManyLevels {
+            levels,
+            max: MAX_LEVELS,
+        });
+    }
+    Ok(())
+}
+
 /// How `scheme` splits faces.
 fn split_of(scheme: Scheme) -> Split {
     match scheme {
@@ -144,12 +155,7 @@ impl Refiner {
         options: Options,
         levels: usize,
     ) -> Result<Refiner> {
-        if levels > MAX_LEVELS {
-            return Err(Error::TooManyLevels {
-                levels,
-                max: MAX_LEVELS,
-            });
-        }
+        check_level_count(levels)?;
         // Bound the base level's size before building it (edges are at most the corners).
         let corners = desc
             .face_counts
@@ -211,12 +217,7 @@ impl Refiner {
         options: Options,
         levels: usize,
     ) -> Result<Refiner> {
-        if levels > MAX_LEVELS {
-            return Err(Error::TooManyLevels {
-                levels,
-                max: MAX_LEVELS,
-            });
-        }
+        check_level_count(levels)?;
         Refiner::check_budget(&base, scheme, levels)?;
         Ok(Refiner::refine_from(
             base,

@@ -40,6 +40,17 @@ fn places<'a>(rel: &Relation, list: impl Fn(usize) -> &'a [Index] + Sync) -> Vec
     out
 }
 
+/// Every corner of the faces of `fv`: the face, the corner's place in `fv.members`, its
+/// vertex and the next one around the face.
+fn face_corners(fv: &Relation) -> impl Iterator<Item = (usize, usize, Index, Index)> + '_ {
+    (0..fv.len()).flat_map(move |f| {
+        let start = fv.offsets[f] as usize;
+        let verts = fv.get(f);
+        let n = verts.len();
+        (0..n).map(move |j| (f, start + j, verts[j], verts[(j + 1) % n]))
+    })
+}
+
 /// What walking the faces' corners finds before the incidences are laid out: vertex-face
 /// offsets (a counting sort of the corners), each vertex's edges in the order met, the
 /// faces per edge and the last face seen on it, and the non-manifold edges.
@@ -448,65 +459,56 @@ impl Level {
     /// an edge twice, and every degenerate (vertex-to-itself) edge is its own edge.
     pub fn complete_from_face_vertices(&mut self) {
         let nv = self.vertex_count;
-        let nf = self.face_count();
         let nc = self.face_vertex_total();
         self.face_edges = vec![0; nc];
         self.edge_vertices = Vec::with_capacity(nc);
         let mut d = Discovery::new(self);
-        let fvm = &self.face_vertices.members;
-        for f in 0..nf {
-            let start = self.face_vertices.offsets[f] as usize;
-            let n = self.face_vertices.count(f);
-            for j in 0..n {
-                let v0 = fvm[start + j];
-                let v1 = fvm[start + (j + 1) % n];
-                // A repeated vertex gives a degenerate edge of its own, always non-manifold.
-                let found = if v0 == v1 {
+        for (f, corner, v0, v1) in face_corners(&self.face_vertices) {
+            // A repeated vertex gives a degenerate edge of its own, always non-manifold.
+            let found = if v0 == v1 {
+                d.non_manifold_edges.push(self.edge_vertices.len());
+                None
+            } else {
+                let s0 = 2 * d.vf_offsets[v0 as usize] as usize;
+                d.ve_slots[s0..s0 + d.ve_len[v0 as usize] as usize]
+                    .iter()
+                    .copied()
+                    .find(|&e| {
+                        let [a, b] = self.edge_vertices[e as usize];
+                        (a == v0 && b == v1) || (a == v1 && b == v0)
+                    })
+            };
+            // A face using an edge twice (possible next to a degenerate edge) gets a
+            // second edge; both are non-manifold.
+            let found = match found {
+                Some(e) if d.edge_last_face[e as usize] == f as Index => {
+                    d.non_manifold_edges.push(e as usize);
                     d.non_manifold_edges.push(self.edge_vertices.len());
                     None
-                } else {
-                    let s0 = 2 * d.vf_offsets[v0 as usize] as usize;
-                    d.ve_slots[s0..s0 + d.ve_len[v0 as usize] as usize]
-                        .iter()
-                        .copied()
-                        .find(|&e| {
-                            let [a, b] = self.edge_vertices[e as usize];
-                            (a == v0 && b == v1) || (a == v1 && b == v0)
-                        })
-                };
-                // A face using an edge twice (possible next to a degenerate edge) gets a
-                // second edge; both are non-manifold.
-                let found = match found {
-                    Some(e) if d.edge_last_face[e as usize] == f as Index => {
+                }
+                other => other,
+            };
+            let e = match found {
+                Some(e) => {
+                    if d.edge_face_count[e as usize] > 1 || self.edge_vertices[e as usize][0] == v0
+                    {
                         d.non_manifold_edges.push(e as usize);
-                        d.non_manifold_edges.push(self.edge_vertices.len());
-                        None
                     }
-                    other => other,
-                };
-                let e = match found {
-                    Some(e) => {
-                        if d.edge_face_count[e as usize] > 1
-                            || self.edge_vertices[e as usize][0] == v0
-                        {
-                            d.non_manifold_edges.push(e as usize);
-                        }
-                        e
-                    }
-                    None => {
-                        let e = self.edge_vertices.len() as Index;
-                        self.edge_vertices.push([v0, v1]);
-                        d.edge_face_count.push(0);
-                        d.edge_last_face.push(Index::MAX);
-                        d.add_vertex_edge(v0, e);
-                        d.add_vertex_edge(v1, e);
-                        e
-                    }
-                };
-                d.edge_face_count[e as usize] += 1;
-                d.edge_last_face[e as usize] = f as Index;
-                self.face_edges[start + j] = e;
-            }
+                    e
+                }
+                None => {
+                    let e = self.edge_vertices.len() as Index;
+                    self.edge_vertices.push([v0, v1]);
+                    d.edge_face_count.push(0);
+                    d.edge_last_face.push(Index::MAX);
+                    d.add_vertex_edge(v0, e);
+                    d.add_vertex_edge(v1, e);
+                    e
+                }
+            };
+            d.edge_face_count[e as usize] += 1;
+            d.edge_last_face[e as usize] = f as Index;
+            self.face_edges[corner] = e;
         }
         debug_assert_eq!(d.ve_len.len(), nv);
         self.complete_incidences(d);
@@ -519,34 +521,27 @@ impl Level {
     /// so a piece of such a level keeps OpenSubdiv's topology only with its edges as they
     /// are. An edge is non-manifold under the same conditions as there.
     pub fn complete_from_face_edges(&mut self) {
-        let nf = self.face_count();
         let ne = self.edge_vertices.len();
         let mut d = Discovery::new(self);
         d.edge_face_count = vec![0; ne];
         d.edge_last_face = vec![Index::MAX; ne];
-        let fvm = &self.face_vertices.members;
-        for f in 0..nf {
-            let start = self.face_vertices.offsets[f] as usize;
-            let n = self.face_vertices.count(f);
-            for j in 0..n {
-                let v0 = fvm[start + j];
-                let e = self.face_edges[start + j];
-                let [a, b] = self.edge_vertices[e as usize];
-                if d.edge_face_count[e as usize] == 0 {
-                    d.add_vertex_edge(a, e);
-                    d.add_vertex_edge(b, e);
-                    if a == b {
-                        d.non_manifold_edges.push(e as usize);
-                    }
-                } else if d.edge_last_face[e as usize] == f as Index
-                    || d.edge_face_count[e as usize] > 1
-                    || a == v0
-                {
+        for (f, corner, v0, _) in face_corners(&self.face_vertices) {
+            let e = self.face_edges[corner];
+            let [a, b] = self.edge_vertices[e as usize];
+            if d.edge_face_count[e as usize] == 0 {
+                d.add_vertex_edge(a, e);
+                d.add_vertex_edge(b, e);
+                if a == b {
                     d.non_manifold_edges.push(e as usize);
                 }
-                d.edge_face_count[e as usize] += 1;
-                d.edge_last_face[e as usize] = f as Index;
+            } else if d.edge_last_face[e as usize] == f as Index
+                || d.edge_face_count[e as usize] > 1
+                || a == v0
+            {
+                d.non_manifold_edges.push(e as usize);
             }
+            d.edge_face_count[e as usize] += 1;
+            d.edge_last_face[e as usize] = f as Index;
         }
         self.complete_incidences(d);
     }
