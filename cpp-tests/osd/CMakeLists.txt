@@ -130,10 +130,10 @@ function(kw_osd_add_bfr_test shape_file prefix label)
   set_tests_properties(${name} PROPERTIES LABELS "osd;conformance;bfr;${label}" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endfunction()
 
-# osd_refine_, osd_limit_ and (with face-varying data) osd_fvar_<prefix><shape>.
+# osd_refine_, osd_limit_, osd_stencils_ and (with face-varying data) osd_fvar_<prefix><shape>.
 function(kw_osd_add_refine_tests shape_file prefix label)
   get_filename_component(stem "${shape_file}" NAME_WE)
-  set(kinds refine limit)
+  set(kinds refine limit stencils)
   file(STRINGS "${shape_file}" _vt REGEX "^vt[ \t]" LIMIT_COUNT 1)
   if(_vt)
     list(APPEND kinds fvar)

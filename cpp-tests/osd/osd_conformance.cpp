@@ -1,10 +1,11 @@
 // Per-shape conformance check of knotwork's subdivision against OpenSubdiv 3.5:
-//   osd_conformance refine|limit|fvar SHAPE.obj
+//   osd_conformance refine|limit|fvar|stencils SHAPE.obj
 //   osd_conformance skip MESSAGE          (prints MESSAGE, exits with the ctest skip code)
 // refine: levels 0..3, vertex/face counts, one-to-one vertex matching, positions, faces.
 // limit:  Limit() positions and tangents of the level-3 vertices.
 // fvar:   face-varying values and per-corner indices at every level and LimitFaceVarying; for the
 //         `*fvar*` shapes also under each of the six FVarLinearInterpolation rules.
+// stencils: the stencil tables of levels 1..3, entry for entry against Far::StencilTableFactory.
 // When the installed knotwork.h lacks the C ABI a check needs (KW_OSD_HAVE_KNOTWORK_SUBDIV for
 // vertex data, KW_OSD_HAVE_KNOTWORK_SUBDIV_FVAR for face-varying data; detected by CMake), the
 // engine under test is OpenSubdiv itself on relabelled copies of the shape (so the matcher still
@@ -16,13 +17,18 @@
 #include "osd_reference.hpp"
 #ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV
 #include "osd_knotwork.hpp"
+
+#include <opensubdiv/far/stencilTableFactory.h>
 #endif
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -57,6 +63,73 @@ kwosd::Result engine(bool use_knotwork, const kwosd::Shape& s, int fvar_linear, 
 #endif
   return kwosd::run_reference(kwosd::permuted(s, 0x5eed, reorder_faces), kLevels, fvar_linear);
 }
+
+#ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV
+// knotwork's stencil tables (kw_subdiv_refiner_stencils) against OpenSubdiv's
+// Far::StencilTableFactoryReal<double> (last level only, factorized over the control vertices)
+// at levels 1 to 3. knotwork numbers the refined vertices as OpenSubdiv does and merges a source
+// into a row in order of first appearance as Far::StencilBuilder does, so the rows must be the
+// same entry for entry: sizes, indices in order, weights bit for bit.
+bool check_stencils(const kwosd::Shape& shape) {
+  bool ok = true;
+  for (int level = 1; level <= kLevels; ++level) {
+    std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> ref = kwosd::create_reference_refiner(shape);
+    ref->RefineUniform(OpenSubdiv::Far::TopologyRefiner::UniformOptions(level));
+    OpenSubdiv::Far::StencilTableFactoryReal<double>::Options o;
+    o.generateIntermediateLevels = false;
+    o.generateControlVerts = false;
+    o.generateOffsets = true;
+    o.maxLevel = static_cast<unsigned>(level);
+    std::unique_ptr<const OpenSubdiv::Far::StencilTableReal<double>> table(
+        OpenSubdiv::Far::StencilTableFactoryReal<double>::Create(*ref, o));
+
+    kwosd::KwTopology topo(shape);
+    kwosd::KwRefiner r;
+    KW_OSD_CHECK(kw_subdiv_refiner_new(&topo.desc, &topo.opt, static_cast<size_t>(level), r.out()));
+    size_t n_off = 0, n_ent = 0;
+    kw_status st = kw_subdiv_refiner_stencils(r.get(), static_cast<size_t>(level), nullptr, 0, nullptr, 0, nullptr, 0,
+                                              &n_off, &n_ent);
+    if (st != KW_STATUS_BUFFER_TOO_SMALL && st != KW_STATUS_OK) KW_OSD_CHECK(st);
+    std::vector<uint32_t> offsets(n_off), indices(n_ent);
+    std::vector<double> weights(n_ent);
+    KW_OSD_CHECK(kw_subdiv_refiner_stencils(r.get(), static_cast<size_t>(level), offsets.data(), n_off,
+                                            indices.data(), n_ent, weights.data(), n_ent, &n_off, &n_ent));
+    const size_t n = static_cast<size_t>(table->GetNumStencils());
+    if (n_off != n + 1) {
+      std::printf("stencils %s L%d: %zu stencils, OpenSubdiv %zu  FAIL\n", shape.name.c_str(), level,
+                  n_off - 1, n);
+      ok = false;
+      continue;
+    }
+    const std::vector<int>& sizes = table->GetSizes();
+    const std::vector<OpenSubdiv::Far::Index>& osd_offsets = table->GetOffsets();
+    const std::vector<OpenSubdiv::Far::Index>& osd_indices = table->GetControlIndices();
+    const std::vector<double>& osd_weights = table->GetWeights();
+    size_t bad_rows = 0, first_bad = n;
+    double worst = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const size_t a = offsets[i], m = offsets[i + 1] - offsets[i];
+      const size_t b = static_cast<size_t>(osd_offsets[i]);
+      bool same = m == static_cast<size_t>(sizes[i]);
+      for (size_t k = 0; same && k < m; ++k) {
+        same = indices[a + k] == static_cast<uint32_t>(osd_indices[b + k]);
+        if (same) worst = std::max(worst, std::fabs(weights[a + k] - osd_weights[b + k]));
+        same = same && weights[a + k] == osd_weights[b + k];
+      }
+      if (!same) {
+        ++bad_rows;
+        first_bad = std::min(first_bad, i);
+      }
+    }
+    std::printf("stencils %s L%d: %zu stencils, %zu entries, %zu rows differ (first %zd), largest weight "
+                "difference %.3g  %s\n",
+                shape.name.c_str(), level, n, n_ent, bad_rows, bad_rows ? static_cast<ptrdiff_t>(first_bad) : -1,
+                worst, bad_rows ? "FAIL" : "PASS");
+    ok = ok && bad_rows == 0;
+  }
+  return ok;
+}
+#endif
 
 int run(const std::string& kind, const std::string& path) {
   kwosd::Tolerances tol;
@@ -115,8 +188,15 @@ int run(const std::string& kind, const std::string& path) {
         return kwosd::check_fvar(nm, ref, engine(use_kw, shape, rule, re), tol);
       }) && ok;
     }
+  } else if (kind == "stencils") {
+#ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV
+    ok = check_stencils(shape);
+#else
+    std::printf("the installed knotwork.h lacks the subdivision C ABI: stencils not compared (skipped)\n");
+    return kSkip;
+#endif
   } else {
-    std::printf("unknown check '%s' (refine, limit, fvar)\n", kind.c_str());
+    std::printf("unknown check '%s' (refine, limit, fvar, stencils)\n", kind.c_str());
     return 2;
   }
   std::printf("%s %s: %s\n", kind.c_str(), shape.name.c_str(), ok ? "PASS" : "FAIL");
@@ -139,7 +219,7 @@ int main(int argc, char** argv) {
     return kSkip;
   }
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s refine|limit|fvar SHAPE.obj | skip MESSAGE\n", argv[0]);
+    std::fprintf(stderr, "usage: %s refine|limit|fvar|stencils SHAPE.obj | skip MESSAGE\n", argv[0]);
     return 2;
   }
   auto t0 = std::chrono::steady_clock::now();
