@@ -12,8 +12,8 @@ Catmull-Clark ones have some quads split into triangles. Then, at random: a few 
 semi-sharp and infinitely sharp creases, sharp corners, holes, a boundary rule, Chaikin
 creasing, smooth triangles, and face-varying values with seams under a random
 FVarLinearInterpolation rule. The harness compares knotwork with OpenSubdiv on each
-(refinement, limit, face-varying data, and Bfr limit evaluation except under Chaikin creasing,
-where OpenSubdiv 3.5's Bfr has known gaps; see README.md).
+(refinement, limit, face-varying data, stencil tables, and Bfr limit evaluation without Chaikin
+creasing; see README.md).
 """
 import argparse
 import math
