@@ -2,6 +2,7 @@
 // closed meshes: torus grids of quads (catmark) and the same grids triangulated (loop).
 //
 //   osd_bench JOB LIB SCHEME FACES LEVEL [REPS]   one case, one library, printed as a RESULT line
+//   osd_bench touch MIB [REPS]                    fresh and reused memory write rates (GB/s)
 //   osd_bench --quick                             every job on tiny meshes, both libraries, results
 //                                                 compared (the ctest; no timing is asserted)
 //
@@ -28,7 +29,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 
 using namespace osdb;
@@ -282,8 +285,35 @@ int quick() {
 
 }  // namespace
 
+// osd_bench touch MIB [REPS]: the rate at which this machine writes fresh memory (a new
+// allocation of MIB MiB written once: its pages fault in) and reused memory (the same buffer
+// written again, best of REPS), in GB/s. Any job that writes N fresh bytes takes at least
+// N / fresh rate; BENCHMARKS.md compares the tables with that floor.
+int touch(long mib, int reps) {
+  const size_t n = static_cast<size_t>(mib) << 20;
+  auto write_all = [](volatile unsigned char* p, size_t len) {
+    for (size_t i = 0; i < len; i += 8) *reinterpret_cast<volatile uint64_t*>(p + i) = i;
+  };
+  double fresh = 0, warm = 1e30;
+  {
+    auto t0 = std::chrono::steady_clock::now();
+    std::unique_ptr<unsigned char[]> buf(new unsigned char[n]);
+    write_all(buf.get(), n);
+    fresh = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (int r = 0; r < reps; ++r) {
+      auto t1 = std::chrono::steady_clock::now();
+      write_all(buf.get(), n);
+      warm = std::min(warm, std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+    }
+  }
+  std::printf("TOUCH %ld MiB: fresh %.1f ms (%.2f GB/s), reused %.1f ms (%.2f GB/s)\n", mib, fresh * 1e3,
+              static_cast<double>(n) / fresh / 1e9, warm * 1e3, static_cast<double>(n) / warm / 1e9);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc == 2 && std::strcmp(argv[1], "--quick") == 0) return quick();
+  if (argc >= 3 && std::strcmp(argv[1], "touch") == 0) return touch(std::atol(argv[2]), argc > 3 ? std::atoi(argv[3]) : 3);
   if (argc < 6) {
     std::fprintf(stderr, "usage: %s refine|stencils|apply kw|osd catmark|loop FACES LEVEL [REPS]\n"
                          "       %s --quick\n", argv[0], argv[0]);
