@@ -199,18 +199,22 @@ impl Refiner {
                 )]
             })
             .collect();
+        // The last level keeps only its faces unless face-varying data need its edges.
+        let full_last = !fvar.is_empty();
         Ok(Refiner::refine_from(
             base,
             fvar,
-            scheme,
-            options,
+            (scheme, options),
             levels,
+            full_last,
             desc.left_handed,
         ))
     }
 
     /// A refiner over `base`, a level built on its own (see
-    /// [`crate::subdiv::topo::build::sub_level`]), without face-varying channels.
+    /// [`crate::subdiv::topo::build::sub_level`]), without face-varying channels. Its last
+    /// level is built complete: the local descents that use it read its incidences at once
+    /// (building only its faces and then completing it refined it twice).
     pub(crate) fn from_level(
         base: Level,
         scheme: Scheme,
@@ -222,9 +226,9 @@ impl Refiner {
         Ok(Refiner::refine_from(
             base,
             Vec::new(),
-            scheme,
-            options,
+            (scheme, options),
             levels,
+            true,
             false,
         ))
     }
@@ -234,9 +238,9 @@ impl Refiner {
     fn refine_from(
         base: Level,
         mut fvar: Vec<Vec<FVarLevel>>,
-        scheme: Scheme,
-        options: Options,
+        (scheme, options): (Scheme, Options),
         levels: usize,
+        full_last: bool,
         left_handed: bool,
     ) -> Refiner {
         let split = split_of(scheme);
@@ -244,7 +248,7 @@ impl Refiner {
         let mut maps = Vec::with_capacity(levels);
         for l in 0..levels {
             let parent = all.last().expect("base level");
-            let full = l + 1 < levels || !fvar.is_empty();
+            let full = l + 1 < levels || full_last;
             let (child, map) = refine_level(parent, split, options, full);
             for channel in &mut fvar {
                 let next = channel

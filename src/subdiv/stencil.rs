@@ -653,7 +653,9 @@ impl Refiner {
     /// [`Error::SizeOverflow`] when the table exceeds 32-bit offsets,
     /// [`Error::AllocationFailed`].
     pub fn stencils(&self, level: usize) -> Result<StencilTable> {
-        self.level(level)?;
+        // Only the range is checked: the rows read the stored levels, so the last level's
+        // complete topology (about 60 MB for 100k quads at level 1) is not built for them.
+        self.level_faces(level)?;
         // At level 1 a stencil is one mask over base points. A quad split still gains from
         // templates (four rows per face to copy for one key: catmark 100k faces, 43 → 40 ms
         // on warm memory, 70 → 39 ms on fresh, and a smaller peak), a triangle split does
