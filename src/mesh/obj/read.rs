@@ -1,6 +1,8 @@
 //! The OBJ reader: one pass over the lines, index ranges checked as records arrive, tag
 //! indices checked at the end (tags may precede the records they name).
 
+use std::borrow::Cow;
+
 use super::tags;
 use super::ObjMesh;
 use crate::error::{Error, Result};
@@ -78,33 +80,40 @@ pub(super) fn parse(text: &str, file: &str) -> Result<ObjMesh> {
 }
 
 /// The records of an OBJ text with the line each starts on, comments removed. A line whose
-/// data ends in a backslash continues on the next line (the OBJ specification's line
-/// continuation, which some exporters use for long faces).
-fn records(text: &str) -> impl Iterator<Item = (usize, String)> + '_ {
+/// data ends in a backslash (with no comment after it) continues on the next line (the OBJ
+/// specification's line continuation, which some exporters use for long faces); only such
+/// records are copied, the others are borrowed from the text.
+fn records(text: &str) -> impl Iterator<Item = (usize, Cow<'_, str>)> + '_ {
+    // The code of a line, and what precedes its continuing backslash if it has one.
+    fn split(line: &str) -> (&str, Option<&str>) {
+        let code = line.split('#').next().unwrap_or("");
+        let continued = code.len() == line.len();
+        (
+            code,
+            code.trim_end().strip_suffix('\\').filter(|_| continued),
+        )
+    }
     let mut lines = text.lines().enumerate();
     std::iter::from_fn(move || {
         let (i, raw) = lines.next()?;
+        let (code, mut head) = split(raw);
+        if head.is_none() {
+            return Some((i + 1, Cow::Borrowed(code)));
+        }
         let mut data = String::new();
-        let mut part = raw;
-        loop {
-            let code = part.split('#').next().unwrap_or("").trim_end();
-            match code.strip_suffix('\\') {
-                // The comment ends the record even after a backslash.
-                Some(head) if code.len() == part.trim_end().len() => {
-                    data.push_str(head);
-                    data.push(' ');
-                    match lines.next() {
-                        Some((_, next)) => part = next,
-                        None => break,
-                    }
-                }
-                _ => {
-                    data.push_str(code);
-                    break;
-                }
+        while let Some(h) = head {
+            data.push_str(h);
+            data.push(' ');
+            let Some((_, next)) = lines.next() else {
+                return Some((i + 1, Cow::Owned(data)));
+            };
+            let (code, more) = split(next);
+            head = more;
+            if head.is_none() {
+                data.push_str(code);
             }
         }
-        Some((i + 1, data))
+        Some((i + 1, Cow::Owned(data)))
     })
 }
 
