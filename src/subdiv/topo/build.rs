@@ -291,6 +291,63 @@ mod tests {
     use super::*;
     use crate::mesh::obj::ObjMesh;
 
+    /// The local indices the base level sets as it lays out and orders its incidences equal
+    /// those `populate_local_indices` searches for, on every own shape (and the corpus when
+    /// it is there) and on faces that visit a vertex twice, next to itself or apart.
+    #[test]
+    fn base_level_local_indices_are_the_searched_ones() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let corpus = std::env::var_os("KNOTWORK_CONFORMANCE_DIR")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| root.join("../shared/conformance"));
+        let mut cases = Vec::new();
+        for dir in [root.join("tests/shapes"), corpus.join("shapes")] {
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                println!("{} not found, skipped", dir.display());
+                continue;
+            };
+            for path in entries.map(|e| e.unwrap().path()) {
+                if path.extension().is_some_and(|e| e == "obj") {
+                    let m = ObjMesh::read(&path).unwrap();
+                    let scheme = crate::mesh::obj::scheme_from_file_name(&path).unwrap();
+                    cases.push((path.display().to_string(), m.descriptor(), scheme));
+                }
+            }
+        }
+        // A hexagon through vertex 0 twice, closed around it by two triangles into one fan
+        // that lists the hexagon apart (hexagon, triangle, hexagon, triangle), and a quad
+        // through vertex 5 twice in a row.
+        let faces: Vec<Vec<usize>> = vec![
+            vec![0, 1, 2, 0, 3, 4],
+            vec![1, 0, 2],
+            vec![3, 0, 4],
+            vec![1, 2, 5, 5],
+        ];
+        let revisiting = TopologyDescriptor {
+            vertex_count: 6,
+            face_counts: faces.iter().map(Vec::len).collect(),
+            face_vertices: faces.concat(),
+            allow_repeated_vertices: true,
+            ..TopologyDescriptor::default()
+        };
+        cases.push(("revisiting".into(), revisiting, Scheme::Catmark));
+        assert!(cases.len() > 30);
+        for (name, desc, scheme) in cases {
+            let level = base_level(&desc, scheme, Options::default()).unwrap();
+            let mut searched = level.clone();
+            searched.populate_local_indices();
+            assert_eq!(
+                level.vertex_face_local, searched.vertex_face_local,
+                "{name}"
+            );
+            assert_eq!(
+                level.vertex_edge_local, searched.vertex_edge_local,
+                "{name}"
+            );
+            assert_eq!(level.edge_face_local, searched.edge_face_local, "{name}");
+        }
+    }
+
     /// On a base level (where no two edges join the same vertices) a piece built with its
     /// edges as they are is the piece rebuilt from its face-vertices.
     #[test]

@@ -12,9 +12,12 @@ use crate::subdiv::rows;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
 
+/// A face around a vertex with the vertex's place in it.
+type FanFace = (Index, LocalIndex);
+
 thread_local! {
     /// Per-thread buffers of the fan being walked around a vertex.
-    static FAN: RefCell<(Vec<Index>, Vec<Index>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+    static FAN: RefCell<(Vec<FanFace>, Vec<Index>)> = const { RefCell::new((Vec::new(), Vec::new())) };
 }
 
 /// For each component `x` with faces `rel.get(x)`: where `x` is in each face's `list`, the
@@ -26,18 +29,25 @@ fn places<'a>(rel: &Relation, list: impl Fn(usize) -> &'a [Index] + Sync) -> Vec
         0..rel.len(),
         |x| rel.offsets[x] as usize,
         &mut out,
-        |x, out| {
-            let faces = rel.get(x);
-            for i in 0..faces.len() {
-                let again = i > 0 && faces[i - 1] == faces[i];
-                let from = if again { out[i - 1] as usize + 1 } else { 0 };
-                let l = list(faces[i] as usize);
-                let at = l[from..].iter().position(|&y| y as usize == x);
-                out[i] = at.map_or(0, |p| p + from) as LocalIndex;
-            }
-        },
+        |x, out| places_of(x, rel.get(x), &list, out),
     );
     out
+}
+
+/// [`places`] for one component `x` with faces `faces`.
+fn places_of<'a>(
+    x: usize,
+    faces: &[Index],
+    list: impl Fn(usize) -> &'a [Index],
+    out: &mut [LocalIndex],
+) {
+    for i in 0..faces.len() {
+        let again = i > 0 && faces[i - 1] == faces[i];
+        let from = if again { out[i - 1] as usize + 1 } else { 0 };
+        let l = list(faces[i] as usize);
+        let at = l[from..].iter().position(|&y| y as usize == x);
+        out[i] = at.map_or(0, |p| p + from) as LocalIndex;
+    }
 }
 
 /// Every corner of the faces of `fv`: the face, the corner's place in `fv.members`, its
@@ -361,15 +371,23 @@ impl Level {
         let level: &Level = self;
         let vfl = places(&level.vertex_faces, |f| level.face(f));
         let efl = places(&level.edge_faces, |f| level.face_edges(f));
-        let mut vel = vec![0u8; level.vertex_edges.members.len()];
+        self.vertex_face_local = vfl;
+        self.vertex_edge_local = self.vertex_edge_ends();
+        self.edge_face_local = efl;
+    }
+
+    /// Which end of each of its edges every vertex is (a degenerate edge, listed twice at
+    /// its vertex, is end 0 and then end 1).
+    fn vertex_edge_ends(&self) -> Vec<u8> {
+        let mut vel = vec![0u8; self.vertex_edges.members.len()];
         rows::for_rows(
-            0..level.vertex_count,
-            |v| level.vertex_edges.offsets[v] as usize,
+            0..self.vertex_count,
+            |v| self.vertex_edges.offsets[v] as usize,
             &mut vel,
             |v, out| {
-                let edges = level.vertex_edges.get(v);
+                let edges = self.vertex_edges.get(v);
                 for (i, &e) in edges.iter().enumerate() {
-                    let [e0, e1] = level.edge_vertices[e as usize];
+                    let [e0, e1] = self.edge_vertices[e as usize];
                     out[i] = if e0 != e1 {
                         (v as Index == e1) as u8
                     } else {
@@ -378,9 +396,7 @@ impl Level {
                 }
             },
         );
-        self.vertex_face_local = vfl;
-        self.vertex_edge_local = vel;
-        self.edge_face_local = efl;
+        vel
     }
 
     /// The faces `faces` of this level as a mesh of their own: local vertices numbered by
@@ -568,20 +584,34 @@ impl Level {
         for e in 0..ne {
             ef_offsets[e + 1] = ef_offsets[e] + edge_face_count[e];
         }
+        // Each incidence's local index is the corner it was met at. A face met twice at the
+        // same component is met there in corner order, so its k-th listing gets its k-th
+        // place, as `populate_local_indices` would find.
         let mut ef_members = vec![0 as Index; ef_offsets[ne] as usize];
-        let mut vf_members = vec![0 as Index; nc];
+        let mut ef_local = vec![0 as LocalIndex; ef_offsets[ne] as usize];
+        let mut vf_pairs = vec![(0 as Index, 0 as LocalIndex); nc];
         let mut ef_cursor: Vec<Index> = ef_offsets[..ne].to_vec();
         let mut vf_cursor: Vec<Index> = vf_offsets[..nv].to_vec();
+        // Vertices some face visits twice: a fan walk may list that face apart, where
+        // OpenSubdiv's search (`populateLocalIndices`, as `populate_local_indices`) finds the
+        // first place twice; theirs are searched for as it does.
+        let mut revisited = Vec::new();
         for f in 0..nf {
             let (a, b) = (
                 self.face_vertices.offsets[f] as usize,
                 self.face_vertices.offsets[f + 1] as usize,
             );
-            for (&e, &v) in self.face_edges[a..b].iter().zip(&fvm[a..b]) {
+            for (j, (&e, &v)) in self.face_edges[a..b].iter().zip(&fvm[a..b]).enumerate() {
                 let (e, v) = (e as usize, v as usize);
-                ef_members[ef_cursor[e] as usize] = f as Index;
+                let at = ef_cursor[e] as usize;
+                ef_members[at] = f as Index;
+                ef_local[at] = j as LocalIndex;
                 ef_cursor[e] += 1;
-                vf_members[vf_cursor[v] as usize] = f as Index;
+                let at = vf_cursor[v] as usize;
+                if at > vf_offsets[v] as usize && vf_pairs[at - 1].0 == f as Index {
+                    revisited.push(v);
+                }
+                vf_pairs[at] = (f as Index, j as LocalIndex);
                 vf_cursor[v] += 1;
             }
         }
@@ -598,9 +628,10 @@ impl Level {
             offsets: ef_offsets,
             members: ef_members,
         };
+        self.edge_face_local = ef_local;
         self.vertex_faces = Relation {
             offsets: vf_offsets,
-            members: vf_members,
+            members: Vec::new(),
         };
         self.vertex_edges = Relation {
             offsets: ve_offsets,
@@ -615,7 +646,18 @@ impl Level {
             self.vertex_tags[a as usize].non_manifold = true;
             self.vertex_tags[b as usize].non_manifold = true;
         }
-        self.order_incidences();
+        self.order_incidences(&mut vf_pairs);
+        (self.vertex_faces.members, self.vertex_face_local) = vf_pairs.into_iter().unzip();
+        for v in revisited {
+            let (a, b) = (
+                self.vertex_faces.offsets[v] as usize,
+                self.vertex_faces.offsets[v + 1] as usize,
+            );
+            let faces = &self.vertex_faces.members[a..b];
+            let fv = &self.face_vertices;
+            places_of(v, faces, |f| fv.get(f), &mut self.vertex_face_local[a..b]);
+        }
+        self.vertex_edge_local = self.vertex_edge_ends();
         if self.edge_sharpness.len() != ne {
             self.edge_sharpness = vec![0.0; ne];
         }
@@ -625,14 +667,12 @@ impl Level {
         if self.face_holes.len() != nf {
             self.face_holes = vec![false; nf];
         }
-        self.populate_local_indices();
     }
 
-    /// Orders the faces and edges around every vertex not already known to be
-    /// non-manifold as one fan, by parallel tasks; a vertex whose incidences form no fan is
-    /// non-manifold and keeps them unordered.
-    fn order_incidences(&mut self) {
-        let mut faces = std::mem::take(&mut self.vertex_faces.members);
+    /// Orders the faces (with the vertex's place in each, `faces`) and edges around every
+    /// vertex not already known to be non-manifold as one fan, by parallel tasks; a vertex
+    /// whose incidences form no fan is non-manifold and keeps them unordered.
+    fn order_incidences(&mut self, faces: &mut [FanFace]) {
         let mut edges = std::mem::take(&mut self.vertex_edges.members);
         let fan: Vec<AtomicBool> = (0..self.vertex_count)
             .map(|v| AtomicBool::new(!self.vertex_tags[v].non_manifold))
@@ -642,7 +682,7 @@ impl Level {
             0..level.vertex_count,
             |v| level.vertex_faces.offsets[v] as usize,
             |v| level.vertex_edges.offsets[v] as usize,
-            &mut faces,
+            faces,
             &mut edges,
             |v, faces, edges| {
                 if fan[v].load(Ordering::Relaxed) && !level.order_fan(v, faces, edges) {
@@ -650,7 +690,6 @@ impl Level {
                 }
             },
         );
-        self.vertex_faces.members = faces;
         self.vertex_edges.members = edges;
         for (tag, fan) in self.vertex_tags.iter_mut().zip(fan) {
             tag.non_manifold |= !fan.into_inner();
@@ -660,7 +699,7 @@ impl Level {
     /// Orders `faces` and `edges`, the incidences of vertex `v`, as one fan; false when they
     /// don't form one (then they are left as they are). Reads only the faces' and edges'
     /// relations of the level.
-    fn order_fan(&self, v: usize, faces: &mut [Index], edges: &mut [Index]) -> bool {
+    fn order_fan(&self, v: usize, faces: &mut [FanFace], edges: &mut [Index]) -> bool {
         let (fc, ec) = (faces.len(), edges.len());
         if fc == 0 || ec < 2 || ec > fc + 1 {
             return false;
@@ -668,8 +707,8 @@ impl Level {
         let vi = v as Index;
         let (mut f_start, mut e_start, mut fv_start);
         if ec == fc {
-            f_start = faces[0] as usize;
-            fv_start = self.first_in_face(f_start, vi);
+            f_start = faces[0].0 as usize;
+            fv_start = faces[0].1 as usize;
             e_start = self.face_edges(f_start)[fv_start];
         } else {
             // Start from the boundary edge that leaves the vertex in its face.
@@ -700,16 +739,17 @@ impl Level {
     }
 
     /// A vertex's fan from its first face, edge and the vertex's place in that face: `fc`
-    /// faces into `of` and `ec` edges into `oe`; false when the incidences are not one fan.
+    /// faces (with the vertex's place in each) into `of` and `ec` edges into `oe`; false
+    /// when the incidences are not one fan.
     fn walk_fan(
         &self,
         (mut f_start, mut e_start, mut fv_start): (usize, Index, usize),
         fc: usize,
         ec: usize,
-        of: &mut Vec<Index>,
+        of: &mut Vec<FanFace>,
         oe: &mut Vec<Index>,
     ) -> bool {
-        of.push(f_start as Index);
+        of.push((f_start as Index, fv_start as LocalIndex));
         oe.push(e_start);
         let e_first = e_start;
         while oe.len() < ec {
@@ -734,8 +774,9 @@ impl Level {
                 } else {
                     ef[0] as usize
                 };
+                // The edge leaves the vertex in its next face: the vertex is at its corner.
                 fv_start = self.first_edge_in_face(f_start, e_next);
-                of.push(f_start as Index);
+                of.push((f_start as Index, fv_start as LocalIndex));
             }
             e_start = e_next;
         }
