@@ -347,13 +347,15 @@ typedef struct kw_subdiv_topology_desc {
   size_t fvar_channel_count;
   // `fvar_channel_count` channels.
   const struct kw_subdiv_fvar_channel *fvar_channels;
-  // Faces are wound clockwise.
-  bool left_handed;
-  // Accept faces that visit a vertex again away from itself (`[a, b, a, c]`) and refine
-  // them as OpenSubdiv does (the doubled edges become non-manifold). Off by default:
-  // such a face is `KW_STATUS_REPEATED_FACE_VERTEX`. A vertex repeated next to itself (a
-  // degenerate edge) is always accepted.
-  bool allow_repeated_vertices;
+  // 1 (`true`): faces are wound clockwise. 0 or 1, else `KW_STATUS_INVALID_ARGUMENT` (a
+  // byte rather than a C `bool`, so that an uninitialized field is reported, not read
+  // as an invalid `bool`).
+  uint8_t left_handed;
+  // 1 (`true`): accept faces that visit a vertex again away from itself (`[a, b, a, c]`)
+  // and refine them as OpenSubdiv does (the doubled edges become non-manifold). 0 (the
+  // default): such a face is `KW_STATUS_REPEATED_FACE_VERTEX`. A vertex repeated next to
+  // itself (a degenerate edge) is always accepted. 0 or 1, as `left_handed`.
+  uint8_t allow_repeated_vertices;
 } kw_subdiv_topology_desc;
 
 // Counts of one refinement level.

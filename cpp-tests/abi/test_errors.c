@@ -3514,6 +3514,17 @@ static void rule_subdiv_unknown_option(void) {
     o = sd_options();
     o.triangle_subdivision = UINT32_MAX;
     EXPECT_SD_NEW_FAILS(KW_STATUS_INVALID_ARGUMENT, "triangle_subdivision 4294967295", &d, &o, 1);
+    /* the descriptor's flags are bytes that must be 0 or 1 (an uninitialized one is caught) */
+    o = sd_options();
+    d.left_handed = 2;
+    EXPECT_SD_NEW_FAILS(KW_STATUS_INVALID_ARGUMENT, "left_handed is 2, not 0 or 1", &d, &o, 1);
+    d.left_handed = 1;
+    d.allow_repeated_vertices = 0xA5;
+    EXPECT_SD_NEW_FAILS(KW_STATUS_INVALID_ARGUMENT, "allow_repeated_vertices is 165, not 0 or 1", &d,
+                        &o, 1);
+    d.allow_repeated_vertices = true;
+    EXPECT_SD_NEW_OK(&d, &o, 1);
+    d = sd_cube();
     /* the largest valid value of every field */
     o.scheme = KW_SUBDIV_SCHEME_BILINEAR;
     o.vtx_boundary = KW_VTX_BOUNDARY_EDGE_AND_CORNER;

@@ -114,13 +114,15 @@ pub struct kw_subdiv_topology_desc {
     pub fvar_channel_count: usize,
     /// `fvar_channel_count` channels.
     pub fvar_channels: *const kw_subdiv_fvar_channel,
-    /// Faces are wound clockwise.
-    pub left_handed: bool,
-    /// Accept faces that visit a vertex again away from itself (`[a, b, a, c]`) and refine
-    /// them as OpenSubdiv does (the doubled edges become non-manifold). Off by default:
-    /// such a face is `KW_STATUS_REPEATED_FACE_VERTEX`. A vertex repeated next to itself (a
-    /// degenerate edge) is always accepted.
-    pub allow_repeated_vertices: bool,
+    /// 1 (`true`): faces are wound clockwise. 0 or 1, else `KW_STATUS_INVALID_ARGUMENT` (a
+    /// byte rather than a C `bool`, so that an uninitialized field is reported, not read
+    /// as an invalid `bool`).
+    pub left_handed: u8,
+    /// 1 (`true`): accept faces that visit a vertex again away from itself (`[a, b, a, c]`)
+    /// and refine them as OpenSubdiv does (the doubled edges become non-manifold). 0 (the
+    /// default): such a face is `KW_STATUS_REPEATED_FACE_VERTEX`. A vertex repeated next to
+    /// itself (a degenerate edge) is always accepted. 0 or 1, as `left_handed`.
+    pub allow_repeated_vertices: u8,
 }
 
 /// Counts of one refinement level.
@@ -150,6 +152,17 @@ pub struct kw_subdiv_refiner {
 unsafe impl Opaque for kw_subdiv_refiner {
     type Inner = Arc<Refiner>;
     const ARGUMENT: &'static str = "refiner";
+}
+
+/// A 0-or-1 byte of a caller's struct.
+fn flag(field: &'static str, value: u8) -> Result<bool> {
+    match value {
+        0 => Ok(false),
+        1 => Ok(true),
+        _ => Err(Error::InvalidArgument(format!(
+            "{field} is {value}, not 0 or 1 (false or true)"
+        ))),
+    }
 }
 
 fn enum_value<T: Copy>(field: &'static str, value: u32, table: &[T]) -> Result<T> {
@@ -321,8 +334,8 @@ unsafe fn descriptor_from_c(d: &kw_subdiv_topology_desc) -> Result<TopologyDescr
             corners,
             holes,
             fvar_channels,
-            left_handed: d.left_handed,
-            allow_repeated_vertices: d.allow_repeated_vertices,
+            left_handed: flag("left_handed", d.left_handed)?,
+            allow_repeated_vertices: flag("allow_repeated_vertices", d.allow_repeated_vertices)?,
         })
     }
 }
@@ -398,8 +411,8 @@ pub unsafe extern "C" fn kw_subdiv_topology_desc_default(
             holes: std::ptr::null(),
             fvar_channel_count: 0,
             fvar_channels: std::ptr::null(),
-            left_handed: false,
-            allow_repeated_vertices: false,
+            left_handed: 0,
+            allow_repeated_vertices: 0,
         };
         // SAFETY: caller contract.
         unsafe { write_out(out, value, "out") }

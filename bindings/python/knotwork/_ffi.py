@@ -165,8 +165,8 @@ class kw_subdiv_topology_desc(ctypes.Structure):
         ("holes", POINTER(c_uint32)),
         ("fvar_channel_count", c_size_t),
         ("fvar_channels", POINTER(kw_subdiv_fvar_channel)),
-        ("left_handed", c_bool),
-        ("allow_repeated_vertices", c_bool),
+        ("left_handed", c_uint8),
+        ("allow_repeated_vertices", c_uint8),
     ]
 
 

@@ -235,8 +235,8 @@ class SubdivisionMesh:
             keep.append(channel)
             d.fvar_channel_count = 1
             d.fvar_channels = POINTER(_ffi.kw_subdiv_fvar_channel)(channel)
-        d.left_handed = self._left_handed
-        d.allow_repeated_vertices = self._allow_repeated_vertices
+        d.left_handed = int(self._left_handed)
+        d.allow_repeated_vertices = int(self._allow_repeated_vertices)
         return d, keep
 
     def evaluate_limit(self, faces, u, v, derivatives=0, mode="compatible"):
