@@ -189,11 +189,8 @@ if(Python3_Interpreter_FOUND AND KNOTWORK_RANDOM_SHAPES GREATER 0)
   file(GLOB _kw_random "${_kw_random_dir}/*.obj")
   list(SORT _kw_random)
   foreach(f IN LISTS _kw_random)
-    get_filename_component(stem "${f}" NAME_WE)
     kw_osd_add_refine_tests("${f}" "random_" random)
-    if(NOT stem MATCHES "_chaikin$")
-      kw_osd_add_bfr_test("${f}" "random_" random)
-    endif()
+    kw_osd_add_bfr_test("${f}" "random_" random)
   endforeach()
   list(LENGTH _kw_random _n)
   message(STATUS "OpenSubdiv conformance: ${_n} random shapes in ${_kw_random_dir}")
@@ -210,11 +207,10 @@ endif()
 add_test(NAME osd_bfr_350_val2_bug COMMAND osd_bfr val2bug ${_kw_osd_val2})
 set_tests_properties(osd_bfr_350_val2_bug PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)
 
-# Chaikin creasing: Bfr's sparse refinement misses OpenSubdiv's uniform-refinement limit on the faces
-# of osd_bfr.cpp's chaikin_sparse_faces (those whose sparse levels carry the guessed vertex rules
-# below), knotwork does not (and Bfr matches it everywhere else).
-# On the repository's catmark_creases_chaikin and, with the corpus, loop_chaikin1 and the other
-# Chaikin shapes as controls.
+# Chaikin creasing: Bfr's sparse refinement leaves OpenSubdiv's uniform-refinement limit on some faces
+# (its sparse levels carry the guessed vertex rules below); knotwork's compatible surface is Bfr's,
+# its exact surface the uniform limit. On the repository's catmark_creases_chaikin and, with the
+# corpus, loop_chaikin1 and the other Chaikin shapes.
 set(_kw_osd_chaikin "${_kw_osd_own_dir}/catmark_creases_chaikin.obj")
 foreach(_s catmark_chaikin0 catmark_chaikin2 loop_chaikin1)
   if(EXISTS "${KNOTWORK_CONFORMANCE_DIR}/shapes/${_s}.obj")
@@ -225,8 +221,8 @@ add_test(NAME osd_bfr_val2_dart_ring COMMAND osd_bfr dartring ${CMAKE_CURRENT_SO
 set_tests_properties(osd_bfr_val2_dart_ring PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME osd_bfr_chaikin_sparse COMMAND osd_bfr chaikin ${_kw_osd_chaikin})
 set_tests_properties(osd_bfr_chaikin_sparse PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120 SKIP_RETURN_CODE 77)
-# The OpenSubdiv bug behind those faces: Vtr::Refinement::reclassifySemisharpVertices guesses the
-# rule of incomplete vertices in sparse levels (crease or smooth where uniform refinement has a
-# dart), which Chaikin's uneven decay of an edge's two halves makes wrong.
+# Why the two differ: Vtr::Refinement::reclassifySemisharpVertices guesses the rule of incomplete
+# vertices in sparse levels (crease or smooth where uniform refinement has a dart), which Chaikin's
+# uneven decay of an edge's two halves makes wrong (knotwork's compatible surface guesses the same).
 add_test(NAME osd_bfr_chaikin_incomplete_crease COMMAND osd_bfr chaikinrules ${_kw_osd_chaikin})
 set_tests_properties(osd_bfr_chaikin_incomplete_crease PROPERTIES LABELS "osd;conformance;bfr" TIMEOUT 120)

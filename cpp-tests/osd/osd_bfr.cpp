@@ -2,10 +2,11 @@
 // KW_SUBDIV_LIMIT_COMPATIBLE mode) with OpenSubdiv 3.5.0's Bfr::Surface<double>:
 //   osd_bfr shape SHAPE.obj            one shape (tests osd_bfr_<shape>, osd_bfr_own_<shape>)
 //   osd_bfr val2bug [SHAPE.obj ...]    the 3.5.0 valence-2 bug (test osd_bfr_350_val2_bug)
-//   osd_bfr chaikin SHAPE.obj ...      Bfr vs uniform refinement with Chaikin creasing (test
+//   osd_bfr chaikin SHAPE.obj ...      Chaikin creasing: knotwork's compatible surface against Bfr,
+//                                      its exact one against uniform refinement (test
 //                                      osd_bfr_chaikin_sparse)
-//   osd_bfr chaikinrules SHAPE.obj ... the OpenSubdiv bug behind it: guessed rules of incomplete
-//                                      vertices in sparse levels (osd_bfr_chaikin_incomplete_crease)
+//   osd_bfr chaikinrules SHAPE.obj ... why the two differ: guessed rules of incomplete vertices in
+//                                      sparse levels (osd_bfr_chaikin_incomplete_crease)
 //   osd_bfr skip MESSAGE               prints MESSAGE, exits with the ctest skip code
 //
 // shape: Bfr::RefinerSurfaceFactory<> with default Bfr::SurfaceFactory::Options over the shape's
@@ -19,10 +20,10 @@
 //
 // Faces meeting the condition of the 3.5.0 Bfr bug (see val2_bug_faces) are left out of that
 // check; val2bug shows on them that Bfr 3.5.0 misses the true limit where knotwork does not.
-// On the faces of chaikin_sparse_faces (Chaikin creasing, where Bfr's sparse refinement misses
-// OpenSubdiv's uniform limit) knotwork's positions are compared with uniform refinement +
-// Far::PrimvarRefiner::Limit instead (uniform_limit; derivatives not compared, samples counted
-// apart); `osd_bfr chaikin SHAPE.obj ...` (test osd_bfr_chaikin_sparse) shows the divergence.
+// Under Chaikin creasing Bfr's sparse refinement guesses some vertex rules and so leaves the limit
+// of uniform refinement on some faces; knotwork's compatible surface makes the same guess and is
+// compared with Bfr like any other (`osd_bfr chaikin SHAPE.obj ...`, test osd_bfr_chaikin_sparse,
+// compares its exact surface with the uniform limit).
 
 #include "osd_compare.hpp"
 #include "osd_obj.hpp"
@@ -319,17 +320,20 @@ int semi_sharp_edges(const Far::TopologyLevel& L, int v) {
   return n;
 }
 
-// OpenSubdiv 3.5.0's Bfr (and 3.6.0: same code) misses the limit of Chaikin creasing on some
-// faces. Bfr refines a face with Far::TopologyRefiner::RefineAdaptive restricted to that face
-// (PatchTreeBuilder: isolation 6, secondary level 2, inf-sharp patches), i.e. in sparse levels,
-// and Vtr::Refinement::reclassifySemisharpVertices guesses the rule of a child vertex of a
-// semi-sharp edge that is incomplete there: RULE_CREASE if a child edge it has is semi-sharp,
-// else RULE_SMOOTH ("one child edge likely missing"). A complete one counts both halves and is a
-// RULE_DART with one. Under uniform creasing the halves keep the same sharpness and the guess is
-// right; under Chaikin creasing (Sdc::Crease::SubdivideEdgeSharpnessAtVertex: 3/4 of the parent's
-// sharpness plus 1/4 of the mean of the other semi-sharp edges at the end, minus 1) the halves
-// decay by the averages at their own ends, one can reach 0 while the other stays semi-sharp, and
-// the sparse level takes a dart for a crease or a smooth vertex. `osd_bfr chaikinrules` (test
+// OpenSubdiv 3.5.0's Bfr (and 3.6.0: same code) leaves the limit of uniform refinement under
+// Chaikin creasing on some faces. Bfr refines a face with Far::TopologyRefiner::RefineAdaptive
+// restricted to that face (PatchTreeBuilder: isolation 6, secondary level 2, inf-sharp patches),
+// i.e. in sparse levels, and Vtr::Refinement::reclassifySemisharpVertices guesses the rule of a
+// child vertex of a semi-sharp edge that is incomplete there: RULE_CREASE if a child edge it has is
+// semi-sharp, else RULE_SMOOTH ("one child edge likely missing"). A complete one counts both halves
+// and is a RULE_DART with one. Under uniform creasing the halves keep the same sharpness and the
+// guess is right; under Chaikin creasing (Sdc::Crease::SubdivideEdgeSharpnessAtVertex: 3/4 of the
+// parent's sharpness plus 1/4 of the mean of the other semi-sharp edges at the end, minus 1) the
+// halves decay by the averages at their own ends, one can reach 0 while the other stays
+// semi-sharp, and the sparse level takes a dart for a crease or a smooth vertex. The rule blends
+// the child point's masks, so the points move. knotwork's compatible surface makes the same guess
+// (src/subdiv/bfr/sparse.rs), its exact surface does not: `osd_bfr chaikin` (test
+// osd_bfr_chaikin_sparse) checks both, `osd_bfr chaikinrules` (test
 // osd_bfr_chaikin_incomplete_crease) shows such vertices and no other rule difference.
 //
 // sparse_rule_diffs refines face f of `shape` as Bfr does, on the whole mesh (which gives Bfr's
@@ -383,41 +387,6 @@ RuleDiffs sparse_rule_diffs(const kwosd::Shape& shape, const Far::TopologyRefine
                     semi_sharp_edges(Ls, v), semi_sharp_edges(Lu, u), guessed ? " (incomplete vertex guessed)" : "  UNEXPECTED");
     }
   }
-  return out;
-}
-
-// Condition (3) alone: a semi-sharp edge at a corner of face f is sharper than Bfr's isolation depth.
-bool beyond_bfr_depth(const Far::TopologyLevel& L, int f) {
-  const float depth = static_cast<float>(Bfr::SurfaceFactory::Options().GetApproxLevelSharp());
-  Far::ConstIndexArray fv = L.GetFaceVertices(f);
-  for (int k = 0; k < fv.size(); ++k) {
-    Far::ConstIndexArray ve = L.GetVertexEdges(fv[k]);
-    for (int e = 0; e < ve.size(); ++e) {
-      const float x = L.GetEdgeSharpness(ve[e]);
-      if (x > depth && x < Sdc::Crease::SHARPNESS_INFINITE) return true;
-    }
-  }
-  return false;
-}
-
-// The faces where Bfr follows the guessed rules: a vertex of its sparse refinement of the face
-// has one (sparse_rule_diffs), and no semi-sharp edge at a corner of the face is sharper than
-// Bfr's sharp isolation depth (Bfr::SurfaceFactory::Options approxLevelSharp, 6; there Bfr stops
-// refining with sharpness left on purpose and knotwork's compatible mode follows Bfr, not the
-// uniform limit: catmark_creases_chaikin 2..5, 44..47 next to the 7.9 edge). Only for Chaikin
-// creasing (Catmark or Loop). Returns one flag per face.
-std::vector<char> chaikin_sparse_faces(const kwosd::Shape& shape, const Far::TopologyRefiner& refiner) {
-  const Far::TopologyLevel& L = refiner.GetLevel(0);
-  std::vector<char> out(static_cast<size_t>(L.GetNumFaces()), 0);
-  if (refiner.GetSchemeType() == Sdc::SCHEME_BILINEAR ||
-      refiner.GetSchemeOptions().GetCreasingMethod() != Sdc::Options::CREASE_CHAIKIN)
-    return out;
-  std::unique_ptr<Far::TopologyRefiner> uni = kwosd::create_reference_refiner(shape);
-  uni->RefineUniform(Far::TopologyRefiner::UniformOptions(6));
-  const std::vector<std::vector<P3>> pu = level_positions(shape, *uni);
-  for (int f = 0; f < L.GetNumFaces(); ++f)
-    out[static_cast<size_t>(f)] =
-        !beyond_bfr_depth(L, f) && sparse_rule_diffs(shape, *uni, pu, f, false).guessed > 0 ? 1 : 0;
   return out;
 }
 
@@ -522,6 +491,9 @@ std::vector<P3> refined_limits(const kwosd::Shape& shape, const Far::TopologyRef
 struct UniformLimit {
   std::vector<double> pos;
   std::vector<char> valid;
+  // At a dart vertex of the last level: Limit() applies the smooth limit mask there, which the
+  // dart's sharp edge makes an approximation (the exact limit differs by O(2^-level)).
+  std::vector<char> dart;
   int level = 0;
   size_t val2 = 0;  // samples at interior valence-2 vertices (no reference)
 };
@@ -532,6 +504,7 @@ UniformLimit uniform_limit(const kwosd::Shape& shape, const std::vector<Param>& 
   UniformLimit out;
   out.pos.assign(samples.size() * 3, 0.0);
   out.valid.assign(samples.size(), 0);
+  out.dart.assign(samples.size(), 0);
   for (int levels = kLocate; levels <= kLocate + 10; ++levels) {
     std::unique_ptr<Far::TopologyRefiner> r = kwosd::create_reference_refiner(shape);
     Far::TopologyRefiner::UniformOptions uo(levels);
@@ -648,6 +621,7 @@ UniformLimit uniform_limit(const kwosd::Shape& shape, const std::vector<Param>& 
       }
       for (int k = 0; k < 3; ++k) out.pos[3 * i + static_cast<size_t>(k)] = lim[static_cast<size_t>(v)].v[k];
       out.valid[i] = 1;
+      out.dart[i] = last.GetVertexRule(v) == Sdc::Crease::RULE_DART ? 1 : 0;
     }
     out.level = levels;
     return out;
@@ -676,10 +650,12 @@ std::string kw_error(kw_status st) {
   return std::string(kw_status_str(static_cast<int32_t>(st))) + ": " + msg;
 }
 
-// kw_subdiv_surface_new in the compatible mode; the status is returned (message in `why`).
-kw_status kw_surface(const kwosd::Shape& s, KwSurface& surf, std::string& why) {
+// kw_subdiv_surface_new in `mode` (the compatible one unless given); the status is returned
+// (message in `why`).
+kw_status kw_surface(const kwosd::Shape& s, KwSurface& surf, std::string& why,
+                     uint32_t mode = KW_SUBDIV_LIMIT_COMPATIBLE) {
   kwosd::KwTopology topo(s);
-  kw_status st = kw_subdiv_surface_new(&topo.desc, &topo.opt, KW_SUBDIV_LIMIT_COMPATIBLE, 3, s.positions.data(),
+  kw_status st = kw_subdiv_surface_new(&topo.desc, &topo.opt, mode, 3, s.positions.data(),
                                        s.positions.size(), surf.out());
   if (st != KW_STATUS_OK) why = kw_error(st);
   return st;
@@ -782,25 +758,9 @@ int run_shape(const std::string& path) {
 
   std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
   BfrEval bfr(*refiner, shape.positions);
-  const std::vector<char> bug = val2_bug_faces(*refiner), chaikin = chaikin_sparse_faces(shape, *refiner);
+  const std::vector<char> bug = val2_bug_faces(*refiner);
   const std::vector<char> dart = dart_val2_faces(*refiner);
   size_t dart_excluded = 0;
-  // On the faces of chaikin_sparse_faces the reference is OpenSubdiv's uniform refinement (positions
-  // only), computed once for all their samples.
-  std::vector<Param> chaikin_params(static_cast<size_t>(shape.face_count()));
-  std::vector<Sample> chaikin_samples;
-  for (int f = 0; f < shape.face_count(); ++f) {
-    if (!chaikin[static_cast<size_t>(f)] || bug[static_cast<size_t>(f)] || !bfr.has_limit(f)) continue;
-    chaikin_params[static_cast<size_t>(f)] =
-        param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f]));
-    face_samples(f, chaikin_params[static_cast<size_t>(f)], chaikin_samples);
-  }
-  UniformLimit chaikin_ref;
-  if (!chaikin_samples.empty()) chaikin_ref = uniform_limit(shape, chaikin_params, chaikin_samples);
-  size_t chaikin_next = 0;  // first sample of the next face in chaikin_samples
-  int chaikin_faces = 0, chaikin_as_bfr = 0, chaikin_as_uniform = 0;
-  size_t chaikin_n = 0, chaikin_noref = 0;
-  double chaikin_pos = 0;
 
   int limit_faces = 0, has_limit_mismatch = 0, param_mismatch = 0, bfr_failed = 0, kw_failed = 0;
   int excluded_faces = 0, regular_faces = 0, rotated_samples = 0, rotated_undecided = 0;
@@ -841,7 +801,7 @@ int run_shape(const std::string& path) {
       note("face " + std::to_string(f) + ": Bfr InitVertexSurface failed");
       continue;
     }
-    const bool regular = !excluded && !chaikin[static_cast<size_t>(f)] && bfr.surface().IsRegular();
+    const bool regular = !excluded && bfr.surface().IsRegular();
     regular_faces += regular ? 1 : 0;
     Param p = param_of(excluded ? Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f])
                                 : bfr.surface().GetParameterization());
@@ -863,49 +823,6 @@ int run_shape(const std::string& path) {
     }
     fs.clear();
     face_samples(f, p, fs);
-    if (chaikin[static_cast<size_t>(f)]) {
-      // Positions against the uniform limit; derivatives not compared (no reference for them).
-      ++chaikin_faces;
-      size_t c0 = chaikin_next;
-      while (c0 < chaikin_samples.size() && chaikin_samples[c0].face != f) ++c0;
-      if ((st = kw_evaluate(kw, fs, 0, fs.size(), got, why)) != KW_STATUS_OK) {
-        ++kw_failed;
-        note("face " + std::to_string(f) + " (Chaikin, uniform reference): kw_subdiv_surface_evaluate failed: " + why);
-        over += fs.size();
-        continue;
-      }
-      // The face also passes when it is Bfr's own surface there: where knotwork's local refinement
-      // has the incomplete vertex Bfr's sparse refinement has, both give Bfr's numbers (seen on
-      // random shapes); either way the positions are OpenSubdiv's.
-      double face_pos = 0, face_bfr = 0;
-      size_t face_over = 0;
-      for (size_t i = 0; i < fs.size(); ++i, ++c0) {
-        double b[kValues];
-        bfr.evaluate(fs[i].u, fs[i].v, b);
-        face_bfr = std::max(face_bfr, diff3(&got[i * kValues], b) / diag);
-        if (c0 >= chaikin_samples.size() || !chaikin_ref.valid[c0]) {
-          ++chaikin_noref;
-          continue;
-        }
-        const double e = diff3(&got[i * kValues], &chaikin_ref.pos[3 * c0]) / diag;
-        face_pos = std::max(face_pos, e);
-        if (!(e <= kTolPos)) ++face_over;
-        ++chaikin_n;
-      }
-      chaikin_next = c0;
-      if (!(face_pos <= kTolPos) && face_bfr <= kTolPos) {
-        ++chaikin_as_bfr;
-        note("face " + std::to_string(f) + " (Chaikin): Bfr's surface within " + fmt_e(face_bfr) +
-             " (the uniform limit " + fmt_e(face_pos) + " away, as Bfr's)");
-        continue;
-      }
-      over += face_over;
-      chaikin_pos = std::max(chaikin_pos, face_pos);
-      if (!(face_pos <= kTolPos))
-        note("face " + std::to_string(f) + " (Chaikin, uniform reference): |knotwork - uniform limit| " +
-             fmt_e(face_pos) + ", |knotwork - Bfr| " + fmt_e(face_bfr));
-      continue;
-    }
     ref.assign(fs.size() * kValues, 0.0);
     std::vector<size_t> undecided;
     for (size_t i = 0; i < fs.size(); ++i) {
@@ -963,9 +880,6 @@ int run_shape(const std::string& path) {
     FaceReport fr{f, p.size, regular, Err(), fs[0]};
     double face_worst = -1;
     size_t face_over = 0;
-    const double worst_ratio_before = worst_ratio;
-    const Sample worst_before = worst;
-    const auto worst_bfr_before = worst_bfr, worst_kw_before = worst_kw;
     for (size_t i = 0; i < fs.size(); ++i) {
       if (skip[i]) continue;
       Err e = sample_err(&got[i * kValues], &ref[i * kValues], diag);
@@ -983,32 +897,6 @@ int run_shape(const std::string& path) {
       }
     }
     samples += fs.size();
-    // Chaikin creasing: Bfr's sparse refinement also leaves OpenSubdiv's uniform-refinement limit on
-    // faces chaikin_sparse_faces does not flag (random shapes: knotwork was the uniform limit
-    // exactly, Bfr 1.6e-4 away). A face that misses Bfr there passes when its positions are the
-    // uniform limit (level 8 + Limit at the samples); its derivatives are then not compared.
-    if (!fr.err.ok() && refiner->GetSchemeOptions().GetCreasingMethod() == Sdc::Options::CREASE_CHAIKIN &&
-        refiner->GetSchemeType() != Sdc::SCHEME_BILINEAR) {
-      std::vector<Param> face_params(static_cast<size_t>(shape.face_count()));
-      face_params[static_cast<size_t>(f)] = param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f]));
-      const UniformLimit u = uniform_limit(shape, face_params, fs);
-      double e_max = 0;
-      bool all = true;
-      for (size_t i = 0; i < fs.size() && all; ++i) {
-        all = u.valid[i] != 0;
-        if (all) e_max = std::max(e_max, diff3(&got[i * kValues], &u.pos[3 * i]) / diag);
-      }
-      if (all && e_max <= kTolPos) {
-        ++chaikin_as_uniform;
-        note("face " + std::to_string(f) + " (Chaikin): OpenSubdiv's uniform limit within " + fmt_e(e_max) +
-             " where Bfr is " + fmt_e(fr.err.pos) + " away (Bfr's sparse refinement leaves it)");
-        worst_ratio = worst_ratio_before;
-        worst = worst_before;
-        worst_bfr = worst_bfr_before;
-        worst_kw = worst_kw_before;
-        continue;
-      }
-    }
     over += face_over;
     max_err.max_with(fr.err);
     if (!fr.err.ok()) {
@@ -1037,16 +925,6 @@ int run_shape(const std::string& path) {
                 "fixed in 3.5.1/3.6.0): not compared (Bfr builds a wrong patch there and may crash); see "
                 "osd_bfr_350_val2_bug\n",
                 excluded_faces, excluded_samples);
-  if (chaikin_as_bfr + chaikin_as_uniform > 0)
-    std::printf("    Chaikin faces matching the other OpenSubdiv reference: %d as Bfr (flagged faces), %d as the "
-                "uniform limit (unflagged faces)\n",
-                chaikin_as_bfr, chaikin_as_uniform);
-  if (chaikin_faces > 0)
-    std::printf("    %d faces (%zu samples) meet the condition of chaikin_sparse_faces (Chaikin creasing, where Bfr's sparse "
-                "refinement may miss OpenSubdiv's uniform-refinement limit; see osd_bfr_chaikin_sparse): positions compared with "
-                "uniform refinement to level %d + Far::PrimvarRefiner::Limit instead, max %.2e; derivatives not "
-                "compared; %zu samples without a reference (interior valence 2)\n",
-                chaikin_faces, chaikin_n, chaikin_ref.level, chaikin_pos, chaikin_noref);
   if (dart_excluded > 0)
     std::printf("    %zu samples where Bfr's surface is discontinuous at a valence-2 dart corner (Far::SourcePatch "
                 "ring overflow, see dart_val2_faces): not compared\n",
@@ -1071,13 +949,11 @@ int run_shape(const std::string& path) {
       std::printf("      %-3s Bfr (%.12g, %.12g, %.12g)  knotwork (%.12g, %.12g, %.12g)\n", lbl[k], worst_bfr[3 * k],
                   worst_bfr[3 * k + 1], worst_bfr[3 * k + 2], worst_kw[3 * k], worst_kw[3 * k + 1], worst_kw[3 * k + 2]);
   }
-  std::printf("osd_bfr %-32s faces %5d limit %5d (regular %5d, irregular %5d, val2-bug excluded %d, chaikin-uniform %d "
-              "(%zu samples, pos %.2e))  samples %7zu  "
+  std::printf("osd_bfr %-32s faces %5d limit %5d (regular %5d, irregular %5d, val2-bug excluded %d)  samples %7zu  "
               "pos %.2e  d1 %.2e  d2 %.2e  worst face %d (%.4g, %.4g)  over tol: %zu samples, faces regular %d "
               "irregular %d  %s\n",
               shape.name.c_str(), shape.face_count(), limit_faces, regular_faces,
-              limit_faces - regular_faces - excluded_faces - chaikin_faces, excluded_faces, chaikin_faces, chaikin_n,
-              chaikin_pos, samples,
+              limit_faces - regular_faces - excluded_faces, excluded_faces, samples,
               max_err.pos, max_err.d1, max_err.d2, worst.face, worst.u, worst.v, over, bad_regular, bad_irregular,
               pass ? "PASS" : "FAIL");
   if (limit_faces == 0)
@@ -1403,28 +1279,24 @@ int run_val2bug(const std::vector<std::string>& paths) {
 // ---------------------------------------------------------------------------------------------
 // osd_bfr chaikin
 
-// One mesh of the chaikin test: on every face with a limit surface (except those of the val2 bug),
-// Bfr's and knotwork's positions at the grid samples against the uniform-refinement limit.
-// Returns "" when: knotwork matches the uniform limit everywhere, Bfr does outside the faces of
-// chaikin_sparse_faces (so the rule misses no face and the reference is right). `*bfr_worst` gets
-// Bfr's worst deviation on the rule's faces.
+// One mesh of the chaikin test. Under Chaikin creasing OpenSubdiv has two answers: Bfr's surface,
+// built on sparse levels whose incomplete vertices get guessed rules (see sparse_rule_diffs and
+// osd_bfr_chaikin_incomplete_crease), and the limit of uniform refinement (uniform_limit). knotwork
+// gives each in its mode: at every grid sample of every face with a limit surface (except those of
+// the val2 bug) the compatible surface must be Bfr's, and the exact surface the uniform limit
+// wherever that is exact (positions, / bounding-box diagonal; not at interior valence-2 vertices,
+// which have no reference, nor at darts, where Limit() is an approximation). Returns "" when both hold;
+// `*bfr_worst` gets the largest |Bfr - uniform limit|.
 std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
   const double diag = kwosd::bbox_diagonal(shape.positions, 3);
   print_shape_header(shape, diag);
   std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
-  const std::vector<char> rule = chaikin_sparse_faces(shape, *refiner), bug = val2_bug_faces(*refiner);
+  const std::vector<char> bug = val2_bug_faces(*refiner);
   BfrEval bfr(*refiner, shape.positions);
   std::vector<Param> params(static_cast<size_t>(shape.face_count()));
   std::vector<Sample> samples;
-  // Faces past Bfr's sharp isolation depth (condition (3)) are Bfr's approximation by design, not
-  // the uniform limit: left out (osd_bfr shape compares them with Bfr).
-  int deep = 0;
   for (int f = 0; f < shape.face_count(); ++f) {
     if (!bfr.has_limit(f) || bug[static_cast<size_t>(f)]) continue;
-    if (beyond_bfr_depth(refiner->GetLevel(0), f)) {
-      ++deep;
-      continue;
-    }
     params[static_cast<size_t>(f)] = param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f]));
     face_samples(f, params[static_cast<size_t>(f)], samples);
   }
@@ -1436,82 +1308,66 @@ std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
     bfr.evaluate(samples[i].u, samples[i].v, ev.data());
     std::copy(ev.begin(), ev.begin() + 3, bp.begin() + static_cast<std::ptrdiff_t>(3 * i));
   }
-  std::vector<double> kp(samples.size() * 3, std::numeric_limits<double>::quiet_NaN());
-  std::string fail;
-#ifdef KW_OSD_HAVE_KNOTWORK_SURFACE
-  KwSurface kw;
-  std::string why;
-  if (kw_surface(shape, kw, why) != KW_STATUS_OK) return "kw_subdiv_surface_new failed: " + why;
-  std::vector<double> got;
-  if (kw_evaluate(kw, samples, 0, samples.size(), got, why) != KW_STATUS_OK)
-    return "kw_subdiv_surface_evaluate failed: " + why;
-  for (size_t i = 0; i < samples.size(); ++i) std::copy(&got[i * kValues], &got[i * kValues] + 3, &kp[3 * i]);
-#endif
-  // Per face: max |Bfr - uniform|, max |knotwork - uniform| / diag.
+  // Per face: max |Bfr - uniform|, |compatible - Bfr|, |exact - uniform|.
   struct F {
-    double bfr = 0, kw = 0;
-    size_t n = 0;
-    Sample worst{-1, 0, 0};
+    double bfr_uni = 0, compat_bfr = 0, exact_uni = 0;
   };
   std::vector<F> per(params.size());
   for (size_t i = 0; i < samples.size(); ++i) {
     if (!uni.valid[i]) continue;
     F& x = per[static_cast<size_t>(samples[i].face)];
-    const double eb = diff3(&bp[3 * i], &uni.pos[3 * i]) / diag, ek = diff3(&kp[3 * i], &uni.pos[3 * i]) / diag;
-    if (eb > x.bfr || x.worst.face < 0) x.worst = samples[i];
-    x.bfr = std::max(x.bfr, eb);
-    x.kw = std::max(x.kw, ek);
-    ++x.n;
+    x.bfr_uni = std::max(x.bfr_uni, diff3(&bp[3 * i], &uni.pos[3 * i]) / diag);
   }
-  double bfr_rule = 0, kw_rule = 0, bfr_ctl = 0, kw_ctl = 0;
-  int nrule = 0, nctl = 0, ctl_bad = 0;
-  size_t srule = 0, sctl = 0;
-  Sample worst{-1, 0, 0};
+  std::string fail;
+  double compat_worst = 0, exact_worst = 0;
+#ifdef KW_OSD_HAVE_KNOTWORK_SURFACE
+  for (const uint32_t mode : {KW_SUBDIV_LIMIT_COMPATIBLE, KW_SUBDIV_LIMIT_EXACT}) {
+    KwSurface kw;
+    std::string why;
+    if (kw_surface(shape, kw, why, mode) != KW_STATUS_OK) return "kw_subdiv_surface_new failed: " + why;
+    std::vector<double> got;
+    if (kw_evaluate(kw, samples, 0, samples.size(), got, why) != KW_STATUS_OK)
+      return "kw_subdiv_surface_evaluate failed: " + why;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      F& x = per[static_cast<size_t>(samples[i].face)];
+      if (mode == KW_SUBDIV_LIMIT_COMPATIBLE) {
+        x.compat_bfr = std::max(x.compat_bfr, diff3(&got[i * kValues], &bp[3 * i]) / diag);
+      } else if (uni.valid[i] && !uni.dart[i]) {
+        x.exact_uni = std::max(x.exact_uni, diff3(&got[i * kValues], &uni.pos[3 * i]) / diag);
+      }
+    }
+  }
+#endif
+  double bfr_uni = 0;
+  int diverging = 0;
+  const size_t darts = static_cast<size_t>(std::count(uni.dart.begin(), uni.dart.end(), 1));
   for (size_t f = 0; f < per.size(); ++f) {
     const F& x = per[f];
-    if (x.n == 0) continue;
-    if (rule[f]) {
-      ++nrule;
-      srule += x.n;
-      if (x.bfr > bfr_rule || worst.face < 0) worst = x.worst;
-      bfr_rule = std::max(bfr_rule, x.bfr);
-      kw_rule = std::max(kw_rule, x.kw);
-    } else {
-      ++nctl;
-      sctl += x.n;
-      bfr_ctl = std::max(bfr_ctl, x.bfr);
-      kw_ctl = std::max(kw_ctl, x.kw);
-      if (x.bfr > kTolPos) ++ctl_bad;
-    }
-    if (rule[f] || x.bfr > kTolPos || x.kw > kTolPos)
-      std::printf("  face %zu (%s): %zu samples, max |Bfr 3.5.0 - uniform| %.3e at (%g, %g), max |knotwork - uniform| "
+    bfr_uni = std::max(bfr_uni, x.bfr_uni);
+    compat_worst = std::max(compat_worst, x.compat_bfr);
+    exact_worst = std::max(exact_worst, x.exact_uni);
+    diverging += x.bfr_uni > kTolPos ? 1 : 0;
+    if (x.bfr_uni > kTolPos || x.compat_bfr > kTolPos || x.exact_uni > kTolPos)
+      std::printf("  face %zu: max |Bfr - uniform| %.3e, |knotwork compatible - Bfr| %.3e, |knotwork exact - uniform| "
                   "%.3e\n",
-                  f, rule[f] ? "rule" : "NOT rule", x.n, x.bfr, x.worst.u, x.worst.v, x.kw);
+                  f, x.bfr_uni, x.compat_bfr, x.exact_uni);
   }
-  if (worst.face >= 0) {
-    size_t i = 0;
-    while (i < samples.size() && !(samples[i].face == worst.face && samples[i].u == worst.u && samples[i].v == worst.v)) ++i;
-    std::printf("  worst: face %d (u, v) = (%g, %g): Bfr (%.12g, %.12g, %.12g), uniform level %d + Limit (%.12g, %.12g, "
-                "%.12g), knotwork (%.12g, %.12g, %.12g)\n",
-                worst.face, worst.u, worst.v, bp[3 * i], bp[3 * i + 1], bp[3 * i + 2], uni.level, uni.pos[3 * i],
-                uni.pos[3 * i + 1], uni.pos[3 * i + 2], kp[3 * i], kp[3 * i + 1], kp[3 * i + 2]);
-  }
-  std::printf("  rule faces %d (%zu samples): Bfr %.3e, knotwork %.3e; other faces %d (%zu samples): Bfr %.3e, "
-              "knotwork %.3e; samples at interior valence-2 vertices (no reference) %zu; uniform level %d; faces past Bfr's sharp "
-              "isolation depth (not compared) %d\n",
-              nrule, srule, bfr_rule, kw_rule, nctl, sctl, bfr_ctl, kw_ctl, uni.val2, uni.level, deep);
-  *bfr_worst = bfr_rule;
-  if (ctl_bad) fail += std::to_string(ctl_bad) + " faces outside the rule where Bfr misses the uniform limit; ";
+  std::printf("  %zu samples, uniform level %d, %zu at interior valence-2 vertices (no uniform reference), %zu at darts "
+              "(the uniform reference approximate there, exact surface not compared): Bfr leaves the uniform limit on %d "
+              "faces (max %.3e); knotwork compatible - Bfr %.3e, exact - uniform %.3e\n",
+              samples.size(), uni.level, uni.val2, darts, diverging, bfr_uni, compat_worst, exact_worst);
+  *bfr_worst = bfr_uni;
 #ifdef KW_OSD_HAVE_KNOTWORK_SURFACE
-  if (!(kw_rule <= kTolPos)) fail += "knotwork misses the uniform limit on the rule's faces; ";
-  if (!(kw_ctl <= kTolPos)) fail += "knotwork misses the uniform limit outside the rule's faces; ";
+  if (!(compat_worst <= kTolPos)) fail += "knotwork's compatible surface misses Bfr's; ";
+  if (!(exact_worst <= kTolPos)) fail += "knotwork's exact surface misses the uniform limit; ";
 #endif
   return fail;
 }
 
 int run_chaikin(const std::vector<std::string>& paths) {
-  std::printf("OpenSubdiv %d.%d.%d: Bfr::Surface with Chaikin creasing against OpenSubdiv's uniform refinement + "
-              "Far::PrimvarRefiner::Limit (positions at the osd_bfr grid samples, / bounding-box diagonal)\n",
+  std::printf("OpenSubdiv %d.%d.%d with Chaikin creasing: Bfr::Surface and uniform refinement + "
+              "Far::PrimvarRefiner::Limit, against knotwork's compatible and exact surfaces (positions at the osd_bfr "
+              "grid samples, / bounding-box diagonal)\n",
               OPENSUBDIV_VERSION_MAJOR, OPENSUBDIV_VERSION_MINOR, OPENSUBDIV_VERSION_PATCH);
   bool ok = true;
   double worst = 0;
@@ -1524,7 +1380,7 @@ int run_chaikin(const std::vector<std::string>& paths) {
     ok = ok && fail.empty();
   }
   if (!(worst > 1e-6)) {
-    std::printf("  FAIL: Bfr matches the uniform limit on every rule face (max %.3e): no divergence to exclude?\n", worst);
+    std::printf("  FAIL: Bfr matches the uniform limit everywhere (max %.3e): the two answers are not told apart\n", worst);
     ok = false;
   }
 #ifndef KW_OSD_HAVE_KNOTWORK_SURFACE
@@ -1535,7 +1391,7 @@ int run_chaikin(const std::vector<std::string>& paths) {
   return ok ? 0 : 1;
 }
 
-// osd_bfr chaikinrules SHAPE.obj ...: the named OpenSubdiv bug behind chaikin_sparse_faces. Every
+// osd_bfr chaikinrules SHAPE.obj ...: why Bfr leaves the uniform limit under Chaikin creasing. Every
 // face of each shape is refined as Bfr refines it (sparse_rule_diffs); the test passes when some
 // sparse-level vertices carry the guessed rule (a crease or smooth vertex where uniform refinement
 // has a dart with one semi-sharp edge) and no vertex differs in any other way.

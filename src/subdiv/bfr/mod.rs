@@ -12,5 +12,6 @@ pub(crate) mod patch;
 pub(crate) mod patch_tree;
 pub mod source_patch;
 pub mod span;
+pub(crate) mod sparse;
 pub mod surface;
 pub mod tags;

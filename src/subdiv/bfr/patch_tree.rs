@@ -11,11 +11,9 @@ use std::sync::{Arc, Mutex};
 
 use crate::error::Result;
 use crate::subdiv::bfr::patch::Patch;
+use crate::subdiv::bfr::sparse::refine_selected;
 use crate::subdiv::bfr::surface::{sample_into, Query, Walk};
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
-use crate::subdiv::eval::neighbourhood;
-#[cfg(doc)]
-use crate::subdiv::eval::refine_locally;
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 use crate::subdiv::topo::Level;
@@ -148,7 +146,7 @@ impl PatchTree {
     /// its corners' Far tags), descending as `walk` decides. Built level by level, as
     /// `RefineAdaptive` isolates features: the faces of one depth that `walk` refines further
     /// are refined together, once, with the union of their one-rings (which holds all that
-    /// their children's patches and tags depend on, see [`refine_locally`]).
+    /// their children's patches and tags depend on, see [`refine_selected`]).
     pub(crate) fn build(walk: &Walk<'_>, hull: &Level, tags: Vec<FarTag>) -> Result<PatchTree> {
         let n = hull.vertex_count;
         let mut identity = vec![0.0; n * n];
@@ -184,11 +182,8 @@ impl PatchTree {
                 break;
             }
             let faces: Vec<usize> = split.iter().map(|&(_, f)| f).collect();
-            let seed: Vec<_> = faces.iter().flat_map(|&f| level.face(f)).copied().collect();
-            let (sub, sub_pts) =
-                neighbourhood(level, pts, n, &seed, 1, &faces, (walk.scheme(), walk.local));
-            let r = Refiner::from_level(sub, walk.scheme(), walk.local, 1)?;
-            let p1 = r.interpolate(1, n, &sub_pts)?;
+            let (r, p1) =
+                refine_selected(level, pts, n, &faces, (walk.scheme(), walk.local), true)?;
             // The children of the k-th refined face follow those of the faces before it.
             pending = Vec::new();
             let mut first_child = 0;
