@@ -89,3 +89,33 @@ fn the_cli_writes_the_schemes_results() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Face-varying data have no rules in these schemes: the output has no `vt`, and stderr says
+/// so unless `--ignore-fvar` asks for that.
+#[test]
+fn the_cli_says_when_it_drops_texture_coordinates() {
+    let dir = std::env::temp_dir().join(format!("knotwork-cli-fvar-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("octahedron_uv.obj");
+    let mut mesh = octahedron();
+    mesh.uvs = (0..6).flat_map(|i| [i as f64 / 6.0, 0.5]).collect();
+    mesh.face_uvs = Some(mesh.face_vertices.clone());
+    mesh.write(&input).unwrap();
+    let output = dir.join("out.obj");
+    for (flags, noted) in [(&[][..], true), (&["--ignore-fvar"][..], false)] {
+        let run = Command::new(env!("CARGO_BIN_EXE_knotwork"))
+            .args(["subdivide", "--scheme", "butterfly", "--levels", "1"])
+            .args(flags)
+            .arg(&input)
+            .arg("-o")
+            .arg(&output)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{run:?}");
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(err.contains("has no face-varying rules"), noted, "{err}");
+        let got = ObjMesh::read(&output).unwrap();
+        assert!(got.face_uvs.is_none() && got.uvs.is_empty());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -147,6 +147,15 @@ fn subdivide(a: Args) -> Result<(), String> {
     let levels = a.levels.ok_or("--levels N is required")?;
     let mesh = ObjMesh::read(&input).map_err(|e| e.to_string())?;
     if let Some(m) = a.method {
+        if mesh.face_uvs.is_some() && !a.ignore_fvar {
+            // OpenSubdiv's face-varying rules belong to its schemes; these have none.
+            eprintln!(
+                "{}: note: {} has no face-varying rules; the texture coordinates are not written \
+                 (--ignore-fvar silences this)",
+                input.display(),
+                m.name()
+            );
+        }
         return subdivide_beyond(m, &mesh, levels, a.limit, &input, &output);
     }
     let scheme = a
