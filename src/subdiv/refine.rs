@@ -884,11 +884,7 @@ mod tests {
         let mut level = base_level(&desc, Scheme::Catmark, Options::default()).unwrap();
         for _ in 0..3 {
             let (child, _) = refine_level(&level, Split::Quads, Options::default(), true);
-            let mut searched = child.clone();
-            searched.populate_local_indices();
-            assert_eq!(child.vertex_face_local, searched.vertex_face_local);
-            assert_eq!(child.vertex_edge_local, searched.vertex_edge_local);
-            assert_eq!(child.edge_face_local, searched.edge_face_local);
+            child.assert_local_indices_searched("child level");
             level = child;
         }
     }

@@ -334,17 +334,7 @@ mod tests {
         assert!(cases.len() > 30);
         for (name, desc, scheme) in cases {
             let level = base_level(&desc, scheme, Options::default()).unwrap();
-            let mut searched = level.clone();
-            searched.populate_local_indices();
-            assert_eq!(
-                level.vertex_face_local, searched.vertex_face_local,
-                "{name}"
-            );
-            assert_eq!(
-                level.vertex_edge_local, searched.vertex_edge_local,
-                "{name}"
-            );
-            assert_eq!(level.edge_face_local, searched.edge_face_local, "{name}");
+            level.assert_local_indices_searched(&name);
         }
     }
 

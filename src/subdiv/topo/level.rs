@@ -376,6 +376,17 @@ impl Level {
         self.edge_face_local = efl;
     }
 
+    /// Panics unless the local indices equal those [`Level::populate_local_indices`] searches
+    /// for (`what` names the level in the message).
+    #[cfg(test)]
+    pub(crate) fn assert_local_indices_searched(&self, what: &str) {
+        let mut searched = self.clone();
+        searched.populate_local_indices();
+        assert_eq!(self.vertex_face_local, searched.vertex_face_local, "{what}");
+        assert_eq!(self.vertex_edge_local, searched.vertex_edge_local, "{what}");
+        assert_eq!(self.edge_face_local, searched.edge_face_local, "{what}");
+    }
+
     /// Which end of each of its edges every vertex is (a degenerate edge, listed twice at
     /// its vertex, is end 0 and then end 1).
     fn vertex_edge_ends(&self) -> Vec<u8> {
