@@ -164,6 +164,19 @@ fn exact_evaluation_matches_refined_limits_at_dyadic_points() {
         };
         check_dyadic(&g, &pg, opts, &format!("open grid {b:?}"));
     }
+    // A semi-sharp vertex at a corner of the grid (one face): a corner while its sharpness
+    // lasts, then (edge-only boundaries) a crease, so its face is no regular corner patch.
+    let mut sharp_corner = g.clone();
+    sharp_corner.corners.push(VertexCorner {
+        vertex: 0,
+        sharpness: 1.5,
+    });
+    check_dyadic(
+        &sharp_corner,
+        &pg,
+        Options::default(),
+        "semi-sharp grid corner, edge-only",
+    );
 }
 
 #[test]

@@ -1285,13 +1285,15 @@ int run_val2bug(const std::vector<std::string>& paths) {
 // gives each in its mode: at every grid sample of every face with a limit surface (except those of
 // the val2 bug) the compatible surface must be Bfr's, and the exact surface the uniform limit
 // wherever that is exact (positions, / bounding-box diagonal; not at interior valence-2 vertices,
-// which have no reference, nor at darts, where Limit() is an approximation). Returns "" when both hold;
+// which have no reference, nor at darts, where Limit() is an approximation). Faces with an
+// interior valence-2 corner, where Bfr's own surface may jump (dart_val2_faces), are left to
+// `osd_bfr shape`, which compares them sample by sample. Returns "" when both hold;
 // `*bfr_worst` gets the largest |Bfr - uniform limit|.
 std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
   const double diag = kwosd::bbox_diagonal(shape.positions, 3);
   print_shape_header(shape, diag);
   std::unique_ptr<Far::TopologyRefiner> refiner = kwosd::create_reference_refiner(shape);
-  const std::vector<char> bug = val2_bug_faces(*refiner);
+  const std::vector<char> bug = val2_bug_faces(*refiner), dart = dart_val2_faces(*refiner);
   BfrEval bfr(*refiner, shape.positions);
   std::vector<Param> params(static_cast<size_t>(shape.face_count()));
   std::vector<Sample> samples;
@@ -1299,6 +1301,11 @@ std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
     if (!bfr.has_limit(f) || bug[static_cast<size_t>(f)]) continue;
     params[static_cast<size_t>(f)] = param_of(Bfr::Parameterization(refiner->GetSchemeType(), shape.face_counts[f]));
     face_samples(f, params[static_cast<size_t>(f)], samples);
+  }
+  if (samples.empty()) {
+    std::printf("  no face with a limit surface: nothing to compare\n");
+    *bfr_worst = 0;
+    return "";
   }
   const UniformLimit uni = uniform_limit(shape, params, samples);
   std::vector<double> bp(samples.size() * 3, std::numeric_limits<double>::quiet_NaN()), ev(kValues);
@@ -1331,6 +1338,7 @@ std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
     for (size_t i = 0; i < samples.size(); ++i) {
       F& x = per[static_cast<size_t>(samples[i].face)];
       if (mode == KW_SUBDIV_LIMIT_COMPATIBLE) {
+        if (dart[static_cast<size_t>(samples[i].face)]) continue;
         x.compat_bfr = std::max(x.compat_bfr, diff3(&got[i * kValues], &bp[3 * i]) / diag);
       } else if (uni.valid[i] && !uni.dart[i]) {
         x.exact_uni = std::max(x.exact_uni, diff3(&got[i * kValues], &uni.pos[3 * i]) / diag);

@@ -344,8 +344,9 @@ impl ExactSurface {
             }
             let corner_vertex = kind == Patch::Corner && k == 0;
             if corner_vertex {
-                // A boundary corner: one face, its two sharp edges.
-                if faces.len() != 1 || tag.rule != Rule::Corner {
+                // A boundary corner: one face, its two sharp edges, and a corner for good (a
+                // semi-sharp one decays into a crease: refine until it has).
+                if faces.len() != 1 || tag.rule != Rule::Corner || tag.semi_sharp {
                     return None;
                 }
                 continue;

@@ -24,7 +24,9 @@ use crate::subdiv::bfr::patch_tree::{Cache, PatchTree};
 use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_corner_span};
 use crate::subdiv::bfr::sparse::refine_selected;
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
-use crate::subdiv::eval::{across, basis, corner_limit, scale_derivatives, LimitSample, MAX_DEPTH};
+use crate::subdiv::eval::{
+    across, basis, corner_limit, refine_locally, scale_derivatives, LimitSample, MAX_DEPTH,
+};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::sdc::options::{Options, Scheme, VtxBoundaryInterpolation};
@@ -671,8 +673,14 @@ impl Walk<'_> {
         if rest.is_empty() {
             return Ok(());
         }
-        // The exact surface refines the whole neighbourhood as it is; Bfr's, sparsely.
-        let (r, p1) = refine_selected(level, pts, w, &[f], (sf.scheme, self.local), !sf.exact)?;
+        // Bfr's surface refines the face's neighbourhood sparsely. The exact one refines two
+        // rings of faces, so that the neighbours' own tags and sharpness, which the children
+        // of the face's ring inherit, are those of the whole mesh.
+        let (r, p1) = if sf.exact {
+            refine_locally(level, pts, w, f, 2, sf.scheme, self.local)?
+        } else {
+            refine_selected(level, pts, w, &[f], (sf.scheme, self.local), true)?
+        };
         let n_gon = level.face_vertices.count(f) != reg;
         let mut groups: Vec<(usize, Vec<Query>)> = Vec::new();
         for mut q in rest {
