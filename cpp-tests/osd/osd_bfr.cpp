@@ -1341,7 +1341,10 @@ std::string chaikin_mesh_check(const kwosd::Shape& shape, double* bfr_worst) {
         if (dart[static_cast<size_t>(samples[i].face)]) continue;
         x.compat_bfr = std::max(x.compat_bfr, diff3(&got[i * kValues], &bp[3 * i]) / diag);
       } else if (uni.valid[i] && !uni.dart[i]) {
-        x.exact_uni = std::max(x.exact_uni, diff3(&got[i * kValues], &uni.pos[3 * i]) / diag);
+        const double e = diff3(&got[i * kValues], &uni.pos[3 * i]) / diag;
+        if (e > kTolPos && std::getenv("KW_DEBUG"))
+          std::printf("    exact: face %d (%g, %g) %.3e\n", samples[i].face, samples[i].u, samples[i].v, e);
+        x.exact_uni = std::max(x.exact_uni, e);
       }
     }
   }
