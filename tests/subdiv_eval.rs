@@ -268,3 +268,65 @@ fn darts_converge_to_the_limit_of_deep_refinement() {
     assert!(errors.windows(2).all(|w| w[1] < w[0] * 0.5), "{errors:?}");
     assert!(errors[3] < errors[0] * 1e-2);
 }
+
+/// A dart among triangles converges slowly: its limit estimates move by a factor of about
+/// 0.55 a level, so 48 levels did not bring them to 1e-15 and the evaluation gave up
+/// (`NotConverged`). The exact value must come, lie where the deep-refinement estimates
+/// head (inside the geometric tail their last moves leave), and be the limit of the exact
+/// values around it.
+#[test]
+fn slow_darts_converge_to_the_limit_of_deep_refinement() {
+    // A fan of six triangles around vertex 0 with one inf-sharp spoke, inside a ring of
+    // quads.
+    let n = 6;
+    let mut faces: Vec<Vec<usize>> = (0..n).map(|i| vec![0, 1 + i, 1 + (i + 1) % n]).collect();
+    for i in 0..n {
+        let (a, b) = (1 + i, 1 + (i + 1) % n);
+        faces.push(vec![a, a + n, b + n, b]);
+    }
+    let mut pts = vec![0.0, 0.0, 0.3];
+    for ring in [1.0f64, 2.1] {
+        for i in 0..n {
+            let t = std::f64::consts::TAU * i as f64 / n as f64;
+            pts.extend([
+                ring * t.cos(),
+                ring * (1.1 * t).sin(),
+                0.1 * ring * (3.0 * t).cos(),
+            ]);
+        }
+    }
+    let d = TopologyDescriptor {
+        vertex_count: 1 + 2 * n,
+        face_counts: faces.iter().map(Vec::len).collect(),
+        face_vertices: faces.concat(),
+        creases: vec![EdgeCrease {
+            v0: 0,
+            v1: 1,
+            sharpness: 10.0,
+        }],
+        ..Default::default()
+    };
+    let surf = ExactSurface::try_new(&d, Scheme::Catmark, Options::default(), 3, &pts).unwrap();
+    // Face 0's quad sub-face 0 has the centre at its corner (0, 0).
+    let exact = surf.evaluate(0, 0.0, 0.0).unwrap().p;
+    let estimates: Vec<Vec<f64>> = (6..=8)
+        .map(|levels| {
+            let r = Refiner::try_new(&d, Scheme::Catmark, Options::default(), levels).unwrap();
+            let q = r.interpolate(levels, 3, &pts).unwrap();
+            r.limit(3, &q).unwrap().positions[..3].to_vec()
+        })
+        .collect();
+    let dist = |a: &[f64], b: &[f64]| (0..3).fold(0.0f64, |m, k| m.max((a[k] - b[k]).abs()));
+    let off: Vec<f64> = estimates.iter().map(|e| dist(e, &exact)).collect();
+    let last_move = dist(&estimates[2], &estimates[1]);
+    println!(
+        "slow dart: |estimate after 6, 7, 8 levels - exact| {off:?}, last move {last_move:.2e}"
+    );
+    // The estimates approach the exact value, which lies within the tail of a sequence that
+    // shrinks by at most 3/4 a level (three times its last move).
+    assert!(off[2] < off[1] && off[1] < off[0], "{off:?}");
+    assert!(off[2] < 3.0 * last_move, "{off:?} {last_move}");
+    let near = surf.evaluate(0, 1e-7, 1e-7).unwrap().p;
+    let gap = (0..3).fold(0.0f64, |m, k| m.max((near[k] - exact[k]).abs()));
+    assert!(gap < 1e-5, "{gap}");
+}

@@ -223,7 +223,7 @@ impl ExactSurface {
             f = sub;
             scale = 2.0;
         }
-        let mut dart_previous: Option<Vec<f64>> = None;
+        let mut dart = DartLimits::default();
         for _depth in 0..=MAX_DEPTH {
             let (level, pts): (&Level, &[f64]) = match &owned {
                 None => (level0, &self.points),
@@ -245,7 +245,7 @@ impl ExactSurface {
                 let ordinary = is_ordinary(level, vtx);
                 let rules = &self.base.rules;
                 if let Some(sample) =
-                    corner_limit(rules, level, pts, w, vtx, 4, ordinary, &mut dart_previous)?
+                    corner_limit(rules, level, pts, w, vtx, 4, ordinary, &mut dart)?
                 {
                     return Ok(sample);
                 }
@@ -482,7 +482,7 @@ fn valence_two_limit(level: &Level, pts: &[f64], w: usize, vtx: usize) -> Option
 /// at an `ordinary` vertex (regular patches a level or two down give the derivatives too),
 /// and at a dart until the limit stops moving: a dart's smooth limit mask is not its true
 /// limit (the sharp edge changes the subdivision matrix), so it is applied at ever finer
-/// levels (`previous` holds the last value).
+/// levels (`dart` holds the estimates so far, see [`DartLimits`]).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn corner_limit(
     rules: &Rules,
@@ -492,7 +492,7 @@ pub(crate) fn corner_limit(
     vtx: usize,
     reg: usize,
     ordinary: bool,
-    previous: &mut Option<Vec<f64>>,
+    dart: &mut DartLimits,
 ) -> Result<Option<LimitSample>> {
     let tag = level.vertex_tags[vtx];
     let regular_faces = level
@@ -508,23 +508,70 @@ pub(crate) fn corner_limit(
             return Ok(Some(sample));
         }
     }
-    let sample = vertex_limit(rules, level, pts, vtx, w);
+    let mut sample = vertex_limit(rules, level, pts, vtx, w);
     if tag.rule != Rule::Dart {
         return Ok(Some(sample));
     }
-    let tol = 1e-15 * sample.p.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    if let Some(prev) = previous.as_ref() {
-        let moved = sample
-            .p
-            .iter()
-            .zip(prev)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        if moved <= tol {
-            return Ok(Some(sample));
+    Ok(dart.settled(&sample.p).map(|p| {
+        sample.p = p;
+        sample
+    }))
+}
+
+/// A dart's limit estimates at successive levels (its smooth limit mask applied there). They
+/// approach the limit geometrically, at a rate that can be slow: 0.55 a level at a dart of
+/// valence 6 among triangles, 46 levels from 1e-3 to 1e-15. Aitken's Δ² extrapolation of the
+/// last three estimates (componentwise) removes that rate, so two successive extrapolations
+/// agree long before the estimates themselves stop moving.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct DartLimits {
+    estimates: Vec<Vec<f64>>,
+    extrapolated: Option<Vec<f64>>,
+}
+
+impl DartLimits {
+    /// Takes the estimate `p` of the next level; the limit once the estimates, or their
+    /// extrapolations, agree to 1e-15 relative.
+    fn settled(&mut self, p: &[f64]) -> Option<Vec<f64>> {
+        let tol = 1e-15 * p.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        let apart = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        };
+        if self.estimates.last().is_some_and(|q| apart(p, q) <= tol) {
+            return Some(p.to_vec());
+        }
+        if self.estimates.len() == 3 {
+            self.estimates.remove(0);
+        }
+        self.estimates.push(p.to_vec());
+        let [a, b, c] = self.estimates.as_slice() else {
+            return None;
+        };
+        let ext: Vec<f64> = (0..c.len())
+            .map(|k| {
+                let (d1, d2) = (b[k] - a[k], c[k] - b[k]);
+                let den = d2 - d1;
+                let x = c[k] - d2 * d2 / den;
+                if den != 0.0 && x.is_finite() {
+                    x
+                } else {
+                    c[k]
+                }
+            })
+            .collect();
+        let done = self
+            .extrapolated
+            .as_ref()
+            .is_some_and(|q| apart(&ext, q) <= tol);
+        self.extrapolated = Some(ext);
+        if done {
+            self.extrapolated.clone()
+        } else {
+            None
         }
     }
-    *previous = Some(sample.p.clone());
-    Ok(None)
 }
 
 /// A vertex that regular patches surround: smooth of valence 4 among quads, or on a straight

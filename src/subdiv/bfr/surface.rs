@@ -25,7 +25,8 @@ use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_co
 use crate::subdiv::bfr::sparse::refine_selected;
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
 use crate::subdiv::eval::{
-    across, basis, corner_limit, refine_locally, scale_derivatives, LimitSample, MAX_DEPTH,
+    across, basis, corner_limit, refine_locally, scale_derivatives, DartLimits, LimitSample,
+    MAX_DEPTH,
 };
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
@@ -516,7 +517,7 @@ pub(crate) struct Query {
     s: f64,
     t: f64,
     tri: TriSearch,
-    dart: Option<Vec<f64>>,
+    dart: DartLimits,
 }
 
 impl Query {
@@ -879,7 +880,7 @@ impl CompatibleSurface {
                 s,
                 t,
                 tri: TriSearch::new(u, v),
-                dart: None,
+                dart: DartLimits::default(),
             });
         }
         if self.scheme == Scheme::Bilinear {
