@@ -720,3 +720,67 @@ fn shared_patch_trees_give_the_samples_of_trees_built_per_face() {
         at += k;
     }
 }
+
+/// Loop, exact mode, next to non-manifold vertices (a strip of triangles folded back on itself
+/// with a fin: random shape 25 of `scripts/random_shapes.py`): the surface is continuous at
+/// every corner of every face, where it is the vertex's limit. Far takes some faces at a
+/// non-manifold vertex for regular patches of the vertex's manifold subset; the exact surface
+/// must refine past them (it approached a point 6 % of the mesh's size from the limit).
+#[test]
+fn loop_exact_surface_is_continuous_at_non_manifold_vertices() {
+    let p = vec![
+        0.148683, 2.054585, -0.183043, 1.181189, 1.902273, -0.077640, 1.969632, 2.035406,
+        -0.150243, 3.074671, 2.132896, 0.004928, 4.117784, 2.049992, 0.129925, 4.872376, 1.943471,
+        -0.012242, -0.158406, -1.810757, 0.054412, 0.839290, -1.966890, -0.034230, 1.875759,
+        -2.135627, -0.015703, 2.828148, -1.974769, 0.005971, 3.850832, -1.849936, -0.183789,
+        4.868829, -1.873129, -0.111674,
+    ];
+    let faces: [[usize; 3]; 18] = [
+        [0, 7, 6],
+        [1, 2, 7],
+        [2, 8, 7],
+        [2, 3, 9],
+        [2, 9, 8],
+        [3, 4, 10],
+        [3, 10, 9],
+        [4, 5, 10],
+        [5, 11, 10],
+        [6, 7, 1],
+        [6, 1, 0],
+        [7, 8, 2],
+        [7, 2, 1],
+        [9, 3, 2],
+        [9, 10, 4],
+        [9, 4, 3],
+        [10, 11, 5],
+        [10, 5, 4],
+    ];
+    let d = TopologyDescriptor {
+        vertex_count: 12,
+        face_counts: vec![3; faces.len()],
+        face_vertices: faces.iter().flatten().copied().collect(),
+        ..Default::default()
+    };
+    let o = Options {
+        vtx_boundary: VtxBoundaryInterpolation::None,
+        ..Options::default()
+    };
+    let s = LimitSurface::try_new(&d, Scheme::Loop, o, LimitMode::Exact, 3, &p).unwrap();
+    let mut worst = 0.0f64;
+    for f in 0..faces.len() {
+        if !s.has_limit(f).unwrap() {
+            continue;
+        }
+        for ((u, v), (du, dv)) in [
+            ((0.0, 0.0), (1.0, 1.0)),
+            ((1.0, 0.0), (-2.0, 1.0)),
+            ((0.0, 1.0), (1.0, -2.0)),
+        ] {
+            let at = s.evaluate(f, u, v).unwrap().p;
+            let h = 1e-7;
+            let near = s.evaluate(f, u + h * du, v + h * dv).unwrap().p;
+            worst = worst.max(gap(&at, &near));
+        }
+    }
+    assert!(worst < 1e-5, "{worst:e}");
+}

@@ -591,7 +591,7 @@ impl Walk<'_> {
     /// Whether face `f` of `level` at `depth` (corner tags `tags`) is a leaf of the patch
     /// tree, and whether its patch is regular. Compatible: Bfr's isolation stops at level
     /// 6, or where its feature mask no longer selects the face. Exact: at a regular patch
-    /// once no semi-sharp feature is left to decay.
+    /// once no semi-sharp feature is left to decay, away from non-manifold vertices.
     pub(crate) fn leaf(
         &self,
         level: &Level,
@@ -606,8 +606,11 @@ impl Walk<'_> {
         }
         let regular = is_patch_regular(level, f, tags, depth, self.irregular_faces);
         let leaf = if self.surface.exact {
+            // Far takes a face at a non-manifold vertex for regular when the vertex's
+            // manifold subset looks like a boundary there; the limit of the whole mesh's
+            // refinement is not that patch, so the exact surface refines on.
             let comp = FarTag::or(tags);
-            regular && !comp.semi_sharp && !comp.semi_sharp_edges
+            regular && !comp.semi_sharp && !comp.semi_sharp_edges && !comp.non_manifold
         } else {
             depth == APPROX_LEVEL_SHARP
                 || !FeatureMask::for_child_level(depth + 1).selects(level, f, tags, self.reg, depth)
