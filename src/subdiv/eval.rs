@@ -561,16 +561,15 @@ impl DartLimits {
                 }
             })
             .collect();
-        let done = self
+        if self
             .extrapolated
             .as_ref()
-            .is_some_and(|q| apart(&ext, q) <= tol);
-        self.extrapolated = Some(ext);
-        if done {
-            self.extrapolated.clone()
-        } else {
-            None
+            .is_some_and(|q| apart(&ext, q) <= tol)
+        {
+            return Some(ext);
         }
+        self.extrapolated = Some(ext);
+        None
     }
 }
 
@@ -671,11 +670,25 @@ pub(crate) fn refine_locally(
     scheme: Scheme,
     options: Options,
 ) -> Result<(Refiner, Vec<f64>)> {
-    let (sub, sub_points) =
-        neighbourhood(level, pts, w, level.face(f), rings, &[f], (scheme, options));
-    let r = Refiner::from_level(sub, scheme, options, 1)?;
+    let (r, sub_points) = refine_around(level, pts, w, &[f], rings, (scheme, options))?;
     let p1 = r.interpolate(1, w, &sub_points)?;
     Ok((r, p1))
+}
+
+/// The faces around the vertices of `faces` of `level`, `rings` rings deep, refined once as a
+/// level of their own (the children of `faces` first, in order), and the neighbourhood's
+/// vertex data, not yet interpolated (so the refined level's tags can still be set).
+pub(crate) fn refine_around(
+    level: &Level,
+    pts: &[f64],
+    w: usize,
+    faces: &[usize],
+    rings: usize,
+    (scheme, options): (Scheme, Options),
+) -> Result<(Refiner, Vec<f64>)> {
+    let seed: Vec<Index> = faces.iter().flat_map(|&f| level.face(f)).copied().collect();
+    let (sub, sub_points) = neighbourhood(level, pts, w, &seed, rings, faces, (scheme, options));
+    Ok((Refiner::from_level(sub, scheme, options, 1)?, sub_points))
 }
 
 impl ExactSurface {

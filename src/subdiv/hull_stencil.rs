@@ -633,9 +633,9 @@ fn assemble(
 mod tests {
     use super::*;
     use crate::mesh::obj::{scheme_from_file_name, ObjMesh};
+    use crate::mesh::test_shapes::{corpus_shapes, own_shapes};
     use crate::subdiv::{CreasingMethod, Options, Scheme, TriangleSubdivision};
     use crate::subdiv::{TopologyDescriptor, VtxBoundaryInterpolation};
-    use std::path::{Path, PathBuf};
 
     /// The template tables (points and limit) must be the level-by-level tables, bit for bit
     /// (entries, order, weights); `false` when templates do not apply (isolated vertices
@@ -716,24 +716,14 @@ mod tests {
         all
     }
 
-    fn shapes(dir: &Path) -> Vec<PathBuf> {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map(|d| d.map(|e| e.unwrap().path()).collect())
-            .unwrap_or_default();
-        files.retain(|p| p.extension().is_some_and(|e| e == "obj"));
-        files.sort();
-        files
-    }
-
     /// Every shape of the suite's own set (every feature class: creases of both methods,
     /// corners, holes, open boundaries in the three modes, n-gons, non-manifold edges and
     /// vertices, valence 2, poles, isolated vertices), levels 1 to 3 with its tags, and level
     /// 2 under every boundary, creasing and triangle option.
     #[test]
     fn templates_give_the_level_by_level_tables_on_the_own_shapes() {
-        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/shapes");
-        let files = shapes(&dir);
-        assert!(files.len() >= 30, "{}", dir.display());
+        let files = own_shapes();
+        assert!(files.len() >= 30, "{} own shapes", files.len());
         let mut used = 0;
         for path in &files {
             let m = ObjMesh::read(path).unwrap();
@@ -752,15 +742,7 @@ mod tests {
     /// The same over OpenSubdiv's regression shapes, when they are there (levels 1 and 2).
     #[test]
     fn templates_give_the_level_by_level_tables_on_the_corpus() {
-        let dir = std::env::var_os("KNOTWORK_CONFORMANCE_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/conformance"));
-        let files = shapes(&dir.join("shapes"));
-        if files.is_empty() {
-            println!("corpus not found, skipped ({})", dir.display());
-            return;
-        }
-        for path in &files {
+        for path in &corpus_shapes() {
             let m = ObjMesh::read(path).unwrap();
             let scheme = scheme_from_file_name(path).unwrap();
             // Around a pole of valence 360 every face has its own template, a refinement of

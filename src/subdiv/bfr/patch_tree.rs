@@ -182,8 +182,7 @@ impl PatchTree {
                 break;
             }
             let faces: Vec<usize> = split.iter().map(|&(_, f)| f).collect();
-            let (r, p1) =
-                refine_selected(level, pts, n, &faces, (walk.scheme(), walk.local), true)?;
+            let (r, p1) = refine_selected(level, pts, n, &faces, (walk.scheme(), walk.local))?;
             // The children of the k-th refined face follow those of the faces before it.
             pending = Vec::new();
             let mut first_child = 0;

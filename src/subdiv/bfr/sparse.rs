@@ -3,36 +3,29 @@
 //! next level holds their children and, around their vertices, the children of the faces
 //! there (`Vtr::SparseSelector::selectFace`, `Refinement::markSparseChildComponentIndices`).
 //! Here the faces around the selected faces' vertices are refined as a level of their own
-//! (what the selected faces' children depend on, see [`neighbourhood`]), and the one tag
+//! (what the selected faces' children depend on, see [`refine_around`]), and the one tag
 //! OpenSubdiv sets differently in a sparse level is then set as it does.
 
 use crate::error::Result;
-use crate::subdiv::eval::neighbourhood;
+use crate::subdiv::eval::refine_around;
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::sdc::options::{Options, Scheme};
 use crate::subdiv::topo::Level;
 
 /// Refines the faces `faces` of `level` (vertex data `pts`, `w` per vertex) once, with the
-/// faces around their vertices: a refiner whose level 1 holds the children of `faces` first
-/// (in order, child `j` at corner `j`), and its data. With `sparse_rules` the rules of
-/// the child vertices of edges are those of OpenSubdiv's sparse level (see
-/// [`guess_incomplete_edge_rules`]), as Bfr's surfaces need; without, those of the whole
-/// mesh, as the exact limit needs.
+/// faces around their vertices, as Bfr does: a refiner whose level 1 holds the children of
+/// `faces` first (in order, child `j` at corner `j`), with the rules of OpenSubdiv's sparse
+/// level (see [`guess_incomplete_edge_rules`]), and its data.
 pub(crate) fn refine_selected(
     level: &Level,
     pts: &[f64],
     w: usize,
     faces: &[usize],
-    (scheme, options): (Scheme, Options),
-    sparse_rules: bool,
+    scheme_options: (Scheme, Options),
 ) -> Result<(Refiner, Vec<f64>)> {
-    let seed: Vec<_> = faces.iter().flat_map(|&f| level.face(f)).copied().collect();
-    let (sub, sub_pts) = neighbourhood(level, pts, w, &seed, 1, faces, (scheme, options));
-    let mut r = Refiner::from_level(sub, scheme, options, 1)?;
-    if sparse_rules {
-        guess_incomplete_edge_rules(&mut r, faces.len());
-    }
+    let (mut r, sub_pts) = refine_around(level, pts, w, faces, 1, scheme_options)?;
+    guess_incomplete_edge_rules(&mut r, faces.len());
     let p1 = r.interpolate(1, w, &sub_pts)?;
     Ok((r, p1))
 }

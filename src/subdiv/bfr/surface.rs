@@ -683,7 +683,7 @@ impl Walk<'_> {
         let (r, p1) = if sf.exact {
             refine_locally(level, pts, w, f, 2, sf.scheme, self.local)?
         } else {
-            refine_selected(level, pts, w, &[f], (sf.scheme, self.local), true)?
+            refine_selected(level, pts, w, &[f], (sf.scheme, self.local))?
         };
         let n_gon = level.face_vertices.count(f) != reg;
         let mut groups: Vec<(usize, Vec<Query>)> = Vec::new();

@@ -290,29 +290,18 @@ fn apply_boundary_tags(level: &mut Level, scheme: Scheme, options: Options) {
 mod tests {
     use super::*;
     use crate::mesh::obj::ObjMesh;
+    use crate::mesh::test_shapes::{corpus_shapes, own_shapes};
 
     /// The local indices the base level sets as it lays out and orders its incidences equal
     /// those `populate_local_indices` searches for, on every own shape (and the corpus when
     /// it is there) and on faces that visit a vertex twice, next to itself or apart.
     #[test]
     fn base_level_local_indices_are_the_searched_ones() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let corpus = std::env::var_os("KNOTWORK_CONFORMANCE_DIR")
-            .map(std::path::PathBuf::from)
-            .unwrap_or_else(|| root.join("../shared/conformance"));
         let mut cases = Vec::new();
-        for dir in [root.join("tests/shapes"), corpus.join("shapes")] {
-            let Ok(entries) = std::fs::read_dir(&dir) else {
-                println!("{} not found, skipped", dir.display());
-                continue;
-            };
-            for path in entries.map(|e| e.unwrap().path()) {
-                if path.extension().is_some_and(|e| e == "obj") {
-                    let m = ObjMesh::read(&path).unwrap();
-                    let scheme = crate::mesh::obj::scheme_from_file_name(&path).unwrap();
-                    cases.push((path.display().to_string(), m.descriptor(), scheme));
-                }
-            }
+        for path in own_shapes().into_iter().chain(corpus_shapes()) {
+            let m = ObjMesh::read(&path).unwrap();
+            let scheme = crate::mesh::obj::scheme_from_file_name(&path).unwrap();
+            cases.push((path.display().to_string(), m.descriptor(), scheme));
         }
         // A hexagon through vertex 0 twice, closed around it by two triangles into one fan
         // that lists the hexagon apart (hexagon, triangle, hexagon, triangle), and a quad
