@@ -784,3 +784,147 @@ fn loop_exact_surface_is_continuous_at_non_manifold_vertices() {
     }
     assert!(worst < 1e-5, "{worst:e}");
 }
+
+/// The exact mode resolves every double: a query a hair's breadth from an extraordinary
+/// vertex (down to 1e-300, a thousand levels of refinement) or from an edge (1 - 2^-53)
+/// reaches a patch, its position tends to the vertex's limit, and its derivatives are those
+/// of the same mesh moved far away (the descent keeps the points near its own origin: from
+/// the mesh's origin, their differences at level 45 would keep none of their digits).
+#[test]
+fn exact_mode_resolves_parameters_down_to_the_smallest_doubles() {
+    let shift = [1.0e3, -2.0e3, 5.0e2];
+    let moved = |p: &[f64]| -> Vec<f64> {
+        p.chunks_exact(3)
+            .flat_map(|x| (0..3).map(move |k| x[k] + shift[k]))
+            .collect()
+    };
+    let (prism_d, prism_p) = prism();
+    let (octa_d, octa_p) = octahedron();
+    for (scheme, d, p, face) in [
+        (Scheme::Catmark, &prism_d, &prism_p, 2),
+        (Scheme::Loop, &octa_d, &octa_p, 0),
+    ] {
+        let o = Options::default();
+        let s = LimitSurface::try_new(d, scheme, o, LimitMode::Exact, 3, p).unwrap();
+        let far = LimitSurface::try_new(d, scheme, o, LimitMode::Exact, 3, &moved(p)).unwrap();
+        let at_vertex = s.evaluate(face, 0.0, 0.0).unwrap().p;
+        // Towards corner 0 (an extraordinary vertex): the distance to its limit shrinks
+        // with the parameter (as λ^k, k levels down), to rounding at 1e-300.
+        let mut last = f64::INFINITY;
+        for d in [2f64.powi(-20), 2f64.powi(-45), 2f64.powi(-70), 1e-300] {
+            let e = s.evaluate(face, d, 0.7 * d).unwrap();
+            let off = gap(&e.p, &at_vertex);
+            assert!(
+                off <= last + 1e-15,
+                "{scheme:?}: {off:e} at {d:e} after {last:e}"
+            );
+            last = off;
+            assert!(e.du.iter().chain(&e.dvv).all(|x| x.is_finite()), "{e:?}");
+        }
+        assert!(last < 1e-15, "{scheme:?}: {last:e}");
+        // Derivatives 2^-45 from the vertex, and next to an edge, against the moved mesh.
+        let by_edge = if scheme == Scheme::Loop {
+            (0.3, 1e-17)
+        } else {
+            (0.3, 1.0 - f64::EPSILON / 2.0)
+        };
+        for (u, v) in [(2f64.powi(-45), 0.7 * 2f64.powi(-45)), by_edge] {
+            let (a, b) = (
+                s.evaluate(face, u, v).unwrap(),
+                far.evaluate(face, u, v).unwrap(),
+            );
+            let moved_back: Vec<f64> = b.p.iter().zip(shift).map(|(x, t)| x - t).collect();
+            assert!(
+                gap(&a.p, &moved_back) < 1e-12,
+                "{scheme:?} ({u:e}, {v}): {a:?} {b:?}"
+            );
+            for (x, y) in [
+                (&a.du, &b.du),
+                (&a.dv, &b.dv),
+                (&a.duu, &b.duu),
+                (&a.dvv, &b.dvv),
+            ] {
+                let size = x.iter().fold(1e-300f64, |m, c| m.max(c.abs()));
+                let rel = gap(x, y) / size;
+                assert!(rel < 1e-9, "{scheme:?} ({u:e}, {v}): {rel:e} {x:?} {y:?}");
+            }
+        }
+    }
+    // A triangle's point whose coordinates only round to the edge u + v = 1 is on it.
+    let s = LimitSurface::try_new(
+        &octa_d,
+        Scheme::Loop,
+        Options::default(),
+        LimitMode::Exact,
+        3,
+        &octa_p,
+    )
+    .unwrap();
+    let corner = s.evaluate(0, 0.0, 1.0).unwrap().p;
+    assert!(gap(&s.evaluate(0, 1e-300, 1.0).unwrap().p, &corner) < 1e-15);
+}
+
+/// Exactly on a non-manifold edge (three faces: a fin on a strip) the exact mode gives the
+/// position with NaN derivatives, each sheet having its own there: the query reaches a
+/// vertex of the edge at some level (every double is a dyadic fraction), whose limit is the
+/// refiner's limit at a dyadic point and, elsewhere, what the surface tends to from inside
+/// the face.
+#[test]
+fn exact_mode_on_a_non_manifold_edge_gives_the_limit_position() {
+    #[rustfmt::skip]
+    let p = vec![
+        0.0, 0.0, 0.0, 1.0, 0.1, 0.0, 2.0, 0.0, 0.1, 0.0, 1.0, 0.1, 1.1, 1.0, 0.0, 2.0, 1.1, 0.0,
+        1.0, 0.0, 1.0, 1.1, 1.0, 1.1,
+    ];
+    let quads: [&[usize]; 3] = [&[0, 1, 4, 3], &[1, 2, 5, 4], &[1, 4, 7, 6]];
+    let tris: [&[usize]; 6] = [
+        &[0, 1, 4],
+        &[0, 4, 3],
+        &[1, 2, 5],
+        &[1, 5, 4],
+        &[1, 4, 7],
+        &[1, 7, 6],
+    ];
+    // Face 0 meets the fin's edge 1-4 at u = 1 (quad) or u + v = 1 (triangle).
+    let on_edge = |scheme: Scheme, t: f64| {
+        if scheme == Scheme::Loop {
+            (1.0 - t, t)
+        } else {
+            (1.0, t)
+        }
+    };
+    for (scheme, faces) in [(Scheme::Catmark, &quads[..]), (Scheme::Loop, &tris[..])] {
+        let d = desc(8, faces);
+        let o = Options::default();
+        let s = LimitSurface::try_new(&d, scheme, o, LimitMode::Exact, 3, &p).unwrap();
+        // The edge's midpoint is the child vertex of the edge at level 1.
+        let r = Refiner::try_new(&d, scheme, o, 1).unwrap();
+        let limits = r.limit(3, &r.interpolate(1, 3, &p).unwrap()).unwrap();
+        let level0 = r.level(0).unwrap();
+        let e = (0..level0.edge_count())
+            .find(|&e| {
+                let [a, b] = level0.edge_vertices[e];
+                (a.min(b), a.max(b)) == (1, 4)
+            })
+            .unwrap();
+        // (Child vertices: those of vertices, faces, then edges.)
+        let m = r.level(1).unwrap().vertex_count - level0.edge_count() + e;
+        assert!(
+            level0.edge_faces.count(e) == 3,
+            "{scheme:?}: the fin's edge"
+        );
+        let (u, v) = on_edge(scheme, 0.5);
+        let mid = s.evaluate(0, u, v).unwrap();
+        assert!(
+            gap(&mid.p, &limits.positions[3 * m..3 * m + 3]) < 1e-14,
+            "{scheme:?}: {mid:?}"
+        );
+        assert!(mid.du.iter().all(|x| x.is_nan()), "{mid:?}");
+        // At t = 0.3 the limit from inside the face.
+        let (u, v) = on_edge(scheme, 0.3);
+        let at = s.evaluate(0, u, v).unwrap().p;
+        let inside = s.evaluate(0, u - 2f64.powi(-40), v).unwrap();
+        assert!(gap(&at, &inside.p) < 1e-10, "{scheme:?}: {at:?} {inside:?}");
+        assert!(inside.du.iter().all(|x| x.is_finite()), "{inside:?}");
+    }
+}

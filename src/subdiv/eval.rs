@@ -30,8 +30,11 @@ use crate::subdiv::topo::build::sub_level;
 use crate::subdiv::topo::descriptor::TopologyDescriptor;
 use crate::subdiv::topo::{Index, Level};
 
-/// The most local refinement steps for one evaluation (parameter resolution 2^-48).
-pub const MAX_DEPTH: usize = 48;
+/// The most local refinement steps for one evaluation: enough to separate every double in
+/// `[0, 1]` from the edges and corners of the face (the smallest positive double is
+/// 2^-1074), so a query fails to reach a patch only on a feature no refinement makes
+/// regular (a non-manifold edge).
+pub const MAX_DEPTH: usize = 1100;
 
 /// A limit-surface sample: position and derivatives with respect to the base face's `u`, `v`.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,15 +79,45 @@ impl LimitSample {
 }
 
 /// Scales a packed row (as [`LimitSample::from_row`] reads it, `w` values per part): the
-/// first derivatives by `first`, the second ones by `second` (the chain rule of a face's
-/// parameters `k` levels down: `2^k` and `4^k`).
-pub(crate) fn scale_derivatives(row: &mut [f64], w: usize, first: f64, second: f64) {
+/// first derivatives by `first`, the second ones twice by `scale` (the chain rule of a face's
+/// parameters `k` levels down: `±2^k` and `4^k`; `4^k` itself overflows below level 512,
+/// where the second derivatives in the sub-face's units are small).
+pub(crate) fn scale_derivatives(row: &mut [f64], w: usize, first: f64, scale: f64) {
     for (k, part) in row.chunks_exact_mut(w).enumerate().skip(1) {
-        let f = if k < 3 { first } else { second };
         for x in part {
-            *x *= f;
+            *x = if k < 3 {
+                *x * first
+            } else {
+                *x * scale * scale
+            };
         }
     }
+}
+
+/// Moves the origin of the refined points `pts` (`w` values per point) to point `at`, adding
+/// that point to `origin`. Deep in a descent towards an irregular vertex the points of a
+/// level gather within `λ^k` of each other (`λ` the subdominant eigenvalue, up to about 0.65):
+/// relative to the mesh's own origin their differences, which the derivatives and the next
+/// levels are made of, would keep only `ε / λ^k` of their digits; around one of them they
+/// keep their relative precision, and the position gets the origin back at the end.
+pub(crate) fn recenter(pts: &mut [f64], w: usize, at: usize, origin: &mut [f64]) {
+    let c: Vec<f64> = pts[at * w..(at + 1) * w].to_vec();
+    for row in pts.chunks_exact_mut(w) {
+        for (x, o) in row.iter_mut().zip(&c) {
+            *x -= o;
+        }
+    }
+    for (o, x) in origin.iter_mut().zip(&c) {
+        *o += x;
+    }
+}
+
+/// `sample` with `origin` added to its position (see [`recenter`]).
+pub(crate) fn shifted(mut sample: LimitSample, origin: &[f64]) -> LimitSample {
+    for (p, o) in sample.p.iter_mut().zip(origin) {
+        *p += o;
+    }
+    sample
 }
 
 /// A mesh with its vertex data, evaluated exactly on its limit surface.
@@ -224,13 +257,14 @@ impl ExactSurface {
             scale = 2.0;
         }
         let mut dart = DartLimits::default();
+        let mut origin = vec![0.0; w];
         for _depth in 0..=MAX_DEPTH {
             let (level, pts): (&Level, &[f64]) = match &owned {
                 None => (level0, &self.points),
                 Some((r, p)) => (r.level(1)?, p),
             };
             if let Some(sample) = self.regular_patch(level, pts, f, s, t, scale) {
-                return Ok(sample);
+                return Ok(shifted(sample, &origin));
             }
             // Exactly at a corner: the vertex's limit position.
             let corner = match (s, t) {
@@ -244,14 +278,14 @@ impl ExactSurface {
                 let vtx = level.face(f)[c] as usize;
                 let ordinary = is_ordinary(level, vtx);
                 let rules = &self.base.rules;
-                if let Some(sample) =
-                    corner_limit(rules, level, pts, w, vtx, 4, ordinary, &mut dart)?
-                {
+                let at = (vtx, 4, ordinary);
+                if let Some(sample) = corner_limit(rules, level, pts, w, at, &origin, &mut dart)? {
                     return Ok(sample);
                 }
             }
             // Refine the two-ring of f once and step into the quadrant holding (s, t).
-            let (r, p1) = refine_locally(level, pts, w, f, 2, Scheme::Catmark, self.desc_options)?;
+            let (r, mut p1) =
+                refine_locally(level, pts, w, f, 2, Scheme::Catmark, self.desc_options)?;
             let sub_face = 0;
             let (qu, qv) = (s >= 0.5, t >= 0.5);
             let j = match (qu, qv) {
@@ -264,6 +298,7 @@ impl ExactSurface {
             // lower-left corner (OpenSubdiv's child numbering, see refine.rs).
             let parent_level = r.level(0)?;
             f = parent_level.face_vertices.offsets[sub_face] as usize + j;
+            recenter(&mut p1, w, r.level(1)?.face(f)[0] as usize, &mut origin);
             s = 2.0 * s - qu as u8 as f64;
             t = 2.0 * t - qv as u8 as f64;
             scale *= 2.0;
@@ -395,7 +430,7 @@ impl ExactSurface {
             t,
             &mut row,
         );
-        scale_derivatives(&mut row, w, scale, scale * scale);
+        scale_derivatives(&mut row, w, scale, scale);
         Some(LimitSample::from_row(&row, w))
     }
 }
@@ -482,16 +517,16 @@ fn valence_two_limit(level: &Level, pts: &[f64], w: usize, vtx: usize) -> Option
 /// at an `ordinary` vertex (regular patches a level or two down give the derivatives too),
 /// and at a dart until the limit stops moving: a dart's smooth limit mask is not its true
 /// limit (the sharp edge changes the subdivision matrix), so it is applied at ever finer
-/// levels (`dart` holds the estimates so far, see [`DartLimits`]).
-#[allow(clippy::too_many_arguments)]
+/// levels (`dart` holds the estimates so far, see [`DartLimits`]). `at` is `(vtx, reg,
+/// ordinary)`; the position is returned with `origin` added (the points' origin, see
+/// [`recenter`]).
 pub(crate) fn corner_limit(
     rules: &Rules,
     level: &Level,
     pts: &[f64],
     w: usize,
-    vtx: usize,
-    reg: usize,
-    ordinary: bool,
+    (vtx, reg, ordinary): (usize, usize, bool),
+    origin: &[f64],
     dart: &mut DartLimits,
 ) -> Result<Option<LimitSample>> {
     let tag = level.vertex_tags[vtx];
@@ -505,10 +540,10 @@ pub(crate) fn corner_limit(
     }
     if reg == 4 && tag.rule == Rule::Smooth && !tag.boundary && !tag.non_manifold {
         if let Some(sample) = valence_two_limit(level, pts, w, vtx) {
-            return Ok(Some(sample));
+            return Ok(Some(shifted(sample, origin)));
         }
     }
-    let mut sample = vertex_limit(rules, level, pts, vtx, w);
+    let mut sample = shifted(vertex_limit(rules, level, pts, vtx, w), origin);
     if tag.rule != Rule::Dart {
         return Ok(Some(sample));
     }

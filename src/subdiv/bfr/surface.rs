@@ -25,8 +25,8 @@ use crate::subdiv::bfr::span::{count_manifold_corner_span, count_non_manifold_co
 use crate::subdiv::bfr::sparse::refine_selected;
 use crate::subdiv::bfr::tags::{face_tags, FarTag};
 use crate::subdiv::eval::{
-    across, basis, corner_limit, refine_locally, scale_derivatives, DartLimits, LimitSample,
-    MAX_DEPTH,
+    across, basis, corner_limit, recenter, refine_locally, scale_derivatives, shifted, DartLimits,
+    LimitSample, MAX_DEPTH,
 };
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
@@ -118,8 +118,23 @@ impl Parameterization {
             .sub_face(u, v)
             .filter(|&(_, s, t)| (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t))
             .ok_or_else(|| bad(if (0.0..=end).contains(&u) { v } else { u }))?;
-        if *self == Parameterization::Triangle && s + t > 1.0 {
-            return Err(bad(u + v));
+        if *self == Parameterization::Triangle {
+            let sum = s + t;
+            if sum > 1.0 {
+                return Err(bad(u + v));
+            }
+            // A sum that only rounds to 1 (e.g. (1e-300, 1)) is outside by less than an ulp:
+            // onto the edge `s + t = 1` (exactly, `1 - x` being exact for `x` in [1/2, 1]),
+            // where the triangle's descent, which follows the exact sum, can end.
+            let t_part = sum - s;
+            let err = (s - (sum - t_part)) + (t - t_part);
+            if sum == 1.0 && err > 0.0 {
+                return Ok(if t >= s {
+                    (k, 1.0 - t, t)
+                } else {
+                    (k, s, 1.0 - s)
+                });
+            }
         }
         Ok((k, s, t))
     }
@@ -568,7 +583,7 @@ pub(crate) fn sample_into(
     // change sign, its second ones do not (OpenSubdiv negates those too, see
     // `EvaluatePatchBasis`; the chain rule keeps them).
     let sign = if reg == 3 && q.tri.rotated { -1.0 } else { 1.0 };
-    scale_derivatives(out, w, sign * scale, scale * scale);
+    scale_derivatives(out, w, sign * scale, scale);
 }
 
 /// What stays fixed while descending from one base face.
@@ -623,7 +638,9 @@ impl Walk<'_> {
     /// written to `out`, the others go on to the child holding them after one refinement of
     /// `f`'s neighbourhood shared by all of them. The exact mode's descent, which stops only
     /// where the queries do, and the compatible mode's for hulls too large for a
-    /// [`PatchTree`] (which otherwise holds the whole descent, built once).
+    /// [`PatchTree`] (which otherwise holds the whole descent, built once). The exact mode
+    /// moves the points' origin along (`origin`, see [`recenter`]); queries that stay
+    /// together are followed in a loop, since one may go a thousand levels down.
     #[allow(clippy::too_many_arguments)]
     fn descend(
         &self,
@@ -634,71 +651,109 @@ impl Walk<'_> {
         scale: f64,
         tags: Option<Vec<FarTag>>,
         queries: Vec<Query>,
+        origin: &[f64],
         out: &mut [Option<LimitSample>],
     ) -> Result<()> {
         let sf = self.surface;
         let (w, reg) = (sf.width, self.reg);
-        let tags = tags.unwrap_or_else(|| face_tags(level, f, reg, false));
-        let (leaf, regular) = self.leaf(level, f, &tags, depth)?;
-        if leaf {
-            let patch = Patch::new(level, pts, w, f, &tags, reg, regular)?;
-            let mut row = vec![0.0; 6 * w];
-            for q in queries {
-                sample_into(&patch, &q, scale, reg, w, &mut row);
-                out[q.index] = Some(LimitSample::from_row(&row, w));
+        let (mut f, mut depth, mut scale, mut tags, mut queries) = (f, depth, scale, tags, queries);
+        let mut origin = origin.to_vec();
+        let mut owned: Option<(Refiner, Vec<f64>)> = None;
+        loop {
+            let (level, pts): (&Level, &[f64]) = match &owned {
+                None => (level, pts),
+                Some((r, p)) => (r.level(1)?, p),
+            };
+            let tags_now = tags
+                .take()
+                .unwrap_or_else(|| face_tags(level, f, reg, false));
+            let (leaf, regular) = self.leaf(level, f, &tags_now, depth)?;
+            if leaf {
+                let patch = Patch::new(level, pts, w, f, &tags_now, reg, regular)?;
+                let mut row = vec![0.0; 6 * w];
+                for q in queries {
+                    sample_into(&patch, &q, scale, reg, w, &mut row);
+                    out[q.index] = Some(shifted(LimitSample::from_row(&row, w), &origin));
+                }
+                return Ok(());
             }
-            return Ok(());
-        }
-        let mut rest = Vec::with_capacity(queries.len());
-        for mut q in queries {
-            if sf.exact {
-                // Exactly at a triangle's corner: the vertex's limit (see `corner_limit`).
-                let corner = match (q.s, q.t) {
-                    (0.0, 0.0) => Some(0),
-                    (1.0, 0.0) => Some(1),
-                    (0.0, 1.0) => Some(2),
-                    _ => None,
-                };
-                if let Some(c) = corner {
-                    let vt = tags[c];
-                    let ordinary = !vt.xordinary && !vt.inf_irregular && !vt.non_manifold;
-                    let vtx = level.face(f)[c] as usize;
-                    let rules = &sf.base.rules;
-                    if let Some(sample) =
-                        corner_limit(rules, level, pts, w, vtx, reg, ordinary, &mut q.dart)?
-                    {
-                        out[q.index] = Some(sample);
-                        continue;
+            let mut rest = Vec::with_capacity(queries.len());
+            for mut q in queries {
+                if sf.exact {
+                    // Exactly at a triangle's corner: the vertex's limit (see `corner_limit`).
+                    let corner = match (q.s, q.t) {
+                        (0.0, 0.0) => Some(0),
+                        (1.0, 0.0) => Some(1),
+                        (0.0, 1.0) => Some(2),
+                        _ => None,
+                    };
+                    if let Some(c) = corner {
+                        let vt = tags_now[c];
+                        let ordinary = !vt.xordinary && !vt.inf_irregular && !vt.non_manifold;
+                        let at = (level.face(f)[c] as usize, reg, ordinary);
+                        let rules = &sf.base.rules;
+                        if let Some(sample) =
+                            corner_limit(rules, level, pts, w, at, &origin, &mut q.dart)?
+                        {
+                            out[q.index] = Some(sample);
+                            continue;
+                        }
                     }
                 }
+                rest.push(q);
             }
-            rest.push(q);
-        }
-        if rest.is_empty() {
+            if rest.is_empty() {
+                return Ok(());
+            }
+            // Bfr's surface refines the face's neighbourhood sparsely. The exact one refines
+            // two rings of faces, so that the neighbours' own tags and sharpness, which the
+            // children of the face's ring inherit, are those of the whole mesh.
+            let (r, mut p1) = if sf.exact {
+                refine_locally(level, pts, w, f, 2, sf.scheme, self.local)?
+            } else {
+                refine_selected(level, pts, w, &[f], (sf.scheme, self.local))?
+            };
+            let n_gon = level.face_vertices.count(f) != reg;
+            let mut groups: Vec<(usize, Vec<Query>)> = Vec::new();
+            for mut q in rest {
+                let j = q.enter_child(n_gon, reg);
+                match groups.iter_mut().find(|(g, _)| *g == j) {
+                    Some((_, qs)) => qs.push(q),
+                    None => groups.push((j, vec![q])),
+                }
+            }
+            if sf.exact {
+                recenter(
+                    &mut p1,
+                    w,
+                    r.level(1)?.face(groups[0].0)[0] as usize,
+                    &mut origin,
+                );
+            }
+            if let [(j, _)] = groups.as_slice() {
+                f = *j;
+                queries = groups.pop().map(|(_, qs)| qs).unwrap_or_default();
+                depth += 1;
+                scale *= 2.0;
+                owned = Some((r, p1));
+                continue;
+            }
+            let child_level = r.level(1)?;
+            for (j, qs) in groups {
+                self.descend(
+                    child_level,
+                    &p1,
+                    j,
+                    depth + 1,
+                    scale * 2.0,
+                    None,
+                    qs,
+                    &origin,
+                    out,
+                )?;
+            }
             return Ok(());
         }
-        // Bfr's surface refines the face's neighbourhood sparsely. The exact one refines two
-        // rings of faces, so that the neighbours' own tags and sharpness, which the children
-        // of the face's ring inherit, are those of the whole mesh.
-        let (r, p1) = if sf.exact {
-            refine_locally(level, pts, w, f, 2, sf.scheme, self.local)?
-        } else {
-            refine_selected(level, pts, w, &[f], (sf.scheme, self.local))?
-        };
-        let n_gon = level.face_vertices.count(f) != reg;
-        let mut groups: Vec<(usize, Vec<Query>)> = Vec::new();
-        for mut q in rest {
-            let j = q.enter_child(n_gon, reg);
-            match groups.iter_mut().find(|(g, _)| *g == j) {
-                Some((_, qs)) => qs.push(q),
-                None => groups.push((j, vec![q])),
-            }
-        }
-        let child_level = r.level(1)?;
-        for (j, qs) in groups {
-            self.descend(child_level, &p1, j, depth + 1, scale * 2.0, None, qs, out)?;
-        }
-        Ok(())
     }
 }
 
@@ -927,6 +982,7 @@ impl CompatibleSurface {
                 1.0,
                 Some(base_tags),
                 queries,
+                &vec![0.0; w],
                 &mut out,
             )?;
             for (x, row) in out.into_iter().zip(rows.chunks_exact_mut(stride)) {
