@@ -140,6 +140,25 @@ kw_abi_test(abi_bezier_lifecycle abi_bezier_lifecycle)
 kw_abi_executable(abi_subdiv_lifecycle test_subdiv_lifecycle.c)
 kw_abi_test(abi_subdiv_lifecycle abi_subdiv_lifecycle)
 
+# Random meshes, valid or not, through every subdivision entry point (no panic, no partial
+# write, finite results); fewer under valgrind.
+kw_abi_executable(abi_subdiv_fuzz test_subdiv_fuzz.c)
+add_test(NAME abi_subdiv_fuzz COMMAND abi_subdiv_fuzz 400)
+set_tests_properties(abi_subdiv_fuzz PROPERTIES LABELS "abi" TIMEOUT 120)
+if(KW_HAVE_SANITIZERS)
+  add_test(NAME abi_subdiv_fuzz_asan COMMAND abi_subdiv_fuzz_asan 150)
+  set_tests_properties(abi_subdiv_fuzz_asan PROPERTIES LABELS "abi;asan" TIMEOUT 120
+                       ENVIRONMENT "${KW_ASAN_ENV}")
+endif()
+if(VALGRIND)
+  add_test(NAME abi_subdiv_fuzz_valgrind
+           COMMAND ${VALGRIND} --quiet --error-exitcode=1 --leak-check=full
+                   --errors-for-leak-kinds=definite --show-leak-kinds=definite
+                   $<TARGET_FILE:abi_subdiv_fuzz> 40)
+  set_tests_properties(abi_subdiv_fuzz_valgrind PROPERTIES LABELS "abi;valgrind" TIMEOUT 300
+                       ENVIRONMENT "RUST_BACKTRACE=0")
+endif()
+
 find_package(Threads REQUIRED)
 kw_abi_executable(abi_threads test_threads.c)
 target_link_libraries(abi_threads PRIVATE Threads::Threads)

@@ -139,8 +139,9 @@ class SubdivisionMesh:
     Tags: ``creases`` as a list of ``(v0, v1, sharpness)`` or a pair ``((k, 2) ints, (k,)
     floats)`` (sharpness >= 0, 10 and above infinitely sharp); ``corners`` a list of
     ``(vertex, sharpness)``; ``holes`` a list of face indices. ``fvar`` is a face-varying
-    channel ``(value_indices, values)`` with one index into ``values`` per face corner: it is
-    validated through the C ABI, but face-varying refinement is not implemented yet.
+    channel ``(value_indices, values)`` with one index into ``values`` per face corner, refined
+    under ``fvar_interpolation`` (:attr:`RefinedMesh.fvar_values`, :attr:`RefinedMesh.fvar_indices`,
+    :meth:`RefinedMesh.limit_fvar`).
 
     Options (OpenSubdiv's ``Sdc::Options``): ``scheme`` ``"catmark"``, ``"loop"`` (triangles
     only) or ``"bilinear"``; ``boundary`` ``"none"``, ``"edge-only"``, ``"edge-and-corner"``;
