@@ -3225,6 +3225,18 @@ static void rule_subdiv_surface(void) {
         if (kind != KW_SUBDIV_PARAM_QUAD || udim != 0) KWT_FAIL("cube face: kind %u udim %u", kind, udim);
     }
     kw_subdiv_surface_free(s);
+    /* The modes' deviation: a grid of (samples + 1)^2 per face is sized before it is made. */
+    {
+        double dev[SD_NF];
+        for (i = 0; i < SD_NF; i++) dev[i] = KWT_SENTINEL_DOUBLE;
+        EXPECT_ERROR(kw_subdiv_limit_mode_deviation(&d, &o, 3, SD_P, SD_NV * 3, SIZE_MAX, dev, SD_NF),
+                     KW_STATUS_SIZE_OVERFLOW, "mode deviation grid");
+        EXPECT_ERROR(kw_subdiv_limit_mode_deviation(&d, &o, 3, SD_P, SD_NV * 3, (size_t)1 << 40, dev, SD_NF),
+                     KW_STATUS_SIZE_OVERFLOW, "mode deviation grid");
+        for (i = 0; i < SD_NF; i++)
+            if (dev[i] != KWT_SENTINEL_DOUBLE) KWT_FAIL("dev[%zu] written by a failing call", i);
+        EXPECT_OK(kw_subdiv_limit_mode_deviation(&d, &o, 3, SD_P, SD_NV * 3, 2, dev, SD_NF));
+    }
     /* The compatible mode: the same query rules, and a hole has no limit surface. */
     {
         uint32_t hole = 2;

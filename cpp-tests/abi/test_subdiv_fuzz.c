@@ -6,7 +6,8 @@
  * each: refinement and read-back of every level, interpolation (vertex, varying, uniform,
  * face-varying), limits, stencil tables and their application, the limit surface in both
  * modes at random and boundary parameters (NaN, outside the domain, faces out of range),
- * and √3 / butterfly / centroid refinement; buffers sometimes one short.
+ * the modes' deviation (grids too large included), and √3 / butterfly / centroid
+ * refinement; buffers sometimes one short.
  *
  * What must hold: no call crashes or reports a caught panic (KW_STATUS_PANIC), an error
  * always comes with a message, a call that fails writes nothing (sentinel-filled outputs
@@ -336,6 +337,22 @@ static void exercise_surface(const struct mesh *m, uint32_t mode) {
     kw_subdiv_surface_free(s);
 }
 
+/* The two modes' deviation, sometimes over a grid too large to make. */
+static void exercise_deviation(const struct mesh *m) {
+    static const size_t samples[] = {0, 1, 3, (size_t)1 << 40, SIZE_MAX};
+    double *out = sentinels(m->d.face_count);
+    size_t n = len_of(m->d.face_count), i;
+    kw_status st = checked(kw_subdiv_limit_mode_deviation(&m->d, &m->o, 3, m->points, 3 * m->d.vertex_count, samples[below(5)], out, n),
+                           "limit_mode_deviation");
+    if (st == KW_STATUS_OK) {
+        for (i = 0; i < n; i++)
+            if (out[i] == SENTINEL || out[i] < 0) KWT_FAIL("limit_mode_deviation: face %zu got %g", i, out[i]);
+    } else if (!untouched(out, n)) {
+        KWT_FAIL("limit_mode_deviation failed but wrote its output");
+    }
+    free(out);
+}
+
 static void exercise_schemes(const struct mesh *m) {
     kw_subdiv_mesh *out = NULL;
     uint32_t scheme = KW_SUBDIV_SCHEME_SQRT3 + below(3);
@@ -375,6 +392,7 @@ int main(int argc, char **argv) {
         exercise_surface(&m, KW_SUBDIV_LIMIT_COMPATIBLE);
         exercise_surface(&m, KW_SUBDIV_LIMIT_EXACT);
         exercise_schemes(&m);
+        if (chance(20)) exercise_deviation(&m);
     }
     printf("%ld random meshes, %ld accepted by kw_subdiv_refiner_new; %d failures\n", n, ok, kwt_failures);
     return kwt_failures ? 1 : 0;

@@ -1,7 +1,8 @@
 //! A mesh's limit surface in either evaluation mode: OpenSubdiv-compatible (the default, the
 //! surface `Bfr::Surface` builds) or exact (the true limit near extraordinary vertices).
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::limits::memory_budget;
 use crate::subdiv::bfr::surface::{CompatibleSurface, Parameterization};
 use crate::subdiv::eval::{evaluate_grouped_rows, stride, ExactSurface, LimitSample};
 use crate::subdiv::sdc::options::{Options, Scheme};
@@ -163,12 +164,23 @@ pub fn mode_deviation(
                 return Ok(f64::NAN);
             }
             let mut worst = 0.0f64;
-            let grid = compatible.parameterization(f)?.grid(samples);
-            let a_all = compatible.evaluate_face(f, &grid)?;
-            for ((u, v), a) in grid.into_iter().zip(a_all) {
-                let b = exact.evaluate(f, u, v)?;
-                let d2: f64 = a.p.iter().zip(&b.p).map(|(x, y)| (x - y) * (x - y)).sum();
-                worst = worst.max(d2.sqrt());
+            let param = compatible.parameterization(f)?;
+            // The grid is held whole (16 bytes a parameter), the samples a block at a time.
+            let points = param
+                .grid_len(samples)
+                .filter(|&n| n.saturating_mul(16) <= memory_budget(isize::MAX as usize))
+                .ok_or(Error::SizeOverflow {
+                    what: "mode deviation grid",
+                })?;
+            let grid = param.grid(samples);
+            debug_assert_eq!(grid.len(), points);
+            for block in grid.chunks(4096) {
+                let a_all = compatible.evaluate_face(f, block)?;
+                for (&(u, v), a) in block.iter().zip(a_all) {
+                    let b = exact.evaluate(f, u, v)?;
+                    let d2: f64 = a.p.iter().zip(&b.p).map(|(x, y)| (x - y) * (x - y)).sum();
+                    worst = worst.max(d2.sqrt());
+                }
             }
             Ok(worst)
         })

@@ -17,6 +17,7 @@ and :meth:`RefinedMesh.limit_fvar` gives their limits.
 from __future__ import annotations
 
 import ctypes
+import operator
 from ctypes import POINTER, byref, c_bool, c_size_t, c_uint8, c_uint32
 
 import numpy as np
@@ -68,6 +69,14 @@ def _indices(value, what: str) -> np.ndarray:
     if int(a.max()) >= _U32_LIMIT:
         raise OverflowError(f"{what} {a.max()} does not fit in 32 bits")
     return np.array(a, dtype=np.uint32)  # a copy: the caller's array is never frozen
+
+
+def _index32(value, what: str) -> int:
+    """A non-negative integer below 2^32 (ctypes would wrap a negative or larger one)."""
+    n = _count(value, what)
+    if n >= _U32_LIMIT:
+        raise OverflowError(f"{what} {n} does not fit in 32 bits")
+    return n
 
 
 def _u32_ptr(a: np.ndarray):
@@ -306,7 +315,7 @@ class SubdivisionMesh:
                 pts.shape[1],
                 as_double_ptr(pts if pts.size else np.zeros(1)),
                 pts.size,
-                int(samples),
+                _count(samples, "samples"),
                 as_double_ptr(out),
                 out.shape[0],
             )
@@ -318,16 +327,18 @@ class SubdivisionMesh:
         """Whether base face ``face`` has a limit surface (it is not a hole, nor at a smooth
         boundary under ``boundary="none"``)."""
         out = c_bool()
-        check(lib.kw_subdiv_surface_has_limit(self._surface_for("compatible")._handle, int(face), byref(out)))
+        face = _index32(face, "face")
+        check(lib.kw_subdiv_surface_has_limit(self._surface_for("compatible")._handle, face, byref(out)))
         return bool(out.value)
 
     def parameterization(self, face):
         """The ``(u, v)`` layout of base face ``face``: ``("quad", 0)``, ``("triangle", 0)`` or
         ``("quad_subfaces", udim)`` for an n-gon."""
         kind, udim = c_uint32(), c_uint32()
+        face = _index32(face, "face")
         check(
             lib.kw_subdiv_surface_parameterization(
-                self._surface_for("compatible")._handle, int(face), byref(kind), byref(udim)
+                self._surface_for("compatible")._handle, face, byref(kind), byref(udim)
             )
         )
         return (("quad", "triangle", "quad_subfaces")[kind.value], int(udim.value))
@@ -583,7 +594,10 @@ class RefinedMesh(Handle):
     def level(self, level) -> RefinedLevel:
         """Level ``level`` (0 is the base mesh; negative counts from the last, as for
         sequences). Out of range raises :class:`~knotwork.IndexOutOfRangeError`."""
-        given = level = int(level)
+        try:
+            given = level = operator.index(level)
+        except TypeError:
+            raise TypeError(f"level must be an integer, got {type(level).__name__}") from None
         if level < 0:
             level += self._max_level + 1
             if level < 0:
@@ -644,7 +658,7 @@ class RefinedMesh(Handle):
         ``limit=True`` the three tables ``(positions, tangent1, tangent2)`` of the last level's
         limit (``level`` must then be the last level or None)."""
         last = self._max_level
-        level = last if level is None else int(level)
+        level = last if level is None else _count(level, "level")
         if limit:
             if level != last:
                 raise ValueError(f"limit stencils exist for the last level ({last}) only")

@@ -598,6 +598,28 @@ def test_python_side_shape_errors():
         cube(creases=[(0, 1)])
 
 
+def test_scalar_indices_are_checked_not_wrapped():
+    # ctypes would wrap -1 or 2^32 + 1 into a valid-looking face or level.
+    m = cube()
+    for bad, error in ((-1, ValueError), (2**32 + 1, OverflowError), (1.0, TypeError)):
+        with pytest.raises(error):
+            m.has_limit(bad)
+        with pytest.raises(error):
+            m.parameterization(bad)
+    assert m.has_limit(np.int64(1)) and m.parameterization(np.uint32(2)) == ("quad", 0)
+    r = m.refine(1)
+    with pytest.raises(ValueError, match="non-negative"):
+        r.stencils(-1)
+    with pytest.raises(TypeError, match="integer"):
+        r.level(1.5)
+    assert r.level(-1) is r.level(1)
+    # The deviation grid, (samples + 1)^2 parameters a face, is sized before it is made.
+    with pytest.raises(ValueError, match="non-negative"):
+        m.limit_mode_deviation(-1)
+    with pytest.raises(knotwork.SizeOverflowError, match="mode deviation grid"):
+        m.limit_mode_deviation(2**40)
+
+
 # --- known defects of the C ABI (not fixed here: src/ is out of scope) -----------------------
 
 _HUGE_VERTEX_COUNT = """

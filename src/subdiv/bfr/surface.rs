@@ -75,6 +75,20 @@ impl Parameterization {
         }
     }
 
+    /// The number of parameters [`Parameterization::grid`]`(n)` holds, `None` when that
+    /// overflows.
+    pub fn grid_len(&self, n: usize) -> Option<usize> {
+        let n = n.max(1);
+        let side = n.checked_add(1)?;
+        match *self {
+            Parameterization::Quad => side.checked_mul(side),
+            Parameterization::Triangle => side.checked_mul(side.checked_add(1)?).map(|x| x / 2),
+            Parameterization::QuadSubFaces { faces, .. } => {
+                side.checked_mul(side)?.checked_mul(faces)
+            }
+        }
+    }
+
     /// A grid of `(n + 1)²` parameters over the face's domain, edges included: `(i/n, j/n)`
     /// on a quad, those with `i + j ≤ n` on a triangle, and each sub-face's tile of an n-gon
     /// (`tile + (i/2n, j/2n)`), sub-face after sub-face.
@@ -1026,6 +1040,22 @@ impl CompatibleSurface {
 mod tests {
     use super::*;
     use crate::subdiv::topo::descriptor::EdgeCrease;
+
+    #[test]
+    fn grid_len_counts_the_grid_and_overflows_to_none() {
+        let kinds = [
+            Parameterization::Quad,
+            Parameterization::Triangle,
+            Parameterization::QuadSubFaces { faces: 5, udim: 3 },
+        ];
+        for p in kinds {
+            for n in [0, 1, 2, 3, 7, 10] {
+                assert_eq!(p.grid_len(n), Some(p.grid(n).len()), "{p:?} {n}");
+            }
+            assert_eq!(p.grid_len(usize::MAX), None, "{p:?}");
+            assert_eq!(p.grid_len(1 << 32), None, "{p:?}");
+        }
+    }
 
     /// A 4 x 4 grid of quads with a semi-sharp crease across it, and a point per vertex that
     /// is not a linear function of the position.
