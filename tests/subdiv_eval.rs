@@ -330,3 +330,74 @@ fn slow_darts_converge_to_the_limit_of_deep_refinement() {
     let gap = (0..3).fold(0.0f64, |m, k| m.max((near[k] - exact[k]).abs()));
     assert!(gap < 1e-5, "{gap}");
 }
+
+/// Chaikin creasing averages the sharpness of a vertex's other semi-sharp edges around its
+/// fan, in `f32`: the local refinements of the exact mode must keep the fans in the whole
+/// mesh's rotation, or the child sharpness rounds differently and the points drift (2e-8
+/// at vertex 4 here, a vertex of three semi-sharp edges; random shape 882). Compared with
+/// the refined limit five levels down, where every semi-sharp feature has decayed.
+#[test]
+fn chaikin_creases_keep_their_rounding_in_local_refinement() {
+    #[rustfmt::skip]
+    let p = vec![
+        0.050413, 2.014702, -0.007577, 1.080065, 2.165946, -0.044524, 1.959066, 1.881155,
+        -0.031425, 0.143763, 0.144909, 2.173944, 1.035209, -0.139306, 2.091056, 2.017947,
+        -0.023351, 2.073554, -0.089455, -2.027250, -0.026121, 1.031340, -2.114064, -0.093998,
+        1.936741, -2.023611, -0.183316, 0.142999, 0.122911, -1.862930, 1.114912, -0.065422,
+        -2.029712, 1.811571, -0.093145, -1.808409,
+    ];
+    let faces: [&[usize]; 10] = [
+        &[0, 1, 3],
+        &[1, 4, 3],
+        &[1, 2, 5, 4],
+        &[3, 4, 7, 6],
+        &[4, 5, 8, 7],
+        &[6, 7, 10],
+        &[6, 10, 9],
+        &[7, 8, 11, 10],
+        &[9, 10, 1, 0],
+        &[10, 11, 2, 1],
+    ];
+    let mut d = TopologyDescriptor {
+        vertex_count: 12,
+        face_counts: faces.iter().map(|f| f.len()).collect(),
+        face_vertices: faces.iter().flat_map(|f| f.iter().copied()).collect(),
+        ..Default::default()
+    };
+    for (v0, v1, sharpness) in [
+        (6, 10, 0.442),
+        (7, 10, 2.0),
+        (0, 3, 3.5),
+        (3, 4, 0.5),
+        (1, 4, 3.969),
+        (4, 7, 2.282),
+    ] {
+        d.creases.push(EdgeCrease { v0, v1, sharpness });
+    }
+    d.corners.push(VertexCorner {
+        vertex: 5,
+        sharpness: 2.5,
+    });
+    let opts = Options {
+        creasing: CreasingMethod::Chaikin,
+        ..Options::default()
+    };
+    let depth = 5;
+    let r = Refiner::try_new(&d, Scheme::Catmark, opts, depth).unwrap();
+    let lim = r.limit(3, &r.interpolate(depth, 3, &p).unwrap()).unwrap().positions;
+    let surf = ExactSurface::try_new(&d, Scheme::Catmark, opts, 3, &p).unwrap();
+    let mut worst = 0.0f64;
+    for f in (0..faces.len()).filter(|&f| faces[f].len() == 4) {
+        for i in 0..=4 {
+            for j in 0..=4 {
+                let (u, v) = (i as f64 / 4.0, j as f64 / 4.0);
+                let s = surf.evaluate(f, u, v).unwrap();
+                let vtx = dyadic_vertex(&r, f, u, v, depth);
+                for k in 0..3 {
+                    worst = worst.max((s.p[k] - lim[3 * vtx + k]).abs());
+                }
+            }
+        }
+    }
+    assert!(worst < 1e-13, "{worst:e}");
+}

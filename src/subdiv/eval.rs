@@ -244,7 +244,7 @@ impl ExactSurface {
         let mut owned: Option<(Refiner, Vec<f64>)> = None;
         let (mut f, mut s, mut t, mut scale) = (face, s0, t0, 1.0f64);
         if size != 4 {
-            owned = Some(refine_locally(
+            let (r, p1, first) = refine_locally(
                 level0,
                 &self.points,
                 w,
@@ -252,8 +252,9 @@ impl ExactSurface {
                 2,
                 Scheme::Catmark,
                 self.desc_options,
-            )?);
-            f = sub;
+            )?;
+            owned = Some((r, p1));
+            f = first + sub;
             scale = 2.0;
         }
         let mut dart = DartLimits::default();
@@ -284,9 +285,8 @@ impl ExactSurface {
                 }
             }
             // Refine the two-ring of f once and step into the quadrant holding (s, t).
-            let (r, mut p1) =
+            let (r, mut p1, first) =
                 refine_locally(level, pts, w, f, 2, Scheme::Catmark, self.desc_options)?;
-            let sub_face = 0;
             let (qu, qv) = (s >= 0.5, t >= 0.5);
             let j = match (qu, qv) {
                 (false, false) => 0,
@@ -296,8 +296,7 @@ impl ExactSurface {
             };
             // Child j of a quad keeps corner j; its own corner 0 sits at the quadrant's
             // lower-left corner (OpenSubdiv's child numbering, see refine.rs).
-            let parent_level = r.level(0)?;
-            f = parent_level.face_vertices.offsets[sub_face] as usize + j;
+            f = first + j;
             recenter(&mut p1, w, r.level(1)?.face(f)[0] as usize, &mut origin);
             s = 2.0 * s - qu as u8 as f64;
             t = 2.0 * t - qv as u8 as f64;
@@ -641,9 +640,13 @@ fn is_ordinary(level: &Level, v: usize) -> bool {
 }
 
 /// Collects faces around a seed set of vertices, `rings` rings deep, into a small level of
-/// their own (with its tags, see [`sub_level`]) and its vertex data; the faces `first`
-/// (which must be among them) come first, in their order, so that after one refinement their
-/// children are the first child faces.
+/// their own (with its tags, see [`sub_level`]) and its vertex data, with the faces in the
+/// order it holds them. Either the faces `first` (which must be among them) come first, in
+/// their order, so that after one refinement their children are the first child faces; or,
+/// with `first` empty, all are in `level`'s order, which keeps every vertex's fan in the
+/// rotation `level` gives it wherever the neighbourhood holds all its faces: Chaikin's rule
+/// averages sharpness (in `f32`) around the fan, so another rotation rounds the child
+/// sharpness differently, and the points with it.
 pub(crate) fn neighbourhood(
     level: &Level,
     pts: &[f64],
@@ -652,7 +655,7 @@ pub(crate) fn neighbourhood(
     rings: usize,
     first: &[usize],
     (scheme, options): (Scheme, Options),
-) -> (Level, Vec<f64>) {
+) -> (Level, Vec<f64>, Vec<usize>) {
     // Sets sized by the neighbourhood, not by the level: the exact modes call this on the
     // whole base mesh for every query.
     let mut in_verts: HashSet<Index> = HashSet::with_capacity(seed.len());
@@ -682,20 +685,23 @@ pub(crate) fn neighbourhood(
             }
         }
     }
+    if first.is_empty() {
+        faces.sort_unstable();
+    }
     // Local vertex ids in order of first use.
     let (sub, used) = sub_level(level, &faces, scheme, options);
     let mut out_pts = Vec::with_capacity(used.len() * w);
     for &x in &used {
         out_pts.extend_from_slice(&pts[x as usize * w..(x as usize + 1) * w]);
     }
-    (sub, out_pts)
+    (sub, out_pts, faces)
 }
 
-/// Refines the neighbourhood of face `f` of `level` once, `rings` rings of faces deep: a
-/// refiner whose level 1 holds the children of `f` as its first faces (child `j` at corner
-/// `j`), with their vertex data. One ring (the faces at `f`'s corners) is all the limit
-/// surface over `f` depends on, and is what OpenSubdiv's Bfr refines; two rings also keep
-/// the neighbours' own tags right.
+/// Refines the neighbourhood of face `f` of `level` once, `rings` rings of faces deep, in
+/// `level`'s order (see [`neighbourhood`]): a refiner, the vertex data of its level 1, and
+/// the index there of `f`'s first child (child `j`, at corner `j`, is that plus `j`). One
+/// ring (the faces at `f`'s corners) is all the limit surface over `f` depends on, and is
+/// what OpenSubdiv's Bfr refines; two rings also keep the neighbours' own tags right.
 pub(crate) fn refine_locally(
     level: &Level,
     pts: &[f64],
@@ -704,10 +710,17 @@ pub(crate) fn refine_locally(
     rings: usize,
     scheme: Scheme,
     options: Options,
-) -> Result<(Refiner, Vec<f64>)> {
-    let (r, sub_points) = refine_around(level, pts, w, &[f], rings, (scheme, options))?;
+) -> Result<(Refiner, Vec<f64>, usize)> {
+    let seed = level.face(f).to_vec();
+    let (sub, sub_points, faces) =
+        neighbourhood(level, pts, w, &seed, rings, &[], (scheme, options));
+    let at = faces.binary_search(&f).map_err(|_| Error::NotConverged {
+        what: "a face outside its own neighbourhood".into(),
+    })?;
+    let r = Refiner::from_level(sub, scheme, options, 1)?;
+    let first_child = r.maps[0].face_child_face(r.level(0)?, at, 0);
     let p1 = r.interpolate(1, w, &sub_points)?;
-    Ok((r, p1))
+    Ok((r, p1, first_child))
 }
 
 /// The faces around the vertices of `faces` of `level`, `rings` rings deep, refined once as a
@@ -722,7 +735,7 @@ pub(crate) fn refine_around(
     (scheme, options): (Scheme, Options),
 ) -> Result<(Refiner, Vec<f64>)> {
     let seed: Vec<Index> = faces.iter().flat_map(|&f| level.face(f)).copied().collect();
-    let (sub, sub_points) = neighbourhood(level, pts, w, &seed, rings, faces, (scheme, options));
+    let (sub, sub_points, _) = neighbourhood(level, pts, w, &seed, rings, faces, (scheme, options));
     Ok((Refiner::from_level(sub, scheme, options, 1)?, sub_points))
 }
 

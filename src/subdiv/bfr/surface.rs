@@ -722,15 +722,16 @@ impl Walk<'_> {
             // Bfr's surface refines the face's neighbourhood sparsely. The exact one refines
             // two rings of faces, so that the neighbours' own tags and sharpness, which the
             // children of the face's ring inherit, are those of the whole mesh.
-            let (r, mut p1) = if sf.exact {
+            let (r, mut p1, first) = if sf.exact {
                 refine_locally(level, pts, w, f, 2, sf.scheme, self.local)?
             } else {
-                refine_selected(level, pts, w, &[f], (sf.scheme, self.local))?
+                let (r, p1) = refine_selected(level, pts, w, &[f], (sf.scheme, self.local))?;
+                (r, p1, 0)
             };
             let n_gon = level.face_vertices.count(f) != reg;
             let mut groups: Vec<(usize, Vec<Query>)> = Vec::new();
             for mut q in rest {
-                let j = q.enter_child(n_gon, reg);
+                let j = first + q.enter_child(n_gon, reg);
                 match groups.iter_mut().find(|(g, _)| *g == j) {
                     Some((_, qs)) => qs.push(q),
                     None => groups.push((j, vec![q])),
