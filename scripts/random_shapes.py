@@ -12,8 +12,7 @@ Catmull-Clark ones have some quads split into triangles. Then, at random: a few 
 semi-sharp and infinitely sharp creases, sharp corners, holes, a boundary rule, Chaikin
 creasing, smooth triangles, and face-varying values with seams under a random
 FVarLinearInterpolation rule. The harness compares knotwork with OpenSubdiv on each
-(refinement, limit, face-varying data, stencil tables, and Bfr limit evaluation without Chaikin
-creasing; see README.md).
+(refinement, limit, face-varying data, stencil tables and Bfr limit evaluation; see README.md).
 """
 import argparse
 import math

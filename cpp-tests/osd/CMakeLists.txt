@@ -175,9 +175,8 @@ foreach(f IN LISTS _kw_osd_own)
 endforeach()
 
 # Random meshes with random tags (scripts/random_shapes.py, fixed seeds), generated at configure
-# time: osd_<kind>_random_<shape>. Bfr is compared only without Chaikin creasing: there knotwork
-# is, on most faces, exactly one of OpenSubdiv's two answers (Bfr's sparse refinement, or its
-# uniform-refinement limit where Bfr leaves it), but on some faces neither (README.md).
+# time: osd_<kind>_random_<shape>, every kind (refinement, limit, face-varying data, stencils
+# and Bfr) on every shape, Chaikin creasing included.
 set(KNOTWORK_RANDOM_SHAPES 90 CACHE STRING "Number of random shapes compared with OpenSubdiv")
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND AND KNOTWORK_RANDOM_SHAPES GREATER 0)
