@@ -384,7 +384,10 @@ fn chaikin_creases_keep_their_rounding_in_local_refinement() {
     };
     let depth = 5;
     let r = Refiner::try_new(&d, Scheme::Catmark, opts, depth).unwrap();
-    let lim = r.limit(3, &r.interpolate(depth, 3, &p).unwrap()).unwrap().positions;
+    let lim = r
+        .limit(3, &r.interpolate(depth, 3, &p).unwrap())
+        .unwrap()
+        .positions;
     let surf = ExactSurface::try_new(&d, Scheme::Catmark, opts, 3, &p).unwrap();
     let mut worst = 0.0f64;
     for f in (0..faces.len()).filter(|&f| faces[f].len() == 4) {
