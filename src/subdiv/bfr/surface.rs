@@ -94,22 +94,37 @@ impl Parameterization {
     /// (`tile + (i/2n, j/2n)`), sub-face after sub-face.
     pub fn grid(&self, n: usize) -> Vec<(f64, f64)> {
         let n = n.max(1);
-        let steps = |scale: f64| (0..=n).map(move |i| scale * i as f64 / n as f64);
+        let at = |i: usize, scale: f64| scale * i as f64 / n as f64;
+        let mut out = Vec::with_capacity(self.grid_len(n).unwrap_or(0));
+        // (Plain loops: the iterator chains this was tried with leave valgrind a size hint
+        // it takes for uninitialized.)
         match *self {
-            Parameterization::Quad => steps(1.0)
-                .flat_map(|v| steps(1.0).map(move |u| (u, v)))
-                .collect(),
-            Parameterization::Triangle => steps(1.0)
-                .enumerate()
-                .flat_map(|(j, v)| steps(1.0).take(n + 1 - j).map(move |u| (u, v)))
-                .collect(),
-            Parameterization::QuadSubFaces { faces, udim } => (0..faces)
-                .flat_map(|k| {
+            Parameterization::Quad => {
+                for j in 0..=n {
+                    for i in 0..=n {
+                        out.push((at(i, 1.0), at(j, 1.0)));
+                    }
+                }
+            }
+            Parameterization::Triangle => {
+                for j in 0..=n {
+                    for i in 0..=n - j {
+                        out.push((at(i, 1.0), at(j, 1.0)));
+                    }
+                }
+            }
+            Parameterization::QuadSubFaces { faces, udim } => {
+                for k in 0..faces {
                     let (tu, tv) = ((k % udim) as f64, (k / udim) as f64);
-                    steps(0.5).flat_map(move |v| steps(0.5).map(move |u| (tu + u, tv + v)))
-                })
-                .collect(),
+                    for j in 0..=n {
+                        for i in 0..=n {
+                            out.push((tu + at(i, 0.5), tv + at(j, 0.5)));
+                        }
+                    }
+                }
+            }
         }
+        out
     }
 
     /// The sub-face holding `(u, v)` (0 for a quad or triangle) and the coordinates within
