@@ -91,7 +91,9 @@ pub unsafe extern "C" fn kw_subdiv_surface_free(surface: *mut kw_subdiv_surface)
 /// with `derivatives` = 2 d²S/du², d²S/du dv and d²S/dv²: `out_len` ≥ count × width ×
 /// (1, 3 or 6). `(u, v)` follow the face's parameterization
 /// (`kw_subdiv_surface_parameterization`). In the exact mode, at an extraordinary vertex hit
-/// exactly the derivatives are NaN (the parameterization does not define them there).
+/// exactly the derivatives are NaN (the parameterization does not define them there), and so
+/// on a non-manifold edge; next to a vertex they grow without bound, and second derivatives
+/// within about 1e-220 of one of high valence overflow to infinity (their true size).
 /// Errors: face out of range (`KW_STATUS_INDEX_OUT_OF_RANGE`), (u, v) outside the face's
 /// domain or NaN (`KW_STATUS_PARAMETER_OUT_OF_DOMAIN`), a face without limit surface
 /// (`KW_STATUS_NO_LIMIT_SURFACE`), `derivatives` > 2 (`KW_STATUS_INVALID_ARGUMENT`). Nothing
