@@ -142,6 +142,8 @@ for job in ("refine", "stencils", "apply"):
         head += " stream kw table ms | apply kw 1T / stream | table MiB OSD / kw |"
     if job == "stencils":
         head += " kw raw two-call ms |"
+    if job == "refine":
+        head += " of which topology ms OSD / kw 1T / kw 2T |"
     s.append(head)
     s.append("|" + "---|" * 3 + "---:|" * (head.count("|") - 4))
     for key in sorted(k for k in rows if k[3] == job):
@@ -158,6 +160,8 @@ for job in ("refine", "stencils", "apply"):
                      f"| {o['table']/2**20:.0f} / {k1['table']/2**20:.0f} |")
         if job == "stencils":
             line += f" {k1['extra']*1e3:.1f} |"
+        if job == "refine":
+            line += f" {o['extra']*1e3:.1f} / {k1['extra']*1e3:.1f} / {k2['extra']*1e3:.1f} |"
         s.append(line)
     s.append("")
 if skipped:

@@ -9,7 +9,9 @@
 // JOB is one of
 //   refine    topology refinement to LEVEL + interpolation of the positions to LEVEL
 //             (kw_subdiv_refiner_new + kw_subdiv_refiner_interpolate; TopologyRefinerFactory::
-//             Create + RefineUniform + PrimvarRefinerReal<double>::Interpolate level by level)
+//             Create + RefineUniform + PrimvarRefinerReal<double>::Interpolate level by level);
+//             extra_s is the topology part alone (the refiner, base level included), best of
+//             the repetitions
 //   stencils  the stencil table of LEVEL over the base vertices, refiner built beforehand
 //             (kw_subdiv_stencil_table_new; the raw-array two-call read kw_subdiv_refiner_stencils,
 //             which builds the table twice and copies it, is reported separately as extra_s;
@@ -72,6 +74,7 @@ Timing refine_osd(const Mesh& m, int level, int reps, bool keep) {
   for (int rep = 0; rep < reps; ++rep) {
     const double t0 = now();
     auto r = osd_refiner(m, level);
+    t.extra = std::min(rep == 0 ? INFINITY : t.extra, now() - t0);
     buf.resize(osd_total_vertices(*r));  // allocated on the first repetition only
     std::memcpy(buf.data(), m.points.data(), m.points.size() * sizeof(double));
     Far::PrimvarRefinerReal<double> primvar(*r);
@@ -99,6 +102,7 @@ Timing refine_kw(const Mesh& m, int level, int reps, bool keep) {
   for (int rep = 0; rep < reps; ++rep) {
     const double t0 = now();
     kw_subdiv_refiner* r = kw_refiner(*km, level);
+    t.extra = std::min(rep == 0 ? INFINITY : t.extra, now() - t0);
     kw_subdiv_level_info info{};
     kw_check(kw_subdiv_refiner_level_info(r, static_cast<size_t>(level), &info), "level_info");
     if (!out) {

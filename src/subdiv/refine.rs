@@ -120,9 +120,6 @@ pub fn refine_level(
         Split::Quads => quad_topology(parent, &map, full),
         Split::Triangles => tri_topology(parent, &map, full),
     };
-    if full && split == Split::Triangles {
-        child.populate_local_indices();
-    }
     let creasing = Crease::new(options.creasing);
     child_face_holes(parent, &mut child, &map);
     if full {
@@ -491,20 +488,28 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
     }
     let inner = 3 * nf;
     let mut edge_faces = child_edge_faces(p, inner, ne_c);
+    // Local indices are set with the incidences, as for the quad split (the places in the
+    // child faces laid out above).
+    let mut ef_local = vec![0 as LocalIndex; edge_faces.members.len()];
     {
         let (inner_m, halves) = edge_faces.members.split_at_mut(2 * inner);
-        for_rows(
+        let (inner_l, halves_l) = ef_local.split_at_mut(2 * inner);
+        for_rows2(
             0..nf,
             |f| 6 * f,
             inner_m,
-            |f, out| {
+            inner_l,
+            |f, out, loc| {
+                // Inner edge j is edge (j + 1) % 3 of corner child j and of the middle child.
                 for j in 0..3 {
                     out[2 * j] = (4 * f + j) as Index;
                     out[2 * j + 1] = (4 * f + 3) as Index;
+                    loc[2 * j] = ((j + 1) % 3) as LocalIndex;
+                    loc[2 * j + 1] = ((j + 1) % 3) as LocalIndex;
                 }
             },
         );
-        fill_half_edge_faces(p, m, halves, &mut []);
+        fill_half_edge_faces(p, m, halves, halves_l);
     }
     let (pvf, pve) = (&p.vertex_faces.offsets, &p.vertex_edges.offsets);
     let (vf_base, ve_base) = (pvf[nv] as usize, pve[nv] as usize);
@@ -531,30 +536,43 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         offsets: rows::collect(nv_c + 1, |cv| ve_start(cv) as Index),
         members: vec![0; ve_start(nv_c)],
     };
+    let mut vf_local = vec![0 as LocalIndex; vertex_faces.members.len()];
     let (vf_v, vf_e) = vertex_faces.members.split_at_mut(vf_base);
-    for_rows(
+    let (vfl_v, vfl_e) = vf_local.split_at_mut(vf_base);
+    // A parent vertex keeps its place in the corner child at it.
+    for_rows2(
         0..nv,
         |v| pvf[v] as usize,
         vf_v,
-        |v, out| {
-            for ((d, &pf), &vin) in out
-                .iter_mut()
-                .zip(p.vertex_faces.get(v))
+        vfl_v,
+        |v, out, loc| {
+            for (i, (&pf, &vin)) in p
+                .vertex_faces
+                .get(v)
+                .iter()
                 .zip(p.vertex_face_locals(v))
+                .enumerate()
             {
-                *d = (4 * pf as usize + vin as usize) as Index;
+                out[i] = (4 * pf as usize + vin as usize) as Index;
+                loc[i] = vin;
             }
         },
     );
-    for_rows(
+    // The child of edge `ein` of a face: place `ein` of the corner child at the edge's end,
+    // `ein + 2` of the middle child, `ein + 1` of the corner child at its start (mod 3).
+    for_rows2(
         0..ne,
         |e| 3 * p.edge_faces.offsets[e] as usize,
         vf_e,
-        |e, out| {
+        vfl_e,
+        |e, out, loc| {
             for (i, (pf, ein)) in p.edge_faces_at(e).enumerate() {
                 out[3 * i] = (4 * pf + (ein + 1) % 3) as Index;
                 out[3 * i + 1] = (4 * pf + 3) as Index;
                 out[3 * i + 2] = (4 * pf + ein) as Index;
+                loc[3 * i] = ein as LocalIndex;
+                loc[3 * i + 1] = ((ein + 2) % 3) as LocalIndex;
+                loc[3 * i + 2] = ((ein + 1) % 3) as LocalIndex;
             }
         },
     );
@@ -585,7 +603,7 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
             }
         },
     );
-    Level {
+    let mut child = Level {
         vertex_count: nv_c,
         face_vertices,
         face_edges,
@@ -593,8 +611,12 @@ fn tri_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         edge_faces,
         vertex_faces,
         vertex_edges,
+        vertex_face_local: vf_local,
+        edge_face_local: ef_local,
         ..Level::default()
-    }
+    };
+    child.vertex_edge_local = child.vertex_edge_ends();
+    child
 }
 
 /// The edge-faces relation of the child edges, members zero: two faces for each of the
@@ -655,8 +677,8 @@ fn vertex_child_edges(p: &Level, m: &ChildMap, members: &mut [Index]) {
 }
 
 /// The faces of each half of each parent edge: in every parent face of the edge, the child
-/// face at the corner the half touches. `members` (and `locals`, when not empty: the quad
-/// split's local indices) hold the halves' incidences, parent edge after parent edge.
+/// face at the corner the half touches. `members` (and `locals`, when not empty: the half's
+/// place in that child face) hold the halves' incidences, parent edge after parent edge.
 fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: &mut [LocalIndex]) {
     for_rows2(
         0..p.edge_count(),
@@ -678,7 +700,10 @@ fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: 
                     let a = k * count + i;
                     out[a] = m.face_child_face(p, pf, (ein + child_of_edge) % n) as Index;
                     if !loc.is_empty() {
-                        loc[a] = if n == 4 {
+                        // A half is edge `ein` of its child in a quad's split and in a
+                        // triangle's four-way split; the first or last edge of a quad child
+                        // of another face.
+                        loc[a] = if n == 4 || m.split == Split::Triangles {
                             ein as LocalIndex
                         } else if child_of_edge == 1 {
                             3
@@ -884,6 +909,38 @@ mod tests {
         let mut level = base_level(&desc, Scheme::Catmark, Options::default()).unwrap();
         for _ in 0..3 {
             let (child, _) = refine_level(&level, Split::Quads, Options::default(), true);
+            child.assert_local_indices_searched("child level");
+            level = child;
+        }
+    }
+
+    /// The same for the triangle split: triangles around a boundary, a fin on an edge (three
+    /// faces: a non-manifold edge), a triangle with a degenerate edge and two faces joined
+    /// only at a vertex.
+    #[test]
+    fn direct_triangle_local_indices_equal_searched_ones() {
+        let faces: Vec<Vec<usize>> = vec![
+            vec![0, 1, 4],
+            vec![1, 5, 4],
+            vec![1, 2, 5],
+            vec![2, 6, 5],
+            vec![2, 3, 6],
+            vec![3, 7, 6],
+            vec![1, 5, 8],
+            vec![4, 5, 9],
+            vec![0, 0, 10],
+            vec![7, 11, 12],
+        ];
+        let desc = TopologyDescriptor {
+            vertex_count: 13,
+            face_counts: faces.iter().map(Vec::len).collect(),
+            face_vertices: faces.concat(),
+            ..TopologyDescriptor::default()
+        };
+        let mut level = base_level(&desc, Scheme::Loop, Options::default()).unwrap();
+        assert!(level.edge_tags.iter().any(|t| t.non_manifold));
+        for _ in 0..3 {
+            let (child, _) = refine_level(&level, Split::Triangles, Options::default(), true);
             child.assert_local_indices_searched("child level");
             level = child;
         }

@@ -389,7 +389,7 @@ impl Level {
 
     /// Which end of each of its edges every vertex is (a degenerate edge, listed twice at
     /// its vertex, is end 0 and then end 1).
-    fn vertex_edge_ends(&self) -> Vec<u8> {
+    pub(crate) fn vertex_edge_ends(&self) -> Vec<u8> {
         let mut vel = vec![0u8; self.vertex_edges.members.len()];
         rows::for_rows(
             0..self.vertex_count,
