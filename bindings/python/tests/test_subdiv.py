@@ -620,7 +620,7 @@ def test_scalar_indices_are_checked_not_wrapped():
         m.limit_mode_deviation(2**40)
 
 
-# --- known defects of the C ABI (not fixed here: src/ is out of scope) -----------------------
+# --- sizes beyond the memory budget through the C ABI: a status, never an abort ---------------
 
 _HUGE_VERTEX_COUNT = """
 import resource, sys
