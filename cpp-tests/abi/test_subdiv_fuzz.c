@@ -6,8 +6,9 @@
  * each: refinement and read-back of every level, interpolation (vertex, varying, uniform,
  * face-varying), limits, stencil tables and their application, the limit surface in both
  * modes at random and boundary parameters (NaN, outside the domain, faces out of range),
- * the modes' deviation (grids too large included), and √3 / butterfly / centroid
- * refinement; buffers sometimes one short.
+ * the modes' deviation (grids too large included), the raw stencil arrays (read by the
+ * two-call functions, then spoilt and applied), and √3 / butterfly / centroid refinement;
+ * buffers sometimes one short.
  *
  * What must hold: no call crashes or reports a caught panic (KW_STATUS_PANIC), an error
  * always comes with a message, a call that fails writes nothing (sentinel-filled outputs
@@ -337,6 +338,56 @@ static void exercise_surface(const struct mesh *m, uint32_t mode) {
     kw_subdiv_surface_free(s);
 }
 
+/* The raw-array path: the two-call read of a level's (or the limit's) stencils, and the
+ * arrays applied by kw_subdiv_stencils_apply, after one of them is spoilt at random (an index
+ * past the control vertices, offsets out of order or not ending at the entry count, a NaN
+ * weight, wrong lengths). Spoilt arrays must be refused with nothing written. */
+static void exercise_raw_stencils(const struct mesh *m, const kw_subdiv_refiner *r, size_t levels) {
+    size_t no = 0, ne = 0, i, w = 3;
+    uint32_t comp = below(3);
+    int limit = chance(30);
+    size_t level = below((uint32_t)levels + 1);
+    uint32_t *off, *idx;
+    double *wt, *dst;
+    kw_status st = limit ? checked(kw_subdiv_refiner_limit_stencils(r, comp, NULL, 0, NULL, 0, NULL, 0, &no, &ne), "limit_stencils (sizes)")
+                         : checked(kw_subdiv_refiner_stencils(r, level, NULL, 0, NULL, 0, NULL, 0, &no, &ne), "stencils (sizes)");
+    if (st != KW_STATUS_OK && st != KW_STATUS_BUFFER_TOO_SMALL) return;
+    if (no == 0) return;
+    off = malloc(no * sizeof *off);
+    idx = malloc((ne + 1) * sizeof *idx);
+    wt = malloc((ne + 1) * sizeof *wt);
+    if (!off || !idx || !wt) exit(1);
+    st = limit ? checked(kw_subdiv_refiner_limit_stencils(r, comp, off, no, idx, ne, wt, ne, &no, &ne), "limit_stencils")
+               : checked(kw_subdiv_refiner_stencils(r, level, off, no, idx, ne, wt, ne, &no, &ne), "stencils");
+    if (st != KW_STATUS_OK) KWT_FAIL("the stencils' second call, with the sizes the first gave: %s", kw_status_str((int32_t)st));
+    if (st == KW_STATUS_OK) {
+        size_t ns = no - 1, n = w * ns, nv = m->d.vertex_count, entries = ne;
+        int spoilt = 0;
+        switch (below(8)) {
+        case 0: if (ne) idx[below((uint32_t)ne)] = (uint32_t)nv + below(3), spoilt = 1; break;
+        case 1: if (ns > 1) { uint32_t t = off[1]; off[1] = off[ns]; off[ns] = t; spoilt = off[1] != off[ns]; } break;
+        case 2: if (ne) wt[below((uint32_t)ne)] = NAN, spoilt = 1; break;
+        case 3: entries = ne + 1, idx[ne] = 0, wt[ne] = 0.5, spoilt = 1; break; /* last offset != entry count */
+        default: break;
+        }
+        dst = sentinels(n);
+        st = checked(kw_subdiv_stencils_apply(nv, ns, off, idx, wt, entries, w, m->points, len_of(w * nv), dst, len_of(n)),
+                     "stencils_apply");
+        if (st == KW_STATUS_OK) {
+            if (spoilt) KWT_FAIL("stencils_apply accepted spoilt arrays");
+            if (!all_finite(dst, n)) KWT_FAIL("stencils_apply: non-finite output");
+        } else if (!untouched(dst, n)) {
+            KWT_FAIL("stencils_apply failed but wrote its output");
+        }
+        for (i = 0; i + 1 < no; i++)
+            if (off[i] > off[i + 1] && !spoilt) KWT_FAIL("stencils: offsets out of order");
+        free(dst);
+    }
+    free(off);
+    free(idx);
+    free(wt);
+}
+
 /* The two modes' deviation, sometimes over a grid too large to make. */
 static void exercise_deviation(const struct mesh *m) {
     static const size_t samples[] = {0, 1, 3, (size_t)1 << 40, SIZE_MAX};
@@ -383,8 +434,10 @@ int main(int argc, char **argv) {
         random_mesh(&m);
         st = checked(kw_subdiv_refiner_new(&m.d, &m.o, below(4), &r), "refiner_new");
         if (st == KW_STATUS_OK) {
+            size_t levels = 0;
             ok++;
             exercise_refiner(&m, r);
+            if (kw_subdiv_refiner_levels(r, &levels) == KW_STATUS_OK && chance(50)) exercise_raw_stencils(&m, r, levels);
         } else if (r != NULL) {
             KWT_FAIL("a failed refiner_new returned a handle");
         }
