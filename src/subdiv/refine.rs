@@ -900,15 +900,29 @@ mod tests {
             vec![5, 6, 13, 14],
             vec![0, 15, 15, 1],
         ];
+        check_direct_local_indices(16, &faces, Scheme::Catmark);
+    }
+
+    /// Refines the mesh of `faces` three times under `scheme`, each level complete, and
+    /// compares every level's local indices with the searched ones.
+    fn check_direct_local_indices(vertex_count: usize, faces: &[Vec<usize>], scheme: Scheme) {
         let desc = TopologyDescriptor {
-            vertex_count: 16,
+            vertex_count,
             face_counts: faces.iter().map(Vec::len).collect(),
             face_vertices: faces.concat(),
             ..TopologyDescriptor::default()
         };
-        let mut level = base_level(&desc, Scheme::Catmark, Options::default()).unwrap();
+        let mut level = base_level(&desc, scheme, Options::default()).unwrap();
+        if scheme == Scheme::Loop {
+            assert!(level.edge_tags.iter().any(|t| t.non_manifold));
+        }
         for _ in 0..3 {
-            let (child, _) = refine_level(&level, Split::Quads, Options::default(), true);
+            let split = if scheme == Scheme::Loop {
+                Split::Triangles
+            } else {
+                Split::Quads
+            };
+            let (child, _) = refine_level(&level, split, Options::default(), true);
             child.assert_local_indices_searched("child level");
             level = child;
         }
@@ -931,18 +945,6 @@ mod tests {
             vec![0, 0, 10],
             vec![7, 11, 12],
         ];
-        let desc = TopologyDescriptor {
-            vertex_count: 13,
-            face_counts: faces.iter().map(Vec::len).collect(),
-            face_vertices: faces.concat(),
-            ..TopologyDescriptor::default()
-        };
-        let mut level = base_level(&desc, Scheme::Loop, Options::default()).unwrap();
-        assert!(level.edge_tags.iter().any(|t| t.non_manifold));
-        for _ in 0..3 {
-            let (child, _) = refine_level(&level, Split::Triangles, Options::default(), true);
-            child.assert_local_indices_searched("child level");
-            level = child;
-        }
+        check_direct_local_indices(13, &faces, Scheme::Loop);
     }
 }
