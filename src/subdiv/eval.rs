@@ -639,28 +639,37 @@ fn is_ordinary(level: &Level, v: usize) -> bool {
     }
 }
 
-/// Collects faces around a seed set of vertices, `rings` rings deep, into a small level of
-/// their own (with its tags, see [`sub_level`]) and its vertex data, with the faces in the
-/// order it holds them. Either the faces `first` (which must be among them) come first, in
-/// their order, so that after one refinement their children are the first child faces; or,
-/// with `first` empty, all are in `level`'s order, which keeps every vertex's fan in the
-/// rotation `level` gives it wherever the neighbourhood holds all its faces: Chaikin's rule
-/// averages sharpness (in `f32`) around the fan, so another rotation rounds the child
-/// sharpness differently, and the points with it.
-pub(crate) fn neighbourhood(
+/// The order of the faces of a [`neighbourhood`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum FaceOrder {
+    /// The faces it was built around first, in their order, so that after one refinement
+    /// their children are the first child faces, then the rings as found.
+    SeedsFirst,
+    /// The level's own order, which keeps every vertex's fan in the rotation the level gives
+    /// it wherever the neighbourhood holds all its faces: Chaikin's rule averages sharpness
+    /// (in `f32`) around the fan, so another rotation rounds the child sharpness
+    /// differently, and the points with it.
+    Level,
+}
+
+/// Collects the faces around the vertices of `first`, `rings` rings deep, into a small level
+/// of their own (with its tags, see [`sub_level`]), with its vertex data and the faces in
+/// the order it holds them (`order`).
+fn neighbourhood(
     level: &Level,
     pts: &[f64],
     w: usize,
-    seed: &[Index],
-    rings: usize,
     first: &[usize],
+    rings: usize,
+    order: FaceOrder,
     (scheme, options): (Scheme, Options),
 ) -> (Level, Vec<f64>, Vec<usize>) {
+    let seed: Vec<Index> = first.iter().flat_map(|&f| level.face(f)).copied().collect();
     // Sets sized by the neighbourhood, not by the level: the exact modes call this on the
     // whole base mesh for every query.
     let mut in_verts: HashSet<Index> = HashSet::with_capacity(seed.len());
     let mut verts: Vec<Index> = Vec::with_capacity(seed.len());
-    for &v in seed {
+    for &v in &seed {
         if in_verts.insert(v) {
             verts.push(v);
         }
@@ -685,7 +694,7 @@ pub(crate) fn neighbourhood(
             }
         }
     }
-    if first.is_empty() {
+    if order == FaceOrder::Level {
         faces.sort_unstable();
     }
     // Local vertex ids in order of first use.
@@ -698,7 +707,7 @@ pub(crate) fn neighbourhood(
 }
 
 /// Refines the neighbourhood of face `f` of `level` once, `rings` rings of faces deep, in
-/// `level`'s order (see [`neighbourhood`]): a refiner, the vertex data of its level 1, and
+/// `level`'s order ([`FaceOrder::Level`]): a refiner, the vertex data of its level 1, and
 /// the index there of `f`'s first child (child `j`, at corner `j`, is that plus `j`). One
 /// ring (the faces at `f`'s corners) is all the limit surface over `f` depends on, and is
 /// what OpenSubdiv's Bfr refines; two rings also keep the neighbours' own tags right.
@@ -711,20 +720,25 @@ pub(crate) fn refine_locally(
     scheme: Scheme,
     options: Options,
 ) -> Result<(Refiner, Vec<f64>, usize)> {
-    let seed = level.face(f).to_vec();
-    let (sub, sub_points, faces) =
-        neighbourhood(level, pts, w, &seed, rings, &[], (scheme, options));
+    let (r, sub_points, faces) = refine_around(
+        level,
+        pts,
+        w,
+        &[f],
+        rings,
+        FaceOrder::Level,
+        (scheme, options),
+    )?;
     let at = faces.binary_search(&f).map_err(|_| Error::NotConverged {
         what: "a face outside its own neighbourhood".into(),
     })?;
-    let r = Refiner::from_level(sub, scheme, options, 1)?;
     let first_child = r.maps[0].face_child_face(r.level(0)?, at, 0);
     let p1 = r.interpolate(1, w, &sub_points)?;
     Ok((r, p1, first_child))
 }
 
 /// The faces around the vertices of `faces` of `level`, `rings` rings deep, refined once as a
-/// level of their own (the children of `faces` first, in order), and the neighbourhood's
+/// level of their own (its faces in `order`, which are returned), and the neighbourhood's
 /// vertex data, not yet interpolated (so the refined level's tags can still be set).
 pub(crate) fn refine_around(
     level: &Level,
@@ -732,11 +746,16 @@ pub(crate) fn refine_around(
     w: usize,
     faces: &[usize],
     rings: usize,
+    order: FaceOrder,
     (scheme, options): (Scheme, Options),
-) -> Result<(Refiner, Vec<f64>)> {
-    let seed: Vec<Index> = faces.iter().flat_map(|&f| level.face(f)).copied().collect();
-    let (sub, sub_points, _) = neighbourhood(level, pts, w, &seed, rings, faces, (scheme, options));
-    Ok((Refiner::from_level(sub, scheme, options, 1)?, sub_points))
+) -> Result<(Refiner, Vec<f64>, Vec<usize>)> {
+    let (sub, sub_points, in_order) =
+        neighbourhood(level, pts, w, faces, rings, order, (scheme, options));
+    Ok((
+        Refiner::from_level(sub, scheme, options, 1)?,
+        sub_points,
+        in_order,
+    ))
 }
 
 impl ExactSurface {

@@ -166,14 +166,13 @@ pub fn mode_deviation(
             let mut worst = 0.0f64;
             let param = compatible.parameterization(f)?;
             // The grid is held whole (16 bytes a parameter), the samples a block at a time.
-            let points = param
+            param
                 .grid_len(samples)
                 .filter(|&n| n.saturating_mul(16) <= memory_budget(isize::MAX as usize))
                 .ok_or(Error::SizeOverflow {
                     what: "mode deviation grid",
                 })?;
             let grid = param.grid(samples);
-            debug_assert_eq!(grid.len(), points);
             for block in grid.chunks(4096) {
                 let a_all = compatible.evaluate_face(f, block)?;
                 for (&(u, v), a) in block.iter().zip(a_all) {

@@ -881,6 +881,7 @@ fn child_vertex_tags(p: &Level, c: &mut Level, m: &ChildMap, creasing: Crease) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::subdiv::refiner::split_of;
     use crate::subdiv::sdc::options::Scheme;
     use crate::subdiv::topo::build::base_level;
     use crate::subdiv::topo::descriptor::TopologyDescriptor;
@@ -903,8 +904,9 @@ mod tests {
         check_direct_local_indices(16, &faces, Scheme::Catmark);
     }
 
-    /// Refines the mesh of `faces` three times under `scheme`, each level complete, and
-    /// compares every level's local indices with the searched ones.
+    /// Refines the mesh of `faces` (which has a non-manifold edge) three times under
+    /// `scheme`, each level complete, and compares every level's local indices with the
+    /// searched ones.
     fn check_direct_local_indices(vertex_count: usize, faces: &[Vec<usize>], scheme: Scheme) {
         let desc = TopologyDescriptor {
             vertex_count,
@@ -913,16 +915,9 @@ mod tests {
             ..TopologyDescriptor::default()
         };
         let mut level = base_level(&desc, scheme, Options::default()).unwrap();
-        if scheme == Scheme::Loop {
-            assert!(level.edge_tags.iter().any(|t| t.non_manifold));
-        }
+        assert!(level.edge_tags.iter().any(|t| t.non_manifold));
         for _ in 0..3 {
-            let split = if scheme == Scheme::Loop {
-                Split::Triangles
-            } else {
-                Split::Quads
-            };
-            let (child, _) = refine_level(&level, split, Options::default(), true);
+            let (child, _) = refine_level(&level, split_of(scheme), Options::default(), true);
             child.assert_local_indices_searched("child level");
             level = child;
         }

@@ -134,7 +134,7 @@ fn check_level_count(levels: usize) -> Result<()> {
 }
 
 /// How `scheme` splits faces.
-fn split_of(scheme: Scheme) -> Split {
+pub(crate) fn split_of(scheme: Scheme) -> Split {
     match scheme {
         Scheme::Loop => Split::Triangles,
         Scheme::Catmark | Scheme::Bilinear => Split::Quads,

@@ -7,7 +7,7 @@
 //! OpenSubdiv sets differently in a sparse level is then set as it does.
 
 use crate::error::Result;
-use crate::subdiv::eval::refine_around;
+use crate::subdiv::eval::{refine_around, FaceOrder};
 use crate::subdiv::refiner::Refiner;
 use crate::subdiv::sdc::crease::Rule;
 use crate::subdiv::sdc::options::{Options, Scheme};
@@ -24,7 +24,15 @@ pub(crate) fn refine_selected(
     faces: &[usize],
     scheme_options: (Scheme, Options),
 ) -> Result<(Refiner, Vec<f64>)> {
-    let (mut r, sub_pts) = refine_around(level, pts, w, faces, 1, scheme_options)?;
+    let (mut r, sub_pts, _) = refine_around(
+        level,
+        pts,
+        w,
+        faces,
+        1,
+        FaceOrder::SeedsFirst,
+        scheme_options,
+    )?;
     guess_incomplete_edge_rules(&mut r, faces.len());
     let p1 = r.interpolate(1, w, &sub_pts)?;
     Ok((r, p1))
