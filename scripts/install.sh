@@ -4,6 +4,7 @@
 #   PREFIX/include/knotwork.h
 #   PREFIX/lib/cmake/knotwork/knotwork{Config,ConfigVersion}.cmake  -> find_package(knotwork)
 #   PREFIX/lib/pkgconfig/knotwork.pc                                -> pkg-config knotwork
+#   PREFIX/bin/knotwork                                             the command-line tool
 # Usage: scripts/install.sh [PREFIX]   (default: ./dist)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -13,16 +14,17 @@ prefix="$(cd "$prefix" && pwd)"
 
 version="$(grep -m1 '^version' "$root/Cargo.toml" | sed -E 's/.*"(.*)".*/\1/')"
 major="${version%%.*}"
-(cd "$root" && cargo build --release --lib --quiet)
+(cd "$root" && cargo build --release --lib --bin knotwork --quiet)
 target="${CARGO_TARGET_DIR:-$root/target}/release"
 
 libdir="$prefix/lib"
-mkdir -p "$libdir/cmake/knotwork" "$libdir/pkgconfig" "$prefix/include"
+mkdir -p "$libdir/cmake/knotwork" "$libdir/pkgconfig" "$prefix/include" "$prefix/bin"
 install -m 0755 "$target/libknotwork.so" "$libdir/libknotwork.so.$version"
 ln -sf "libknotwork.so.$version" "$libdir/libknotwork.so.$major"
 ln -sf "libknotwork.so.$major" "$libdir/libknotwork.so"
 install -m 0644 "$target/libknotwork.a" "$libdir/libknotwork.a"
 install -m 0644 "$root/include/knotwork.h" "$prefix/include/knotwork.h"
+install -m 0755 "$target/knotwork" "$prefix/bin/knotwork"
 
 # System libraries the Rust static library needs (rustc --print native-static-libs).
 static_libs="-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc"

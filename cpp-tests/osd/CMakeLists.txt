@@ -130,7 +130,23 @@ function(kw_osd_add_bfr_test shape_file prefix label)
   set_tests_properties(${name} PROPERTIES LABELS "osd;conformance;bfr;${label}" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endfunction()
 
-# osd_refine_, osd_limit_, osd_stencils_ and (with face-varying data) osd_fvar_<prefix><shape>.
+# The command-line tool installed beside the library (PREFIX/bin/knotwork, scripts/install.sh):
+# osd_cli_<prefix><shape> runs it on every shape (osd_conformance cli).
+get_filename_component(_kw_prefix "${knotwork_DIR}/../../.." ABSOLUTE)
+find_program(KW_CLI NAMES knotwork PATHS "${_kw_prefix}/bin" NO_DEFAULT_PATH)
+set(_kw_cli_out "${CMAKE_CURRENT_BINARY_DIR}/cli_out")
+file(MAKE_DIRECTORY "${_kw_cli_out}")
+if(KW_CLI)
+  message(STATUS "OpenSubdiv conformance: command-line tool ${KW_CLI}")
+else()
+  set(_msg "knotwork command-line tool not found in ${_kw_prefix}/bin: osd_cli_* not run")
+  message(WARNING "${_msg}")
+  add_test(NAME osd_cli_skipped COMMAND osd_conformance skip "${_msg}")
+  set_tests_properties(osd_cli_skipped PROPERTIES LABELS "osd;conformance;cli" SKIP_RETURN_CODE 77)
+endif()
+
+# osd_refine_, osd_limit_, osd_stencils_, osd_cli_ and (with face-varying data)
+# osd_fvar_<prefix><shape>.
 function(kw_osd_add_refine_tests shape_file prefix label)
   get_filename_component(stem "${shape_file}" NAME_WE)
   set(kinds refine limit stencils)
@@ -143,6 +159,11 @@ function(kw_osd_add_refine_tests shape_file prefix label)
     add_test(NAME ${name} COMMAND osd_conformance ${kind} "${shape_file}")
     set_tests_properties(${name} PROPERTIES LABELS "osd;conformance;${label}" TIMEOUT 120 SKIP_RETURN_CODE 77)
   endforeach()
+  if(KW_CLI)
+    set(name "osd_cli_${prefix}${stem}")
+    add_test(NAME ${name} COMMAND osd_conformance cli "${shape_file}" "${KW_CLI}" "${_kw_cli_out}")
+    set_tests_properties(${name} PROPERTIES LABELS "osd;conformance;cli;${label}" TIMEOUT 300)
+  endif()
 endfunction()
 
 function(kw_osd_add_shape_tests shape_file prefix label)

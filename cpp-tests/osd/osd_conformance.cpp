@@ -6,6 +6,10 @@
 // fvar:   face-varying values and per-corner indices at every level and LimitFaceVarying; for the
 //         `*fvar*` shapes also under each of the six FVarLinearInterpolation rules.
 // stencils: the stencil tables of levels 1..3, entry for entry against Far::StencilTableFactory.
+//   osd_conformance cli SHAPE.obj KNOTWORK OUTDIR
+// cli:    the command-line tool `KNOTWORK subdivide --levels 3 SHAPE.obj -o OUTDIR/...` (with the
+//         shape's tags, with --limit, and with each option flag overriding its tag) read back and
+//         compared with OpenSubdiv's level 3 (its limit with --limit) under the same options.
 // When the installed knotwork.h lacks the C ABI a check needs (KW_OSD_HAVE_KNOTWORK_SUBDIV for
 // vertex data, KW_OSD_HAVE_KNOTWORK_SUBDIV_FVAR for face-varying data; detected by CMake), the
 // engine under test is OpenSubdiv itself on relabelled copies of the shape (so the matcher still
@@ -25,6 +29,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <functional>
@@ -131,7 +136,101 @@ bool check_stencils(const kwosd::Shape& shape) {
 }
 #endif
 
-int run(const std::string& kind, const std::string& path) {
+// One run of the command-line tool: its flags, the options OpenSubdiv gets for the same job
+// (the shape with the flag's option in place of its tag) and whether the output holds limits.
+struct CliRun {
+  std::string flags;
+  kwosd::Shape options;
+  bool limit;
+};
+
+// The runs of `check_cli`: the tags alone, --limit, and every option flag set to a value other
+// than the tag's (all six face-varying rules on shapes with face-varying data).
+std::vector<CliRun> cli_runs(const kwosd::Shape& shape) {
+  static const char* const boundary[] = {"none", "edge", "edge-and-corner"};
+  static const char* const creasing[] = {"uniform", "chaikin"};
+  static const char* const tri_sub[] = {"catmark", "smooth"};
+  static const char* const fvar[] = {"none", "corners-only", "corners-plus1", "corners-plus2", "boundaries", "all"};
+  std::vector<CliRun> runs = {{"", shape, false}, {"--limit", shape, true}};
+  kwosd::Shape s = shape;
+  s.vtx_boundary = (shape.vtx_boundary + 1) % 3;
+  runs.push_back({std::string("--boundary ") + boundary[s.vtx_boundary], s, false});
+  s = shape;
+  s.creasing = 1 - shape.creasing;
+  runs.push_back({std::string("--crease-method ") + creasing[s.creasing], s, false});
+  if (shape.scheme == kwosd::Scheme::Catmark) {
+    s = shape;
+    s.tri_sub = 1 - shape.tri_sub;
+    runs.push_back({std::string("--tri-sub ") + tri_sub[s.tri_sub], s, false});
+  }
+  if (shape.has_fvar()) {
+    for (int rule = 0; rule < 6; ++rule) {
+      s = shape;
+      s.fvar_linear = rule;
+      runs.push_back({std::string("--fvar ") + fvar[rule], s, false});
+    }
+  }
+  return runs;
+}
+
+// The tool's output file as a level: every vertex, the faces written (holes are left out, as in
+// the results) and the `vt` values with their per-corner indices (values without corners when
+// every face is a hole, e.g. under --boundary none on an open mesh).
+kwosd::LevelData cli_level(const std::string& out) {
+  kwosd::Shape o = kwosd::read_obj(out);
+  kwosd::LevelData d;
+  d.vertex_count = o.vertex_count();
+  d.positions = o.positions;
+  d.face_counts = o.face_counts;
+  d.face_vertices = o.face_vertices;
+  if (!o.uvs.empty()) {
+    d.fvar_value_count = o.uv_count();
+    d.fvar_values = o.uvs;
+    d.fvar_indices = o.face_uvs;
+  }
+  return d;
+}
+
+// `knotwork subdivide` on the shape for every run of `cli_runs`: the output read back must match
+// OpenSubdiv's last level vertex for vertex (order-independently, as `refine`) within the
+// refinement tolerances, and with --limit its positions and face-varying values must match
+// OpenSubdiv's Limit() and LimitFaceVarying() within the limit tolerance.
+bool check_cli(const kwosd::Shape& shape, const std::string& path, const std::string& exe, const std::string& dir,
+               const kwosd::Tolerances& tol) {
+  bool ok = true;
+  int k = 0;
+  for (const CliRun& run : cli_runs(shape)) {
+    const std::string out = dir + "/" + shape.name + "." + std::to_string(k++) + ".obj";
+    const std::string cmd = "'" + exe + "' subdivide --levels " + std::to_string(kLevels) + " " + run.flags + " '" +
+                            path + "' -o '" + out + "' > /dev/null";
+    const int status = std::system(cmd.c_str());
+    const std::string label = shape.name + (run.flags.empty() ? " (tags)" : " " + run.flags);
+    if (status != 0) {
+      std::printf("cli %s: `%s` exited with status %d  FAIL\n", label.c_str(), cmd.c_str(), status);
+      ok = false;
+      continue;
+    }
+    kwosd::Result ref = kwosd::run_reference(run.options, kLevels);
+    kwosd::LevelData want = ref.levels[kLevels];
+    kwosd::Tolerances t = tol;
+    if (run.limit) {
+      want.positions = ref.limit_positions;
+      if (ref.has_fvar) want.fvar_values = ref.limit_fvar;
+      t.position = tol.limit;
+      t.fvar = tol.limit;
+    }
+    kwosd::Correspondence corr;
+    const kwosd::LevelReport r = kwosd::compare_level(kLevels, want, cli_level(out), kwosd::position_diagonal(ref),
+                                                      kwosd::fvar_diagonal(ref), t, &corr);
+    const bool pass = ref.has_fvar ? r.refine_ok(t) && r.fvar_ok(t) : r.refine_ok(t);
+    kwosd::print_level(("cli " + label).c_str(), r, pass ? "PASS" : "FAIL");
+    ok = ok && pass;
+    if (pass) std::remove(out.c_str());
+  }
+  return ok;
+}
+
+int run(const std::string& kind, const std::string& path, const std::string& exe = "", const std::string& dir = "") {
   kwosd::Tolerances tol;
   kwosd::Shape shape = kwosd::read_obj(path);
   std::string bad = kwosd::validate(shape);
@@ -188,6 +287,14 @@ int run(const std::string& kind, const std::string& path) {
         return kwosd::check_fvar(nm, ref, engine(use_kw, shape, rule, re), tol);
       }) && ok;
     }
+  } else if (kind == "cli") {
+    if (exe.empty()) {
+      std::printf("cli needs the knotwork tool and an output folder\n");
+      return 2;
+    }
+    ok = check_cli(shape, path, exe, dir, tol);
+    std::printf("%s %s: %s\n", kind.c_str(), shape.name.c_str(), ok ? "PASS" : "FAIL");
+    return ok ? 0 : 1;
   } else if (kind == "stencils") {
 #ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV
     ok = check_stencils(shape);
@@ -218,14 +325,16 @@ int main(int argc, char** argv) {
     std::printf("%s\n", argv[2]);
     return kSkip;
   }
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: %s refine|limit|fvar|stencils SHAPE.obj | skip MESSAGE\n", argv[0]);
+  const bool cli = argc == 5 && std::strcmp(argv[1], "cli") == 0;
+  if (argc != 3 && !cli) {
+    std::fprintf(stderr, "usage: %s refine|limit|fvar|stencils SHAPE.obj | cli SHAPE.obj KNOTWORK OUTDIR | skip MESSAGE\n",
+                 argv[0]);
     return 2;
   }
   auto t0 = std::chrono::steady_clock::now();
   int rc;
   try {
-    rc = run(argv[1], argv[2]);
+    rc = cli ? run(argv[1], argv[2], argv[3], argv[4]) : run(argv[1], argv[2]);
   } catch (const std::exception& e) {
     std::printf("%s: error: %s  FAIL\n", argv[2], e.what());
     rc = 1;
