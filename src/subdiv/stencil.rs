@@ -113,22 +113,38 @@ impl RowSink<'_> {
     /// Adds `w` times `row` (indices and weights on control vertices) to the current row. A
     /// zero mask weight adds nothing (as `StencilBuilder::Index::AddWithWeight`), so the rows
     /// hold the same entries as OpenSubdiv's, e.g. no far vertices of smooth edges around a
-    /// crease. A new index is appended; a repeated one has its weight accumulated in place
-    /// (`StencilBuilder`'s merge, which finds it by a linear search of the row).
+    /// crease.
     #[inline]
     fn add(&mut self, (idx, ws): (&[u32], &[f64]), w: f64) {
         if w == 0.0 {
             return;
         }
         for (&j, &sw) in idx.iter().zip(ws) {
-            let s = &mut self.slot[j as usize];
-            if *s == u32::MAX {
-                *s = self.part.indices.len() as u32;
-                self.part.indices.push(j);
-                self.part.weights.push(sw * w);
-            } else {
-                self.part.weights[*s as usize] += sw * w;
-            }
+            self.merge(j, sw * w);
+        }
+    }
+
+    /// [`RowSink::add`] of control vertex `j`'s own row (the identity: `j` with weight 1),
+    /// the sources of level 1, without looking that row up.
+    #[inline]
+    fn add_one(&mut self, j: u32, w: f64) {
+        if w != 0.0 {
+            self.merge(j, w);
+        }
+    }
+
+    /// A new index is appended; a repeated one has its weight accumulated in place
+    /// (`StencilBuilder`'s merge, which finds it by a linear search of the row). A weight
+    /// that is zero is kept.
+    #[inline]
+    fn merge(&mut self, j: u32, x: f64) {
+        let s = &mut self.slot[j as usize];
+        if *s == u32::MAX {
+            *s = self.part.indices.len() as u32;
+            self.part.indices.push(j);
+            self.part.weights.push(x);
+        } else {
+            self.part.weights[*s as usize] += x;
         }
     }
 }
@@ -192,22 +208,27 @@ fn refine_rows(refiner: &Refiner, l: usize, parent_rows: &Groups, cv: usize) -> 
     };
     // Entries per child row: about 1.7 times the parent's on smooth regions; reserve more.
     let hint = 3 * parent_rows.entries().div_ceil(parent_rows.len().max(1)) + 8;
+    let identity = l == 0;
     let face_rows = build_rows(faces, cv, hint, |f, _, sink| {
-        primvar::face_point_terms(parent, f, |v, w| sink.add(parent_rows.row(v), w));
+        primvar::face_point_terms(parent, f, |v, w| {
+            if identity {
+                sink.add_one(v as u32, w)
+            } else {
+                sink.add(parent_rows.row(v), w)
+            }
+        });
     });
-    let source = |s: Source| match s {
-        Source::Vertex(v) => parent_rows.row(v),
-        Source::FacePoint(f) => face_rows.row(f),
+    // At level 0 every vertex's row is itself (the identity), added without a lookup.
+    let add = |sink: &mut RowSink<'_>, s: Source, w: f64| match s {
+        Source::Vertex(v) if identity => sink.add_one(v as u32, w),
+        Source::Vertex(v) => sink.add(parent_rows.row(v), w),
+        Source::FacePoint(f) => sink.add(face_rows.row(f), w),
     };
     let edge_rows = build_rows(parent.edge_count(), cv, hint, |e, work, sink| {
-        primvar::edge_point_terms(rules, parent, child, map, e, work, |s, w| {
-            sink.add(source(s), w)
-        });
+        primvar::edge_point_terms(rules, parent, child, map, e, work, |s, w| add(sink, s, w));
     });
     let vert_rows = build_rows(parent.vertex_count, cv, hint, |v, work, sink| {
-        primvar::vertex_point_terms(rules, parent, child, map, v, work, |s, w| {
-            sink.add(source(s), w)
-        });
+        primvar::vertex_point_terms(rules, parent, child, map, v, work, |s, w| add(sink, s, w));
     });
     vec![vert_rows, face_rows, edge_rows]
 }
