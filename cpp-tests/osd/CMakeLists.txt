@@ -145,11 +145,11 @@ else()
   set_tests_properties(osd_cli_skipped PROPERTIES LABELS "osd;conformance;cli" SKIP_RETURN_CODE 77)
 endif()
 
-# osd_refine_, osd_limit_, osd_stencils_, osd_cli_ and (with face-varying data)
-# osd_fvar_<prefix><shape>.
+# osd_refine_, osd_limit_, osd_stencils_, osd_lefthanded_, osd_cli_ and (with face-varying
+# data) osd_fvar_<prefix><shape>.
 function(kw_osd_add_refine_tests shape_file prefix label)
   get_filename_component(stem "${shape_file}" NAME_WE)
-  set(kinds refine limit stencils)
+  set(kinds refine limit stencils lefthanded)
   file(STRINGS "${shape_file}" _vt REGEX "^vt[ \t]" LIMIT_COUNT 1)
   if(_vt)
     list(APPEND kinds fvar)

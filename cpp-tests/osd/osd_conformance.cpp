@@ -6,6 +6,10 @@
 // fvar:   face-varying values and per-corner indices at every level and LimitFaceVarying; for the
 //         `*fvar*` shapes also under each of the six FVarLinearInterpolation rules.
 // stencils: the stencil tables of levels 1..3, entry for entry against Far::StencilTableFactory.
+// lefthanded: the shape's faces handed to both engines as clockwise (left_handed /
+//         isLeftHanded): refinement, face-varying data and limits as above. knotwork returns
+//         faces in the input's winding, OpenSubdiv in its own (the first corner kept, the rest
+//         reversed), so knotwork's faces are turned that way before they are compared.
 //   osd_conformance cli SHAPE.obj KNOTWORK OUTDIR
 // cli:    the command-line tool `KNOTWORK subdivide --levels 3 SHAPE.obj -o OUTDIR/...` (with the
 //         shape's tags, with --limit, and with each option flag overriding its tag) read back and
@@ -230,6 +234,38 @@ bool check_cli(const kwosd::Shape& shape, const std::string& path, const std::st
   return ok;
 }
 
+#ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV
+// Every face of every level (and its face-varying indices) with its first corner kept and the
+// others reversed: from the input's left-handed winding to OpenSubdiv's internal one.
+void flip_winding(kwosd::Result& r) {
+  for (kwosd::LevelData& l : r.levels) {
+    size_t at = 0;
+    for (int n : l.face_counts) {
+      std::reverse(l.face_vertices.begin() + static_cast<ptrdiff_t>(at) + 1,
+                   l.face_vertices.begin() + static_cast<ptrdiff_t>(at) + n);
+      if (!l.fvar_indices.empty())
+        std::reverse(l.fvar_indices.begin() + static_cast<ptrdiff_t>(at) + 1,
+                     l.fvar_indices.begin() + static_cast<ptrdiff_t>(at) + n);
+      at += static_cast<size_t>(n);
+    }
+  }
+}
+
+// Left-handed input against OpenSubdiv's isLeftHanded: refinement, limits (positions and both
+// tangents) and, with face-varying data, its values under the shape's rule.
+bool check_left_handed(kwosd::Shape shape, const kwosd::Tolerances& tol) {
+  shape.left_handed = true;
+  const std::string name = shape.name + " left-handed";
+  kwosd::Result ref = kwosd::run_reference(shape, kLevels);
+  kwosd::Result got = kwosd::run_knotwork(shape, kLevels, -1);
+  flip_winding(got);
+  bool ok = kwosd::check_refine(name, ref, got, tol);
+  ok = kwosd::check_limit(name, ref, got, tol) && ok;
+  if (shape.has_fvar()) ok = kwosd::check_fvar(name, ref, got, tol) && ok;
+  return ok;
+}
+#endif
+
 int run(const std::string& kind, const std::string& path, const std::string& exe = "", const std::string& dir = "") {
   kwosd::Tolerances tol;
   kwosd::Shape shape = kwosd::read_obj(path);
@@ -295,6 +331,17 @@ int run(const std::string& kind, const std::string& path, const std::string& exe
     ok = check_cli(shape, path, exe, dir, tol);
     std::printf("%s %s: %s\n", kind.c_str(), shape.name.c_str(), ok ? "PASS" : "FAIL");
     return ok ? 0 : 1;
+  } else if (kind == "lefthanded") {
+#ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV
+    if (shape.has_fvar() && !kHaveFVarAbi) {
+      std::printf("the installed knotwork.h lacks the face-varying C ABI: left-handed not compared (skipped)\n");
+      return kSkip;
+    }
+    ok = check_left_handed(shape, tol);
+#else
+    std::printf("the installed knotwork.h lacks the subdivision C ABI: left-handed not compared (skipped)\n");
+    return kSkip;
+#endif
   } else if (kind == "stencils") {
 #ifdef KW_OSD_HAVE_KNOTWORK_SUBDIV
     ok = check_stencils(shape);
@@ -303,7 +350,7 @@ int run(const std::string& kind, const std::string& path, const std::string& exe
     return kSkip;
 #endif
   } else {
-    std::printf("unknown check '%s' (refine, limit, fvar, stencils)\n", kind.c_str());
+    std::printf("unknown check '%s' (refine, limit, fvar, stencils, lefthanded, cli)\n", kind.c_str());
     return 2;
   }
   std::printf("%s %s: %s\n", kind.c_str(), shape.name.c_str(), ok ? "PASS" : "FAIL");

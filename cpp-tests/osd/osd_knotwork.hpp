@@ -81,7 +81,7 @@ struct KwTopology {
       desc.fvar_channel_count = 1;
       desc.fvar_channels = &channel;
     }
-    desc.left_handed = false;
+    desc.left_handed = shape.left_handed;
     // OpenSubdiv refines faces that visit a vertex twice (catmark_nonman_edges).
     desc.allow_repeated_vertices = true;
 

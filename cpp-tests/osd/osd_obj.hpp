@@ -52,6 +52,9 @@ struct Shape {
   int fvar_linear = kFVarAll;
   int creasing = kCreaseUniform;
   int tri_sub = kTriSubCatmark;
+  // Not part of the file format: set by the harness (osd_conformance lefthanded), which hands
+  // the faces to both engines as clockwise (Far::TopologyDescriptor::isLeftHanded).
+  bool left_handed = false;
 
   int vertex_count() const { return static_cast<int>(positions.size() / 3); }
   int face_count() const { return static_cast<int>(face_counts.size()); }

@@ -78,7 +78,7 @@ std::unique_ptr<Far::TopologyRefiner> create_reference_refiner(const Shape& shap
   desc.cornerWeights = corner_w.data();
   desc.numHoles = static_cast<int>(shape.holes.size());
   desc.holeIndices = shape.holes.data();
-  desc.isLeftHanded = false;
+  desc.isLeftHanded = shape.left_handed;
   Far::TopologyDescriptor::FVarChannel channel;
   if (fvar) {
     channel.numValues = shape.uv_count();
