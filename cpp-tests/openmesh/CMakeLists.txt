@@ -16,3 +16,22 @@ foreach(case sqrt3 butterfly loop catmark differences)
   add_test(NAME openmesh_${case} COMMAND test_openmesh_subdiv ${case})
   set_tests_properties(openmesh_${case} PROPERTIES LABELS "openmesh;crosscheck" TIMEOUT 60)
 endforeach()
+
+# The same comparisons on every conformance shape OpenMesh can take (openmesh_shape_<shape> for
+# the corpus, openmesh_shape_own_<shape> for tests/shapes; tags ignored; skipped when OpenMesh
+# cannot take the mesh as it is).
+file(GLOB _kw_om_corpus CONFIGURE_DEPENDS "${KNOTWORK_CONFORMANCE_DIR}/shapes/*.obj")
+file(GLOB _kw_om_own CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/../../tests/shapes/*.obj")
+foreach(prefix "" own_)
+  if(prefix STREQUAL "")
+    set(_files ${_kw_om_corpus})
+  else()
+    set(_files ${_kw_om_own})
+  endif()
+  foreach(f IN LISTS _files)
+    get_filename_component(stem "${f}" NAME_WE)
+    add_test(NAME openmesh_shape_${prefix}${stem} COMMAND test_openmesh_subdiv shape "${f}")
+    set_tests_properties(openmesh_shape_${prefix}${stem} PROPERTIES LABELS "openmesh;crosscheck" TIMEOUT 120
+                         SKIP_RETURN_CODE 77)
+  endforeach()
+endforeach()

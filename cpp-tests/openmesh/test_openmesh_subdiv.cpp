@@ -16,7 +16,11 @@
 // OpenMesh vertex by position through a spatial hash (a bijection, within 1e-12 of the
 // bounding-box diagonal), then the faces, mapped through that matching and rotated to start
 // at their smallest index, must be the same set of cyclic sequences (orientation included).
-// Usage: test_openmesh_subdiv <sqrt3|butterfly|loop|catmark|differences>
+//   shape FILE.obj  the same comparisons on a mesh read from a file (tags ignored): √3,
+//              butterfly and Loop on triangle meshes, Catmull-Clark on closed ones; skipped (77)
+//              when OpenMesh cannot take the mesh as it is (non-manifold, isolated vertices,
+//              valence 30 or more).
+// Usage: test_openmesh_subdiv <sqrt3|butterfly|loop|catmark|differences> | shape FILE.obj
 
 #include <knotwork.h>
 
@@ -33,8 +37,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <map>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <unordered_map>
@@ -581,7 +587,141 @@ int test_differences() {
 
 }  // namespace
 
+// The vertices and faces of an OBJ file (`v` and `f` records; `f` corners as v, v/t, v/t/n or
+// v//n, negative indices counted from the end); everything else is ignored.
+bool read_obj(const std::string &path, Mesh &m) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "v") {
+      double x = 0, y = 0, z = 0;
+      ls >> x >> y >> z;
+      m.p.insert(m.p.end(), {x, y, z});
+    } else if (tag == "f") {
+      std::vector<uint32_t> face;
+      std::string c;
+      while (ls >> c) {
+        long i = std::stol(c.substr(0, c.find('/')));
+        face.push_back(uint32_t(i < 0 ? long(m.vertex_count()) + i : i - 1));
+      }
+      m.faces.push_back(face);
+    }
+  }
+  return true;
+}
+
+// Whether OpenMesh takes every face of `m` as it is (manifold, consistently oriented), every
+// vertex is on a face and no vertex has 30 or more edges.
+bool openmesh_takes(const Mesh &m, bool &closed) {
+  PolyMesh om;
+  std::vector<PolyMesh::VertexHandle> vh;
+  for (size_t i = 0; i < m.vertex_count(); ++i) vh.push_back(om.add_vertex(PolyMesh::Point(0, 0, 0)));
+  for (auto &f : m.faces) {
+    std::vector<PolyMesh::VertexHandle> h;
+    for (uint32_t v : f) {
+      // OpenMesh asserts on a face that names a vertex twice.
+      if (v >= m.vertex_count() || std::count(f.begin(), f.end(), v) > 1) return false;
+      h.push_back(vh[v]);
+    }
+    if (!om.add_face(h).is_valid()) return false;
+  }
+  closed = true;
+  for (auto v : om.vertices()) {
+    if (om.is_isolated(v) || om.valence(v) >= 30) return false;
+    closed = closed && !om.is_boundary(v);
+  }
+  return true;
+}
+
+// Whether two vertices of `m` lie within `tol` of the diagonal of each other: matching the
+// results by position is then ambiguous.
+bool has_coincident(const Mesh &m, double tol) {
+  const double eps = tol * diagonal(m);
+  std::vector<size_t> order(m.vertex_count());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return m.p[3 * a] < m.p[3 * b]; });
+  for (size_t i = 0; i < order.size(); ++i)
+    for (size_t j = i + 1; j < order.size() && m.p[3 * order[j]] - m.p[3 * order[i]] <= eps; ++j)
+      if (distance(m, order[i], m, order[j]) <= eps) return true;
+  return false;
+}
+
+// Levels compared by `run_file`.
+int compared = 0;
+
+// `run_all` on one mesh, levels 1 to 3, leaving out the levels where OpenMesh's result has
+// coincident vertices (said so, not counted as a failure).
+void run_file(const char *what, const Mesh &m, const Runner &ours, const Runner &ref) {
+  for (size_t levels = 1; levels <= 3; ++levels) {
+    Mesh r = ref(m, levels);
+    if (has_coincident(r, TOL)) {
+      std::printf("%-10s file L%zu: coincident vertices, matching by position is ambiguous: not compared\n", what,
+                  levels);
+      continue;
+    }
+    agree(what, "file", levels, ours(m, levels), r);
+    ++compared;
+  }
+}
+
+int test_shape(const std::string &path) {
+  Mesh m;
+  if (!read_obj(path, m)) {
+    std::printf("cannot read %s\n", path.c_str());
+    return 2;
+  }
+  bool closed = false;
+  if (!openmesh_takes(m, closed)) {
+    std::printf("%s: not a mesh OpenMesh takes as it is (non-manifold, isolated vertices or valence >= 30): "
+                "skipped\n",
+                path.c_str());
+    return 77;
+  }
+  const bool triangles = std::all_of(m.faces.begin(), m.faces.end(), [](auto &f) { return f.size() == 3; });
+  if (triangles) {
+    run_file(
+        "sqrt3", m, [](const Mesh &x, size_t l) { return knotwork_scheme(x, KW_SUBDIV_SCHEME_SQRT3, l); },
+        openmesh<TriMesh, sub::Sqrt3T<TriMesh>>);
+    run_file(
+        "butterfly", m,
+        [](const Mesh &x, size_t l) { return knotwork_scheme(x, KW_SUBDIV_SCHEME_BUTTERFLY, l); },
+        openmesh<TriMesh, sub::ModifiedButterflyT<TriMesh>>);
+    run_file(
+        "loop", m, [](const Mesh &x, size_t l) { return knotwork_refiner(x, KW_SUBDIV_SCHEME_LOOP, l); },
+        openmesh<TriMesh, sub::LoopT<TriMesh>>);
+  }
+  if (closed) {
+    run_file(
+        "catmark", m, [](const Mesh &x, size_t l) { return knotwork_refiner(x, KW_SUBDIV_SCHEME_CATMARK, l); },
+        openmesh<PolyMesh, sub::CatmullClarkT<PolyMesh>>);
+  }
+  if (!triangles && !closed) {
+    std::printf("%s: open and not all triangles: OpenMesh's Catmull-Clark boundary rule is not OpenSubdiv's "
+                "(shown by `differences`): skipped\n",
+                path.c_str());
+    return 77;
+  }
+  if (failures == 0 && compared == 0) {
+    std::printf("%s: nothing compared: skipped\n", path.c_str());
+    return 77;
+  }
+  return failures;
+}
+
 int main(int argc, char **argv) {
+  if (argc == 3 && std::strcmp(argv[1], "shape") == 0) {
+    int f = test_shape(argv[2]);
+    if (f == 0 || f == 77 || f == 2) {
+      if (f == 0) std::printf("OK\n");
+      return f;
+    }
+    std::printf("FAILED\n");
+    return 1;
+  }
   if (argc != 2) {
     std::printf("usage: %s sqrt3|butterfly|loop|catmark|differences\n", argv[0]);
     return 2;
