@@ -130,6 +130,13 @@ function(kw_osd_add_bfr_test shape_file prefix label)
   set_tests_properties(${name} PROPERTIES LABELS "osd;conformance;bfr;${label}" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endfunction()
 
+# A test that only says why a part of the run is missing, reported as skipped.
+function(kw_osd_add_skip_test name msg labels)
+  message(WARNING "${msg}")
+  add_test(NAME ${name} COMMAND osd_conformance skip "${msg}")
+  set_tests_properties(${name} PROPERTIES LABELS "${labels}" SKIP_RETURN_CODE 77)
+endfunction()
+
 # The command-line tool installed beside the library (PREFIX/bin/knotwork, scripts/install.sh):
 # osd_cli_<prefix><shape> runs it on every shape (osd_conformance cli).
 get_filename_component(_kw_prefix "${knotwork_DIR}/../../.." ABSOLUTE)
@@ -139,10 +146,8 @@ file(MAKE_DIRECTORY "${_kw_cli_out}")
 if(KW_CLI)
   message(STATUS "OpenSubdiv conformance: command-line tool ${KW_CLI}")
 else()
-  set(_msg "knotwork command-line tool not found in ${_kw_prefix}/bin: osd_cli_* not run")
-  message(WARNING "${_msg}")
-  add_test(NAME osd_cli_skipped COMMAND osd_conformance skip "${_msg}")
-  set_tests_properties(osd_cli_skipped PROPERTIES LABELS "osd;conformance;cli" SKIP_RETURN_CODE 77)
+  kw_osd_add_skip_test(osd_cli_skipped "knotwork command-line tool not found in ${_kw_prefix}/bin: osd_cli_* not run"
+                       "osd;conformance;cli")
 endif()
 
 # osd_refine_, osd_limit_, osd_stencils_, osd_lefthanded_, osd_cli_ and (with face-varying
@@ -180,10 +185,9 @@ if(_kw_osd_corpus)
     kw_osd_add_shape_tests("${f}" "" corpus)
   endforeach()
 else()
-  set(_msg "OpenSubdiv corpus not found at ${KNOTWORK_CONFORMANCE_DIR}: corpus run skipped, own shapes only")
-  message(WARNING "${_msg}")
-  add_test(NAME osd_corpus_skipped COMMAND osd_conformance skip "${_msg}")
-  set_tests_properties(osd_corpus_skipped PROPERTIES LABELS "osd;conformance" SKIP_RETURN_CODE 77)
+  kw_osd_add_skip_test(osd_corpus_skipped
+                       "OpenSubdiv corpus not found at ${KNOTWORK_CONFORMANCE_DIR}: corpus run skipped, own shapes only"
+                       "osd;conformance")
 endif()
 
 get_filename_component(_kw_osd_own_dir "${CMAKE_CURRENT_SOURCE_DIR}/../../tests/shapes" ABSOLUTE)
