@@ -46,13 +46,10 @@ def _shapes():
     return files
 
 
-def read_shape(path):
-    """Positions, faces, tags and options of an OBJ-with-tags file, as SubdivisionMesh
-    arguments."""
-    pts, uvs, counts, verts, corner_uvs = [], [], [], [], []
-    creases, corners, holes = [], [], []
-    opts = {"boundary": "edge-only", "fvar_interpolation": "all", "crease_method": "uniform",
-            "triangle_subdivision": "catmark"}
+def read_obj(path):
+    """Points, `vt` values, face sizes, face vertices and per-corner `vt` indices (-1 where a
+    corner has none) of an OBJ file (0-based), and its tag records split into words."""
+    pts, uvs, counts, verts, corner_uvs, tags = [], [], [], [], [], []
     for line in path.read_text().splitlines():
         w = line.split()
         if not w:
@@ -68,57 +65,46 @@ def read_shape(path):
                 verts.append(int(parts[0]) - 1)
                 corner_uvs.append(int(parts[1]) - 1 if len(parts) > 1 and parts[1] else -1)
         elif w[0] == "t":
-            name = w[1]
-            ni, nf, ns = (int(x) for x in w[2].split("/"))
-            ints = [int(x) for x in w[3:3 + ni]]
-            floats = [float(x) for x in w[3 + ni:3 + ni + nf]]
-            words = w[3 + ni + nf:3 + ni + nf + ns]
-            if name == "crease":
-                pairs = list(zip(ints[0::2], ints[1::2]))
-                sharp = floats if len(floats) == len(pairs) else floats[:1] * len(pairs)
-                creases += [(a, b, max(s, 0.0)) for (a, b), s in zip(pairs, sharp)]
-            elif name == "corner":
-                sharp = floats if len(floats) == len(ints) else floats[:1] * len(ints)
-                corners += [(v, max(s, 0.0)) for v, s in zip(ints, sharp)]
-            elif name == "hole":
-                holes += ints
-            elif name == "interpolateboundary":
-                opts["boundary"] = BOUNDARY[ints[0]]
-            elif name == "facevaryinginterpolateboundary":
-                opts["fvar_interpolation"] = FVAR[ints[0]]
-            elif name == "creasemethod":
-                opts["crease_method"] = "chaikin" if words[0] == "chaikin" else "uniform"
-            elif name == "smoothtriangles":
-                opts["triangle_subdivision"] = "smooth" if words[0] == "smooth" else "catmark"
+            tags.append(w[1:])
+    return np.array(pts).reshape(-1, 3), uvs, counts, verts, corner_uvs, tags
+
+
+def read_shape(path):
+    """A SubdivisionMesh of an OBJ-with-tags file, with the options its tags set."""
+    pts, uvs, counts, verts, corner_uvs, tags = read_obj(path)
+    creases, corners, holes = [], [], []
+    opts = {"boundary": "edge-only", "fvar_interpolation": "all", "crease_method": "uniform",
+            "triangle_subdivision": "catmark"}
+    for w in tags:
+        name = w[0]
+        ni, nf, ns = (int(x) for x in w[1].split("/"))
+        ints = [int(x) for x in w[2:2 + ni]]
+        floats = [float(x) for x in w[2 + ni:2 + ni + nf]]
+        words = w[2 + ni + nf:2 + ni + nf + ns]
+        if name == "crease":
+            pairs = list(zip(ints[0::2], ints[1::2]))
+            sharp = floats if len(floats) == len(pairs) else floats[:1] * len(pairs)
+            creases += [(a, b, max(s, 0.0)) for (a, b), s in zip(pairs, sharp)]
+        elif name == "corner":
+            sharp = floats if len(floats) == len(ints) else floats[:1] * len(ints)
+            corners += [(v, max(s, 0.0)) for v, s in zip(ints, sharp)]
+        elif name == "hole":
+            holes += ints
+        elif name == "interpolateboundary":
+            opts["boundary"] = BOUNDARY[ints[0]]
+        elif name == "facevaryinginterpolateboundary":
+            opts["fvar_interpolation"] = FVAR[ints[0]]
+        elif name == "creasemethod":
+            opts["crease_method"] = "chaikin" if words[0] == "chaikin" else "uniform"
+        elif name == "smoothtriangles":
+            opts["triangle_subdivision"] = "smooth" if words[0] == "smooth" else "catmark"
     fvar = None
     if uvs and corner_uvs and min(corner_uvs) >= 0:
         fvar = (corner_uvs, np.array(uvs))
     scheme = next((s for s in ("catmark", "loop", "bilinear") if path.name.startswith(s + "_")), "catmark")
-    mesh = knotwork.SubdivisionMesh(
-        counts, verts, np.array(pts), scheme=scheme, creases=creases or None, corners=corners or None,
+    return knotwork.SubdivisionMesh(
+        counts, verts, pts, scheme=scheme, creases=creases or None, corners=corners or None,
         holes=holes or None, fvar=fvar, allow_repeated_vertices=True, **opts)
-    return mesh
-
-
-def read_output(path):
-    """Points, faces and face-varying data of the tool's output file."""
-    pts, uvs, counts, verts, corner_uvs = [], [], [], [], []
-    for line in path.read_text().splitlines():
-        w = line.split()
-        if not w:
-            continue
-        if w[0] == "v":
-            pts.append([float(x) for x in w[1:4]])
-        elif w[0] == "vt":
-            uvs.append([float(x) for x in w[1:3]])
-        elif w[0] == "f":
-            counts.append(len(w) - 1)
-            for c in w[1:]:
-                parts = c.split("/")
-                verts.append(int(parts[0]) - 1)
-                if len(parts) > 1:
-                    corner_uvs.append(int(parts[1]) - 1)
-    return np.array(pts).reshape(-1, 3), uvs, counts, verts, corner_uvs
 
 
 SHAPES = _shapes()
@@ -134,14 +120,14 @@ def test_shape_equals_the_command_line_tool(path, tmp_path):
         out = tmp_path / "out.obj"
         args = [str(cli), "subdivide", "--levels", str(LEVELS)] + (["--limit"] if limit else [])
         subprocess.run(args + [str(path), "-o", str(out)], check=True, capture_output=True)
-        pts, uvs, counts, verts, corner_uvs = read_output(out)
+        pts, uvs, counts, verts, corner_uvs, _ = read_obj(out)
         want = refined.limit_points() if limit else refined.points
         # The same core on both sides, the file written to round-trip: equal to the bit.
         assert np.array_equal(pts, want), f"{path.name}: points (limit={limit})"
         assert list(refined.face_counts) == counts, f"{path.name}: face sizes"
         assert list(refined.face_indices) == verts, f"{path.name}: faces"
         if refined.fvar_values is None:
-            assert not corner_uvs, f"{path.name}: the tool wrote face-varying indices"
+            assert max(corner_uvs, default=-1) < 0, f"{path.name}: the tool wrote face-varying indices"
             continue
         values = refined.limit_fvar() if limit else refined.fvar_values
         assert np.array_equal(np.array(uvs).reshape(-1, 2), values), f"{path.name}: fvar values (limit={limit})"
