@@ -322,6 +322,17 @@ fn malformed_records_report_their_line() {
         ("t crease 0/1/0 1\n", 4, "2k/1/0"),
         ("t crease 2/1/1 0 1 1 w\n", 4, "2k/1/0"),
         ("t crease 2/1/0 0 3 1\n", 4, "crease vertex 3 out of range"),
+        // Vertices that exist but share no face edge, reported at the tag's line.
+        (
+            "v 5 5 5\nf 1 2 3\nt crease 2/1/0 0 3 1\n",
+            6,
+            "crease 0 3: the vertices share no face edge",
+        ),
+        (
+            "t crease 4/1/0 0 1 1 1 2\nf 1 2 3\n",
+            4,
+            "crease 1 1: the vertices share no face edge",
+        ),
         ("t corner 1/1/0 3 1\n", 4, "corner vertex 3 out of range"),
         ("t corner 1/0/0 0\n", 4, "k/1/0"),
         ("t corner 2/3/0 0 1 1 1 1\n", 4, "k/1/0"),
@@ -439,6 +450,20 @@ fn writer_refuses_what_the_reader_would_refuse() {
         sharpness: -1.0,
     });
     assert!(matches!(refuse(&m), Error::InvalidSharpness { .. }));
+    let mut m = good.clone();
+    m.creases.push(EdgeCrease {
+        v0: 2,
+        v1: 2,
+        sharpness: 1.0,
+    });
+    assert_eq!(
+        refuse(&m),
+        Error::CreaseNotAnEdge {
+            crease: 0,
+            v0: 2,
+            v1: 2
+        }
+    );
     let mut m = good.clone();
     m.corners.push(VertexCorner {
         vertex: 3,

@@ -83,7 +83,8 @@ pub struct ObjMesh {
 
 impl ObjMesh {
     /// Parses OBJ text; `file` names the source in [`Error::Parse`] messages (e.g.
-    /// `"<memory>"`).
+    /// `"<memory>"`), which are also given for tags naming what the text lacks (a vertex or
+    /// face out of range, a crease on two vertices that share no face edge).
     pub fn parse(text: &str, file: &str) -> Result<ObjMesh> {
         read::parse(text, file)
     }
@@ -132,6 +133,36 @@ impl ObjMesh {
         let mut w = std::io::BufWriter::new(file);
         write::write_obj(self, &mut w).map_err(io)?;
         std::io::Write::flush(&mut w).map_err(io)
+    }
+
+    /// The first crease whose two vertices are not joined by an edge of a face (consecutive
+    /// corners), as its index. Only the faces at crease vertices are looked at, so a file
+    /// without creases costs nothing.
+    fn crease_off_edges(&self) -> Option<usize> {
+        if self.creases.is_empty() {
+            return None;
+        }
+        let n = self.vertex_count();
+        let mut at_crease = vec![false; n];
+        for c in self.creases.iter().filter(|c| c.v0 < n && c.v1 < n) {
+            at_crease[c.v0] = true;
+            at_crease[c.v1] = true;
+        }
+        let mut edges = std::collections::HashSet::new();
+        let mut start = 0;
+        for &k in &self.face_counts {
+            let f = &self.face_vertices[start..(start + k).min(self.face_vertices.len())];
+            for (j, &a) in f.iter().enumerate() {
+                let b = f[(j + 1) % f.len()];
+                if a < n && b < n && (at_crease[a] || at_crease[b]) {
+                    edges.insert((a.min(b), a.max(b)));
+                }
+            }
+            start += k;
+        }
+        self.creases
+            .iter()
+            .position(|c| !edges.contains(&(c.v0.min(c.v1), c.v0.max(c.v1))))
     }
 
     /// Number of vertices (`positions.len() / 3`).

@@ -26,6 +26,9 @@ struct Reader {
     /// Tag vertex indices (creases, corners) and hole face indices.
     pending_vertices: Vec<Pending>,
     pending_faces: Vec<Pending>,
+    /// The line of each crease (parallel to the mesh's creases), for the edge check at the
+    /// end.
+    crease_lines: Vec<usize>,
 }
 
 pub(super) fn parse(text: &str, file: &str) -> Result<ObjMesh> {
@@ -35,6 +38,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<ObjMesh> {
         face_uvs: Vec::new(),
         pending_vertices: Vec::new(),
         pending_faces: Vec::new(),
+        crease_lines: Vec::new(),
     };
     let err = |line: usize, message: String| Error::Parse {
         file: file.to_string(),
@@ -72,6 +76,12 @@ pub(super) fn parse(text: &str, file: &str) -> Result<ObjMesh> {
             let m = format!("hole face {} out of range ({face_count} faces)", p.index);
             return Err(err(p.line, m));
         }
+    }
+    // A crease must name an edge (the topology check would refuse it without the line).
+    if let Some(k) = r.mesh.crease_off_edges() {
+        let c = &r.mesh.creases[k];
+        let m = format!("crease {} {}: the vertices share no face edge", c.v0, c.v1);
+        return Err(err(r.crease_lines[k], m));
     }
     if r.corners_have_uv == Some(true) {
         r.mesh.face_uvs = Some(r.face_uvs);
@@ -320,6 +330,7 @@ impl Reader {
                             what: "crease",
                         });
                     }
+                    self.crease_lines.push(line);
                     self.mesh.creases.push(EdgeCrease {
                         v0: pair[0],
                         v1: pair[1],

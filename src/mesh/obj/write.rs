@@ -106,6 +106,14 @@ pub(super) fn check(m: &ObjMesh) -> Result<()> {
         in_range(c.v1)?;
         sharp("crease", i, c.sharpness)?;
     }
+    if let Some(crease) = m.crease_off_edges() {
+        let c = &m.creases[crease];
+        return Err(Error::CreaseNotAnEdge {
+            crease,
+            v0: c.v0,
+            v1: c.v1,
+        });
+    }
     for (i, c) in m.corners.iter().enumerate() {
         in_range(c.vertex)?;
         sharp("corner", i, c.sharpness)?;
