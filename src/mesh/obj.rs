@@ -136,8 +136,8 @@ impl ObjMesh {
     }
 
     /// The first crease whose two vertices are not joined by an edge of a face (consecutive
-    /// corners), as its index. Only the faces at crease vertices are looked at, so a file
-    /// without creases costs nothing.
+    /// corners), as its index: one pass over the corners that keeps only the edges at crease
+    /// vertices (none without creases).
     fn crease_off_edges(&self) -> Option<usize> {
         if self.creases.is_empty() {
             return None;
