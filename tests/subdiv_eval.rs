@@ -296,15 +296,12 @@ fn slow_darts_converge_to_the_limit_of_deep_refinement() {
         }
     }
     let d = TopologyDescriptor {
-        vertex_count: 1 + 2 * n,
-        face_counts: faces.iter().map(Vec::len).collect(),
-        face_vertices: faces.concat(),
         creases: vec![EdgeCrease {
             v0: 0,
             v1: 1,
             sharpness: 10.0,
         }],
-        ..Default::default()
+        ..TopologyDescriptor::from_faces(1 + 2 * n, &faces)
     };
     let surf = ExactSurface::try_new(&d, Scheme::Catmark, Options::default(), 3, &pts).unwrap();
     // Face 0's quad sub-face 0 has the centre at its corner (0, 0).

@@ -24,6 +24,8 @@
 
 #include <knotwork.h>
 
+#include "../osd/osd_obj.hpp"
+
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Subdivider/Uniform/CatmullClarkT.hh>
@@ -37,10 +39,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <exception>
 #include <functional>
 #include <map>
-#include <sstream>
 #include <string>
 #include <tuple>
 #include <unordered_map>
@@ -587,29 +588,21 @@ int test_differences() {
 
 }  // namespace
 
-// The vertices and faces of an OBJ file (`v` and `f` records; `f` corners as v, v/t, v/t/n or
-// v//n, negative indices counted from the end); everything else is ignored.
+// The vertices and faces of a shape file, read by the conformance harness's reader
+// (osd_obj.hpp; tags are left out here).
 bool read_obj(const std::string &path, Mesh &m) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
-    if (tag == "v") {
-      double x = 0, y = 0, z = 0;
-      ls >> x >> y >> z;
-      m.p.insert(m.p.end(), {x, y, z});
-    } else if (tag == "f") {
-      std::vector<uint32_t> face;
-      std::string c;
-      while (ls >> c) {
-        long i = std::stol(c.substr(0, c.find('/')));
-        face.push_back(uint32_t(i < 0 ? long(m.vertex_count()) + i : i - 1));
-      }
-      m.faces.push_back(face);
-    }
+  kwosd::Shape s;
+  try {
+    s = kwosd::read_obj(path);
+  } catch (const std::exception &e) {
+    std::printf("%s\n", e.what());
+    return false;
+  }
+  m.p = s.positions;
+  size_t at = 0;
+  for (int n : s.face_counts) {
+    m.faces.emplace_back(s.face_vertices.begin() + long(at), s.face_vertices.begin() + long(at + size_t(n)));
+    at += size_t(n);
   }
   return true;
 }

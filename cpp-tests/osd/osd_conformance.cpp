@@ -140,22 +140,23 @@ bool check_stencils(const kwosd::Shape& shape) {
 }
 #endif
 
-// One run of the command-line tool: its flags, the options OpenSubdiv gets for the same job
-// (the shape with the flag's option in place of its tag) and whether the output holds limits.
+// One set of options for the command-line tool: its flags, the options OpenSubdiv gets for the
+// same job (the shape with the flag's option in place of its tag), and whether the tool also
+// runs with --limit under them (compared with the limits of the same reference).
 struct CliRun {
   std::string flags;
   kwosd::Shape options;
-  bool limit;
+  bool with_limit;
 };
 
-// The runs of `check_cli`: the tags alone, --limit, and every option flag set to a value other
-// than the tag's (all six face-varying rules on shapes with face-varying data).
+// The runs of `check_cli`: the tags alone (also with --limit), and every option flag set to a
+// value other than the tag's (all six face-varying rules on shapes with face-varying data).
 std::vector<CliRun> cli_runs(const kwosd::Shape& shape) {
   static const char* const boundary[] = {"none", "edge", "edge-and-corner"};
   static const char* const creasing[] = {"uniform", "chaikin"};
   static const char* const tri_sub[] = {"catmark", "smooth"};
   static const char* const fvar[] = {"none", "corners-only", "corners-plus1", "corners-plus2", "boundaries", "all"};
-  std::vector<CliRun> runs = {{"", shape, false}, {"--limit", shape, true}};
+  std::vector<CliRun> runs = {{"", shape, true}};
   kwosd::Shape s = shape;
   s.vtx_boundary = (shape.vtx_boundary + 1) % 3;
   runs.push_back({std::string("--boundary ") + boundary[s.vtx_boundary], s, false});
@@ -204,32 +205,35 @@ bool check_cli(const kwosd::Shape& shape, const std::string& path, const std::st
   bool ok = true;
   int k = 0;
   for (const CliRun& run : cli_runs(shape)) {
-    const std::string out = dir + "/" + shape.name + "." + std::to_string(k++) + ".obj";
-    const std::string cmd = "'" + exe + "' subdivide --levels " + std::to_string(kLevels) + " " + run.flags + " '" +
-                            path + "' -o '" + out + "' > /dev/null";
-    const int status = std::system(cmd.c_str());
-    const std::string label = shape.name + (run.flags.empty() ? " (tags)" : " " + run.flags);
-    if (status != 0) {
-      std::printf("cli %s: `%s` exited with status %d  FAIL\n", label.c_str(), cmd.c_str(), status);
-      ok = false;
-      continue;
+    const kwosd::Result ref = kwosd::run_reference(run.options, kLevels);
+    for (bool limit : {false, true}) {
+      if (limit && !run.with_limit) continue;
+      const std::string flags = run.flags + (limit ? " --limit" : "");
+      const std::string out = dir + "/" + shape.name + "." + std::to_string(k++) + ".obj";
+      const std::string cmd = "'" + exe + "' subdivide --levels " + std::to_string(kLevels) + " " + flags + " '" +
+                              path + "' -o '" + out + "' > /dev/null";
+      const int status = std::system(cmd.c_str());
+      const std::string label = shape.name + (flags.empty() ? " (tags)" : " " + flags);
+      if (status != 0) {
+        std::printf("cli %s: `%s` exited with status %d  FAIL\n", label.c_str(), cmd.c_str(), status);
+        ok = false;
+        continue;
+      }
+      kwosd::LevelData want = ref.levels[kLevels];
+      kwosd::Tolerances t = tol;
+      if (limit) {
+        want.positions = ref.limit_positions;
+        if (ref.has_fvar) want.fvar_values = ref.limit_fvar;
+        t.position = tol.limit;
+        t.fvar = tol.limit;
+      }
+      const kwosd::LevelReport r = kwosd::compare_level(kLevels, want, cli_level(out), kwosd::position_diagonal(ref),
+                                                        kwosd::fvar_diagonal(ref), t, nullptr);
+      const bool pass = ref.has_fvar ? r.refine_ok(t) && r.fvar_ok(t) : r.refine_ok(t);
+      kwosd::print_level(("cli " + label).c_str(), r, pass ? "PASS" : "FAIL");
+      ok = ok && pass;
+      if (pass) std::remove(out.c_str());
     }
-    kwosd::Result ref = kwosd::run_reference(run.options, kLevels);
-    kwosd::LevelData want = ref.levels[kLevels];
-    kwosd::Tolerances t = tol;
-    if (run.limit) {
-      want.positions = ref.limit_positions;
-      if (ref.has_fvar) want.fvar_values = ref.limit_fvar;
-      t.position = tol.limit;
-      t.fvar = tol.limit;
-    }
-    kwosd::Correspondence corr;
-    const kwosd::LevelReport r = kwosd::compare_level(kLevels, want, cli_level(out), kwosd::position_diagonal(ref),
-                                                      kwosd::fvar_diagonal(ref), t, &corr);
-    const bool pass = ref.has_fvar ? r.refine_ok(t) && r.fvar_ok(t) : r.refine_ok(t);
-    kwosd::print_level(("cli " + label).c_str(), r, pass ? "PASS" : "FAIL");
-    ok = ok && pass;
-    if (pass) std::remove(out.c_str());
   }
   return ok;
 }

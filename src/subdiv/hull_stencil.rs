@@ -775,12 +775,7 @@ mod tests {
                 faces.push(vec![at(i, nv - 1), at(i + 1, nv - 1), nu * nv + 1]);
             }
         }
-        TopologyDescriptor {
-            vertex_count: nu * nv + if poles { 2 } else { 0 },
-            face_counts: faces.iter().map(Vec::len).collect(),
-            face_vertices: faces.concat(),
-            ..Default::default()
-        }
+        TopologyDescriptor::from_faces(nu * nv + if poles { 2 } else { 0 }, &faces)
     }
 
     /// Without `force`, templates are taken for a regular grid and left for the
@@ -844,12 +839,7 @@ mod tests {
                     f.rotate_left(r);
                 }
             }
-            let mut desc = TopologyDescriptor {
-                vertex_count: nu * nv,
-                face_counts: faces.iter().map(Vec::len).collect(),
-                face_vertices: faces.concat(),
-                ..Default::default()
-            };
+            let mut desc = TopologyDescriptor::from_faces(nu * nv, &faces);
             for f in faces.iter().step_by(3) {
                 let s = [0.5, 1.0, 2.25, 10.0][next(4)];
                 desc.creases.push(crate::subdiv::EdgeCrease {

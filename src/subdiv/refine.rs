@@ -908,12 +908,7 @@ mod tests {
     /// `scheme`, each level complete, and compares every level's local indices with the
     /// searched ones.
     fn check_direct_local_indices(vertex_count: usize, faces: &[Vec<usize>], scheme: Scheme) {
-        let desc = TopologyDescriptor {
-            vertex_count,
-            face_counts: faces.iter().map(Vec::len).collect(),
-            face_vertices: faces.concat(),
-            ..TopologyDescriptor::default()
-        };
+        let desc = TopologyDescriptor::from_faces(vertex_count, faces);
         let mut level = base_level(&desc, scheme, Options::default()).unwrap();
         assert!(level.edge_tags.iter().any(|t| t.non_manifold));
         for _ in 0..3 {

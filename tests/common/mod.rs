@@ -69,15 +69,7 @@ pub fn params(c: &NurbsCurve, rng: &mut Rng) -> Vec<f64> {
 
 /// A subdivision descriptor of `n` vertices and the given faces (no tags).
 pub fn desc<F: AsRef<[usize]>>(n: usize, faces: &[F]) -> knotwork::subdiv::TopologyDescriptor {
-    knotwork::subdiv::TopologyDescriptor {
-        vertex_count: n,
-        face_counts: faces.iter().map(|f| f.as_ref().len()).collect(),
-        face_vertices: faces
-            .iter()
-            .flat_map(|f| f.as_ref().iter().copied())
-            .collect(),
-        ..Default::default()
-    }
+    knotwork::subdiv::TopologyDescriptor::from_faces(n, faces)
 }
 
 /// A torus of n x m quads (closed, every vertex regular), with a deterministic wobble.

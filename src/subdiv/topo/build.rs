@@ -313,11 +313,8 @@ mod tests {
             vec![1, 2, 5, 5],
         ];
         let revisiting = TopologyDescriptor {
-            vertex_count: 6,
-            face_counts: faces.iter().map(Vec::len).collect(),
-            face_vertices: faces.concat(),
             allow_repeated_vertices: true,
-            ..TopologyDescriptor::default()
+            ..TopologyDescriptor::from_faces(6, &faces)
         };
         cases.push(("revisiting".into(), revisiting, Scheme::Catmark));
         assert!(cases.len() > 30);

@@ -60,3 +60,19 @@ pub struct TopologyDescriptor {
     /// always accepted, as OpenSubdiv refines it.
     pub allow_repeated_vertices: bool,
 }
+
+impl TopologyDescriptor {
+    /// The descriptor of `vertex_count` vertices and `faces` (each its vertex indices), with
+    /// no tags and the default flags.
+    pub fn from_faces<F: AsRef<[usize]>>(vertex_count: usize, faces: &[F]) -> TopologyDescriptor {
+        TopologyDescriptor {
+            vertex_count,
+            face_counts: faces.iter().map(|f| f.as_ref().len()).collect(),
+            face_vertices: faces
+                .iter()
+                .flat_map(|f| f.as_ref().iter().copied())
+                .collect(),
+            ..TopologyDescriptor::default()
+        }
+    }
+}
