@@ -485,6 +485,14 @@ impl Level {
     /// same direction, is non-manifold. A second edge is created only when one face would use
     /// an edge twice, and every degenerate (vertex-to-itself) edge is its own edge.
     pub fn complete_from_face_vertices(&mut self) {
+        if !super::fans::complete_manifold(self) {
+            self.complete_any_from_face_vertices();
+        }
+    }
+
+    /// [`Level::complete_from_face_vertices`] for any mesh, non-manifold ones included (the
+    /// general construction, which meets the corners one by one in face order).
+    pub(crate) fn complete_any_from_face_vertices(&mut self) {
         let nv = self.vertex_count;
         let nc = self.face_vertex_total();
         self.face_edges = vec![0; nc];

@@ -3,6 +3,7 @@
 
 pub mod build;
 pub mod descriptor;
+mod fans;
 mod fvar_check;
 pub mod level;
 
