@@ -103,10 +103,9 @@ pub(super) fn complete_manifold(level: &mut Level) -> bool {
                 ef_offsets.push(ef_members.len() as Index);
                 face_edges[c] = e;
             } else {
-                // Both corners must name each other, or the fans disagree.
-                if partner(p as usize) != c as Index {
-                    return false;
-                }
+                // The corners name each other: the one face leaving `v` towards `w` (no
+                // other can, at `v`) is the one before this face in `w`'s fan.
+                debug_assert_eq!(partner(p as usize), c as Index);
                 let e = face_edges[p as usize];
                 let second = ef_offsets[e as usize] as usize + 1;
                 ef_members[second] = f as Index;
