@@ -112,10 +112,14 @@ pub(crate) fn recenter(pts: &mut [f64], w: usize, at: usize, origin: &mut [f64])
     }
 }
 
-/// `sample` with `origin` added to its position (see [`recenter`]).
+/// `sample` with `origin` added to its position (see [`recenter`]). A zero component adds
+/// nothing, so a position never moved keeps its bits (`-0.0 + 0.0` would be `+0.0`): the
+/// compatible mode, whose origin stays at zero, returns the patch's own numbers.
 pub(crate) fn shifted(mut sample: LimitSample, origin: &[f64]) -> LimitSample {
-    for (p, o) in sample.p.iter_mut().zip(origin) {
-        *p += o;
+    for (p, &o) in sample.p.iter_mut().zip(origin) {
+        if o != 0.0 {
+            *p += o;
+        }
     }
     sample
 }
@@ -861,4 +865,28 @@ pub(crate) fn evaluate_grouped_rows(
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A zero origin leaves a position's bits alone (a `-0.0` stays negative, as the
+    /// compatible mode's patches give it); a moved origin is added back.
+    #[test]
+    fn shifting_by_a_zero_origin_keeps_signed_zeros() {
+        let sample = |p: Vec<f64>| LimitSample {
+            p,
+            du: vec![],
+            dv: vec![],
+            duu: vec![],
+            duv: vec![],
+            dvv: vec![],
+        };
+        let s = shifted(sample(vec![-0.0, 1.5, -2.0]), &[0.0, 0.0, 0.0]);
+        assert_eq!(s.p[0].to_bits(), (-0.0f64).to_bits());
+        assert_eq!(s.p[1..], [1.5, -2.0]);
+        let s = shifted(sample(vec![-0.0, 1.5, -2.0]), &[0.25, 0.0, 2.0]);
+        assert_eq!(s.p, vec![0.25, 1.5, 0.0]);
+    }
 }
