@@ -72,6 +72,23 @@ pub fn for_row_pairs<A: Send, B: Send>(
     run(rows, a, b);
 }
 
+/// `f(i, &mut a[i], &mut b[i])` for every element of two arrays of the same length, by
+/// parallel tasks.
+pub fn for_each2<A: Send, B: Send>(
+    a: &mut [A],
+    b: &mut [B],
+    f: impl Fn(usize, &mut A, &mut B) + Sync,
+) {
+    debug_assert_eq!(a.len(), b.len());
+    for_rows2(
+        0..a.len(),
+        |i| i,
+        a,
+        b,
+        |i, x, y| f(i, &mut x[0], &mut y[0]),
+    );
+}
+
 /// [`for_rows2`] for one array.
 pub fn for_rows<A: Send>(
     rows: Range<usize>,

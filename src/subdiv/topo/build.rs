@@ -244,70 +244,53 @@ fn apply_boundary_tags(level: &mut Level, scheme: Scheme, options: Options) {
             }
         }
     }
-    // Edges, then vertices (which read the edges' tags), by parallel tasks.
-    let (mut edge_tags, mut edge_sharpness) = (
-        std::mem::take(&mut level.edge_tags),
-        std::mem::take(&mut level.edge_sharpness),
-    );
+    // Edges, then vertices (which read the edges' tags), by parallel tasks; each array is
+    // taken out of the level while the level is read.
+    let mut edge_tags = std::mem::take(&mut level.edge_tags);
+    let mut edge_sharpness = std::mem::take(&mut level.edge_sharpness);
     let lv: &Level = level;
-    rows::for_rows2(
-        0..edge_tags.len(),
-        |e| e,
-        &mut edge_tags,
-        &mut edge_sharpness,
-        |e, tag, s| {
-            let (tag, s) = (&mut tag[0], &mut s[0]);
-            tag.boundary = lv.edge_faces.count(e) < 2;
-            if tag.boundary || tag.non_manifold {
-                *s = crease::INFINITE;
-            }
-            tag.inf_sharp = is_infinite(*s);
-            tag.semi_sharp = is_sharp(*s) && !tag.inf_sharp;
-        },
-    );
+    rows::for_each2(&mut edge_tags, &mut edge_sharpness, |e, tag, s| {
+        tag.boundary = lv.edge_faces.count(e) < 2;
+        if tag.boundary || tag.non_manifold {
+            *s = crease::INFINITE;
+        }
+        tag.inf_sharp = is_infinite(*s);
+        tag.semi_sharp = is_sharp(*s) && !tag.inf_sharp;
+    });
     (level.edge_tags, level.edge_sharpness) = (edge_tags, edge_sharpness);
     let sharpen_corners = options.vtx_boundary == VtxBoundaryInterpolation::EdgeAndCorner;
-    let (mut vertex_tags, mut vertex_sharpness) = (
-        std::mem::take(&mut level.vertex_tags),
-        std::mem::take(&mut level.vertex_sharpness),
-    );
+    let mut vertex_tags = std::mem::take(&mut level.vertex_tags);
+    let mut vertex_sharpness = std::mem::take(&mut level.vertex_sharpness);
     let lv: &Level = level;
-    rows::for_rows2(
-        0..vertex_tags.len(),
-        |v| v,
-        &mut vertex_tags,
-        &mut vertex_sharpness,
-        |v, tag, s| {
-            let (tag, s) = (&mut tag[0], &mut s[0]);
-            let edges = lv.vertex_edges.get(v);
-            let face_count = lv.vertex_faces.count(v);
-            let (mut boundary, mut inf, mut semi, mut non_manifold) = (0, 0, 0, 0);
-            for &e in edges {
-                let t = lv.edge_tags[e as usize];
-                boundary += t.boundary as usize;
-                inf += t.inf_sharp as usize;
-                semi += t.semi_sharp as usize;
-                non_manifold += t.non_manifold as usize;
-            }
-            let topological_corner = face_count == 1 && edges.len() == 2;
-            if topological_corner && sharpen_corners {
+    rows::for_each2(&mut vertex_tags, &mut vertex_sharpness, |v, tag, s| {
+        let edges = lv.vertex_edges.get(v);
+        let face_count = lv.vertex_faces.count(v);
+        let (mut boundary, mut inf, mut semi, mut non_manifold) = (0, 0, 0, 0);
+        for &e in edges {
+            let t = lv.edge_tags[e as usize];
+            boundary += t.boundary as usize;
+            inf += t.inf_sharp as usize;
+            semi += t.semi_sharp as usize;
+            non_manifold += t.non_manifold as usize;
+        }
+        let topological_corner = face_count == 1 && edges.len() == 2;
+        if topological_corner && sharpen_corners {
+            *s = crease::INFINITE;
+        } else if tag.non_manifold {
+            // A non-manifold vertex is a corner unless it lies on one non-manifold
+            // crease through more faces than edges (e.g. two sheets touching along a
+            // line).
+            if !(non_manifold == 2 && boundary == 0 && face_count > edges.len()) {
                 *s = crease::INFINITE;
-            } else if tag.non_manifold {
-                // A non-manifold vertex is a corner unless it lies on one non-manifold
-                // crease through more faces than edges (e.g. two sheets touching along a
-                // line).
-                if !(non_manifold == 2 && boundary == 0 && face_count > edges.len()) {
-                    *s = crease::INFINITE;
-                }
             }
-            tag.inf_sharp = is_infinite(*s);
-            tag.semi_sharp = is_semi_sharp(*s);
-            tag.semi_sharp_edges = semi > 0;
-            tag.inf_sharp_edges = inf > 0;
-            tag.rule = crease::vertex_rule(*s, inf + semi);
-            tag.boundary = boundary > 0;
-        },
-    );
+        }
+        tag.inf_sharp = is_infinite(*s);
+        tag.semi_sharp = is_semi_sharp(*s);
+        tag.semi_sharp_edges = semi > 0;
+        tag.inf_sharp_edges = inf > 0;
+        tag.rule = crease::vertex_rule(*s, inf + semi);
+        tag.boundary = boundary > 0;
+    });
     (level.vertex_tags, level.vertex_sharpness) = (vertex_tags, vertex_sharpness);
 }
 

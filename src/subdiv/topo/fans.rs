@@ -140,7 +140,6 @@ pub(super) fn complete_manifold(level: &mut Level) -> bool {
     );
 
     let ne = edge_vertices.len();
-    let nf = fv.len();
     // A vertex without faces has no fan: non-manifold, as the general construction says.
     level.vertex_tags = rows::collect(nv, |v| VertexTag {
         non_manifold: vf_offsets[v] == vf_offsets[v + 1],
@@ -161,15 +160,7 @@ pub(super) fn complete_manifold(level: &mut Level) -> bool {
     level.edge_face_local = ef_local;
     level.vertex_edge_local = level.vertex_edge_ends();
     level.edge_tags = vec![EdgeTag::default(); ne];
-    if level.edge_sharpness.len() != ne {
-        level.edge_sharpness = vec![0.0; ne];
-    }
-    if level.vertex_sharpness.len() != nv {
-        level.vertex_sharpness = vec![0.0; nv];
-    }
-    if level.face_holes.len() != nf {
-        level.face_holes = vec![false; nf];
-    }
+    level.size_sharpness_and_holes();
     true
 }
 
@@ -422,6 +413,27 @@ mod tests {
         true
     }
 
+    /// [`check`], asserting that a mesh the general construction finds manifold is taken,
+    /// and counting the meshes taken and left.
+    fn count(
+        what: &str,
+        vertex_count: usize,
+        faces: &[Vec<usize>],
+        taken: &mut usize,
+        left: &mut usize,
+    ) {
+        let fast = check(what, vertex_count, faces);
+        let mut general = faces_only(vertex_count, faces);
+        general.complete_any_from_face_vertices();
+        if general.vertex_tags.iter().all(|t| !t.non_manifold) {
+            assert!(
+                fast,
+                "{what}: manifold but left to the general construction"
+            );
+        }
+        *if fast { taken } else { left } += 1;
+    }
+
     fn obj_faces(m: &ObjMesh) -> (usize, Vec<Vec<usize>>) {
         let d = m.descriptor();
         let mut faces = Vec::new();
@@ -442,22 +454,13 @@ mod tests {
         for path in own_shapes().into_iter().chain(corpus_shapes()) {
             let m = ObjMesh::read(&path).unwrap();
             let (nv, faces) = obj_faces(&m);
-            let name = path.display().to_string();
-            let fast = check(&name, nv, &faces);
-            let mut general = faces_only(nv, &faces);
-            general.complete_any_from_face_vertices();
-            let manifold = general.vertex_tags.iter().all(|t| !t.non_manifold);
-            if manifold {
-                assert!(
-                    fast,
-                    "{name}: manifold but left to the general construction"
-                );
-            }
-            if fast {
-                taken += 1;
-            } else {
-                left += 1;
-            }
+            count(
+                &path.display().to_string(),
+                nv,
+                &faces,
+                &mut taken,
+                &mut left,
+            );
         }
         assert!(taken > 20 && left > 3, "taken {taken}, left {left}");
     }
@@ -533,20 +536,7 @@ mod tests {
                 face.rotate_left(r);
             }
             let what = format!("random {case}");
-            let fast = check(&what, vertex_count, &faces);
-            let mut general = faces_only(vertex_count, &faces);
-            general.complete_any_from_face_vertices();
-            if general.vertex_tags.iter().all(|t| !t.non_manifold) {
-                assert!(
-                    fast,
-                    "{what}: manifold but left to the general construction"
-                );
-            }
-            if fast {
-                taken += 1;
-            } else {
-                left += 1;
-            }
+            count(&what, vertex_count, &faces, &mut taken, &mut left);
         }
         assert!(taken > 100 && left > 20, "taken {taken}, left {left}");
     }

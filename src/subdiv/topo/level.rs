@@ -677,6 +677,13 @@ impl Level {
             places_of(v, faces, |f| fv.get(f), &mut self.vertex_face_local[a..b]);
         }
         self.vertex_edge_local = self.vertex_edge_ends();
+        self.size_sharpness_and_holes();
+    }
+
+    /// Sharpness (zero) and hole marks (false) for every edge, vertex and face, unless
+    /// they were given already.
+    pub(super) fn size_sharpness_and_holes(&mut self) {
+        let (ne, nv, nf) = (self.edge_count(), self.vertex_count, self.face_count());
         if self.edge_sharpness.len() != ne {
             self.edge_sharpness = vec![0.0; ne];
         }
