@@ -504,7 +504,7 @@ mod tests {
                 }
             }
             let mut vertex_count = cu * cv;
-            let edits = rng.next(4);
+            let edits = rng.next(9);
             for _ in 0..edits {
                 match rng.next(4) {
                     0 if faces.len() > 2 => {
