@@ -12,7 +12,8 @@
 //! too, and edges are numbered, as there, at the first corner (in face order) that uses
 //! them. Anything else — a vertex with no single fan, an edge used twice the same way or by
 //! more than two faces, a face through a vertex twice or along a degenerate edge — leaves
-//! the level to the general construction.
+//! the level to the general construction. An isolated vertex has no fan and is tagged
+//! non-manifold, as there.
 
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};

@@ -483,7 +483,8 @@ impl Level {
     /// around manifold vertices (OpenSubdiv's `completeTopologyFromFaceVertices`). Edges are
     /// numbered in order of first appearance; an edge met a third time, or met twice in the
     /// same direction, is non-manifold. A second edge is created only when one face would use
-    /// an edge twice, and every degenerate (vertex-to-itself) edge is its own edge.
+    /// an edge twice, and every degenerate (vertex-to-itself) edge is its own edge. Manifold
+    /// meshes get the same level from their vertices' fans, in parallel (`topo/fans.rs`).
     pub fn complete_from_face_vertices(&mut self) {
         if !super::fans::complete_manifold(self) {
             self.complete_any_from_face_vertices();
