@@ -122,7 +122,9 @@ pub fn refine_level(
     };
     let creasing = Crease::new(options.creasing);
     child_face_holes(parent, &mut child, &map);
-    if full {
+    if full && is_plain(parent) {
+        plain_child_tags(&mut child, &map);
+    } else if full {
         child_edge_tags(parent, &mut child, &map, creasing);
         child_vertex_tags(parent, &mut child, &map, creasing);
     } else {
@@ -717,8 +719,34 @@ fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: 
     );
 }
 
+/// Whether `p` has no holes, no sharpness and nothing but default tags: a closed smooth
+/// manifold mesh, the most common input, whose children are all smooth too.
+fn is_plain(p: &Level) -> bool {
+    let default_vertex = VertexTag::default();
+    !p.face_holes.contains(&true)
+        && p.edge_tags.iter().all(|&t| t == EdgeTag::default())
+        && p.vertex_tags.iter().all(|&t| t == default_vertex)
+        && p.edge_sharpness.iter().all(|&s| s == crease::SMOOTH)
+        && p.vertex_sharpness.iter().all(|&s| s == crease::SMOOTH)
+}
+
+/// The tags and sharpness [`child_edge_tags`] and [`child_vertex_tags`] give the children
+/// of a plain level (see [`is_plain`]): every one the default, every sharpness zero. Set as
+/// whole arrays, which fresh (zeroed) memory provides without writing a page.
+fn plain_child_tags(c: &mut Level, m: &ChildMap) {
+    let (ne, nv) = (m.child_edges(), c.vertex_count);
+    c.edge_sharpness = vec![crease::SMOOTH; ne];
+    c.edge_tags = vec![EdgeTag::default(); ne];
+    c.vertex_tags = vec![VertexTag::default(); nv];
+    c.vertex_sharpness = vec![crease::SMOOTH; nv];
+}
+
 /// Holes are inherited by the child faces (OpenSubdiv's `propagateComponentTags`).
 fn child_face_holes(p: &Level, c: &mut Level, m: &ChildMap) {
+    if !p.face_holes.contains(&true) {
+        c.face_holes = vec![false; c.face_count()];
+        return;
+    }
     c.face_holes = match m.split {
         Split::Quads => {
             let off = &p.face_vertices.offsets;
@@ -884,7 +912,7 @@ mod tests {
     use crate::subdiv::refiner::split_of;
     use crate::subdiv::sdc::options::Scheme;
     use crate::subdiv::topo::build::base_level;
-    use crate::subdiv::topo::descriptor::TopologyDescriptor;
+    use crate::subdiv::topo::descriptor::{EdgeCrease, TopologyDescriptor, VertexCorner};
 
     /// The local indices the quad split sets directly equal those found by searching the
     /// incidences, on a mesh with quads, a triangle, a pentagon, a boundary and a
@@ -915,6 +943,63 @@ mod tests {
             let (child, _) = refine_level(&level, split_of(scheme), Options::default(), true);
             child.assert_local_indices_searched("child level");
             level = child;
+        }
+    }
+
+    /// A plain level's children get the tags and sharpness the per-component rules give
+    /// them, at every level of a closed smooth torus under both splits; a level with a
+    /// boundary, a crease, a corner or a hole is not plain.
+    #[test]
+    fn plain_levels_get_the_tags_the_rules_give() {
+        let (nu, nv) = (6, 5);
+        let at = |i: usize, j: usize| (i % nu) * nv + j % nv;
+        let mut quads = Vec::new();
+        let mut triangles = Vec::new();
+        for i in 0..nu {
+            for j in 0..nv {
+                let q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+                quads.push(q.to_vec());
+                triangles.push(vec![q[0], q[1], q[2]]);
+                triangles.push(vec![q[0], q[2], q[3]]);
+            }
+        }
+        let creasing = Crease::new(Options::default().creasing);
+        for (faces, scheme) in [(quads, Scheme::Catmark), (triangles, Scheme::Loop)] {
+            let desc = TopologyDescriptor::from_faces(nu * nv, &faces);
+            let mut level = base_level(&desc, scheme, Options::default()).unwrap();
+            for _ in 0..3 {
+                assert!(is_plain(&level));
+                let (child, map) = refine_level(&level, split_of(scheme), Options::default(), true);
+                let mut by_rules = child.clone();
+                child_edge_tags(&level, &mut by_rules, &map, creasing);
+                child_vertex_tags(&level, &mut by_rules, &map, creasing);
+                assert_eq!(child.edge_tags, by_rules.edge_tags);
+                assert_eq!(child.edge_sharpness, by_rules.edge_sharpness);
+                assert_eq!(child.vertex_tags, by_rules.vertex_tags);
+                assert_eq!(child.vertex_sharpness, by_rules.vertex_sharpness);
+                assert_eq!(child.face_holes, vec![false; child.face_count()]);
+                level = child;
+            }
+            let open = TopologyDescriptor::from_faces(nu * nv, &faces[1..]);
+            let open = base_level(&open, scheme, Options::default()).unwrap();
+            assert!(!is_plain(&open), "a boundary");
+            for change in 0..3 {
+                let mut d = desc.clone();
+                match change {
+                    0 => d.creases.push(EdgeCrease {
+                        v0: at(0, 0),
+                        v1: at(1, 0),
+                        sharpness: 0.5,
+                    }),
+                    1 => d.corners.push(VertexCorner {
+                        vertex: at(2, 2),
+                        sharpness: 1.0,
+                    }),
+                    _ => d.holes.push(3),
+                }
+                let l = base_level(&d, scheme, Options::default()).unwrap();
+                assert!(!is_plain(&l), "change {change}");
+            }
         }
     }
 
