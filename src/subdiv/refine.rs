@@ -121,8 +121,9 @@ pub fn refine_level(
         Split::Triangles => tri_topology(parent, &map, full),
     };
     let creasing = Crease::new(options.creasing);
-    child_face_holes(parent, &mut child, &map);
-    if full && is_plain(parent) {
+    let holes = parent.face_holes.contains(&true);
+    child_face_holes(parent, &mut child, &map, holes);
+    if full && !holes && is_plain(parent) {
         plain_child_tags(&mut child, &map);
     } else if full {
         child_edge_tags(parent, &mut child, &map, creasing);
@@ -719,12 +720,11 @@ fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: 
     );
 }
 
-/// Whether `p` has no holes, no sharpness and nothing but default tags: a closed smooth
-/// manifold mesh, the most common input, whose children are all smooth too.
+/// Whether `p` (which has no holes) has no sharpness and nothing but default tags: a closed
+/// smooth manifold mesh, the most common input, whose children are all smooth too.
 fn is_plain(p: &Level) -> bool {
     let default_vertex = VertexTag::default();
-    !p.face_holes.contains(&true)
-        && p.edge_tags.iter().all(|&t| t == EdgeTag::default())
+    p.edge_tags.iter().all(|&t| t == EdgeTag::default())
         && p.vertex_tags.iter().all(|&t| t == default_vertex)
         && p.edge_sharpness.iter().all(|&s| s == crease::SMOOTH)
         && p.vertex_sharpness.iter().all(|&s| s == crease::SMOOTH)
@@ -741,9 +741,10 @@ fn plain_child_tags(c: &mut Level, m: &ChildMap) {
     c.vertex_sharpness = vec![crease::SMOOTH; nv];
 }
 
-/// Holes are inherited by the child faces (OpenSubdiv's `propagateComponentTags`).
-fn child_face_holes(p: &Level, c: &mut Level, m: &ChildMap) {
-    if !p.face_holes.contains(&true) {
+/// Holes are inherited by the child faces (OpenSubdiv's `propagateComponentTags`); `holes`
+/// says whether `p` has any.
+fn child_face_holes(p: &Level, c: &mut Level, m: &ChildMap, holes: bool) {
+    if !holes {
         c.face_holes = vec![false; c.face_count()];
         return;
     }
@@ -967,8 +968,9 @@ mod tests {
         for (faces, scheme) in [(quads, Scheme::Catmark), (triangles, Scheme::Loop)] {
             let desc = TopologyDescriptor::from_faces(nu * nv, &faces);
             let mut level = base_level(&desc, scheme, Options::default()).unwrap();
+            let plain = |l: &Level| !l.face_holes.contains(&true) && is_plain(l);
             for _ in 0..3 {
-                assert!(is_plain(&level));
+                assert!(plain(&level));
                 let (child, map) = refine_level(&level, split_of(scheme), Options::default(), true);
                 let mut by_rules = child.clone();
                 child_edge_tags(&level, &mut by_rules, &map, creasing);
@@ -982,7 +984,7 @@ mod tests {
             }
             let open = TopologyDescriptor::from_faces(nu * nv, &faces[1..]);
             let open = base_level(&open, scheme, Options::default()).unwrap();
-            assert!(!is_plain(&open), "a boundary");
+            assert!(!plain(&open), "a boundary");
             for change in 0..3 {
                 let mut d = desc.clone();
                 match change {
@@ -998,7 +1000,7 @@ mod tests {
                     _ => d.holes.push(3),
                 }
                 let l = base_level(&d, scheme, Options::default()).unwrap();
-                assert!(!is_plain(&l), "change {change}");
+                assert!(!plain(&l), "change {change}");
             }
         }
     }

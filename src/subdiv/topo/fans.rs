@@ -35,13 +35,7 @@ pub(super) fn complete_manifold(level: &mut Level) -> bool {
     let nc = level.face_vertex_total();
     let fv = &level.face_vertices;
     // The corners at each vertex, in face order (a counting sort of the corners).
-    let mut vf_offsets = vec![0 as Index; nv + 1];
-    for &v in &fv.members {
-        vf_offsets[v as usize + 1] += 1;
-    }
-    for v in 0..nv {
-        vf_offsets[v + 1] += vf_offsets[v];
-    }
+    let vf_offsets = level.corner_offsets();
     let mut corners: Vec<Corner> = vec![(0, 0); nc];
     {
         let mut cursor: Vec<Index> = vf_offsets[..nv].to_vec();

@@ -78,15 +78,8 @@ struct Discovery {
 impl Discovery {
     fn new(level: &Level) -> Discovery {
         let (nv, nc) = (level.vertex_count, level.face_vertex_total());
-        let mut vf_offsets = vec![0 as Index; nv + 1];
-        for &v in &level.face_vertices.members {
-            vf_offsets[v as usize + 1] += 1;
-        }
-        for v in 0..nv {
-            vf_offsets[v + 1] += vf_offsets[v];
-        }
         Discovery {
-            vf_offsets,
+            vf_offsets: level.corner_offsets(),
             ve_slots: vec![0; 2 * nc],
             ve_len: vec![0; nv],
             edge_face_count: Vec::with_capacity(nc),
@@ -472,6 +465,20 @@ impl Level {
                 let [a, b] = self.edge_vertices[e];
                 (a == v0 && b == v1) || (a == v1 && b == v0)
             })
+    }
+
+    /// Where each vertex's corners start when the corners are sorted by vertex (a counting
+    /// sort): the offsets of the vertex-faces relation, `vertex_count + 1` of them.
+    pub(super) fn corner_offsets(&self) -> Vec<Index> {
+        let nv = self.vertex_count;
+        let mut offsets = vec![0 as Index; nv + 1];
+        for &v in &self.face_vertices.members {
+            offsets[v as usize + 1] += 1;
+        }
+        for v in 0..nv {
+            offsets[v + 1] += offsets[v];
+        }
+        offsets
     }
 
     /// Number of face corners (sum of face sizes).
