@@ -15,7 +15,7 @@ use crate::subdiv::sdc::crease::{Crease, Rule};
 use crate::subdiv::sdc::mask::Mask;
 use crate::subdiv::sdc::options::{Scheme, TriangleSubdivision};
 use crate::subdiv::sdc::scheme::{EdgeHood, Rules, Scratch, VertexHood};
-use crate::subdiv::topo::Level;
+use crate::subdiv::topo::{wrap, Level};
 
 /// Elements per parallel task.
 #[cfg(feature = "parallel")]
@@ -145,10 +145,14 @@ pub(crate) fn edge_point_terms(
         } else {
             emit(Source::Vertex(a as usize), 0.375);
             emit(Source::Vertex(b as usize), 0.375);
+            // Loop's faces are all triangles (checked at the base, kept by its split), so
+            // a face's corners are found without reading its offset (a second cache miss).
             let locals = parent.edge_face_locals(e);
+            let corners = &parent.face_vertices.members;
             for i in 0..2 {
-                let fv = parent.face(faces[i] as usize);
-                let opp = fv[(locals[i] as usize + 2) % fv.len()];
+                let f = faces[i] as usize;
+                debug_assert_eq!(parent.face_vertices.offsets[f] as usize, 3 * f);
+                let opp = corners[3 * f + wrap(locals[i] as usize + 2, 3)];
                 emit(Source::Vertex(opp as usize), 0.125);
             }
         }
@@ -185,7 +189,7 @@ pub(crate) fn edge_point_terms(
             let fv = parent.face(f);
             let ein = locals[i] as usize;
             emit(
-                Source::Vertex(fv[(ein + 2) % fv.len()] as usize),
+                Source::Vertex(fv[wrap(ein + 2, fv.len())] as usize),
                 mask.face[i],
             );
         }
@@ -299,7 +303,7 @@ pub(crate) fn limit_terms(
     let locals = level.vertex_face_locals(v);
     for (i, &f) in faces.iter().enumerate().take(mask.face.len()) {
         let fv = level.face(f as usize);
-        let opp = fv[(locals[i] as usize + 2) % fv.len()];
+        let opp = fv[wrap(locals[i] as usize + 2, fv.len())];
         emit(opp as usize, mask.face[i]);
     }
     for (i, &e) in edges.iter().enumerate().take(mask.edge.len()) {

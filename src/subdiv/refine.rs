@@ -10,7 +10,7 @@
 use crate::subdiv::rows::{self, for_rows, for_rows2};
 use crate::subdiv::sdc::crease::{self, is_sharp, vertex_rule, Crease, Rule};
 use crate::subdiv::sdc::options::Options;
-use crate::subdiv::topo::{EdgeTag, Index, Level, LocalIndex, Relation, VertexTag};
+use crate::subdiv::topo::{wrap, EdgeTag, Index, Level, LocalIndex, Relation, VertexTag};
 
 /// How faces split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -252,7 +252,7 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
                 let n = p.face_vertices.count(f);
                 let c0 = first(f);
                 for j in 0..n {
-                    let jn = (j + 1) % n;
+                    let jn = wrap(j + 1, n);
                     out[2 * j] = (c0 + j) as Index;
                     out[2 * j + 1] = (c0 + jn) as Index;
                     loc[2 * j] = if n == 4 { jn as LocalIndex } else { 1 };
@@ -345,7 +345,7 @@ fn quad_topology(p: &Level, m: &ChildMap, full: bool) -> Level {
         |e, out, loc| {
             for (i, (pf, ein)) in p.edge_faces_at(e).enumerate() {
                 let n = p.face_vertices.count(pf);
-                let next = (ein + 1) % n;
+                let next = wrap(ein + 1, n);
                 out[2 * i] = (first(pf) + next) as Index;
                 loc[2 * i] = if n == 4 { ein as LocalIndex } else { 3 };
                 out[2 * i + 1] = (first(pf) + ein) as Index;
@@ -701,7 +701,7 @@ fn fill_half_edge_faces(p: &Level, m: &ChildMap, members: &mut [Index], locals: 
                         (p.face(pf)[ein] != ev[k]) as usize
                     };
                     let a = k * count + i;
-                    out[a] = m.face_child_face(p, pf, (ein + child_of_edge) % n) as Index;
+                    out[a] = m.face_child_face(p, pf, wrap(ein + child_of_edge, n)) as Index;
                     if !loc.is_empty() {
                         // A half is edge `ein` of its child in a quad's split and in a
                         // triangle's four-way split; the first or last edge of a quad child

@@ -57,7 +57,7 @@ fn face_corners(fv: &Relation) -> impl Iterator<Item = (usize, usize, Index, Ind
         let start = fv.offsets[f] as usize;
         let verts = fv.get(f);
         let n = verts.len();
-        (0..n).map(move |j| (f, start + j, verts[j], verts[(j + 1) % n]))
+        (0..n).map(move |j| (f, start + j, verts[j], verts[wrap(j + 1, n)]))
     })
 }
 
@@ -104,6 +104,18 @@ pub type LocalIndex = u16;
 
 /// The most vertices a face may have (OpenSubdiv's `VALENCE_LIMIT`).
 pub const MAX_FACE_SIZE: usize = LocalIndex::MAX as usize;
+
+/// `i % n` for `i < 2 n`: a corner index stepped around a face. One compare instead of a
+/// division, which costs tens of cycles in the loops over every corner of a level.
+#[inline(always)]
+pub fn wrap(i: usize, n: usize) -> usize {
+    debug_assert!(i < 2 * n);
+    if i >= n {
+        i - n
+    } else {
+        i
+    }
+}
 
 /// Tags of an edge.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
