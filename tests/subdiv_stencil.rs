@@ -382,3 +382,82 @@ fn tables_from_parts_are_checked_and_round_trip() {
         Err(Error::InvalidArgument(m)) if m.contains("start at 0")
     ));
 }
+
+/// A torus of `nu` x `nv` quads (or twice as many triangles), built here.
+fn torus(nu: usize, nv: usize, triangles: bool) -> (TopologyDescriptor, Vec<f64>) {
+    let tau = std::f64::consts::TAU;
+    let mut points = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            let (u, v) = (tau * i as f64 / nu as f64, tau * j as f64 / nv as f64);
+            points.extend([
+                (3.0 + v.cos()) * u.cos(),
+                (3.0 + v.cos()) * u.sin(),
+                v.sin(),
+            ]);
+        }
+    }
+    let at = |i: usize, j: usize| (i % nu) * nv + j % nv;
+    let mut desc = TopologyDescriptor {
+        vertex_count: nu * nv,
+        ..Default::default()
+    };
+    for i in 0..nu {
+        for j in 0..nv {
+            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+            if triangles {
+                desc.face_counts.extend([3, 3]);
+                desc.face_vertices.extend([a, b, c, a, c, d]);
+            } else {
+                desc.face_counts.push(4);
+                desc.face_vertices.extend([a, b, c, d]);
+            }
+        }
+    }
+    (desc, points)
+}
+
+/// Level-1 tables of a few thousand rows are kept in the blocks their parallel tasks built:
+/// every stencil, the whole-table slices, the copy into one array and the application must
+/// read them as one table.
+#[test]
+fn tables_kept_in_blocks_read_as_one_table() {
+    for (scheme, triangles) in [(Scheme::Catmark, false), (Scheme::Loop, true)] {
+        let (desc, base) = torus(48, 40, triangles);
+        let r = Refiner::try_new(&desc, scheme, Options::default(), 1).unwrap();
+        let st = r.stencils(1).unwrap();
+        assert_eq!(st.len(), r.level(1).unwrap().vertex_count);
+        assert!(
+            st.len() > 4 * 1024,
+            "{scheme:?}: too few rows for several blocks"
+        );
+        let (o, idx, w) = (st.offsets(), st.indices(), st.weights());
+        assert_eq!(o.len(), st.len() + 1);
+        assert_eq!((o[0] as usize, o[st.len()] as usize), (0, st.entries()));
+        assert_eq!((idx.len(), w.len()), (st.entries(), st.entries()));
+        for i in 0..st.len() {
+            let (a, b) = (o[i] as usize, o[i + 1] as usize);
+            assert_eq!(
+                st.stencil(i),
+                (&idx[a..b], &w[a..b]),
+                "{scheme:?} stencil {i}"
+            );
+        }
+        let (cv, o, idx, w) = st.clone().into_parts();
+        let flat = StencilTable::from_parts(cv, o, idx, w).unwrap();
+        assert_eq!(flat, st);
+        // Width 3 takes the fixed-width kernel, 5 the general one; both bit for bit.
+        for width in [3, 5] {
+            let src: Vec<f64> = (0..width * cv)
+                .map(|k| base[k % base.len()] + k as f64)
+                .collect();
+            let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+            assert_eq!(
+                bits(st.apply(width, &src).unwrap()),
+                bits(flat.apply(width, &src).unwrap()),
+                "{scheme:?} width {width}"
+            );
+        }
+        check_interpolation(&format!("{scheme:?} torus"), &r, &base);
+    }
+}

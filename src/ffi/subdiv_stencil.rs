@@ -90,7 +90,7 @@ impl Out {
     /// # Safety
     /// Each array writable for its length (or NULL with length 0); `needed_*` writable.
     unsafe fn write(&self, t: &StencilTable) -> Result<()> {
-        let (n_off, n_ent) = (t.offsets.len(), t.indices.len());
+        let (n_off, n_ent) = (t.len() + 1, t.entries());
         // SAFETY: checked non-NULL; caller contract.
         unsafe {
             self.needed_offsets.write(n_off);
@@ -101,14 +101,16 @@ impl Out {
         ensure_room(self.weights_len, n_ent)?;
         // SAFETY: caller contract; lengths checked above (offsets has at least one value).
         unsafe {
-            slice_mut(self.offsets, self.offsets_len, "offsets")?[..n_off]
-                .copy_from_slice(&t.offsets);
-            if n_ent > 0 {
-                slice_mut(self.indices, self.indices_len, "indices")?[..n_ent]
-                    .copy_from_slice(&t.indices);
-                slice_mut(self.weights, self.weights_len, "weights")?[..n_ent]
-                    .copy_from_slice(&t.weights);
-            }
+            let offsets = &mut slice_mut(self.offsets, self.offsets_len, "offsets")?[..n_off];
+            let (indices, weights) = if n_ent > 0 {
+                (
+                    &mut slice_mut(self.indices, self.indices_len, "indices")?[..n_ent],
+                    &mut slice_mut(self.weights, self.weights_len, "weights")?[..n_ent],
+                )
+            } else {
+                (&mut [][..], &mut [][..])
+            };
+            t.copy_into(offsets, indices, weights);
         }
         Ok(())
     }
@@ -314,7 +316,7 @@ pub unsafe extern "C" fn kw_subdiv_stencil_table_sizes(
         non_null(entry_count, "entry_count")?;
         control_vertex_count.write(t.control_vertices);
         stencil_count.write(t.len());
-        entry_count.write(t.indices.len());
+        entry_count.write(t.entries());
         Ok(())
     })
 }

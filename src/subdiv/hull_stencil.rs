@@ -619,12 +619,7 @@ fn assemble(
                 ws.copy_from_slice(lw);
             },
         );
-        tables.push(StencilTable {
-            control_vertices: nv,
-            offsets,
-            indices,
-            weights,
-        });
+        tables.push(StencilTable::contiguous(nv, offsets, indices, weights));
     }
     Some(Ok(tables))
 }
@@ -678,17 +673,19 @@ mod tests {
 
     fn same_rows(t: &StencilTable, expected: &StencilTable, what: &str, level: usize) {
         assert_eq!(
-            t.offsets, expected.offsets,
+            t.offsets(),
+            expected.offsets(),
             "{what}: row sizes, level {level}"
         );
         assert_eq!(
-            t.indices, expected.indices,
+            t.indices(),
+            expected.indices(),
             "{what}: indices, level {level}"
         );
         let bits = |w: &[f64]| w.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(
-            bits(&t.weights),
-            bits(&expected.weights),
+            bits(t.weights()),
+            bits(expected.weights()),
             "{what}: weights, level {level}"
         );
     }

@@ -35,12 +35,24 @@ const ROWS: usize = 1024;
 /// The rows are valid by construction (offsets from 0 to the entry count, non-decreasing,
 /// indices below the control vertex count, finite weights), so applying a table checks only
 /// the data.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// A table built level by level keeps its rows in the blocks of consecutive rows that the
+/// parallel tasks built (each with offsets from 0), as OpenSubdiv's factory does not: copying
+/// them into one array wrote the table a second time (a sixth of a level-1 build) and held
+/// both copies at the peak. Applying, reading a stencil and copying the rows out (as the C
+/// ABI does) work on the blocks; [`StencilTable::offsets`] and the other slices of the whole
+/// table are assembled once, on the first request.
+#[derive(Debug, Clone)]
 pub struct StencilTable {
     pub(crate) control_vertices: usize,
-    pub(crate) offsets: Vec<u32>,
-    pub(crate) indices: Vec<u32>,
-    pub(crate) weights: Vec<f64>,
+    /// At least one block; none empty unless it is the only one.
+    blocks: Vec<Part>,
+    /// The first row of each block, then the row count.
+    row_starts: Vec<usize>,
+    /// The first entry of each block, then the entry count.
+    entry_starts: Vec<usize>,
+    /// The rows as one block, when there are several.
+    flat: std::sync::OnceLock<Part>,
 }
 
 /// Limit stencils of the last level's vertices: positions and the two tangents, each over
@@ -57,6 +69,7 @@ pub struct LimitStencilTable {
 
 /// Up to [`ROWS`] consecutive rows, built by one task: local offsets (starting at 0),
 /// indices and weights.
+#[derive(Debug, Clone)]
 struct Part {
     offsets: Vec<u32>,
     indices: Vec<u32>,
@@ -64,7 +77,7 @@ struct Part {
 }
 
 /// The rows of one level in parts of [`ROWS`] rows, read in place while the next level is
-/// built, and concatenated into a [`StencilTable`] only at the requested level.
+/// built, and kept as the blocks of a [`StencilTable`] at the requested level.
 struct Rows {
     parts: Vec<Part>,
     len: usize,
@@ -272,60 +285,12 @@ impl Groups {
     }
 }
 
-/// Concatenates groups of rows into one table, checking that entry counts fit `u32`. The
-/// parts are copied by parallel tasks into their places (so the table's fresh pages fault in
-/// on every core), and each part is released once copied, so the peak is not the parts plus
-/// the whole table.
-fn concat(control_vertices: usize, groups: Vec<Rows>) -> Result<StencilTable> {
-    let rows: usize = groups.iter().map(|g| g.len).sum();
-    let parts: Vec<Part> = groups.into_iter().flat_map(|g| g.parts).collect();
-    let total: usize = parts.iter().map(|p| p.indices.len()).sum();
-    if total > u32::MAX as usize {
-        return Err(Error::SizeOverflow {
-            what: "stencil table",
-        });
-    }
-    let bytes = (rows + 1)
-        .saturating_mul(4)
-        .saturating_add(total.saturating_mul(12));
-    if bytes > crate::limits::memory_budget(isize::MAX as usize) {
-        return Err(Error::AllocationFailed { bytes });
-    }
-    let mut table = StencilTable {
+/// The table of groups of rows, their parts kept as its blocks.
+fn table_of(control_vertices: usize, groups: Vec<Rows>) -> Result<StencilTable> {
+    StencilTable::from_blocks(
         control_vertices,
-        offsets: vec![0; rows + 1],
-        indices: vec![0; total],
-        weights: vec![0.0; total],
-    };
-    // Each part's destination: its rows' offsets and its entries.
-    let mut jobs = Vec::with_capacity(parts.len());
-    let (mut offsets, mut indices, mut weights) = (
-        &mut table.offsets[1..],
-        &mut table.indices[..],
-        &mut table.weights[..],
-    );
-    let mut base = 0u32;
-    for p in parts {
-        let (r, e) = (p.offsets.len() - 1, p.indices.len());
-        let (o, o_rest) = std::mem::take(&mut offsets).split_at_mut(r);
-        let (i, i_rest) = std::mem::take(&mut indices).split_at_mut(e);
-        let (w, w_rest) = std::mem::take(&mut weights).split_at_mut(e);
-        (offsets, indices, weights) = (o_rest, i_rest, w_rest);
-        jobs.push((p, base, o, i, w));
-        base += e as u32;
-    }
-    let copy = |(p, base, o, i, w): (Part, u32, &mut [u32], &mut [u32], &mut [f64])| {
-        for (d, &s) in o.iter_mut().zip(&p.offsets[1..]) {
-            *d = base + s;
-        }
-        i.copy_from_slice(&p.indices);
-        w.copy_from_slice(&p.weights);
-    };
-    #[cfg(feature = "parallel")]
-    jobs.into_par_iter().for_each(copy);
-    #[cfg(not(feature = "parallel"))]
-    jobs.into_iter().for_each(copy);
-    Ok(table)
+        groups.into_iter().flat_map(|g| g.parts).collect(),
+    )
 }
 
 /// The rows of `level` over the base vertices, as groups (vertex, face and edge points).
@@ -344,6 +309,63 @@ pub(crate) fn level_groups(refiner: &Refiner, level: usize) -> Groups {
 }
 
 impl StencilTable {
+    /// The table of the rows of `blocks`, in order; an error when the entries exceed 32-bit
+    /// offsets.
+    fn from_blocks(control_vertices: usize, blocks: Vec<Part>) -> Result<StencilTable> {
+        let mut blocks: Vec<Part> = blocks.into_iter().filter(|b| b.offsets.len() > 1).collect();
+        if blocks.is_empty() {
+            blocks.push(Part {
+                offsets: vec![0],
+                indices: Vec::new(),
+                weights: Vec::new(),
+            });
+        }
+        let mut row_starts = Vec::with_capacity(blocks.len() + 1);
+        let mut entry_starts = Vec::with_capacity(blocks.len() + 1);
+        let (mut rows, mut entries) = (0, 0);
+        for b in &blocks {
+            row_starts.push(rows);
+            entry_starts.push(entries);
+            rows += b.offsets.len() - 1;
+            entries += b.indices.len();
+        }
+        row_starts.push(rows);
+        entry_starts.push(entries);
+        if entries > u32::MAX as usize {
+            return Err(Error::SizeOverflow {
+                what: "stencil table",
+            });
+        }
+        Ok(StencilTable {
+            control_vertices,
+            blocks,
+            row_starts,
+            entry_starts,
+            flat: std::sync::OnceLock::new(),
+        })
+    }
+
+    /// A table of valid compressed rows in one block.
+    pub(crate) fn contiguous(
+        control_vertices: usize,
+        offsets: Vec<u32>,
+        indices: Vec<u32>,
+        weights: Vec<f64>,
+    ) -> StencilTable {
+        let (rows, entries) = (offsets.len() - 1, indices.len());
+        StencilTable {
+            control_vertices,
+            blocks: vec![Part {
+                offsets,
+                indices,
+                weights,
+            }],
+            row_starts: vec![0, rows],
+            entry_starts: vec![0, entries],
+            flat: std::sync::OnceLock::new(),
+        }
+    }
+
     /// The identity table of `n` control vertices (each its own stencil, weight 1).
     pub fn identity(n: usize) -> Result<StencilTable> {
         if n > u32::MAX as usize {
@@ -351,12 +373,12 @@ impl StencilTable {
                 what: "stencil table",
             });
         }
-        Ok(StencilTable {
-            control_vertices: n,
-            offsets: (0..=n as u32).collect(),
-            indices: (0..n as u32).collect(),
-            weights: vec![1.0; n],
-        })
+        Ok(StencilTable::contiguous(
+            n,
+            (0..=n as u32).collect(),
+            (0..n as u32).collect(),
+            vec![1.0; n],
+        ))
     }
 
     /// A table from compressed rows, checked as [`apply_csr`] checks them.
@@ -367,22 +389,76 @@ impl StencilTable {
         weights: Vec<f64>,
     ) -> Result<StencilTable> {
         check_rows(control_vertices, &offsets, &indices, &weights)?;
-        Ok(StencilTable {
+        Ok(StencilTable::contiguous(
             control_vertices,
             offsets,
             indices,
             weights,
-        })
+        ))
     }
 
     /// The control vertex count, offsets, indices and weights.
-    pub fn into_parts(self) -> (usize, Vec<u32>, Vec<u32>, Vec<f64>) {
+    pub fn into_parts(mut self) -> (usize, Vec<u32>, Vec<u32>, Vec<f64>) {
+        let flat = match self.blocks.len() {
+            1 => self.blocks.pop().expect("one block"),
+            _ => match self.flat.take() {
+                Some(flat) => flat,
+                None => self.assemble(),
+            },
+        };
         (
             self.control_vertices,
-            self.offsets,
-            self.indices,
-            self.weights,
+            flat.offsets,
+            flat.indices,
+            flat.weights,
         )
+    }
+
+    /// The rows as one block: the only one, or all of them assembled once.
+    fn flat(&self) -> &Part {
+        match self.blocks.as_slice() {
+            [one] => one,
+            _ => self.flat.get_or_init(|| self.assemble()),
+        }
+    }
+
+    /// All blocks copied into one.
+    fn assemble(&self) -> Part {
+        let mut flat = Part {
+            offsets: vec![0; self.len() + 1],
+            indices: vec![0; self.entries()],
+            weights: vec![0.0; self.entries()],
+        };
+        self.copy_into(&mut flat.offsets, &mut flat.indices, &mut flat.weights);
+        flat
+    }
+
+    /// Copies the rows into compressed-row arrays of exactly `len() + 1` offsets and
+    /// `entries()` indices and weights, by parallel tasks (so that fresh pages of the
+    /// destination fault in on every core).
+    pub(crate) fn copy_into(&self, offsets: &mut [u32], indices: &mut [u32], weights: &mut [f64]) {
+        offsets[0] = 0;
+        let mut jobs = Vec::with_capacity(self.blocks.len());
+        let (mut o_rest, mut i_rest, mut w_rest) = (&mut offsets[1..], indices, weights);
+        for (b, block) in self.blocks.iter().enumerate() {
+            let (r, e) = (block.offsets.len() - 1, block.indices.len());
+            let (o, o_tail) = std::mem::take(&mut o_rest).split_at_mut(r);
+            let (i, i_tail) = std::mem::take(&mut i_rest).split_at_mut(e);
+            let (w, w_tail) = std::mem::take(&mut w_rest).split_at_mut(e);
+            (o_rest, i_rest, w_rest) = (o_tail, i_tail, w_tail);
+            jobs.push((block, self.entry_starts[b] as u32, o, i, w));
+        }
+        let copy = |(block, base, o, i, w): (&Part, u32, &mut [u32], &mut [u32], &mut [f64])| {
+            for (d, &s) in o.iter_mut().zip(&block.offsets[1..]) {
+                *d = base + s;
+            }
+            i.copy_from_slice(&block.indices);
+            w.copy_from_slice(&block.weights);
+        };
+        #[cfg(feature = "parallel")]
+        jobs.into_par_iter().for_each(copy);
+        #[cfg(not(feature = "parallel"))]
+        jobs.into_iter().for_each(copy);
     }
 
     /// Number of control (source) vertices the indices refer to.
@@ -392,27 +468,27 @@ impl StencilTable {
 
     /// Row starts, one per stencil plus the end (`offsets()[0] == 0`).
     pub fn offsets(&self) -> &[u32] {
-        &self.offsets
+        &self.flat().offsets
     }
 
     /// Control-vertex indices, row after row.
     pub fn indices(&self) -> &[u32] {
-        &self.indices
+        &self.flat().indices
     }
 
     /// Weights, parallel to [`StencilTable::indices`].
     pub fn weights(&self) -> &[f64] {
-        &self.weights
+        &self.flat().weights
     }
 
     /// Number of entries (index-weight pairs) of all rows.
     pub fn entries(&self) -> usize {
-        self.indices.len()
+        self.entry_starts[self.blocks.len()]
     }
 
     /// Number of stencils (destination points).
     pub fn len(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        self.row_starts[self.blocks.len()]
     }
 
     /// Whether the table has no stencils.
@@ -423,8 +499,14 @@ impl StencilTable {
     /// The indices and weights of stencil `i` (panics when `i >= len()`).
     #[inline]
     pub fn stencil(&self, i: usize) -> (&[u32], &[f64]) {
-        let (a, b) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-        (&self.indices[a..b], &self.weights[a..b])
+        let b = match self.blocks.len() {
+            1 => 0,
+            _ => self.row_starts.partition_point(|&s| s <= i) - 1,
+        };
+        let block = &self.blocks[b];
+        let k = i - self.row_starts[b];
+        let (a, e) = (block.offsets[k] as usize, block.offsets[k + 1] as usize);
+        (&block.indices[a..e], &block.weights[a..e])
     }
 
     /// The points of the table from control-vertex data `src` (`width` values per control
@@ -443,8 +525,37 @@ impl StencilTable {
     /// buffer lengths, [`Error::NonFinite`] for NaN or infinite input (`dst` untouched).
     pub fn apply_into(&self, width: usize, src: &[f64], dst: &mut [f64]) -> Result<()> {
         check_apply(self.control_vertices, self.len(), width, src, dst)?;
-        apply_rows(&self.offsets, &self.indices, &self.weights, width, src, dst);
+        if let [one] = self.blocks.as_slice() {
+            apply_rows(&one.offsets, &one.indices, &one.weights, width, src, dst);
+            return Ok(());
+        }
+        // Each block into its own rows of `dst` (a block is a task's worth of rows).
+        let mut jobs = Vec::with_capacity(self.blocks.len());
+        let mut rest = dst;
+        for block in &self.blocks {
+            let n = (block.offsets.len() - 1) * width;
+            let (out, tail) = std::mem::take(&mut rest).split_at_mut(n);
+            rest = tail;
+            jobs.push((block, out));
+        }
+        let run = |(b, out): (&Part, &mut [f64])| {
+            apply_serial(&b.offsets, &b.indices, &b.weights, width, src, 0, out)
+        };
+        #[cfg(feature = "parallel")]
+        jobs.into_par_iter().for_each(run);
+        #[cfg(not(feature = "parallel"))]
+        jobs.into_iter().for_each(run);
         Ok(())
+    }
+}
+
+impl PartialEq for StencilTable {
+    /// The same control vertex count and the same rows, however they are split in blocks.
+    fn eq(&self, other: &StencilTable) -> bool {
+        self.control_vertices == other.control_vertices
+            && self.len() == other.len()
+            && self.entries() == other.entries()
+            && (0..self.len()).all(|i| self.stencil(i) == other.stencil(i))
     }
 }
 
@@ -496,7 +607,28 @@ fn apply_rows(
     src: &[f64],
     dst: &mut [f64],
 ) {
-    let rows = |first: usize, out: &mut [f64]| match width {
+    #[cfg(feature = "parallel")]
+    dst.par_chunks_mut(APPLY_ROWS * width)
+        .enumerate()
+        .for_each(|(c, out)| {
+            apply_serial(offsets, indices, weights, width, src, c * APPLY_ROWS, out)
+        });
+    #[cfg(not(feature = "parallel"))]
+    apply_serial(offsets, indices, weights, width, src, 0, dst);
+}
+
+/// Rows `first..` of checked rows applied to `src` into `out` (as many rows as it holds), on
+/// this thread.
+fn apply_serial(
+    offsets: &[u32],
+    indices: &[u32],
+    weights: &[f64],
+    width: usize,
+    src: &[f64],
+    first: usize,
+    out: &mut [f64],
+) {
+    match width {
         1 => rows_fixed::<1>(offsets, indices, weights, src, first, out),
         2 => rows_fixed::<2>(offsets, indices, weights, src, first, out),
         3 => rows_fixed::<3>(offsets, indices, weights, src, first, out),
@@ -514,13 +646,7 @@ fn apply_rows(
                 }
             }
         }
-    };
-    #[cfg(feature = "parallel")]
-    dst.par_chunks_mut(APPLY_ROWS * width)
-        .enumerate()
-        .for_each(|(c, out)| rows(c * APPLY_ROWS, out));
-    #[cfg(not(feature = "parallel"))]
-    rows(0, dst);
+    }
 }
 
 /// Rows per parallel task of an application (a task streams about 100 KiB of table).
@@ -677,12 +803,13 @@ impl Refiner {
         // Only the range is checked: the rows read the stored levels, so the last level's
         // complete topology (about 60 MB for 100k quads at level 1) is not built for them.
         self.level_faces(level)?;
-        // At level 1 a stencil is one mask over base points. A quad split still gains from
-        // templates (four rows per face to copy for one key: catmark 100k faces, 43 → 40 ms
-        // on warm memory, 70 → 39 ms on fresh, and a smaller peak), a triangle split does
-        // not (two rows per face, larger hulls: Loop 100k, 17.5 → 32 ms).
-        let templates = match (level, self.maps.first().map(|m| m.split)) {
-            (0, _) | (1, Some(Split::Triangles)) => None,
+        // At level 1 a stencil is one mask over base points, built directly: with the rows
+        // kept in the blocks they were built in, gathering each face's hull for a template
+        // costs more than the masks (catmark 100k faces, one thread: templates 117–122 ms,
+        // level by level 86–93 ms before the blocks were kept, on a loaded machine where
+        // OpenSubdiv took 147–167 ms).
+        let templates = match level {
+            0 | 1 => None,
             _ => crate::subdiv::hull_stencil::from_templates(self, level, false),
         };
         match templates {
@@ -694,7 +821,7 @@ impl Refiner {
     /// [`Refiner::stencils`] built level by level over the whole mesh, as OpenSubdiv builds
     /// them (the templates of [`crate::subdiv::hull_stencil`] give the same table).
     pub(crate) fn stencils_by_levels(&self, level: usize) -> Result<StencilTable> {
-        concat(self.levels[0].vertex_count, level_rows(self, level))
+        table_of(self.levels[0].vertex_count, level_rows(self, level))
     }
 
     /// The limit stencils (positions and both tangents) of the last level's vertices over
@@ -722,7 +849,7 @@ impl Refiner {
         let last = self.max_level();
         let cv = self.levels[0].vertex_count;
         let groups = level_groups(self, last);
-        let table = |kind| concat(cv, vec![limit_rows(self, &groups, kind)?]);
+        let table = |kind| table_of(cv, vec![limit_rows(self, &groups, kind)?]);
         Ok(LimitStencilTable {
             positions: table(LimitKind::Position)?,
             tangent1: table(LimitKind::Tangent1)?,
