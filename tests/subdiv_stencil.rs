@@ -5,6 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
+mod common;
+
 use knotwork::mesh::{scheme_from_file_name, ObjMesh};
 use knotwork::subdiv::{
     EdgeCrease, Options, Refiner, Scheme, StencilTable, TopologyDescriptor, VertexCorner,
@@ -383,47 +385,13 @@ fn tables_from_parts_are_checked_and_round_trip() {
     ));
 }
 
-/// A torus of `nu` x `nv` quads (or twice as many triangles), built here.
-fn torus(nu: usize, nv: usize, triangles: bool) -> (TopologyDescriptor, Vec<f64>) {
-    let tau = std::f64::consts::TAU;
-    let mut points = Vec::new();
-    for i in 0..nu {
-        for j in 0..nv {
-            let (u, v) = (tau * i as f64 / nu as f64, tau * j as f64 / nv as f64);
-            points.extend([
-                (3.0 + v.cos()) * u.cos(),
-                (3.0 + v.cos()) * u.sin(),
-                v.sin(),
-            ]);
-        }
-    }
-    let at = |i: usize, j: usize| (i % nu) * nv + j % nv;
-    let mut desc = TopologyDescriptor {
-        vertex_count: nu * nv,
-        ..Default::default()
-    };
-    for i in 0..nu {
-        for j in 0..nv {
-            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-            if triangles {
-                desc.face_counts.extend([3, 3]);
-                desc.face_vertices.extend([a, b, c, a, c, d]);
-            } else {
-                desc.face_counts.push(4);
-                desc.face_vertices.extend([a, b, c, d]);
-            }
-        }
-    }
-    (desc, points)
-}
-
 /// Level-1 tables of a few thousand rows are kept in the blocks their parallel tasks built:
 /// every stencil, the whole-table slices, the copy into one array and the application must
 /// read them as one table.
 #[test]
 fn tables_kept_in_blocks_read_as_one_table() {
     for (scheme, triangles) in [(Scheme::Catmark, false), (Scheme::Loop, true)] {
-        let (desc, base) = torus(48, 40, triangles);
+        let (desc, base) = common::torus(48, 40, triangles);
         let r = Refiner::try_new(&desc, scheme, Options::default(), 1).unwrap();
         let st = r.stencils(1).unwrap();
         assert_eq!(st.len(), r.level(1).unwrap().vertex_count);
