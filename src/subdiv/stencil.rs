@@ -195,6 +195,10 @@ fn build_rows(
             }
             part.offsets.push(part.indices.len() as u32);
         }
+        // The part stays in the table: give back the reserve it did not use (shrinking a
+        // block in place copies nothing).
+        part.indices.shrink_to_fit();
+        part.weights.shrink_to_fit();
         part
     };
     let chunks = n.div_ceil(ROWS);
