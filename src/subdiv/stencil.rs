@@ -37,9 +37,9 @@ const ROWS: usize = 1024;
 /// the data.
 ///
 /// A table built level by level keeps its rows in the blocks of consecutive rows that the
-/// parallel tasks built (each with offsets from 0), as OpenSubdiv's factory does not: copying
-/// them into one array wrote the table a second time (a sixth of a level-1 build) and held
-/// both copies at the peak. Applying, reading a stencil and copying the rows out (as the C
+/// parallel tasks built (each with offsets from 0) rather than in one array as OpenSubdiv's
+/// does: copying them into one array wrote the table a second time (a sixth of a level-1
+/// build) and held both copies at the peak. Applying, reading a stencil and copying the rows out (as the C
 /// ABI does) work on the blocks; [`StencilTable::offsets`] and the other slices of the whole
 /// table are assembled once, on the first request.
 #[derive(Debug, Clone)]
@@ -442,27 +442,19 @@ impl StencilTable {
     /// destination fault in on every core).
     pub(crate) fn copy_into(&self, offsets: &mut [u32], indices: &mut [u32], weights: &mut [f64]) {
         offsets[0] = 0;
-        let mut jobs = Vec::with_capacity(self.blocks.len());
-        let (mut o_rest, mut i_rest, mut w_rest) = (&mut offsets[1..], indices, weights);
-        for (b, block) in self.blocks.iter().enumerate() {
-            let (r, e) = (block.offsets.len() - 1, block.indices.len());
-            let (o, o_tail) = std::mem::take(&mut o_rest).split_at_mut(r);
-            let (i, i_tail) = std::mem::take(&mut i_rest).split_at_mut(e);
-            let (w, w_tail) = std::mem::take(&mut w_rest).split_at_mut(e);
-            (o_rest, i_rest, w_rest) = (o_tail, i_tail, w_tail);
-            jobs.push((block, self.entry_starts[b] as u32, o, i, w));
-        }
-        let copy = |(block, base, o, i, w): (&Part, u32, &mut [u32], &mut [u32], &mut [f64])| {
-            for (d, &s) in o.iter_mut().zip(&block.offsets[1..]) {
-                *d = base + s;
-            }
-            i.copy_from_slice(&block.indices);
-            w.copy_from_slice(&block.weights);
-        };
+        let rows = self.blocks.iter().map(|b| b.offsets.len() - 1);
+        let entries = || self.blocks.iter().map(|b| b.indices.len());
+        let jobs = self.blocks.iter().zip(&self.entry_starts).zip(
+            split_runs(&mut offsets[1..], rows)
+                .into_iter()
+                .zip(split_runs(indices, entries()))
+                .zip(split_runs(weights, entries())),
+        );
+        let copy = |((block, &base), ((o, i), w))| copy_block(block, base as u32, o, i, w);
         #[cfg(feature = "parallel")]
-        jobs.into_par_iter().for_each(copy);
+        jobs.collect::<Vec<_>>().into_par_iter().for_each(copy);
         #[cfg(not(feature = "parallel"))]
-        jobs.into_iter().for_each(copy);
+        jobs.for_each(copy);
     }
 
     /// Number of control (source) vertices the indices refer to.
@@ -503,10 +495,7 @@ impl StencilTable {
     /// The indices and weights of stencil `i` (panics when `i >= len()`).
     #[inline]
     pub fn stencil(&self, i: usize) -> (&[u32], &[f64]) {
-        let b = match self.blocks.len() {
-            1 => 0,
-            _ => self.row_starts.partition_point(|&s| s <= i) - 1,
-        };
+        let b = self.row_starts.partition_point(|&s| s <= i) - 1;
         let block = &self.blocks[b];
         let k = i - self.row_starts[b];
         let (a, e) = (block.offsets[k] as usize, block.offsets[k + 1] as usize);
@@ -534,21 +523,15 @@ impl StencilTable {
             return Ok(());
         }
         // Each block into its own rows of `dst` (a block is a task's worth of rows).
-        let mut jobs = Vec::with_capacity(self.blocks.len());
-        let mut rest = dst;
-        for block in &self.blocks {
-            let n = (block.offsets.len() - 1) * width;
-            let (out, tail) = std::mem::take(&mut rest).split_at_mut(n);
-            rest = tail;
-            jobs.push((block, out));
-        }
+        let rows = self.blocks.iter().map(|b| (b.offsets.len() - 1) * width);
+        let jobs = self.blocks.iter().zip(split_runs(dst, rows));
         let run = |(b, out): (&Part, &mut [f64])| {
             apply_serial(&b.offsets, &b.indices, &b.weights, width, src, 0, out)
         };
         #[cfg(feature = "parallel")]
-        jobs.into_par_iter().for_each(run);
+        jobs.collect::<Vec<_>>().into_par_iter().for_each(run);
         #[cfg(not(feature = "parallel"))]
-        jobs.into_iter().for_each(run);
+        jobs.for_each(run);
         Ok(())
     }
 }
@@ -561,6 +544,32 @@ impl PartialEq for StencilTable {
             && self.entries() == other.entries()
             && (0..self.len()).all(|i| self.stencil(i) == other.stencil(i))
     }
+}
+
+/// Block `block`'s rows into their places: offsets rebased on `base`, the entries copied.
+fn copy_block(
+    block: &Part,
+    base: u32,
+    offsets: &mut [u32],
+    indices: &mut [u32],
+    weights: &mut [f64],
+) {
+    for (d, &s) in offsets.iter_mut().zip(&block.offsets[1..]) {
+        *d = base + s;
+    }
+    indices.copy_from_slice(&block.indices);
+    weights.copy_from_slice(&block.weights);
+}
+
+/// `slice` cut into consecutive runs of the lengths given (which sum to at most its length).
+fn split_runs<T>(mut slice: &mut [T], lens: impl Iterator<Item = usize>) -> Vec<&mut [T]> {
+    let mut runs = Vec::with_capacity(lens.size_hint().0);
+    for n in lens {
+        let (run, rest) = std::mem::take(&mut slice).split_at_mut(n);
+        runs.push(run);
+        slice = rest;
+    }
+    runs
 }
 
 /// Checks the data of an application: width, lengths, finite input.

@@ -108,7 +108,7 @@ pub const MAX_FACE_SIZE: usize = LocalIndex::MAX as usize;
 /// `i % n` for `i < 2 n`: a corner index stepped around a face. One compare instead of a
 /// division, which costs tens of cycles in the loops over every corner of a level.
 #[inline(always)]
-pub fn wrap(i: usize, n: usize) -> usize {
+pub(crate) fn wrap(i: usize, n: usize) -> usize {
     debug_assert!(i < 2 * n);
     if i >= n {
         i - n

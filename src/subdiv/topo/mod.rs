@@ -7,4 +7,5 @@ mod fans;
 mod fvar_check;
 pub mod level;
 
-pub use level::{wrap, EdgeTag, Index, Level, LocalIndex, Relation, VertexTag, MAX_FACE_SIZE};
+pub(crate) use level::wrap;
+pub use level::{EdgeTag, Index, Level, LocalIndex, Relation, VertexTag, MAX_FACE_SIZE};
