@@ -26,6 +26,7 @@ use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
+use crate::subdiv::marks::Marks;
 use crate::subdiv::primvar::LimitKind;
 use crate::subdiv::refine::Split;
 use crate::subdiv::refiner::Refiner;
@@ -48,10 +49,10 @@ const MIN_SHARE: usize = 16;
 /// is one of the last few met.
 type KeyMap<V> = HashMap<Vec<u32>, V>;
 
-/// Per-task scratch for gathering hulls: each base vertex's local number (`u32::MAX` when
+/// Per-task scratch for gathering hulls: each base vertex's local number ([`Marks::NONE`] when
 /// not in the hull being gathered) and the hull's faces.
 struct Scratch {
-    local: Vec<u32>,
+    local: Marks,
     faces: Vec<Index>,
     /// Whether any edge, any vertex of the base level is sharp: keys leave out the
     /// sharpness of a mesh that has none.
@@ -62,7 +63,7 @@ struct Scratch {
 impl Scratch {
     fn new(base: &Level, (sharp_edges, sharp_vertices): (bool, bool)) -> Scratch {
         Scratch {
-            local: vec![u32::MAX; base.vertex_count],
+            local: Marks::take(base.vertex_count),
             faces: Vec::new(),
             sharp_edges,
             sharp_vertices,
@@ -84,7 +85,7 @@ impl Scratch {
             key.push(verts.len() as u32);
             for &v in verts {
                 let l = &mut self.local[v as usize];
-                if *l == u32::MAX {
+                if *l == Marks::NONE {
                     *l = (hull.len() - start) as u32;
                     hull.push(v);
                 }
@@ -102,7 +103,7 @@ impl Scratch {
             if self.sharp_vertices {
                 key.push(base.vertex_sharpness[v as usize].to_bits());
             }
-            self.local[v as usize] = u32::MAX;
+            self.local[v as usize] = Marks::NONE;
         }
     }
 }

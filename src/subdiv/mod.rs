@@ -9,6 +9,7 @@ pub mod fvar;
 pub mod fvar_primvar;
 pub(crate) mod hull_stencil;
 pub mod limit_surface;
+pub(crate) mod marks;
 pub mod primvar;
 pub mod refine;
 pub mod refiner;

@@ -106,11 +106,23 @@ fn child_sharpness(parent: &Level, child: &Level, cv: usize) -> f32 {
     }
 }
 
+/// `1 / n`, the weight of each of a face's `n` vertices in its centroid. Triangles and quads
+/// take the correctly rounded constant, the same double as the division, without its latency
+/// (a stencil row of level 1 takes this weight for every face around its point).
+#[inline]
+pub(crate) fn centroid_weight(n: usize) -> f64 {
+    match n {
+        3 => 1.0 / 3.0,
+        4 => 0.25,
+        _ => 1.0 / n as f64,
+    }
+}
+
 /// The mask of the child point of parent face `f`: its centroid, over parent vertices.
 #[inline]
 pub(crate) fn face_point_terms(parent: &Level, f: usize, mut emit: impl FnMut(usize, f64)) {
     let fv = parent.face(f);
-    let w = 1.0 / fv.len() as f64;
+    let w = centroid_weight(fv.len());
     for &v in fv {
         emit(v as usize, w);
     }

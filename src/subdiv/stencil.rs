@@ -21,6 +21,7 @@
 use rayon::prelude::*;
 
 use crate::error::{Error, InputKind, Result};
+use crate::subdiv::marks::Marks;
 use crate::subdiv::primvar::{self, LimitKind, Source, Work};
 use crate::subdiv::refine::Split;
 use crate::subdiv::refiner::Refiner;
@@ -110,10 +111,10 @@ impl Rows {
 }
 
 /// Per-task state: the mask buffers and, for every control vertex, its position in the
-/// row being built (`u32::MAX` when absent), so that merging a duplicate index is O(1).
+/// row being built ([`Marks::NONE`] when absent), so that merging a duplicate index is O(1).
 struct Builder {
     work: Work,
-    slot: Vec<u32>,
+    slot: Marks,
 }
 
 /// One row under construction in a part.
@@ -146,13 +147,42 @@ impl RowSink<'_> {
         }
     }
 
+    /// [`RowSink::add`] of the row of face `f`'s point at level 1 (its vertices, with the
+    /// weights of [`primvar::face_point_terms`]).
+    #[inline]
+    fn add_face(&mut self, parent: &Level, f: usize, w: f64) {
+        if w != 0.0 {
+            primvar::face_point_terms(parent, f, |v, sw| self.merge(v as u32, sw * w));
+        }
+    }
+
+    /// Adds `w` times the row of mask source `s`: a parent vertex's row or a face point's of
+    /// the same level. At level 1 (`base` given) a vertex's row is itself (the identity) and
+    /// a face point's its face's vertices, both added without a lookup.
+    #[inline(always)]
+    fn add_source(
+        &mut self,
+        s: Source,
+        w: f64,
+        base: Option<&Level>,
+        parent_rows: &Groups,
+        face_rows: &Rows,
+    ) {
+        match (s, base) {
+            (Source::Vertex(v), Some(_)) => self.add_one(v as u32, w),
+            (Source::Vertex(v), None) => self.add(parent_rows.row(v), w),
+            (Source::FacePoint(f), Some(base)) => self.add_face(base, f, w),
+            (Source::FacePoint(f), None) => self.add(face_rows.row(f), w),
+        }
+    }
+
     /// A new index is appended; a repeated one has its weight accumulated in place
     /// (`StencilBuilder`'s merge, which finds it by a linear search of the row). A weight
     /// that is zero is kept.
     #[inline]
     fn merge(&mut self, j: u32, x: f64) {
         let s = &mut self.slot[j as usize];
-        if *s == u32::MAX {
+        if *s == Marks::NONE {
             *s = self.part.indices.len() as u32;
             self.part.indices.push(j);
             self.part.weights.push(x);
@@ -173,7 +203,7 @@ fn build_rows(
 ) -> Rows {
     let init = || Builder {
         work: Work::default(),
-        slot: vec![u32::MAX; control_vertices],
+        slot: Marks::take(control_vertices),
     };
     let task = |b: &mut Builder, c: usize| {
         let range = c * ROWS..((c + 1) * ROWS).min(n);
@@ -191,7 +221,7 @@ fn build_rows(
             };
             row(i, &mut b.work, &mut sink);
             for &j in &part.indices[start..] {
-                b.slot[j as usize] = u32::MAX;
+                b.slot[j as usize] = Marks::NONE;
             }
             part.offsets.push(part.indices.len() as u32);
         }
@@ -235,17 +265,16 @@ fn refine_rows(refiner: &Refiner, l: usize, parent_rows: &Groups, cv: usize) -> 
             }
         });
     });
-    // At level 0 every vertex's row is itself (the identity), added without a lookup.
-    let add = |sink: &mut RowSink<'_>, s: Source, w: f64| match s {
-        Source::Vertex(v) if identity => sink.add_one(v as u32, w),
-        Source::Vertex(v) => sink.add(parent_rows.row(v), w),
-        Source::FacePoint(f) => sink.add(face_rows.row(f), w),
-    };
+    let base = identity.then_some(parent);
     let edge_rows = build_rows(parent.edge_count(), cv, hint, |e, work, sink| {
-        primvar::edge_point_terms(rules, parent, child, map, e, work, |s, w| add(sink, s, w));
+        primvar::edge_point_terms(rules, parent, child, map, e, work, |s, w| {
+            sink.add_source(s, w, base, parent_rows, &face_rows)
+        });
     });
     let vert_rows = build_rows(parent.vertex_count, cv, hint, |v, work, sink| {
-        primvar::vertex_point_terms(rules, parent, child, map, v, work, |s, w| add(sink, s, w));
+        primvar::vertex_point_terms(rules, parent, child, map, v, work, |s, w| {
+            sink.add_source(s, w, base, parent_rows, &face_rows)
+        });
     });
     vec![vert_rows, face_rows, edge_rows]
 }
