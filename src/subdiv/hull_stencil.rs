@@ -384,12 +384,15 @@ fn key_faces(
     Some(out)
 }
 
-/// Rows per task of the sums.
+/// Rows per task of the running sums.
 const SUMS: usize = 1 << 16;
 
-/// The entry count of rows of sizes `size(r)` (by parallel chunks) and whether every row
-/// has an entry.
-fn row_total(rows: usize, size: impl Fn(usize) -> usize + Sync + Send) -> (usize, bool) {
+/// Row offsets from row sizes (running sums, by parallel chunks), the entry count, and
+/// whether every row has an entry; an error when the entries exceed 32-bit offsets.
+fn row_offsets(
+    rows: usize,
+    size: impl Fn(usize) -> usize + Sync + Send,
+) -> Result<(Vec<u32>, usize, bool)> {
     let chunk = |c: usize| c * SUMS..((c + 1) * SUMS).min(rows);
     let sums = crate::subdiv::rows::collect(rows.div_ceil(SUMS), |c| {
         chunk(c).fold((0usize, true), |(sum, all), r| {
@@ -397,8 +400,31 @@ fn row_total(rows: usize, size: impl Fn(usize) -> usize + Sync + Send) -> (usize
             (sum + n, all && n > 0)
         })
     });
-    sums.iter()
-        .fold((0, true), |(total, all), &(sum, a)| (total + sum, all && a))
+    let mut bases = Vec::with_capacity(sums.len());
+    let mut total = 0usize;
+    for &(sum, _) in &sums {
+        bases.push(total);
+        total += sum;
+    }
+    if total > u32::MAX as usize {
+        return Err(Error::SizeOverflow {
+            what: "stencil table",
+        });
+    }
+    let mut offsets = vec![0u32; rows + 1];
+    crate::subdiv::rows::for_rows(
+        0..sums.len(),
+        |c| (c * SUMS).min(rows),
+        &mut offsets[1..],
+        |c, out| {
+            let mut at = bases[c];
+            for (o, r) in out.iter_mut().zip(chunk(c)) {
+                at += size(r);
+                *o = at as u32;
+            }
+        },
+    );
+    Ok((offsets, total, sums.iter().all(|&(_, all)| all)))
 }
 
 /// The stencils of `level` (at least 1) from templates, or `None` when they do not apply:
@@ -562,11 +588,14 @@ fn assemble(
     for set in 0..templates[0].sets.len() {
         // The first set (points or limit positions) has an entry in every row: a row
         // without one was claimed by no face.
-        let size = |r: usize| match set {
-            0 => sizes[r].load(Ordering::Relaxed) as usize,
-            _ => face_row(r, set).1 .0.len(),
+        let sized = match set {
+            0 => row_offsets(rows, |r| sizes[r].load(Ordering::Relaxed) as usize),
+            _ => row_offsets(rows, |r| face_row(r, set).1 .0.len()),
         };
-        let (total, covered) = row_total(rows, size);
+        let (offsets, total, covered) = match sized {
+            Ok(o) => o,
+            Err(e) => return Some(Err(e)),
+        };
         if set == 0 && !covered {
             return None;
         }
@@ -576,17 +605,22 @@ fn assemble(
         if bytes > crate::limits::memory_budget(isize::MAX as usize) {
             return Some(Err(Error::AllocationFailed { bytes }));
         }
-        // Rows copied block by block (a template row's local vertices mapped through the
-        // face's hull), each block written by the task that builds it.
-        let table = StencilTable::from_row_fn(nv, rows, size, |r, idx, ws| {
-            let (hull, (li, lw)) = face_row(r, set);
-            idx.extend(li.iter().map(|&l| hull[l as usize]));
-            ws.extend_from_slice(lw);
-        });
-        match table {
-            Ok(t) => tables.push(t),
-            Err(e) => return Some(Err(e)),
-        }
+        let mut indices = vec![0u32; total];
+        let mut weights = vec![0.0f64; total];
+        crate::subdiv::rows::for_rows2(
+            0..rows,
+            |r| offsets[r] as usize,
+            &mut indices,
+            &mut weights,
+            |r, idx, ws| {
+                let (hull, (li, lw)) = face_row(r, set);
+                for (d, &l) in idx.iter_mut().zip(li) {
+                    *d = hull[l as usize];
+                }
+                ws.copy_from_slice(lw);
+            },
+        );
+        tables.push(StencilTable::contiguous(nv, offsets, indices, weights));
     }
     Some(Ok(tables))
 }

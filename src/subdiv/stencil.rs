@@ -193,7 +193,8 @@ impl RowSink<'_> {
 }
 
 /// Builds `n` rows, row `i` by `row(i, work, sink)`, in parallel parts, reserving `hint`
-/// entries per row.
+/// entries per row (a generous guess costs only address space: untouched pages are never
+/// faulted in, while regrowing a part copies it).
 fn build_rows(
     n: usize,
     control_vertices: usize,
@@ -204,48 +205,24 @@ fn build_rows(
         work: Work::default(),
         slot: Marks::take(control_vertices),
     };
-    let parts = build_parts(
-        n,
-        |rows| rows.len() * hint,
-        init,
-        |b, i, part| {
+    let task = |b: &mut Builder, c: usize| {
+        let range = c * ROWS..((c + 1) * ROWS).min(n);
+        let mut part = Part {
+            offsets: Vec::with_capacity(range.len() + 1),
+            indices: Vec::with_capacity(range.len() * hint),
+            weights: Vec::with_capacity(range.len() * hint),
+        };
+        part.offsets.push(0);
+        for i in range {
             let start = part.indices.len();
             let mut sink = RowSink {
-                part,
+                part: &mut part,
                 slot: &mut b.slot,
             };
             row(i, &mut b.work, &mut sink);
             for &j in &part.indices[start..] {
                 b.slot[j as usize] = Marks::NONE;
             }
-        },
-    );
-    Rows { parts, len: n }
-}
-
-/// `n` rows in parts of [`ROWS`] rows, built by parallel tasks with state from `init`:
-/// `row(state, i, part)` appends row `i`'s entries to its part, for which `reserve(rows)`
-/// entries are reserved (a generous guess costs only address space: untouched pages are
-/// never faulted in, while regrowing a part copies it; an exact one leaves no gap in the
-/// heap when the part is shrunk). Each task writes, and so faults in, its own part: no array
-/// of the whole table is zeroed first.
-fn build_parts<S>(
-    n: usize,
-    reserve: impl Fn(std::ops::Range<usize>) -> usize + Sync + Send,
-    init: impl Fn() -> S + Sync + Send,
-    row: impl Fn(&mut S, usize, &mut Part) + Sync + Send,
-) -> Vec<Part> {
-    let task = |state: &mut S, c: usize| {
-        let range = c * ROWS..((c + 1) * ROWS).min(n);
-        let entries = reserve(range.clone());
-        let mut part = Part {
-            offsets: Vec::with_capacity(range.len() + 1),
-            indices: Vec::with_capacity(entries),
-            weights: Vec::with_capacity(entries),
-        };
-        part.offsets.push(0);
-        for i in range {
-            row(state, i, &mut part);
             part.offsets.push(part.indices.len() as u32);
         }
         // The part stays in the table: give back the reserve it did not use (shrinking a
@@ -259,10 +236,10 @@ fn build_parts<S>(
     let parts: Vec<Part> = (0..chunks).into_par_iter().map_init(init, task).collect();
     #[cfg(not(feature = "parallel"))]
     let parts: Vec<Part> = {
-        let mut state = init();
-        (0..chunks).map(|c| task(&mut state, c)).collect()
+        let mut b = init();
+        (0..chunks).map(|c| task(&mut b, c)).collect()
     };
-    parts
+    Rows { parts, len: n }
 }
 
 /// One refinement step of stencils: the child level's rows from the parent level's. The
@@ -399,24 +376,6 @@ impl StencilTable {
             entry_starts,
             flat: std::sync::OnceLock::new(),
         })
-    }
-
-    /// A table of `n` valid rows of `size(i)` entries each, row `i` appended to the indices
-    /// and weights by `row(i, indices, weights)`, built in blocks by parallel tasks; an error
-    /// when the entries exceed 32-bit offsets.
-    pub(crate) fn from_row_fn(
-        control_vertices: usize,
-        n: usize,
-        size: impl Fn(usize) -> usize + Sync + Send,
-        row: impl Fn(usize, &mut Vec<u32>, &mut Vec<f64>) + Sync + Send,
-    ) -> Result<StencilTable> {
-        let parts = build_parts(
-            n,
-            |rows| rows.map(&size).sum(),
-            || (),
-            |_, i, part| row(i, &mut part.indices, &mut part.weights),
-        );
-        StencilTable::from_blocks(control_vertices, parts)
     }
 
     /// A table of valid compressed rows in one block.
