@@ -4,7 +4,7 @@
 //! (the merge of stencil rows, the gathering of face hulls) keep an array as large as the
 //! vertices. Parallel iteration starts a task per piece of work it splits off, dozens per
 //! level; filling a fresh array for each (and, on a large mesh, faulting its pages in) cost
-//! a twentieth of a level-1 stencil table on two threads and slowed its second thread most.
+//! a twentieth of a level-1 stencil table on two threads.
 //! A task's array is therefore taken from its thread and given back when the task ends.
 
 use std::cell::RefCell;

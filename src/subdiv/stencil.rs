@@ -40,9 +40,9 @@ const ROWS: usize = 1024;
 /// A table built level by level keeps its rows in the blocks of consecutive rows that the
 /// parallel tasks built (each with offsets from 0) rather than in one array as OpenSubdiv's
 /// does: copying them into one array wrote the table a second time (a sixth of a level-1
-/// build) and held both copies at the peak. Applying, reading a stencil and copying the rows out (as the C
-/// ABI does) work on the blocks; [`StencilTable::offsets`] and the other slices of the whole
-/// table are assembled once, on the first request.
+/// build) and held both copies at the peak. Applying, reading a stencil and copying the rows
+/// out (as the C ABI does) work on the blocks; [`StencilTable::offsets`] and the other slices
+/// of the whole table are assembled once, on the first request.
 #[derive(Debug, Clone)]
 pub struct StencilTable {
     pub(crate) control_vertices: usize,
@@ -169,10 +169,18 @@ impl RowSink<'_> {
         face_rows: &Rows,
     ) {
         match (s, base) {
-            (Source::Vertex(v), Some(_)) => self.add_one(v as u32, w),
-            (Source::Vertex(v), None) => self.add(parent_rows.row(v), w),
+            (Source::Vertex(v), _) => self.add_vertex(v, w, base, parent_rows),
             (Source::FacePoint(f), Some(base)) => self.add_face(base, f, w),
             (Source::FacePoint(f), None) => self.add(face_rows.row(f), w),
+        }
+    }
+
+    /// Adds `w` times parent vertex `v`'s row: at level 1 (`base` given) `v` itself.
+    #[inline(always)]
+    fn add_vertex(&mut self, v: usize, w: f64, base: Option<&Level>, parent_rows: &Groups) {
+        match base {
+            Some(_) => self.add_one(v as u32, w),
+            None => self.add(parent_rows.row(v), w),
         }
     }
 
@@ -255,17 +263,11 @@ fn refine_rows(refiner: &Refiner, l: usize, parent_rows: &Groups, cv: usize) -> 
     };
     // Entries per child row: about 1.7 times the parent's on smooth regions; reserve more.
     let hint = 3 * parent_rows.entries().div_ceil(parent_rows.len().max(1)) + 8;
-    let identity = l == 0;
+    // At level 1 the parent's rows are the identity: sources are added without a lookup.
+    let base = (l == 0).then_some(parent);
     let face_rows = build_rows(faces, cv, hint, |f, _, sink| {
-        primvar::face_point_terms(parent, f, |v, w| {
-            if identity {
-                sink.add_one(v as u32, w)
-            } else {
-                sink.add(parent_rows.row(v), w)
-            }
-        });
+        primvar::face_point_terms(parent, f, |v, w| sink.add_vertex(v, w, base, parent_rows));
     });
-    let base = identity.then_some(parent);
     let edge_rows = build_rows(parent.edge_count(), cv, hint, |e, work, sink| {
         primvar::edge_point_terms(rules, parent, child, map, e, work, |s, w| {
             sink.add_source(s, w, base, parent_rows, &face_rows)
